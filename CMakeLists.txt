@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.16)
+# C is enabled as well as CXX because PCL's VTK dependency needs it (see DEVELOPERS.md).
+project(planegrip VERSION 0.1.0 LANGUAGES C CXX)
+
+option(PLANEGRIP_BUILD_TESTS "Build the unit and end-to-end tests" ON)
+option(PLANEGRIP_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
+option(PLANEGRIP_WITH_PCL "Also time PCL's OrganizedMultiPlaneSegmentation in the benchmark" OFF)
+option(PLANEGRIP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(cmake/PlanegripTarget.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+
+add_subdirectory(src)
+add_subdirectory(apps/planegrip)
+
+if(PLANEGRIP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(PLANEGRIP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

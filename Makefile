@@ -1,0 +1,44 @@
+# The two commands of the README: `make demo` and `make test`. Both install what is missing,
+# configure and build first.
+BUILD_DIR ?= build
+BUILD_TYPE ?= Release
+JOBS ?= $(shell nproc)
+DATA_DIR ?= ../shared/data
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure build test demo bench bench-pcl debug format clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) $(CMAKE_FLAGS) >/dev/null
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	@ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+demo: build
+	@scripts/demo.sh $(BUILD_DIR)/bin/planegrip $(DATA_DIR) out/demo
+
+bench: build
+	@scripts/run-benchmarks.sh $(BUILD_DIR)
+
+# Same benchmark with PCL's OrganizedMultiPlaneSegmentation timed beside ours (installs PCL, ~1.3 GB).
+bench-pcl:
+	@scripts/install-deps.sh libpcl-dev
+	@$(MAKE) bench BUILD_DIR=build-pcl CMAKE_FLAGS=-DPLANEGRIP_WITH_PCL=ON
+
+# Debug build with AddressSanitizer and UndefinedBehaviorSanitizer, then every test.
+debug:
+	@$(MAKE) test BUILD_DIR=build-debug BUILD_TYPE=Debug CMAKE_FLAGS=-DPLANEGRIP_SANITIZE=ON
+
+format:
+	@git ls-files '*.hpp' '*.cpp' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD_DIR) build-debug build-pcl out

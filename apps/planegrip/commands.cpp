@@ -1,0 +1,245 @@
+#include "commands.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "planegrip/core/error.hpp"
+#include "planegrip/io/pcd_reader.hpp"
+#include "planegrip/io/plane_writers.hpp"
+#include "planegrip/io/png_io.hpp"
+#include "planegrip/io/segcomp_reader.hpp"
+#include "planegrip/io/yaml_config.hpp"
+#include "planegrip/perception/plane_detector.hpp"
+#include "planegrip/perception/segmentation_score.hpp"
+
+namespace planegrip::app {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::string Extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  return ext;
+}
+
+sensor::PinholeCamera ParseIntrinsics(const std::string& text, int width, int height) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');) {
+    try {
+      size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError("--intrinsics: '" + item + "' is not a number");
+    }
+  }
+  if (values.size() != 4) throw InputError("--intrinsics: expected fx,fy,cx,cy (four numbers)");
+  sensor::PinholeCamera camera{width, height, values[0], values[1], values[2], values[3]};
+  sensor::ValidateCamera(camera, "--intrinsics");
+  return camera;
+}
+
+// One input frame: a depth image with its camera (back-projected on every run, as a robot
+// would), or an organized cloud read directly.
+struct Frame {
+  bool from_depth = false;
+  sensor::DepthImage depth;
+  sensor::PinholeCamera camera;
+  double depth_scale_m = 0.001;
+  sensor::OrganizedCloud cloud;
+  perception::PlaneDetectorConfig detector;
+};
+
+Frame LoadFrame(const DetectOptions& options) {
+  Frame frame;
+  const std::string ext = Extension(options.input);
+  std::string preset = options.preset;
+  if (ext == ".png") {
+    frame.from_depth = true;
+    frame.depth = io::ReadDepthPng(options.input);
+    if (preset.empty()) preset = "paper";
+    frame.detector = perception::DetectorPreset(preset);
+    if (!options.camera_file.empty()) {
+      const sensor::DepthSensorConfig sensor = io::LoadDepthSensorConfig(options.camera_file);
+      frame.camera = sensor.camera;
+      frame.depth_scale_m = sensor.depth_scale_m;
+      if (sensor.has_noise) frame.detector.noise = sensor.noise;
+    } else if (!options.intrinsics.empty()) {
+      frame.camera = ParseIntrinsics(options.intrinsics, frame.depth.width, frame.depth.height);
+    } else {
+      throw InputError(options.input +
+                       ": a PNG depth image needs --camera FILE or --intrinsics fx,fy,cx,cy");
+    }
+    if (options.depth_scale_m > 0.0) frame.depth_scale_m = options.depth_scale_m;
+    if (frame.camera.width_px != frame.depth.width ||
+        frame.camera.height_px != frame.depth.height) {
+      throw InputError(options.input + ": image is " + std::to_string(frame.depth.width) + " x " +
+                       std::to_string(frame.depth.height) + " but the camera is " +
+                       std::to_string(frame.camera.width_px) + " x " +
+                       std::to_string(frame.camera.height_px));
+    }
+    sensor::BackProject(frame.depth, frame.camera, frame.depth_scale_m, &frame.cloud);
+  } else if (ext == ".pcd") {
+    frame.cloud = io::ReadOrganizedPcd(options.input);
+    if (preset.empty()) preset = "kinect";
+    frame.detector = perception::DetectorPreset(preset);
+  } else if (ext == ".range") {
+    frame.cloud = io::ReadSegCompRange(options.input);
+    if (preset.empty()) preset = "segcomp-abw";
+    frame.detector = perception::DetectorPreset(preset);
+  } else {
+    throw InputError(options.input + ": unknown input type '" + ext +
+                     "' (expected .png, .pcd or .range)");
+  }
+  if (!options.detector_file.empty()) {
+    frame.detector = io::LoadDetectorConfig(options.detector_file, frame.detector);
+  }
+  return frame;
+}
+
+void MakeDirectory(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw InputError(dir + ": cannot create the output directory (" + ec.message() + ")");
+  }
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+int RunDetect(const DetectOptions& options) {
+  Frame frame = LoadFrame(options);
+  MakeDirectory(options.out_dir);
+  perception::PlaneDetector detector(frame.detector);
+  perception::PlaneDetection detection;
+  std::vector<double> times_ms;
+  for (int run = 0; run < options.repeat; ++run) {
+    const auto start = std::chrono::steady_clock::now();
+    if (frame.from_depth) {
+      sensor::BackProject(frame.depth, frame.camera, frame.depth_scale_m, &frame.cloud);
+    }
+    detector.Detect(frame.cloud, &detection);
+    const auto stop = std::chrono::steady_clock::now();
+    times_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
+  }
+  const double runtime_ms = Median(times_ms);
+
+  nlohmann::json json = io::PlanesToJson(detection);
+  json["runtime_ms"] = runtime_ms;
+  json["runs"] = options.repeat;
+  json["input"] = options.input;
+  const fs::path out(options.out_dir);
+  io::WriteJson((out / "planes.json").string(), json);
+  io::WriteGray16Png((out / "labels.png").string(), detection.width, detection.height,
+                     detection.labels);
+  io::WriteRgbPng((out / "overlay.png").string(), detection.width, detection.height,
+                  io::RenderOverlay(frame.cloud, detection));
+  io::WritePlanesPly((out / "planes.ply").string(), frame.cloud, detection);
+
+  std::printf("%s: %d x %d, %d valid pixels, %d planar cells of %d\n", options.input.c_str(),
+              detection.width, detection.height, detection.valid_pixels, detection.planar_cells,
+              detection.cells);
+  std::printf("%zu planes (%s) in %.3f ms (median of %d)\n", detection.planes.size(),
+              perception::to_string(detection.status).c_str(), runtime_ms, options.repeat);
+  for (size_t k = 0; k < detection.planes.size() && k < 12; ++k) {
+    const perception::DetectedPlane& p = detection.planes[k];
+    std::printf("  %2zu  n = (%+.3f %+.3f %+.3f)  d = %.3f m  %6d px  %.4f m^2  rms %.1f mm\n",
+                k + 1, p.plane.normal.x(), p.plane.normal.y(), p.plane.normal.z(),
+                p.plane.offset_m, p.pixels, p.area_m2, 1e3 * p.rms_m);
+  }
+  if (detection.planes.size() > 12) std::printf("  ... %zu more\n", detection.planes.size() - 12);
+  std::printf("wrote %s/{planes.json, labels.png, overlay.png, planes.ply}\n",
+              options.out_dir.c_str());
+  return 0;
+}
+
+int RunEvalSegComp(const EvalSegCompOptions& options) {
+  if (!fs::is_directory(options.dir)) throw InputError(options.dir + ": not a directory");
+  std::vector<std::pair<int, std::string>> images;
+  for (const auto& entry : fs::directory_iterator(options.dir)) {
+    const std::string path = entry.path().string();
+    if (Extension(path) != ".range") continue;
+    const int number = io::SegCompImageNumber(path);
+    if (number < 0) continue;
+    fs::path truth = entry.path();
+    truth.replace_extension(".gt-seg");
+    if (fs::exists(truth)) images.emplace_back(number, entry.path().stem().string());
+  }
+  std::sort(images.begin(), images.end());
+  if (images.empty()) {
+    throw InputError(options.dir + ": no abw.test.N.range with an abw.test.N.gt-seg beside it");
+  }
+  perception::PlaneDetectorConfig config = perception::DetectorPreset(options.preset);
+  if (!options.detector_file.empty()) config = io::LoadDetectorConfig(options.detector_file, config);
+  perception::PlaneDetector detector(config);
+  perception::PlaneDetection detection;
+
+  nlohmann::json per_image = nlohmann::json::array();
+  double sums[8] = {0};  // truth, correct, orientation, over, under, missed, noise, images w/ orient
+  std::printf("%-12s %6s %8s %10s %6s %6s %7s %6s\n", "image", "GT", "correct", "orient_deg",
+              "over", "under", "missed", "noise");
+  for (size_t k = 0; k < images.size(); ++k) {
+    const std::string base = (fs::path(options.dir) / images[k].second).string();
+    std::fprintf(stderr, "\r[%zu/%zu] %s   ", k + 1, images.size(), images[k].second.c_str());
+    std::fflush(stderr);
+    const sensor::OrganizedCloud cloud = io::ReadSegCompRange(base + ".range");
+    const io::SunRaster truth = io::ReadSunRaster(base + ".gt-seg");
+    if (truth.width != cloud.width || truth.height != cloud.height) {
+      throw InputError(base + ".gt-seg: size differs from the range image");
+    }
+    detector.Detect(cloud, &detection);
+    const perception::SegmentationScore s =
+        perception::ScoreDetection(detection, cloud, truth.pixels, options.tolerance);
+    const double orientation_deg = s.orientation_error_rad * kRadToDeg;
+    std::fprintf(stderr, "\r");
+    std::printf("%-12s %6d %8d %10.2f %6d %6d %7d %6d\n", images[k].second.c_str(),
+                s.truth_regions, s.correct, orientation_deg, s.over, s.under, s.missed, s.noise);
+    sums[0] += s.truth_regions, sums[1] += s.correct, sums[3] += s.over, sums[4] += s.under;
+    sums[5] += s.missed, sums[6] += s.noise;
+    if (s.correct > 0) sums[2] += orientation_deg, sums[7] += 1;
+    per_image.push_back({{"image", images[k].second}, {"truth_regions", s.truth_regions},
+                         {"machine_regions", s.machine_regions}, {"correct", s.correct},
+                         {"orientation_error_deg", orientation_deg}, {"over", s.over},
+                         {"under", s.under}, {"missed", s.missed}, {"noise", s.noise}});
+  }
+  const double n = static_cast<double>(images.size());
+  const double orientation = sums[7] > 0 ? sums[2] / sums[7] : 0.0;
+  const double correct_fraction = sums[0] > 0 ? sums[1] / sums[0] : 0.0;
+  std::printf("%-12s %6.1f %8.1f %10.2f %6.2f %6.2f %7.2f %6.2f\n", "mean", sums[0] / n,
+              sums[1] / n, orientation, sums[3] / n, sums[4] / n, sums[5] / n, sums[6] / n);
+  std::printf("correct detections: %.1f %% of %d ground-truth regions at T = %.2f\n",
+              100.0 * correct_fraction, static_cast<int>(sums[0]), options.tolerance);
+  if (!options.json_file.empty()) {
+    nlohmann::json json = {
+        {"tolerance", options.tolerance},
+        {"images", per_image},
+        {"mean",
+         {{"truth_regions", sums[0] / n}, {"correct", sums[1] / n},
+          {"orientation_error_deg", orientation}, {"over", sums[3] / n},
+          {"under", sums[4] / n}, {"missed", sums[5] / n}, {"noise", sums[6] / n}}},
+        {"correct_fraction", correct_fraction}};
+    io::WriteJson(options.json_file, json);
+  }
+  return 0;
+}
+
+int RunConfigDump(const ConfigDumpOptions& options) {
+  std::fputs(io::DetectorConfigToYaml(perception::DetectorPreset(options.preset)).c_str(), stdout);
+  return 0;
+}
+
+}  // namespace planegrip::app

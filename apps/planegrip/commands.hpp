@@ -1,0 +1,35 @@
+#pragma once
+
+#include <string>
+
+namespace planegrip::app {
+
+struct DetectOptions {
+  std::string input;            ///< .png, .pcd or .range
+  std::string camera_file;      ///< sensor YAML (PNG input)
+  std::string intrinsics;       ///< "fx,fy,cx,cy" (PNG input)
+  double depth_scale_m = 0.0;   ///< 0: from the sensor file, else 0.001
+  std::string preset;           ///< empty: chosen from the input type
+  std::string detector_file;    ///< detector YAML over the preset
+  int repeat = 1;
+  std::string out_dir;
+};
+
+struct EvalSegCompOptions {
+  std::string dir;
+  double tolerance = 0.8;
+  std::string json_file;
+  std::string preset = "segcomp-abw";
+  std::string detector_file;
+};
+
+struct ConfigDumpOptions {
+  std::string preset = "paper";
+};
+
+/// Each returns the process exit code; bad input throws InputError (main reports it).
+int RunDetect(const DetectOptions& options);
+int RunEvalSegComp(const EvalSegCompOptions& options);
+int RunConfigDump(const ConfigDumpOptions& options);
+
+}  // namespace planegrip::app

@@ -1,0 +1,62 @@
+// planegrip: the command-line program. Parses arguments, calls the library, reports.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "planegrip/core/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace planegrip::app;
+  CLI::App app{"planegrip: find, grip and carry box-like objects from depth images"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "planegrip 0.1.0");
+
+  DetectOptions detect;
+  CLI::App* detect_cmd = app.add_subcommand("detect", "Detect the planes in one depth frame");
+  detect_cmd->add_option("input", detect.input, "Depth input: .png (16-bit), .pcd or .range")
+      ->required();
+  auto* camera = detect_cmd->add_option("--camera", detect.camera_file, "Sensor YAML file");
+  detect_cmd->add_option("--intrinsics", detect.intrinsics, "Pinhole fx,fy,cx,cy in pixels")
+      ->excludes(camera);
+  detect_cmd->add_option("--depth-scale", detect.depth_scale_m,
+                         "Metres per depth unit of a PNG (default 0.001 or the sensor file's)")
+      ->check(CLI::PositiveNumber);
+  detect_cmd->add_option("--preset", detect.preset,
+                         "Detector preset: paper, kinect, segcomp-abw (default by input type)");
+  detect_cmd->add_option("--detector", detect.detector_file, "Detector YAML over the preset");
+  detect_cmd->add_option("--repeat", detect.repeat, "Time N runs, report the median")
+      ->check(CLI::Range(1, 100000));
+  detect_cmd->add_option("--out", detect.out_dir, "Output directory")->required();
+
+  EvalSegCompOptions eval;
+  CLI::App* eval_cmd = app.add_subcommand(
+      "eval-segcomp", "Score plane detection on SegComp ABW images (Hoover et al.)");
+  eval_cmd->add_option("dir", eval.dir, "Directory of abw.test.N.range and .gt-seg files")
+      ->required();
+  eval_cmd->add_option("--tolerance", eval.tolerance, "Overlap tolerance T in (0.5, 1]")
+      ->check(CLI::Range(0.5000001, 1.0));
+  eval_cmd->add_option("--json", eval.json_file, "Also write the results as JSON");
+  eval_cmd->add_option("--preset", eval.preset, "Detector preset");
+  eval_cmd->add_option("--detector", eval.detector_file, "Detector YAML over the preset");
+
+  ConfigDumpOptions dump;
+  CLI::App* config_cmd = app.add_subcommand("config", "Print configuration");
+  CLI::App* dump_cmd = config_cmd->add_subcommand("dump", "Print a detector preset as YAML");
+  config_cmd->require_subcommand(1);
+  dump_cmd->add_option("--preset", dump.preset, "Detector preset");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (detect_cmd->parsed()) return RunDetect(detect);
+    if (eval_cmd->parsed()) return RunEvalSegComp(eval);
+    if (dump_cmd->parsed()) return RunConfigDump(dump);
+  } catch (const planegrip::InputError& e) {
+    std::fprintf(stderr, "planegrip: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "planegrip: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 1;
+}

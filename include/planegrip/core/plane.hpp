@@ -1,0 +1,50 @@
+#pragma once
+
+#include <Eigen/Core>
+
+namespace planegrip {
+
+/// An infinite plane n . p + d = 0 with unit normal n. A detector orients n towards the
+/// sensor, so d is then the sensor's distance from the plane (positive).
+struct Plane {
+  Eigen::Vector3d normal{0.0, 0.0, 1.0};
+  double offset_m = 0.0;
+
+  /// Signed distance of p from the plane, positive on the side the normal points to.
+  double SignedDistance(const Eigen::Vector3d& p_m) const { return normal.dot(p_m) + offset_m; }
+};
+
+/// Running first and second moments of a point set, stored as count, mean and scatter about
+/// the mean (numerically stable to merge, unlike raw sums of squares).
+struct PointMoments {
+  double count = 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();  ///< sum of (p - mean)(p - mean)^T
+
+  void Add(const Eigen::Vector3d& p);
+  void Merge(const PointMoments& other);
+};
+
+/// A least-squares plane through a point set and what it says about its own quality.
+struct PlaneFit {
+  bool valid = false;  ///< false for fewer than three points or collinear points
+  Plane plane;
+  Eigen::Vector3d centroid_m = Eigen::Vector3d::Zero();
+  double rms_m = 0.0;  ///< RMS point-to-plane distance
+  /// Eigenvalues of the point covariance (scatter / count), ascending; [0] is the mean
+  /// squared residual, [1] and [2] the spread within the plane.
+  Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();
+  /// Eigenvectors matching `eigenvalues`: column 0 is the normal, 1 and 2 span the plane.
+  Eigen::Matrix3d eigenvectors = Eigen::Matrix3d::Identity();
+  /// First-order covariance of (n_x, n_y, n_z, d) from the residuals, for fusing planes.
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
+};
+
+/// Fits the total-least-squares plane to the moments. The normal is oriented so that
+/// `viewpoint_m` is on its positive side (the sensor origin, for a detector).
+PlaneFit FitPlane(const PointMoments& moments, const Eigen::Vector3d& viewpoint_m);
+
+/// Angle in radians between two planes' normals, ignoring their orientation (0..pi/2).
+double UnorientedAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+}  // namespace planegrip

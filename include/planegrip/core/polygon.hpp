@@ -1,0 +1,27 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace planegrip {
+
+/// Convex hull of 2-D points by Andrew's monotone chain, counter-clockwise, no repeated or
+/// collinear vertices. Fewer than three distinct points give those points. Writes into
+/// `hull` (reusing its storage) and sorts `points` in place.
+void ConvexHull(std::vector<Eigen::Vector2d>* points, std::vector<Eigen::Vector2d>* hull);
+
+/// Area of a simple polygon (positive when counter-clockwise).
+double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
+
+/// A rectangle in the plane: centre, unit direction of its first side, and side lengths.
+struct Rectangle2 {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  Eigen::Vector2d axis = Eigen::Vector2d::UnitX();  ///< direction of `size.x()`
+  Eigen::Vector2d size = Eigen::Vector2d::Zero();   ///< side lengths, size.x() >= size.y()
+};
+
+/// Minimum-area enclosing rectangle of a convex polygon (rotating calipers: one side of the
+/// optimum lies on a hull edge). An empty polygon gives a zero rectangle at the origin.
+Rectangle2 MinAreaRectangle(const std::vector<Eigen::Vector2d>& convex_polygon);
+
+}  // namespace planegrip

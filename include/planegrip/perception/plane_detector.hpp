@@ -1,0 +1,187 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "planegrip/core/plane.hpp"
+#include "planegrip/core/polygon.hpp"
+#include "planegrip/sensor/camera_model.hpp"
+#include "planegrip/sensor/organized_cloud.hpp"
+
+namespace planegrip::perception {
+
+/// Settings of the cell-based plane detector (paper, Section 3.2, and what makes it hold up on
+/// real sensors). The paper's own experiment is cell_size_px = 5,
+/// normal_tolerance_rad = 10 deg, max_noise_cells = 10.
+struct PlaneDetectorConfig {
+  /// Side of the square cells the image is divided into, pixels (paper: 5). 2..64.
+  int cell_size_px = 5;
+  /// Two cells (or a cell and a plane) belong together only when their normals differ by at
+  /// most this angle, radians (paper: 10 deg). (0, pi/2).
+  double normal_tolerance_rad = 10.0 * M_PI / 180.0;
+  /// Planes made of this many cells or fewer are dropped as noise (paper: 10). >= 0.
+  int max_noise_cells = 10;
+  /// A cell is fitted only when at least this fraction of its pixels is valid. (0, 1].
+  double min_valid_fraction = 0.75;
+  /// A cell is planar when its RMS residual is at most this many sigma(depth). > 0.
+  double planarity_sigmas = 2.5;
+  /// A cell whose neighbouring pixels differ in depth by more than this fraction of the depth
+  /// holds a depth discontinuity and is not fitted. > 0.
+  double depth_jump_ratio = 0.05;
+  /// A cell joins a plane only when its centroid lies within this many sigma(depth) of the
+  /// plane; two planes merge only when each centroid lies that close to the other. > 0.
+  double merge_distance_sigmas = 4.0;
+  /// Along plane boundaries each pixel is given to the nearest neighbouring plane within
+  /// this many sigma(depth). > 0.
+  double pixel_distance_sigmas = 3.0;
+  /// Assign the pixels of boundary cells one by one (false: region edges follow the cells).
+  bool refine_boundaries = true;
+  /// The sensor's depth noise, which sets every distance threshold above.
+  sensor::DepthNoiseModel noise;
+};
+
+/// Throws InputError naming the field when a setting is out of its range.
+void ValidateConfig(const PlaneDetectorConfig& config);
+
+/// Outcome of a detection. Defaults to a failure.
+enum class DetectionStatus {
+  kNoValidPoints,  ///< the cloud held no valid point
+  kNoPlanes,       ///< valid points, but no plane survived the noise filter
+  kOk,
+};
+std::string to_string(DetectionStatus status);
+
+/// One detected plane, in the frame of the input cloud.
+struct DetectedPlane {
+  Plane plane;                      ///< unit normal towards the viewpoint, offset in metres
+  Eigen::Vector3d centroid_m = Eigen::Vector3d::Zero();
+  int pixels = 0;                   ///< pixels labelled with this plane
+  int cells = 0;                    ///< cells that seeded it
+  double area_m2 = 0.0;             ///< surface area of its pixels
+  double rms_m = 0.0;               ///< RMS point-to-plane residual of its pixels
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();  ///< of (n_x, n_y, n_z, d)
+  /// In-plane basis: p = centroid_m + a * axis_u + b * axis_v (axis_u along the larger spread).
+  Eigen::Vector3d axis_u = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d axis_v = Eigen::Vector3d::UnitY();
+  Rectangle2 extent;                ///< minimum-area rectangle, in (a, b) plane coordinates
+  int hull_begin = 0;               ///< first vertex in PlaneDetection::hull_points_m
+  int hull_size = 0;                ///< number of hull vertices (counter-clockwise about n)
+};
+
+/// Result of one frame. Reused across frames without reallocating.
+struct PlaneDetection {
+  DetectionStatus status = DetectionStatus::kNoValidPoints;
+  int width = 0;
+  int height = 0;
+  std::vector<DetectedPlane> planes;            ///< largest (most pixels) first
+  std::vector<Eigen::Vector3d> hull_points_m;   ///< the planes' convex hulls, concatenated
+  std::vector<uint16_t> labels;                 ///< per pixel: 0 none, k = planes[k - 1]
+  int valid_pixels = 0;
+  int cells = 0;
+  int planar_cells = 0;
+};
+
+/// The hull vertices of `plane`, a view into `detection.hull_points_m`.
+inline const Eigen::Vector3d* HullBegin(const PlaneDetection& detection,
+                                        const DetectedPlane& plane) {
+  return detection.hull_points_m.data() + plane.hull_begin;
+}
+
+/// Detects planes in organized point clouds. Holds the per-resolution buffers, so a detector
+/// used frame after frame at one resolution allocates nothing after the first frame.
+///
+/// Method: the image is cut into cells; a least-squares plane is fitted to each cell with
+/// enough valid pixels and no depth discontinuity, and the cell is planar when its residual
+/// is within the sensor's noise at that depth. Planar cells grow into planes, best-fitting
+/// seeds first, joining a neighbour when both its normal and its distance agree with the
+/// plane; adjacent planes that agree are merged; planes of few cells are dropped; along the
+/// planes' boundaries each pixel goes to the nearest plane within the noise; finally each
+/// plane is refitted to its pixels.
+///
+/// Depth, for the noise model, is a point's distance from the viewpoint along Z.
+class PlaneDetector {
+ public:
+  /// Throws InputError when the config is invalid.
+  explicit PlaneDetector(const PlaneDetectorConfig& config);
+
+  /// Detects the planes of `cloud` into `result` (its storage is reused). Throws InputError
+  /// when the cloud's arrays do not match its size. Invalid (NaN) points are ignored.
+  void Detect(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
+
+  const PlaneDetectorConfig& config() const { return config_; }
+
+ private:
+  struct Cell {
+    PointMoments moments;          // valid only when planar
+    Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+    float mse = 0.0f;              // mean squared residual of the cell's plane
+    float depth = 0.0f;            // mean depth, for the noise model
+    float footprint_m2 = 0.0f;     // surface area per pixel
+    int valid = 0;
+    bool planar = false;
+  };
+
+  struct Region {
+    PointMoments moments;
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    double offset = 0.0;
+    double fitted_count = 0.0;  // moments.count at the last refit
+    int cells = 0;
+    int parent = 0;             // union-find for merging
+    double footprint_sum = 0.0; // sum over planar cells of valid * footprint
+    double footprint_pixels = 0.0;
+  };
+
+  void Prepare(int width, int height);
+  void FitCells(const sensor::OrganizedCloud& cloud);
+  void GrowRegions();
+  void MergeRegions();
+  void SelectPlanes();
+  void AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
+  void FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
+
+  int FindRoot(int region);
+  double Sigma(double depth_m) const { return config_.noise.Sigma(depth_m); }
+
+  PlaneDetectorConfig config_;
+  double cos_tolerance_ = 0.0;
+  Eigen::Vector3d viewpoint_m_ = Eigen::Vector3d::Zero();
+  int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0;
+
+  std::vector<Cell> cells_;
+  std::vector<int> cell_region_;   ///< region index per cell, -1 none
+  std::vector<int> cell_plane_;    ///< kept plane index + 1 per cell, 0 none
+  std::vector<int> seed_order_;
+  std::vector<int> bucket_start_;
+  std::vector<int> queue_;
+  std::vector<Region> regions_;
+  std::vector<int> plane_regions_;  ///< region index of each kept plane
+  std::vector<uint8_t> cell_boundary_;
+  // Per kept plane: shifted raw sums of boundary pixels (count, 3 first, 6 second moments),
+  // summed footprints, and per-row leftmost/rightmost pixel for the hull.
+  std::vector<double> pixel_sums_;
+  std::vector<int> row_min_, row_max_;
+  std::vector<int> order_;
+  std::vector<DetectedPlane> sorted_;
+  std::vector<uint16_t> relabel_;
+  std::vector<Eigen::Vector2d> hull_input_, hull_output_;
+};
+
+}  // namespace planegrip::perception
+
+namespace planegrip::perception {
+
+/// Named starting points for PlaneDetectorConfig:
+/// - "paper": the paper's experiment (5-px cells, 10 deg, 10 cells) with a time-of-flight
+///   noise model (1 % of depth), for 224 x 171 pico flex frames;
+/// - "kinect": 640 x 480 Kinect-type structured-light frames (larger cells, quadratic noise);
+/// - "segcomp-abw": the SegComp ABW structured-light scans (512 x 512, about 0.5 mm noise).
+/// Throws InputError for an unknown name.
+PlaneDetectorConfig DetectorPreset(const std::string& name);
+
+/// The names DetectorPreset accepts.
+std::vector<std::string> DetectorPresetNames();
+
+}  // namespace planegrip::perception

@@ -1,0 +1,17 @@
+planegrip_add_library(core
+  SOURCES core/polygon.cpp core/plane_fit.cpp
+  DEPENDS Eigen3::Eigen)
+
+planegrip_add_library(sensor
+  SOURCES sensor/camera_model.cpp sensor/organized_cloud.cpp
+  DEPENDS planegrip::core)
+
+planegrip_add_library(perception
+  SOURCES perception/plane_detector.cpp perception/segmentation_score.cpp perception/detector_presets.cpp
+  DEPENDS planegrip::core planegrip::sensor)
+
+planegrip_add_library(io
+  SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp
+          io/yaml_config.cpp io/plane_writers.cpp
+  DEPENDS planegrip::core planegrip::sensor planegrip::perception
+          yaml-cpp nlohmann_json::nlohmann_json PNG::PNG)

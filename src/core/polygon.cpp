@@ -1,0 +1,83 @@
+#include "planegrip/core/polygon.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace planegrip {
+namespace {
+
+double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+}  // namespace
+
+void ConvexHull(std::vector<Eigen::Vector2d>* points, std::vector<Eigen::Vector2d>* hull) {
+  std::vector<Eigen::Vector2d>& p = *points;
+  hull->clear();
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  const size_t n = p.size();
+  if (n < 3) {
+    hull->assign(p.begin(), p.end());
+    return;
+  }
+  hull->resize(2 * n);
+  size_t k = 0;
+  for (size_t i = 0; i < n; ++i) {  // lower hull
+    while (k >= 2 && Cross((*hull)[k - 2], (*hull)[k - 1], p[i]) <= 0.0) --k;
+    (*hull)[k++] = p[i];
+  }
+  for (size_t i = n - 1, lower = k + 1; i > 0; --i) {  // upper hull
+    while (k >= lower && Cross((*hull)[k - 2], (*hull)[k - 1], p[i - 1]) <= 0.0) --k;
+    (*hull)[k++] = p[i - 1];
+  }
+  hull->resize(k - 1);  // the last point repeats the first
+}
+
+double PolygonArea(const std::vector<Eigen::Vector2d>& polygon) {
+  double twice_area = 0.0;
+  for (size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % n];
+    twice_area += a.x() * b.y() - b.x() * a.y();
+  }
+  return 0.5 * twice_area;
+}
+
+Rectangle2 MinAreaRectangle(const std::vector<Eigen::Vector2d>& convex_polygon) {
+  Rectangle2 best;
+  const size_t n = convex_polygon.size();
+  if (n == 0) return best;
+  if (n == 1) {
+    best.center = convex_polygon[0];
+    return best;
+  }
+  double best_area = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d edge = convex_polygon[(i + 1) % n] - convex_polygon[i];
+    if (edge.norm() <= 0.0) continue;
+    const Eigen::Vector2d u = edge.normalized();
+    const Eigen::Vector2d v(-u.y(), u.x());
+    double min_u = std::numeric_limits<double>::infinity(), max_u = -min_u;
+    double min_v = min_u, max_v = -min_u;
+    for (const Eigen::Vector2d& p : convex_polygon) {
+      const double pu = p.dot(u), pv = p.dot(v);
+      min_u = std::min(min_u, pu), max_u = std::max(max_u, pu);
+      min_v = std::min(min_v, pv), max_v = std::max(max_v, pv);
+    }
+    const double area = (max_u - min_u) * (max_v - min_v);
+    if (area < best_area) {
+      best_area = area;
+      best.center = u * (0.5 * (min_u + max_u)) + v * (0.5 * (min_v + max_v));
+      const double su = max_u - min_u, sv = max_v - min_v;
+      best.axis = su >= sv ? u : v;
+      best.size = Eigen::Vector2d(std::max(su, sv), std::min(su, sv));
+    }
+  }
+  return best;
+}
+
+}  // namespace planegrip

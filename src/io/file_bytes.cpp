@@ -1,0 +1,40 @@
+#include "planegrip/io/file_bytes.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "planegrip/core/error.hpp"
+
+namespace planegrip::io {
+
+std::vector<uint8_t> ReadFileBytes(const std::string& path, uint64_t max_bytes) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError(path + ": no such file");
+  if (std::filesystem::is_directory(status)) throw InputError(path + ": is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw InputError(path + ": cannot determine the file size");
+  if (static_cast<uint64_t>(size) > max_bytes) {
+    throw InputError(path + ": file of " + std::to_string(size) + " bytes is too large");
+  }
+  in.seekg(0, std::ios::beg);
+  std::vector<uint8_t> bytes(static_cast<size_t>(size));
+  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size)) {
+    throw InputError(path + ": read error");
+  }
+  return bytes;
+}
+
+void WriteFileBytes(const std::string& path, const void* data, size_t size) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(path + ": cannot create (" + std::strerror(errno) + ")");
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  if (!out) throw InputError(path + ": write error");
+}
+
+}  // namespace planegrip::io

@@ -1,0 +1,565 @@
+#include "planegrip/perception/plane_detector.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "planegrip/core/error.hpp"
+
+namespace planegrip::perception {
+
+namespace {
+constexpr int kSeedBuckets = 16;
+constexpr int kMaxPlanes = 65535;  // labels are 16-bit
+constexpr int kPixelSums = 10;     // count, sum of 3 coordinates, 6 second moments
+}  // namespace
+
+std::string to_string(DetectionStatus status) {
+  switch (status) {
+    case DetectionStatus::kNoValidPoints:
+      return "no_valid_points";
+    case DetectionStatus::kNoPlanes:
+      return "no_planes";
+    case DetectionStatus::kOk:
+      return "ok";
+  }
+  return "unknown";
+}
+
+void ValidateConfig(const PlaneDetectorConfig& c) {
+  const auto fail = [](const std::string& field, const std::string& range) {
+    throw InputError("plane detector: " + field + " must be " + range);
+  };
+  if (c.cell_size_px < 2 || c.cell_size_px > 64) fail("cell_size_px", "in 2..64");
+  if (!(c.normal_tolerance_rad > 0.0 && c.normal_tolerance_rad < M_PI / 2)) {
+    fail("normal_tolerance_deg", "in (0, 90)");
+  }
+  if (c.max_noise_cells < 0) fail("max_noise_cells", ">= 0");
+  if (!(c.min_valid_fraction > 0.0 && c.min_valid_fraction <= 1.0)) {
+    fail("min_valid_fraction", "in (0, 1]");
+  }
+  if (!(c.planarity_sigmas > 0.0)) fail("planarity_sigmas", "> 0");
+  if (!(c.depth_jump_ratio > 0.0)) fail("depth_jump_ratio", "> 0");
+  if (!(c.merge_distance_sigmas > 0.0)) fail("merge_distance_sigmas", "> 0");
+  if (!(c.pixel_distance_sigmas > 0.0)) fail("pixel_distance_sigmas", "> 0");
+  const auto& n = c.noise;
+  if (!(n.constant_m >= 0.0 && n.linear >= 0.0 && n.quadratic_per_m >= 0.0) ||
+      !(n.constant_m + n.linear + n.quadratic_per_m > 0.0) || !std::isfinite(n.constant_m) ||
+      !std::isfinite(n.linear) || !std::isfinite(n.quadratic_per_m)) {
+    fail("noise", "non-negative and finite, and not all zero");
+  }
+}
+
+PlaneDetector::PlaneDetector(const PlaneDetectorConfig& config) : config_(config) {
+  ValidateConfig(config_);
+  cos_tolerance_ = std::cos(config_.normal_tolerance_rad);
+}
+
+void PlaneDetector::Prepare(int width, int height) {
+  if (width == width_ && height == height_) return;
+  width_ = width;
+  height_ = height;
+  const int k = config_.cell_size_px;
+  cells_x_ = (width + k - 1) / k;
+  cells_y_ = (height + k - 1) / k;
+  const size_t n = static_cast<size_t>(cells_x_) * cells_y_;
+  cells_.assign(n, Cell{});
+  cell_region_.assign(n, -1);
+  cell_plane_.assign(n, 0);
+  cell_boundary_.assign(n, 0);
+  seed_order_.assign(n, 0);
+  queue_.assign(n, 0);
+  bucket_start_.assign(kSeedBuckets + 1, 0);
+  regions_.reserve(n);
+  plane_regions_.reserve(n);
+  order_.reserve(n);
+  pixel_sums_.reserve(n * kPixelSums);
+  relabel_.reserve(n + 1);
+}
+
+// Stage 1: a plane per cell (paper: "small planes"), judged against the sensor noise.
+void PlaneDetector::FitCells(const sensor::OrganizedCloud& cloud) {
+  const int k = config_.cell_size_px;
+  const float vz = static_cast<float>(viewpoint_m_.z());
+  const float jump_ratio = static_cast<float>(config_.depth_jump_ratio);
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  for (int cy = 0; cy < cells_y_; ++cy) {
+    const int v0 = cy * k, v1 = std::min(v0 + k, height_);
+    for (int cx = 0; cx < cells_x_; ++cx) {
+      const int u0 = cx * k, u1 = std::min(u0 + k, width_);
+      Cell& cell = cells_[static_cast<size_t>(cy) * cells_x_ + cx];
+      cell.planar = false;
+      cell.valid = 0;
+      // Reference point: the centre pixel, or any valid one; sums are taken relative to it so
+      // single precision keeps the residuals (see PointMoments for the merge).
+      size_t ref = static_cast<size_t>((v0 + v1) / 2) * width_ + (u0 + u1) / 2;
+      if (!(zs[ref] == zs[ref])) {
+        ref = std::numeric_limits<size_t>::max();
+        for (int v = v0; v < v1 && ref == std::numeric_limits<size_t>::max(); ++v) {
+          for (int u = u0; u < u1; ++u) {
+            const size_t i = static_cast<size_t>(v) * width_ + u;
+            if (zs[i] == zs[i]) {
+              ref = i;
+              break;
+            }
+          }
+        }
+        if (ref == std::numeric_limits<size_t>::max()) continue;
+      }
+      const float rx = xs[ref], ry = ys[ref], rz = zs[ref];
+      const float jump = jump_ratio * std::abs(rz - vz);
+      float sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+      int count = 0;
+      bool broken = false;
+      for (int v = v0; v < v1; ++v) {
+        const size_t row = static_cast<size_t>(v) * width_;
+        float previous_z = std::numeric_limits<float>::quiet_NaN();
+        for (int u = u0; u < u1; ++u) {
+          const size_t i = row + u;
+          const float z = zs[i];
+          if (!(z == z)) {
+            previous_z = z;
+            continue;
+          }
+          // Depth discontinuity to the left or above, inside the cell.
+          if (std::abs(z - previous_z) > jump) broken = true;
+          if (v > v0) {
+            const float above = zs[i - width_];
+            if (std::abs(z - above) > jump) broken = true;
+          }
+          previous_z = z;
+          const float dx = xs[i] - rx, dy = ys[i] - ry, dz = z - rz;
+          sx += dx, sy += dy, sz += dz;
+          sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
+          syy += dy * dy, syz += dy * dz, szz += dz * dz;
+          ++count;
+        }
+      }
+      cell.valid = count;
+      const int pixels = (v1 - v0) * (u1 - u0);
+      if (broken || count < 3 || count < config_.min_valid_fraction * pixels) continue;
+      const double n = count;
+      const Eigen::Vector3d mean_shift(sx / n, sy / n, sz / n);
+      Eigen::Matrix3d scatter;
+      scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+      scatter -= n * mean_shift * mean_shift.transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+      solver.computeDirect(scatter / n);
+      const Eigen::Vector3d lambda = solver.eigenvalues().cwiseMax(0.0);
+      const Eigen::Vector3d mean = Eigen::Vector3d(rx, ry, rz) + mean_shift;
+      const double depth = std::abs(mean.z() - viewpoint_m_.z());
+      const double limit = config_.planarity_sigmas * Sigma(depth);
+      if (lambda(0) > limit * limit || lambda(1) <= 0.0) continue;
+      Eigen::Vector3d normal = solver.eigenvectors().col(0);
+      if (normal.dot(viewpoint_m_ - mean) < 0.0) normal = -normal;
+      cell.planar = true;
+      cell.moments.count = n;
+      cell.moments.mean = mean;
+      cell.moments.scatter = scatter;
+      cell.normal = normal.cast<float>();
+      cell.mse = static_cast<float>(lambda(0));
+      cell.depth = static_cast<float>(depth);
+      // A regular grid of a x b spacing has in-plane variances a^2 (w^2 - 1) / 12 and
+      // b^2 (h^2 - 1) / 12, so the area per pixel follows from the two larger eigenvalues.
+      const double w = u1 - u0, h = v1 - v0;
+      cell.footprint_m2 = static_cast<float>(12.0 * std::sqrt(lambda(1) * lambda(2)) /
+                                             std::sqrt(std::max(1.0, (w * w - 1) * (h * h - 1))));
+    }
+  }
+}
+
+// Stage 2: planar cells grow into planes (paper: adjacent small planes with the same normal
+// are integrated), best seeds first, each joining cell agreeing in normal and in distance.
+void PlaneDetector::GrowRegions() {
+  const size_t n = cells_.size();
+  std::fill(cell_region_.begin(), cell_region_.end(), -1);
+  regions_.clear();
+  // Counting sort of the planar cells by how well they fit, relative to their noise limit.
+  std::fill(bucket_start_.begin(), bucket_start_.end(), 0);
+  const auto bucket_of = [this](const Cell& cell) {
+    const double limit = config_.planarity_sigmas * Sigma(cell.depth);
+    const int b = static_cast<int>(kSeedBuckets * cell.mse / (limit * limit));
+    return std::clamp(b, 0, kSeedBuckets - 1);
+  };
+  for (size_t i = 0; i < n; ++i) {
+    if (cells_[i].planar) ++bucket_start_[bucket_of(cells_[i]) + 1];
+  }
+  for (int b = 0; b < kSeedBuckets; ++b) bucket_start_[b + 1] += bucket_start_[b];
+  int planar = bucket_start_[kSeedBuckets];
+  int next[kSeedBuckets];
+  std::copy(bucket_start_.begin(), bucket_start_.end() - 1, next);
+  for (size_t i = 0; i < n; ++i) {
+    if (cells_[i].planar) seed_order_[next[bucket_of(cells_[i])]++] = static_cast<int>(i);
+  }
+
+  for (int s = 0; s < planar; ++s) {
+    const int seed = seed_order_[s];
+    if (cell_region_[seed] >= 0) continue;
+    const int id = static_cast<int>(regions_.size());
+    regions_.emplace_back();
+    Region& region = regions_.back();
+    region.parent = id;
+    const Cell& seed_cell = cells_[seed];
+    region.moments = seed_cell.moments;
+    region.normal = seed_cell.normal.cast<double>();
+    region.offset = -region.normal.dot(seed_cell.moments.mean);
+    region.fitted_count = region.moments.count;
+    cell_region_[seed] = id;
+    int head = 0, tail = 0;
+    queue_[tail++] = seed;
+    while (head < tail) {
+      const int c = queue_[head++];
+      const int cx = c % cells_x_, cy = c / cells_x_;
+      const int neighbours[4][2] = {{cx - 1, cy}, {cx + 1, cy}, {cx, cy - 1}, {cx, cy + 1}};
+      for (const auto& nb : neighbours) {
+        if (nb[0] < 0 || nb[1] < 0 || nb[0] >= cells_x_ || nb[1] >= cells_y_) continue;
+        const int j = nb[1] * cells_x_ + nb[0];
+        if (cell_region_[j] >= 0 || !cells_[j].planar) continue;
+        const Cell& cell = cells_[j];
+        const Eigen::Vector3d normal = cell.normal.cast<double>();
+        if (normal.dot(region.normal) < cos_tolerance_) continue;
+        if (normal.dot(cells_[c].normal.cast<double>()) < cos_tolerance_) continue;
+        const double distance = std::abs(region.normal.dot(cell.moments.mean) + region.offset);
+        if (distance > config_.merge_distance_sigmas * Sigma(cell.depth)) continue;
+        cell_region_[j] = id;
+        region.moments.Merge(cell.moments);
+        queue_[tail++] = j;
+        // Refit as the region doubles, so a long plane does not drift with its seed's normal.
+        if (region.moments.count >= 2.0 * region.fitted_count) {
+          const PlaneFit fit = FitPlane(region.moments, viewpoint_m_);
+          if (fit.valid) {
+            region.normal = fit.plane.normal;
+            region.offset = fit.plane.offset_m;
+          }
+          region.fitted_count = region.moments.count;
+        }
+      }
+    }
+    region.cells = tail;
+  }
+}
+
+int PlaneDetector::FindRoot(int region) {
+  while (regions_[region].parent != region) {
+    regions_[region].parent = regions_[regions_[region].parent].parent;
+    region = regions_[region].parent;
+  }
+  return region;
+}
+
+// Stage 3: adjacent regions that describe the same plane (split by the growing order) merge.
+void PlaneDetector::MergeRegions() {
+  for (Region& region : regions_) {
+    const PlaneFit fit = FitPlane(region.moments, viewpoint_m_);
+    if (fit.valid) {
+      region.normal = fit.plane.normal;
+      region.offset = fit.plane.offset_m;
+    }
+  }
+  const auto agree = [this](const Region& a, const Region& b) {
+    if (a.normal.dot(b.normal) < cos_tolerance_) return false;
+    const auto close = [this](const Region& plane, const Region& other) {
+      const double depth = std::abs(other.moments.mean.z() - viewpoint_m_.z());
+      const double d = std::abs(plane.normal.dot(other.moments.mean) + plane.offset);
+      return d <= config_.merge_distance_sigmas * Sigma(depth);
+    };
+    return close(a, b) && close(b, a);
+  };
+  for (int cy = 0; cy < cells_y_; ++cy) {
+    for (int cx = 0; cx < cells_x_; ++cx) {
+      const int c = cy * cells_x_ + cx;
+      if (cell_region_[c] < 0) continue;
+      const int neighbours[2] = {cx + 1 < cells_x_ ? c + 1 : -1,
+                                 cy + 1 < cells_y_ ? c + cells_x_ : -1};
+      for (int j : neighbours) {
+        if (j < 0 || cell_region_[j] < 0) continue;
+        const int a = FindRoot(cell_region_[c]), b = FindRoot(cell_region_[j]);
+        if (a == b || !agree(regions_[a], regions_[b])) continue;
+        const int keep = std::min(a, b), gone = std::max(a, b);
+        regions_[gone].parent = keep;
+        regions_[keep].moments.Merge(regions_[gone].moments);
+        regions_[keep].cells += regions_[gone].cells;
+        const PlaneFit fit = FitPlane(regions_[keep].moments, viewpoint_m_);
+        if (fit.valid) {
+          regions_[keep].normal = fit.plane.normal;
+          regions_[keep].offset = fit.plane.offset_m;
+        }
+      }
+    }
+  }
+}
+
+// Stage 4: planes of max_noise_cells or fewer cells are noise (paper, Section 6.1).
+void PlaneDetector::SelectPlanes() {
+  plane_regions_.clear();
+  relabel_.assign(regions_.size(), 0);  // region root -> plane index + 1
+  for (size_t r = 0; r < regions_.size(); ++r) {
+    Region& region = regions_[r];
+    if (region.parent != static_cast<int>(r) || region.cells <= config_.max_noise_cells) continue;
+    if (plane_regions_.size() >= static_cast<size_t>(kMaxPlanes)) break;
+    region.footprint_sum = 0.0;
+    region.footprint_pixels = 0.0;
+    plane_regions_.push_back(static_cast<int>(r));
+    relabel_[r] = static_cast<uint16_t>(plane_regions_.size());
+  }
+  for (size_t c = 0; c < cells_.size(); ++c) {
+    cell_plane_[c] = cell_region_[c] >= 0 ? relabel_[FindRoot(cell_region_[c])] : 0;
+    if (cell_plane_[c] > 0) {
+      Region& region = regions_[plane_regions_[cell_plane_[c] - 1]];
+      region.footprint_sum += cells_[c].valid * static_cast<double>(cells_[c].footprint_m2);
+      region.footprint_pixels += cells_[c].valid;
+    }
+  }
+}
+
+// Stage 5: interior cells give all their pixels to their plane; in cells on a boundary
+// (next to another plane or to no plane) each pixel goes to the nearest candidate plane
+// among the 3 x 3 neighbouring cells, if it lies within the noise of that plane.
+void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetection* result) {
+  const int k = config_.cell_size_px;
+  const size_t planes = plane_regions_.size();
+  pixel_sums_.assign(planes * kPixelSums, 0.0);
+  uint16_t* labels = result->labels.data();
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  const float vz = static_cast<float>(viewpoint_m_.z());
+  const sensor::DepthNoiseModel& noise = config_.noise;
+  const float a = static_cast<float>(noise.constant_m), b = static_cast<float>(noise.linear);
+  const float q = static_cast<float>(noise.quadratic_per_m);
+  const float factor = static_cast<float>(config_.pixel_distance_sigmas);
+
+  for (int cy = 0; cy < cells_y_; ++cy) {
+    const int v0 = cy * k, v1 = std::min(v0 + k, height_);
+    for (int cx = 0; cx < cells_x_; ++cx) {
+      const int u0 = cx * k, u1 = std::min(u0 + k, width_);
+      const int c = cy * cells_x_ + cx;
+      const int own = cell_plane_[c];
+      // Candidate planes from the 3 x 3 neighbourhood.
+      int candidates[9];
+      int count = 0;
+      bool boundary = false;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = cx + dx, ny = cy + dy;
+          if (nx < 0 || ny < 0 || nx >= cells_x_ || ny >= cells_y_) continue;
+          const int p = cell_plane_[ny * cells_x_ + nx];
+          if (p != own) boundary = true;
+          if (p == 0) continue;
+          bool seen = false;
+          for (int i = 0; i < count; ++i) seen = seen || candidates[i] == p;
+          if (!seen) candidates[count++] = p;
+        }
+      }
+      cell_boundary_[c] = boundary && config_.refine_boundaries;
+      if (!cell_boundary_[c]) {
+        const uint16_t label = static_cast<uint16_t>(own);
+        for (int v = v0; v < v1; ++v) {
+          const size_t row = static_cast<size_t>(v) * width_;
+          for (int u = u0; u < u1; ++u) {
+            const size_t i = row + u;
+            labels[i] = (own > 0 && zs[i] == zs[i]) ? label : 0;
+          }
+        }
+        continue;
+      }
+      float nx_[9], ny_[9], nz_[9], d_[9];
+      double* sums[9];
+      Eigen::Vector3d shift[9];
+      for (int i = 0; i < count; ++i) {
+        const Region& region = regions_[plane_regions_[candidates[i] - 1]];
+        nx_[i] = static_cast<float>(region.normal.x());
+        ny_[i] = static_cast<float>(region.normal.y());
+        nz_[i] = static_cast<float>(region.normal.z());
+        d_[i] = static_cast<float>(region.offset);
+        sums[i] = &pixel_sums_[(candidates[i] - 1) * kPixelSums];
+        shift[i] = region.moments.mean;
+      }
+      for (int v = v0; v < v1; ++v) {
+        const size_t row = static_cast<size_t>(v) * width_;
+        for (int u = u0; u < u1; ++u) {
+          const size_t i = row + u;
+          labels[i] = 0;
+          const float z = zs[i];
+          if (!(z == z) || count == 0) continue;
+          const float x = xs[i], y = ys[i];
+          const float depth = std::abs(z - vz);
+          float best = factor * (a + depth * (b + q * depth));
+          int chosen = -1;
+          for (int j = 0; j < count; ++j) {
+            const float distance = std::abs(nx_[j] * x + ny_[j] * y + nz_[j] * z + d_[j]);
+            if (distance < best) best = distance, chosen = j;
+          }
+          if (chosen < 0) continue;
+          labels[i] = static_cast<uint16_t>(candidates[chosen]);
+          double* s = sums[chosen];
+          const double px = x - shift[chosen].x(), py = y - shift[chosen].y();
+          const double pz = z - shift[chosen].z();
+          s[0] += 1.0, s[1] += px, s[2] += py, s[3] += pz;
+          s[4] += px * px, s[5] += px * py, s[6] += px * pz;
+          s[7] += py * py, s[8] += py * pz, s[9] += pz * pz;
+        }
+      }
+    }
+  }
+}
+
+// Stage 6: each plane refitted by least squares to its pixels; its extent, area and order.
+void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result) {
+  const size_t planes = plane_regions_.size();
+  // Interior cells contribute their moments whole; boundary pixels were summed one by one.
+  std::vector<DetectedPlane>& out = result->planes;
+  out.resize(planes);
+  for (size_t p = 0; p < planes; ++p) {
+    const Region& region = regions_[plane_regions_[p]];
+    out[p] = DetectedPlane{};
+    out[p].cells = region.cells;
+  }
+  for (size_t p = 0; p < planes; ++p) {
+    Region& region = regions_[plane_regions_[p]];
+    const double* s = &pixel_sums_[p * kPixelSums];
+    PointMoments boundary;
+    if (s[0] > 0.0) {
+      const double n = s[0];
+      const Eigen::Vector3d mean_shift(s[1] / n, s[2] / n, s[3] / n);
+      Eigen::Matrix3d scatter;
+      scatter << s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9];
+      scatter -= n * mean_shift * mean_shift.transpose();
+      boundary.count = n;
+      boundary.mean = region.moments.mean + mean_shift;
+      boundary.scatter = scatter;
+    }
+    region.moments = boundary;  // interior cells are added below
+    out[p].pixels = static_cast<int>(s[0]);
+  }
+  // Area: pixels of interior cells take their cell's footprint, boundary pixels the plane's
+  // mean footprint.
+  for (size_t c = 0; c < cells_.size(); ++c) {
+    const int p = cell_plane_[c];
+    if (p == 0 || cell_boundary_[c]) continue;
+    regions_[plane_regions_[p - 1]].moments.Merge(cells_[c].moments);
+    out[p - 1].pixels += cells_[c].valid;
+    out[p - 1].area_m2 += cells_[c].valid * static_cast<double>(cells_[c].footprint_m2);
+  }
+  for (size_t p = 0; p < planes; ++p) {
+    Region& region = regions_[plane_regions_[p]];
+    const double mean_footprint =
+        region.footprint_pixels > 0 ? region.footprint_sum / region.footprint_pixels : 0.0;
+    out[p].area_m2 += pixel_sums_[p * kPixelSums] * mean_footprint;
+    const PlaneFit fit = FitPlane(region.moments, viewpoint_m_);
+    if (!fit.valid) {
+      out[p].pixels = 0;
+      continue;
+    }
+    out[p].plane = fit.plane;
+    out[p].centroid_m = fit.centroid_m;
+    out[p].rms_m = fit.rms_m;
+    out[p].covariance = fit.covariance;
+    out[p].axis_u = fit.eigenvectors.col(2);
+    out[p].axis_v = fit.plane.normal.cross(out[p].axis_u);
+  }
+
+  // Order: most pixels first; planes that lost every pixel are dropped.
+  order_.clear();
+  for (size_t p = 0; p < planes; ++p) {
+    if (out[p].pixels > 0) order_.push_back(static_cast<int>(p));
+  }
+  std::sort(order_.begin(), order_.end(), [&out](int a, int b) {
+    return out[a].pixels > out[b].pixels || (out[a].pixels == out[b].pixels && a < b);
+  });
+  relabel_.assign(planes + 1, 0);
+  for (size_t rank = 0; rank < order_.size(); ++rank) {
+    relabel_[order_[rank] + 1] = static_cast<uint16_t>(rank + 1);
+  }
+  const size_t kept = order_.size();
+
+  // Relabel, and record each kept plane's leftmost and rightmost pixel in every row.
+  row_min_.assign(kept * height_, std::numeric_limits<int>::max());
+  row_max_.assign(kept * height_, -1);
+  uint16_t* labels = result->labels.data();
+  for (int v = 0; v < height_; ++v) {
+    uint16_t* row = labels + static_cast<size_t>(v) * width_;
+    int run_label = 0, run_start = 0;
+    for (int u = 0; u <= width_; ++u) {
+      const int label = u < width_ ? (row[u] = relabel_[row[u]]) : 0;
+      if (label == run_label) continue;
+      if (run_label > 0) {
+        const size_t slot = static_cast<size_t>(run_label - 1) * height_ + v;
+        row_min_[slot] = std::min(row_min_[slot], run_start);
+        row_max_[slot] = std::max(row_max_[slot], u - 1);
+      }
+      run_label = label;
+      run_start = u;
+    }
+  }
+
+  // Hulls: the row extremes, projected onto the plane, in its (a, b) coordinates.
+  result->hull_points_m.clear();
+  for (size_t rank = 0; rank < kept; ++rank) {
+    DetectedPlane& plane = out[order_[rank]];
+    hull_input_.clear();
+    for (int v = 0; v < height_; ++v) {
+      const size_t slot = rank * height_ + v;
+      if (row_max_[slot] < 0) continue;
+      for (int u : {row_min_[slot], row_max_[slot]}) {
+        const size_t i = static_cast<size_t>(v) * width_ + u;
+        const Eigen::Vector3d offset = cloud.Point(i).cast<double>() - plane.centroid_m;
+        hull_input_.emplace_back(offset.dot(plane.axis_u), offset.dot(plane.axis_v));
+      }
+    }
+    ConvexHull(&hull_input_, &hull_output_);
+    plane.extent = MinAreaRectangle(hull_output_);
+    plane.hull_begin = static_cast<int>(result->hull_points_m.size());
+    plane.hull_size = static_cast<int>(hull_output_.size());
+    for (const Eigen::Vector2d& h : hull_output_) {
+      result->hull_points_m.push_back(plane.centroid_m + h.x() * plane.axis_u +
+                                      h.y() * plane.axis_v);
+    }
+  }
+  sorted_.clear();
+  for (size_t rank = 0; rank < kept; ++rank) sorted_.push_back(out[order_[rank]]);
+  out.swap(sorted_);  // both keep their storage for the next frame
+}
+
+void PlaneDetector::Detect(const sensor::OrganizedCloud& cloud, PlaneDetection* result) {
+  const size_t n = cloud.size();
+  if (cloud.width < 0 || cloud.height < 0 || cloud.x.size() != n || cloud.y.size() != n ||
+      cloud.z.size() != n) {
+    throw InputError("plane detector: the cloud's coordinate arrays do not match its " +
+                     std::to_string(cloud.width) + " x " + std::to_string(cloud.height) +
+                     " size");
+  }
+  result->status = DetectionStatus::kNoValidPoints;
+  result->width = cloud.width;
+  result->height = cloud.height;
+  result->planes.clear();
+  result->hull_points_m.clear();
+  result->labels.assign(n, 0);
+  result->valid_pixels = 0;
+  result->cells = 0;
+  result->planar_cells = 0;
+  if (n == 0) return;
+  viewpoint_m_ = cloud.viewpoint_m.cast<double>();
+  Prepare(cloud.width, cloud.height);
+
+  FitCells(cloud);
+  int valid = 0, planar = 0;
+  for (const Cell& cell : cells_) valid += cell.valid, planar += cell.planar;
+  result->valid_pixels = valid;
+  result->cells = static_cast<int>(cells_.size());
+  result->planar_cells = planar;
+  if (valid == 0) return;
+  result->status = DetectionStatus::kNoPlanes;
+  GrowRegions();
+  MergeRegions();
+  SelectPlanes();
+  if (plane_regions_.empty()) return;
+  AssignPixels(cloud, result);
+  FinishPlanes(cloud, result);
+  if (!result->planes.empty()) result->status = DetectionStatus::kOk;
+}
+
+}  // namespace planegrip::perception
