@@ -165,6 +165,8 @@ void PlaneDetector::FitCells(const sensor::OrganizedCloud& cloud) {
       // A regular grid of a x b spacing has in-plane variances a^2 (w^2 - 1) / 12 and
       // b^2 (h^2 - 1) / 12, so the area per pixel follows from the two larger eigenvalues.
       const double w = u1 - u0, h = v1 - v0;
+      cell.normal_sigma_rad = static_cast<float>(
+          std::min(1.0, Sigma(depth) / std::sqrt(n * std::max(lambda(1), 1e-18))));
       cell.footprint_m2 = static_cast<float>(12.0 * std::sqrt(lambda(1) * lambda(2)) /
                                              std::sqrt(std::max(1.0, (w * w - 1) * (h * h - 1))));
     }
@@ -220,10 +222,18 @@ void PlaneDetector::GrowRegions() {
         if (cell_region_[j] >= 0 || !cells_[j].planar) continue;
         const Cell& cell = cells_[j];
         const Eigen::Vector3d normal = cell.normal.cast<double>();
-        if (normal.dot(region.normal) < cos_tolerance_) continue;
-        if (normal.dot(cells_[c].normal.cast<double>()) < cos_tolerance_) continue;
-        const double distance = std::abs(region.normal.dot(cell.moments.mean) + region.offset);
-        if (distance > config_.merge_distance_sigmas * Sigma(cell.depth)) continue;
+        // Normal agreement, with the tolerance widened by what the sensor noise alone does
+        // to the normal of a cell this small.
+        const double tolerance = config_.normal_tolerance_rad + 3.0 * cell.normal_sigma_rad;
+        const double cos_tolerance = std::cos(std::min(tolerance, 0.5 * M_PI));
+        if (normal.dot(region.normal) < cos_tolerance) continue;
+        // Distance agreement: the RMS distance of the cell's points from the plane.
+        const double offset = region.normal.dot(cell.moments.mean) + region.offset;
+        const double mean_square =
+            offset * offset +
+            region.normal.dot(cell.moments.scatter * region.normal) / cell.moments.count;
+        const double limit = config_.merge_distance_sigmas * Sigma(cell.depth);
+        if (mean_square > limit * limit) continue;
         cell_region_[j] = id;
         region.moments.Merge(cell.moments);
         queue_[tail++] = j;

@@ -18,8 +18,9 @@ namespace planegrip::perception {
 struct PlaneDetectorConfig {
   /// Side of the square cells the image is divided into, pixels (paper: 5). 2..64.
   int cell_size_px = 5;
-  /// Two cells (or a cell and a plane) belong together only when their normals differ by at
-  /// most this angle, radians (paper: 10 deg). (0, pi/2).
+  /// A cell joins a plane only when their normals differ by at most this angle, radians
+  /// (paper: 10 deg), widened by three times the cell normal's standard deviation that the
+  /// noise model predicts (small cells far away have noisy normals). (0, pi/2).
   double normal_tolerance_rad = 10.0 * M_PI / 180.0;
   /// Planes made of this many cells or fewer are dropped as noise (paper: 10). >= 0.
   int max_noise_cells = 10;
@@ -30,8 +31,9 @@ struct PlaneDetectorConfig {
   /// A cell whose neighbouring pixels differ in depth by more than this fraction of the depth
   /// holds a depth discontinuity and is not fitted. > 0.
   double depth_jump_ratio = 0.05;
-  /// A cell joins a plane only when its centroid lies within this many sigma(depth) of the
-  /// plane; two planes merge only when each centroid lies that close to the other. > 0.
+  /// A cell joins a plane only when the RMS distance of its points from the plane is at most
+  /// this many sigma(depth); two planes merge only when each centroid lies that close to the
+  /// other. > 0.
   double merge_distance_sigmas = 4.0;
   /// Along plane boundaries each pixel is given to the nearest neighbouring plane within
   /// this many sigma(depth). > 0.
@@ -119,6 +121,7 @@ class PlaneDetector {
     float mse = 0.0f;              // mean squared residual of the cell's plane
     float depth = 0.0f;            // mean depth, for the noise model
     float footprint_m2 = 0.0f;     // surface area per pixel
+    float normal_sigma_rad = 0.0f; // normal's standard deviation from the sensor noise alone
     int valid = 0;
     bool planar = false;
   };
