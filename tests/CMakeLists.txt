@@ -1,1 +1,38 @@
+include(GoogleTest)
 
+# Tests read the shared real data by relative path from the project root; each test that
+# needs it skips with a message when it is absent (PLANEGRIP_DATA_DIR overrides).
+set(PLANEGRIP_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
+
+function(planegrip_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    PLANEGRIP_TEST_DATA_DIR="${PLANEGRIP_TEST_DATA_DIR}"
+    PLANEGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PLANEGRIP_BINARY="$<TARGET_FILE:planegrip>")
+  planegrip_configure_target(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+planegrip_add_test(core_test
+  SOURCES core/plane_fit_test.cpp core/polygon_test.cpp
+  DEPENDS planegrip::core)
+planegrip_add_test(sensor_test
+  SOURCES sensor/camera_model_test.cpp sensor/organized_cloud_test.cpp
+  DEPENDS planegrip::sensor)
+planegrip_add_test(perception_test
+  SOURCES perception/plane_detector_test.cpp perception/segmentation_score_test.cpp
+          perception/real_data_test.cpp
+  DEPENDS planegrip::perception planegrip::io)
+planegrip_add_test(io_test
+  SOURCES io/png_io_test.cpp io/pcd_reader_test.cpp io/segcomp_reader_test.cpp
+          io/yaml_config_test.cpp io/plane_writers_test.cpp io/bad_input_test.cpp
+  DEPENDS planegrip::io)
+planegrip_add_test(app_test
+  SOURCES apps/planegrip_cli_test.cpp
+  DEPENDS planegrip::io)
+add_dependencies(app_test planegrip)

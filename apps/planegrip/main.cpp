@@ -1,5 +1,6 @@
 // planegrip: the command-line program. Parses arguments, calls the library, reports.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 
@@ -46,6 +47,16 @@ int main(int argc, char** argv) {
   config_cmd->require_subcommand(1);
   dump_cmd->add_option("--preset", dump.preset, "Detector preset");
 
+  // CLI11 reports a mistyped command only as "a subcommand is required"; name it instead.
+  const auto commands = app.get_subcommands([](CLI::App*) { return true; });
+  const bool known = argc < 2 || argv[1][0] == '-' ||
+                     std::any_of(commands.begin(), commands.end(),
+                                 [&](CLI::App* c) { return c->get_name() == argv[1]; });
+  if (!known) {
+    std::fprintf(stderr, "planegrip: error: unknown command '%s' (detect, eval-segcomp, config)\n",
+                 argv[1]);
+    return 2;
+  }
   CLI11_PARSE(app, argc, argv);
   try {
     if (detect_cmd->parsed()) return RunDetect(detect);

@@ -12,7 +12,8 @@ double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
 
 }  // namespace
 
-void ConvexHull(std::vector<Eigen::Vector2d>* points, std::vector<Eigen::Vector2d>* hull) {
+void ConvexHull(std::vector<Eigen::Vector2d>* points, std::vector<Eigen::Vector2d>* hull,
+                double tolerance) {
   std::vector<Eigen::Vector2d>& p = *points;
   hull->clear();
   std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -25,14 +26,20 @@ void ConvexHull(std::vector<Eigen::Vector2d>* points, std::vector<Eigen::Vector2
     return;
   }
   hull->resize(2 * n);
+  std::vector<Eigen::Vector2d>& h = *hull;
+  // Cross(o, a, b) is |b - o| times the distance of a from the line o-b: pop a when it is
+  // not at least `tolerance` outside that chord.
+  const auto pop = [&h, tolerance](size_t k, const Eigen::Vector2d& next) {
+    return Cross(h[k - 2], h[k - 1], next) <= tolerance * (next - h[k - 2]).norm();
+  };
   size_t k = 0;
   for (size_t i = 0; i < n; ++i) {  // lower hull
-    while (k >= 2 && Cross((*hull)[k - 2], (*hull)[k - 1], p[i]) <= 0.0) --k;
-    (*hull)[k++] = p[i];
+    while (k >= 2 && pop(k, p[i])) --k;
+    h[k++] = p[i];
   }
   for (size_t i = n - 1, lower = k + 1; i > 0; --i) {  // upper hull
-    while (k >= lower && Cross((*hull)[k - 2], (*hull)[k - 1], p[i - 1]) <= 0.0) --k;
-    (*hull)[k++] = p[i - 1];
+    while (k >= lower && pop(k, p[i - 1])) --k;
+    h[k++] = p[i - 1];
   }
   hull->resize(k - 1);  // the last point repeats the first
 }

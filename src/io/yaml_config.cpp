@@ -33,7 +33,11 @@ class Section {
                        " must be a map of keys");
     }
     for (const auto& entry : node_) {
-      const std::string key = entry.first.as<std::string>();
+      if (!entry.first.IsScalar()) {
+        throw InputError(file_ + ": " + (where_.empty() ? "top-level" : "'" + where_ + "'") +
+                         " keys must be plain names");
+      }
+      const std::string key = entry.first.Scalar();
       if (allowed.count(key) == 0) {
         throw InputError(file_ + ": unknown key '" + Name(key) + "'");
       }

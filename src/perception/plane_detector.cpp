@@ -13,6 +13,7 @@ namespace {
 constexpr int kSeedBuckets = 16;
 constexpr int kMaxPlanes = 65535;  // labels are 16-bit
 constexpr int kPixelSums = 10;     // count, sum of 3 coordinates, 6 second moments
+constexpr double kHullTolerance_m = 2e-4;  // hull vertices closer to a chord are dropped
 }  // namespace
 
 std::string to_string(DetectionStatus status) {
@@ -269,14 +270,16 @@ void PlaneDetector::MergeRegions() {
       region.offset = fit.plane.offset_m;
     }
   }
-  const auto agree = [this](const Region& a, const Region& b) {
+  // Two regions are one surface when their normals agree and, where they touch, each
+  // boundary cell lies on the other's plane within the noise: a step between parallel
+  // faces fails this, a gently bent surface (Kinect depth distortion) passes.
+  const auto agree = [this](const Region& a, const Region& b, int cell_a, int cell_b) {
     if (a.normal.dot(b.normal) < cos_tolerance_) return false;
-    const auto close = [this](const Region& plane, const Region& other) {
-      const double depth = std::abs(other.moments.mean.z() - viewpoint_m_.z());
-      const double d = std::abs(plane.normal.dot(other.moments.mean) + plane.offset);
-      return d <= config_.merge_distance_sigmas * Sigma(depth);
+    const auto on_plane = [this](const Region& plane, const Cell& cell) {
+      const double d = std::abs(plane.normal.dot(cell.moments.mean) + plane.offset);
+      return d <= config_.merge_distance_sigmas * Sigma(cell.depth);
     };
-    return close(a, b) && close(b, a);
+    return on_plane(a, cells_[cell_b]) && on_plane(b, cells_[cell_a]);
   };
   for (int cy = 0; cy < cells_y_; ++cy) {
     for (int cx = 0; cx < cells_x_; ++cx) {
@@ -287,7 +290,7 @@ void PlaneDetector::MergeRegions() {
       for (int j : neighbours) {
         if (j < 0 || cell_region_[j] < 0) continue;
         const int a = FindRoot(cell_region_[c]), b = FindRoot(cell_region_[j]);
-        if (a == b || !agree(regions_[a], regions_[b])) continue;
+        if (a == b || !agree(regions_[a], regions_[b], c, j)) continue;
         const int keep = std::min(a, b), gone = std::max(a, b);
         regions_[gone].parent = keep;
         regions_[keep].moments.Merge(regions_[gone].moments);
@@ -520,7 +523,7 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
         hull_input_.emplace_back(offset.dot(plane.axis_u), offset.dot(plane.axis_v));
       }
     }
-    ConvexHull(&hull_input_, &hull_output_);
+    ConvexHull(&hull_input_, &hull_output_, kHullTolerance_m);
     plane.extent = MinAreaRectangle(hull_output_);
     plane.hull_begin = static_cast<int>(result->hull_points_m.size());
     plane.hull_size = static_cast<int>(hull_output_.size());

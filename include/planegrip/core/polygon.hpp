@@ -5,10 +5,13 @@
 
 namespace planegrip {
 
-/// Convex hull of 2-D points by Andrew's monotone chain, counter-clockwise, no repeated or
-/// collinear vertices. Fewer than three distinct points give those points. Writes into
-/// `hull` (reusing its storage) and sorts `points` in place.
-void ConvexHull(std::vector<Eigen::Vector2d>* points, std::vector<Eigen::Vector2d>* hull);
+/// Convex hull of 2-D points by Andrew's monotone chain, counter-clockwise, no repeated
+/// vertices; a vertex within `tolerance` (same unit as the points) of the chord between its
+/// neighbours is dropped, so noisy straight edges give no spurious vertices. Fewer than three
+/// distinct points give those points. Writes into `hull` (reusing its storage) and sorts
+/// `points` in place.
+void ConvexHull(std::vector<Eigen::Vector2d>* points, std::vector<Eigen::Vector2d>* hull,
+                double tolerance = 0.0);
 
 /// Area of a simple polygon (positive when counter-clockwise).
 double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);

@@ -1,0 +1,164 @@
+// The planegrip program end to end: real processes, real files, exit codes and messages.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "planegrip/io/png_io.hpp"
+#include "planegrip/io/yaml_config.hpp"
+#include "support/synthetic_scene.hpp"
+#include "support/temp_dir.hpp"
+#include "support/test_data.hpp"
+
+namespace planegrip {
+namespace {
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Outcome RunPlanegrip(const std::string& arguments, const testing::TempDir& dir) {
+  const std::string log = dir.File("log.txt");
+  const std::string command =
+      std::string(PLANEGRIP_BINARY) + " " + arguments + " > " + log + " 2>&1";
+  const int status = std::system(command.c_str());
+  Outcome outcome;
+  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  outcome.output = text.str();
+  return outcome;
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+// A box on the floor seen by the pico flex, written as a 16-bit PNG in millimetres.
+std::string WriteBoxFrame(const testing::TempDir& dir) {
+  testing::Scene scene;
+  scene.boxes.push_back({{0.5725, 0.0, 0.075}, {0.205, 0.270, 0.150}, 0.0});
+  scene.X_WC = testing::LookingForward({0.20, 0.35, 0.45}, 35 * M_PI / 180, -35 * M_PI / 180);
+  const sensor::PinholeCamera camera =
+      sensor::CameraFromFov(224, 171, 60 * M_PI / 180, 45 * M_PI / 180);
+  const sensor::DepthImage depth = testing::RenderDepth(scene, camera);
+  io::WriteGray16Png(dir.File("box.png"), depth.width, depth.height, depth.data);
+  return dir.File("box.png");
+}
+
+TEST(PlanegripDetect, WritesAllOutputsForAPngWithIntrinsics) {
+  testing::TempDir dir;
+  const std::string frame = WriteBoxFrame(dir);
+  const sensor::PinholeCamera camera =
+      sensor::CameraFromFov(224, 171, 60 * M_PI / 180, 45 * M_PI / 180);
+  std::ostringstream intrinsics;
+  intrinsics.precision(17);
+  intrinsics << camera.fx_px << "," << camera.fy_px << "," << camera.cx_px << "," << camera.cy_px;
+  const Outcome run = RunPlanegrip("detect " + frame + " --intrinsics " + intrinsics.str() +
+                              " --repeat 3 --out " + dir.File("out"),
+                          dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json planes = ReadJson(dir.File("out/planes.json"));
+  EXPECT_EQ(planes["status"], "ok");
+  EXPECT_GE(planes["planes"].size(), 4u);  // floor, front, left side, top
+  EXPECT_EQ(planes["runs"], 3);
+  EXPECT_GT(planes["runtime_ms"].get<double>(), 0.0);
+  const auto& first = planes["planes"][0];
+  for (const char* key : {"normal", "offset_m", "centroid_m", "pixels", "area_m2", "rms_m",
+                          "hull_m"}) {
+    EXPECT_TRUE(first.contains(key)) << key;
+  }
+  const sensor::DepthImage labels = io::ReadDepthPng(dir.File("out/labels.png"));
+  EXPECT_EQ(labels.width, 224);
+  EXPECT_EQ(labels.height, 171);
+  int max_label = 0;
+  for (uint16_t l : labels.data) max_label = std::max<int>(max_label, l);
+  EXPECT_EQ(max_label, static_cast<int>(planes["planes"].size()));
+  EXPECT_TRUE(std::filesystem::file_size(dir.File("out/overlay.png")) > 100);
+  EXPECT_TRUE(std::filesystem::file_size(dir.File("out/planes.ply")) > 100);
+  EXPECT_NE(run.output.find("planes.json"), std::string::npos);
+}
+
+TEST(PlanegripDetect, ReadsTheRealKinectFrameWithItsCameraFile) {
+  PLANEGRIP_REQUIRE_DATA("kinect-box/box_142255.814212_depth_mm.png");
+  testing::TempDir dir;
+  const Outcome run = RunPlanegrip("detect " + testing::DataFile("kinect-box/box_142255.814212_depth_mm.png") +
+                              " --camera " + PLANEGRIP_SOURCE_DIR +
+                              "/config/sensors/kinect_box.yaml --preset kinect --out " +
+                              dir.File("out"),
+                          dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_GE(ReadJson(dir.File("out/planes.json"))["planes"].size(), 4u);
+}
+
+TEST(PlanegripDetect, BadInputExitsNonZeroWithAMessageNamingIt) {
+  testing::TempDir dir;
+  const std::string frame = WriteBoxFrame(dir);
+  const std::string out = " --out " + dir.File("out");
+  struct Case {
+    std::string arguments, expected;
+  };
+  const std::vector<Case> cases = {
+      {"detect " + dir.File("missing.png") + " --intrinsics 1,1,1,1" + out, "missing.png"},
+      {"detect " + frame + out, "--camera"},
+      {"detect " + frame + " --intrinsics 1,2,x,4" + out, "--intrinsics"},
+      {"detect " + frame + " --intrinsics 1,2,3" + out, "four numbers"},
+      {"detect " + dir.Write("notes.txt", "hi") + out, "unknown input type"},
+      {"detect " + dir.Write("fake.pcd", "not a cloud") + out, "fake.pcd"},
+      {"detect " + dir.Write("fake.range", "not a raster") + out, "fake.range"},
+      {"detect " + frame + " --camera " + dir.Write("cam.yaml", "camera: {width_px: 1}") + out,
+       "camera.height_px"},
+      {"detect " + frame + " --intrinsics 200,200,112,85 --preset fancy" + out, "fancy"},
+      {"detect " + frame + " --intrinsics 200,200,112,85 --repeat 0" + out, "repeat"},
+      {"detect " + frame + " --intrinsics 200,200,112,85", "--out"},
+      {"frobnicate", "frobnicate"},
+  };
+  for (const Case& c : cases) {
+    const Outcome run = RunPlanegrip(c.arguments, dir);
+    EXPECT_NE(run.exit_code, 0) << c.arguments;
+    EXPECT_NE(run.output.find(c.expected), std::string::npos)
+        << c.arguments << "\n  printed: " << run.output;
+  }
+}
+
+TEST(PlanegripEvalSegComp, PrintsTheHooverTableAndWritesJson) {
+  PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
+  testing::TempDir dir;
+  const Outcome run = RunPlanegrip("eval-segcomp " + testing::DataFile("segcomp-abw") + " --json " +
+                              dir.File("abw.json"),
+                          dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* column : {"GT", "correct", "orient_deg", "over", "under", "missed", "noise",
+                             "mean", "abw.test.9"}) {
+    EXPECT_NE(run.output.find(column), std::string::npos) << column;
+  }
+  const nlohmann::json json = ReadJson(dir.File("abw.json"));
+  EXPECT_EQ(json["images"].size(), 10u);
+  EXPECT_GT(json["correct_fraction"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(json["tolerance"].get<double>(), 0.8);
+}
+
+TEST(PlanegripEvalSegComp, ADirectoryWithoutImagesIsAnError) {
+  testing::TempDir dir;
+  const Outcome run = RunPlanegrip("eval-segcomp " + dir.path().string(), dir);
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("no abw.test.N.range"), std::string::npos) << run.output;
+}
+
+TEST(PlanegripConfigDump, PrintsAPresetThatLoadsBack) {
+  testing::TempDir dir;
+  const Outcome run = RunPlanegrip("config dump --preset segcomp-abw", dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const perception::PlaneDetectorConfig dut =
+      io::LoadDetectorConfig(dir.Write("dump.yaml", run.output));
+  EXPECT_EQ(dut.cell_size_px, perception::DetectorPreset("segcomp-abw").cell_size_px);
+}
+
+}  // namespace
+}  // namespace planegrip

@@ -1,0 +1,88 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "planegrip/core/plane.hpp"
+
+namespace planegrip {
+namespace {
+
+PointMoments SamplePlane(const Eigen::Vector3d& n, double d, int count, double noise,
+                         unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::normal_distribution<double> gauss(0.0, noise);
+  const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+  PointMoments moments;
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector3d p = -d * n + uniform(rng) * u + 0.5 * uniform(rng) * v + gauss(rng) * n;
+    moments.Add(p);
+  }
+  return moments;
+}
+
+TEST(FitPlane, RecoversAnExactPlaneWithNormalTowardsTheViewpoint) {
+  const Eigen::Vector3d n = Eigen::Vector3d(0.2, -0.5, 0.8).normalized();
+  const PointMoments moments = SamplePlane(n, 1.5, 200, 0.0, 1);
+  const PlaneFit dut = FitPlane(moments, Eigen::Vector3d::Zero());
+  ASSERT_TRUE(dut.valid);
+  EXPECT_NEAR(dut.plane.normal.dot(n), 1.0, 1e-12);
+  EXPECT_NEAR(dut.plane.offset_m, 1.5, 1e-12);
+  EXPECT_NEAR(dut.rms_m, 0.0, 1e-7);  // sqrt of a rounding-level eigenvalue
+  // Seen from the other side, the normal flips and the offset stays the viewpoint's distance.
+  const PlaneFit flipped = FitPlane(moments, -4.0 * n);
+  EXPECT_NEAR(flipped.plane.normal.dot(n), -1.0, 1e-12);
+  EXPECT_NEAR(flipped.plane.SignedDistance(-4.0 * n), 2.5, 1e-12);
+}
+
+TEST(FitPlane, ResidualAndCovarianceMatchTheNoise) {
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  const PointMoments moments = SamplePlane(n, 2.0, 20000, 0.003, 2);
+  const PlaneFit dut = FitPlane(moments, Eigen::Vector3d::Zero());
+  ASSERT_TRUE(dut.valid);
+  EXPECT_NEAR(dut.rms_m, 0.003, 1e-4);
+  // Predicted normal spread: sigma / sqrt(N * lambda) per in-plane axis.
+  const double predicted = 0.003 / std::sqrt(20000 * (1.0 / 3.0));
+  EXPECT_NEAR(std::sqrt(dut.covariance(0, 0) + dut.covariance(1, 1)),
+              std::sqrt(predicted * predicted * (1.0 + 4.0)), 0.1 * predicted);
+  EXPECT_NEAR(dut.covariance(2, 2), 0.0, 1e-12);  // no spread along the normal itself
+}
+
+TEST(FitPlane, RejectsTooFewAndCollinearPoints) {
+  PointMoments two;
+  two.Add({0, 0, 1});
+  two.Add({1, 0, 1});
+  EXPECT_FALSE(FitPlane(two, Eigen::Vector3d::Zero()).valid);
+  PointMoments line;
+  for (int i = 0; i < 10; ++i) line.Add(Eigen::Vector3d(i, 2.0 * i, 1.0));
+  EXPECT_FALSE(FitPlane(line, Eigen::Vector3d::Zero()).valid);
+}
+
+TEST(PointMoments, MergeEqualsAddingAllPoints) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  PointMoments all, a, b;
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d p(gauss(rng) + 5.0, gauss(rng), 3.0 * gauss(rng));
+    all.Add(p);
+    (i < 37 ? a : b).Add(p);
+  }
+  PointMoments merged = a;
+  merged.Merge(b);
+  EXPECT_DOUBLE_EQ(merged.count, all.count);
+  EXPECT_TRUE(merged.mean.isApprox(all.mean, 1e-12));
+  EXPECT_TRUE(merged.scatter.isApprox(all.scatter, 1e-10));
+  PointMoments empty;
+  empty.Merge(a);
+  EXPECT_TRUE(empty.mean.isApprox(a.mean));
+}
+
+TEST(UnorientedAngle, IgnoresTheNormalsSign) {
+  EXPECT_NEAR(UnorientedAngle({0, 0, 1}, {0, 0, -1}), 0.0, 1e-12);
+  EXPECT_NEAR(UnorientedAngle({1, 0, 0}, {0, 1, 0}), M_PI / 2, 1e-12);
+  EXPECT_NEAR(UnorientedAngle({1, 0, 0}, {-1, 1, 0}), M_PI / 4, 1e-12);
+}
+
+}  // namespace
+}  // namespace planegrip

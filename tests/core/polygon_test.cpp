@@ -1,0 +1,56 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "planegrip/core/polygon.hpp"
+
+namespace planegrip {
+namespace {
+
+TEST(ConvexHull, KeepsTheCornersOfASquareAndDropsInteriorAndEdgePoints) {
+  std::vector<Eigen::Vector2d> points = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5},
+                                         {0.5, 0}, {0.2, 0.7}, {1, 1}};
+  std::vector<Eigen::Vector2d> dut;
+  ConvexHull(&points, &dut);
+  ASSERT_EQ(dut.size(), 4u);
+  EXPECT_NEAR(PolygonArea(dut), 1.0, 1e-12);  // counter-clockwise: positive
+}
+
+TEST(ConvexHull, HandlesDegenerateInput) {
+  std::vector<Eigen::Vector2d> none, hull;
+  ConvexHull(&none, &hull);
+  EXPECT_TRUE(hull.empty());
+  std::vector<Eigen::Vector2d> same = {{1, 2}, {1, 2}, {1, 2}};
+  ConvexHull(&same, &hull);
+  EXPECT_EQ(hull.size(), 1u);
+}
+
+TEST(MinAreaRectangle, FindsARotatedRectangle) {
+  const double angle = 0.4;
+  const Eigen::Vector2d u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
+  const Eigen::Vector2d center(3.0, -1.0);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> a(-1.0, 1.0);
+  std::vector<Eigen::Vector2d> points;
+  for (double su : {-1.0, 1.0}) {
+    for (double sv : {-1.0, 1.0}) points.push_back(center + su * 0.30 * u + sv * 0.10 * v);
+  }
+  for (int i = 0; i < 200; ++i) points.push_back(center + a(rng) * 0.30 * u + a(rng) * 0.10 * v);
+  std::vector<Eigen::Vector2d> hull;
+  ConvexHull(&points, &hull);
+  const Rectangle2 dut = MinAreaRectangle(hull);
+  EXPECT_NEAR(dut.size.x(), 0.60, 1e-9);
+  EXPECT_NEAR(dut.size.y(), 0.20, 1e-9);
+  EXPECT_NEAR(std::abs(dut.axis.dot(u)), 1.0, 1e-9);
+  EXPECT_TRUE(dut.center.isApprox(center, 1e-9));
+}
+
+TEST(MinAreaRectangle, EmptyAndSinglePointGiveZeroSize) {
+  EXPECT_EQ(MinAreaRectangle({}).size, Eigen::Vector2d::Zero());
+  const Rectangle2 one = MinAreaRectangle({{2, 3}});
+  EXPECT_EQ(one.center, Eigen::Vector2d(2, 3));
+  EXPECT_EQ(one.size, Eigen::Vector2d::Zero());
+}
+
+}  // namespace
+}  // namespace planegrip

@@ -1,0 +1,329 @@
+#include "planegrip/perception/plane_detector.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <new>
+#include <random>
+
+#include "planegrip/core/error.hpp"
+#include "support/synthetic_scene.hpp"
+
+// Counts heap allocations while enabled, to check that a warmed-up detector allocates nothing.
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+// GCC cannot see that these replace the global operators as a pair.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace planegrip::perception {
+namespace {
+
+using testing::Box;
+using testing::Scene;
+
+constexpr double kDeg = M_PI / 180.0;
+
+sensor::PinholeCamera PicoFlex() {
+  return sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
+}
+
+sensor::OrganizedCloud Cloud(const sensor::DepthImage& depth, const sensor::PinholeCamera& cam) {
+  sensor::OrganizedCloud cloud;
+  sensor::BackProject(depth, cam, 0.001, &cloud);
+  return cloud;
+}
+
+// The paper's box seen from its observation position Q, high enough to see its top too.
+Scene BoxScene() {
+  Scene scene;
+  scene.boxes.push_back(Box{{0.5725, 0.0, 0.075}, {0.205, 0.270, 0.150}, 0.0});
+  scene.X_WC = testing::LookingForward({0.20, 0.35, 0.45}, 35 * kDeg, -35 * kDeg);
+  return scene;
+}
+
+// The detected plane closest (in normal and offset) to a true plane of W, or nullptr.
+const DetectedPlane* FindPlane(const PlaneDetection& detection, const Eigen::Isometry3d& X_WC,
+                               const Eigen::Vector3d& n_W, double d_W) {
+  const auto [n_C, d_C] = testing::PlaneInCamera(X_WC, n_W, d_W);
+  const DetectedPlane* best = nullptr;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (const DetectedPlane& p : detection.planes) {
+    const double score = (1.0 - p.plane.normal.dot(n_C)) * 100.0 + std::abs(p.plane.offset_m - d_C);
+    if (score < best_score) best_score = score, best = &p;
+  }
+  return best;
+}
+
+void ExpectPlane(const PlaneDetection& detection, const Eigen::Isometry3d& X_WC,
+                 const Eigen::Vector3d& n_W, double d_W, double angle_tol_deg, double offset_tol_m,
+                 const char* name) {
+  const auto [n_C, d_C] = testing::PlaneInCamera(X_WC, n_W, d_W);
+  const DetectedPlane* p = FindPlane(detection, X_WC, n_W, d_W);
+  ASSERT_NE(p, nullptr) << name;
+  EXPECT_LT(std::acos(std::min(1.0, p->plane.normal.dot(n_C))) / kDeg, angle_tol_deg) << name;
+  EXPECT_NEAR(p->plane.offset_m, d_C, offset_tol_m) << name;
+}
+
+TEST(PlaneDetectorConfig, DefaultsAreThePapers) {
+  const PlaneDetectorConfig dut;
+  EXPECT_EQ(dut.cell_size_px, 5);
+  EXPECT_NEAR(dut.normal_tolerance_rad, 10 * kDeg, 1e-12);
+  EXPECT_EQ(dut.max_noise_cells, 10);
+}
+
+TEST(PlaneDetectorConfig, InvalidFieldsAreRejectedByName) {
+  PlaneDetectorConfig config;
+  config.cell_size_px = 1;
+  try {
+    PlaneDetector dut(config);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cell_size_px"), std::string::npos);
+  }
+  config = {};
+  config.noise = {0.0, 0.0, 0.0};
+  EXPECT_THROW(PlaneDetector{config}, InputError);
+  config = {};
+  config.normal_tolerance_rad = 2.0;
+  EXPECT_THROW(PlaneDetector{config}, InputError);
+  EXPECT_THROW(DetectorPreset("nonsense"), InputError);
+}
+
+TEST(PlaneDetector, OnePlaneFillingTheViewIsOnePlaneWithItsAreaAndExtent) {
+  // A wall 1.2 m ahead, facing the camera, filling the view.
+  const sensor::PinholeCamera camera = PicoFlex();
+  sensor::DepthImage depth{camera.width_px, camera.height_px,
+                           std::vector<uint16_t>(224 * 171, 1200)};
+  const sensor::OrganizedCloud cloud = Cloud(depth, camera);
+  PlaneDetector dut(PlaneDetectorConfig{});
+  PlaneDetection result;
+  dut.Detect(cloud, &result);
+  ASSERT_EQ(result.status, DetectionStatus::kOk);
+  ASSERT_EQ(result.planes.size(), 1u);
+  const DetectedPlane& p = result.planes[0];
+  EXPECT_NEAR(p.plane.normal.z(), -1.0, 1e-6);  // towards the camera
+  EXPECT_NEAR(p.plane.offset_m, 1.2, 1e-6);
+  EXPECT_EQ(p.pixels, 224 * 171);
+  const double width = 223 * 1.2 / camera.fx_px, height = 170 * 1.2 / camera.fy_px;
+  EXPECT_NEAR(p.area_m2, (224 * 1.2 / camera.fx_px) * (171 * 1.2 / camera.fy_px),
+              0.02 * p.area_m2);
+  EXPECT_NEAR(p.extent.size.x(), width, 1e-3);
+  EXPECT_NEAR(p.extent.size.y(), height, 1e-3);
+  EXPECT_EQ(p.hull_size, 4);
+  for (uint16_t label : result.labels) ASSERT_EQ(label, 1);
+}
+
+TEST(PlaneDetector, AllInvalidImageGivesNoPlanesAndNoCrash) {
+  const sensor::PinholeCamera camera = PicoFlex();
+  sensor::DepthImage depth{224, 171, std::vector<uint16_t>(224 * 171, 0)};
+  PlaneDetector dut(PlaneDetectorConfig{});
+  PlaneDetection result;
+  dut.Detect(Cloud(depth, camera), &result);
+  EXPECT_EQ(result.status, DetectionStatus::kNoValidPoints);
+  EXPECT_TRUE(result.planes.empty());
+  EXPECT_EQ(result.labels.size(), 224u * 171u);
+  for (uint16_t label : result.labels) ASSERT_EQ(label, 0);
+  // And an empty cloud.
+  dut.Detect(sensor::OrganizedCloud{}, &result);
+  EXPECT_EQ(result.status, DetectionStatus::kNoValidPoints);
+}
+
+TEST(PlaneDetector, MismatchedCloudArraysAreRejected) {
+  sensor::OrganizedCloud cloud;
+  cloud.Resize(10, 10);
+  cloud.z.pop_back();
+  PlaneDetector dut(PlaneDetectorConfig{});
+  PlaneDetection result;
+  EXPECT_THROW(dut.Detect(cloud, &result), InputError);
+}
+
+TEST(PlaneDetector, FindsTheFloorAndThreeFacesOfTheBox) {
+  const Scene scene = BoxScene();
+  const sensor::PinholeCamera camera = PicoFlex();
+  PlaneDetector dut(DetectorPreset("paper"));
+  PlaneDetection result;
+  dut.Detect(Cloud(testing::RenderDepth(scene, camera), camera), &result);
+  ASSERT_EQ(result.status, DetectionStatus::kOk);
+  ExpectPlane(result, scene.X_WC, {0, 0, 1}, 0.0, 0.5, 0.003, "floor");
+  ExpectPlane(result, scene.X_WC, {0, 0, 1}, -0.150, 0.5, 0.003, "top");
+  ExpectPlane(result, scene.X_WC, {-1, 0, 0}, 0.470, 0.5, 0.003, "front");
+  ExpectPlane(result, scene.X_WC, {0, 1, 0}, -0.135, 0.5, 0.003, "left");
+  for (const DetectedPlane& p : result.planes) {
+    EXPECT_LT(p.plane.normal.dot(p.centroid_m), 0.0) << "normal must face the sensor";
+    EXPECT_GT(p.plane.offset_m, 0.0);
+  }
+}
+
+TEST(PlaneDetector, NoisyTimeOfFlightFrameStillGivesTheFacesWithinTolerance) {
+  const Scene scene = BoxScene();
+  const sensor::PinholeCamera camera = PicoFlex();
+  PlaneDetector dut(DetectorPreset("paper"));
+  PlaneDetection result;
+  // About 1 % of the distance at 0.5 m.
+  dut.Detect(Cloud(testing::RenderDepth(scene, camera, 0.005, 7), camera), &result);
+  ASSERT_EQ(result.status, DetectionStatus::kOk);
+  ExpectPlane(result, scene.X_WC, {0, 0, 1}, 0.0, 1.5, 0.005, "floor");
+  ExpectPlane(result, scene.X_WC, {-1, 0, 0}, 0.470, 3.0, 0.006, "front");
+  ExpectPlane(result, scene.X_WC, {0, 1, 0}, -0.135, 3.0, 0.006, "left");
+}
+
+TEST(PlaneDetector, ParallelOffsetFacesStayApart) {
+  // A flat 4 cm slab on the floor, seen from above at a slant: its top and the floor are
+  // parallel and touch in the image along the slab's far edge only by a small step.
+  Scene scene;
+  scene.boxes.push_back(Box{{1.0, 0.0, 0.02}, {0.5, 0.6, 0.04}, 0.0});
+  scene.X_WC = testing::LookingForward({0.0, 0.0, 0.8}, 35 * kDeg);
+  const sensor::PinholeCamera camera = PicoFlex();
+  PlaneDetector dut(DetectorPreset("paper"));
+  PlaneDetection result;
+  dut.Detect(Cloud(testing::RenderDepth(scene, camera), camera), &result);
+  const DetectedPlane* floor = FindPlane(result, scene.X_WC, {0, 0, 1}, 0.0);
+  const DetectedPlane* top = FindPlane(result, scene.X_WC, {0, 0, 1}, -0.04);
+  ASSERT_NE(floor, nullptr);
+  ASSERT_NE(top, nullptr);
+  EXPECT_NE(floor, top);
+  EXPECT_NEAR(top->plane.offset_m, floor->plane.offset_m - 0.04, 0.002);
+}
+
+TEST(PlaneDetector, BoundaryPixelsFollowTheObjectNotTheCellGrid) {
+  Scene scene = BoxScene();
+  scene.boxes[0].yaw_rad = 0.3;  // edges not aligned with anything
+  const sensor::PinholeCamera camera = PicoFlex();
+  const sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera), camera);
+  const std::vector<int> truth = testing::RenderSurfaces(scene, camera);
+
+  // Fraction of the pixels of the true surfaces labelled with their best-matching plane.
+  const auto agreement = [&](bool refine) {
+    PlaneDetectorConfig config = DetectorPreset("paper");
+    config.refine_boundaries = refine;
+    PlaneDetector dut(config);
+    PlaneDetection result;
+    dut.Detect(cloud, &result);
+    std::map<std::pair<int, int>, int> overlap;
+    for (size_t i = 0; i < truth.size(); ++i) {
+      if (truth[i] > 0) ++overlap[{truth[i], result.labels[i]}];
+    }
+    std::map<int, int> best;
+    for (const auto& [key, count] : overlap) {
+      if (key.second > 0) best[key.first] = std::max(best[key.first], count);
+    }
+    long total = 0, matched = 0;
+    for (int t : truth) total += t > 0;
+    for (const auto& [surface, count] : best) matched += count;
+    return static_cast<double>(matched) / total;
+  };
+  const double cells_only = agreement(false), refined = agreement(true);
+  EXPECT_GT(refined, 0.985);
+  EXPECT_GT(refined, cells_only + 0.005);
+}
+
+TEST(PlaneDetector, InvalidHolesAndNanPointsAreIgnored) {
+  const Scene scene = BoxScene();
+  const sensor::PinholeCamera camera = PicoFlex();
+  sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera), camera);
+  std::mt19937 rng(5);
+  std::bernoulli_distribution drop(0.1);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (drop(rng)) cloud.x[i] = cloud.y[i] = cloud.z[i] = nan;
+  }
+  PlaneDetector dut(DetectorPreset("paper"));
+  PlaneDetection result;
+  dut.Detect(cloud, &result);
+  ASSERT_EQ(result.status, DetectionStatus::kOk);
+  ExpectPlane(result, scene.X_WC, {0, 0, 1}, 0.0, 0.5, 0.003, "floor");
+  ExpectPlane(result, scene.X_WC, {-1, 0, 0}, 0.470, 0.5, 0.003, "front");
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.IsValid(i)) {
+      ASSERT_EQ(result.labels[i], 0) << "invalid pixel labelled";
+    }
+  }
+}
+
+TEST(PlaneDetector, SmallPlanesAreDroppedAsNoise) {
+  const Scene scene = BoxScene();
+  const sensor::PinholeCamera camera = PicoFlex();
+  const sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera), camera);
+  PlaneDetectorConfig config = DetectorPreset("paper");
+  PlaneDetection result;
+  PlaneDetector(config).Detect(cloud, &result);
+  const size_t with_faces = result.planes.size();
+  int smallest = std::numeric_limits<int>::max();
+  for (const DetectedPlane& p : result.planes) smallest = std::min(smallest, p.cells);
+  config.max_noise_cells = smallest;  // now the smallest plane is noise
+  PlaneDetector(config).Detect(cloud, &result);
+  EXPECT_LT(result.planes.size(), with_faces);
+  for (const DetectedPlane& p : result.planes) EXPECT_GT(p.cells, smallest);
+}
+
+TEST(PlaneDetector, LabelsAndPlaneListAgree) {
+  const Scene scene = BoxScene();
+  const sensor::PinholeCamera camera = PicoFlex();
+  PlaneDetector dut(DetectorPreset("paper"));
+  PlaneDetection result;
+  dut.Detect(Cloud(testing::RenderDepth(scene, camera), camera), &result);
+  std::vector<int> counts(result.planes.size() + 1, 0);
+  for (uint16_t label : result.labels) {
+    ASSERT_LE(label, result.planes.size());
+    ++counts[label];
+  }
+  for (size_t k = 0; k < result.planes.size(); ++k) {
+    EXPECT_EQ(counts[k + 1], result.planes[k].pixels);
+    if (k > 0) {
+      EXPECT_GE(result.planes[k - 1].pixels, result.planes[k].pixels);
+    }
+  }
+}
+
+TEST(PlaneDetector, AllocatesNothingOnceItsBuffersExist) {
+  const Scene scene = BoxScene();
+  const sensor::PinholeCamera camera = PicoFlex();
+  const sensor::DepthImage depth = testing::RenderDepth(scene, camera, 0.003, 9);
+  sensor::OrganizedCloud cloud;
+  PlaneDetector dut(DetectorPreset("paper"));
+  PlaneDetection result;
+  sensor::BackProject(depth, camera, 0.001, &cloud);
+  dut.Detect(cloud, &result);
+  dut.Detect(cloud, &result);  // second warm-up: result buffers reach their final sizes
+  g_allocations = 0;
+  g_counting = true;
+  sensor::BackProject(depth, camera, 0.001, &cloud);
+  dut.Detect(cloud, &result);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(result.status, DetectionStatus::kOk);
+}
+
+TEST(PlaneDetector, SameInputGivesTheSameResult) {
+  const Scene scene = BoxScene();
+  const sensor::PinholeCamera camera = PicoFlex();
+  const sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera, 0.003, 11), camera);
+  PlaneDetector a(DetectorPreset("paper")), b(DetectorPreset("paper"));
+  PlaneDetection ra, rb;
+  a.Detect(cloud, &ra);
+  b.Detect(cloud, &rb);
+  a.Detect(cloud, &ra);  // a reused detector too
+  EXPECT_EQ(ra.labels, rb.labels);
+  ASSERT_EQ(ra.planes.size(), rb.planes.size());
+  for (size_t k = 0; k < ra.planes.size(); ++k) {
+    EXPECT_EQ(ra.planes[k].plane.normal, rb.planes[k].plane.normal);
+  }
+}
+
+}  // namespace
+}  // namespace planegrip::perception

@@ -1,0 +1,197 @@
+// The detector on real data recorded by others (../shared/data): Kinect frames of a box and
+// the SegComp ABW images with ground truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "planegrip/io/pcd_reader.hpp"
+#include "planegrip/io/png_io.hpp"
+#include "planegrip/io/segcomp_reader.hpp"
+#include "planegrip/io/yaml_config.hpp"
+#include "planegrip/perception/plane_detector.hpp"
+#include "planegrip/perception/segmentation_score.hpp"
+#include "support/test_data.hpp"
+
+namespace planegrip::perception {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+const char* kBoxFrames[] = {"kinect-box/box_142255.814212_depth_mm.png",
+                            "kinect-box/box_142256.068683_depth_mm.png",
+                            "kinect-box/box_142256.332395_depth_mm.png"};
+
+PlaneDetection DetectKinectFrame(const std::string& relative) {
+  const sensor::DepthSensorConfig sensor =
+      io::LoadDepthSensorConfig(std::string(PLANEGRIP_SOURCE_DIR) + "/config/sensors/kinect_box.yaml");
+  sensor::OrganizedCloud cloud;
+  sensor::BackProject(io::ReadDepthPng(testing::DataFile(relative)), sensor.camera,
+                      sensor.depth_scale_m, &cloud);
+  PlaneDetectorConfig config = DetectorPreset("kinect");
+  config.noise = sensor.noise;
+  PlaneDetection result;
+  PlaneDetector(config).Detect(cloud, &result);
+  return result;
+}
+
+struct BoxPlanes {
+  const DetectedPlane* floor = nullptr;
+  const DetectedPlane* top = nullptr;
+  std::vector<const DetectedPlane*> sides;
+};
+
+// The floor is the largest plane; the box's top is parallel to it, 5-30 cm above, small; its
+// sides are small planes perpendicular to the floor next to the top.
+BoxPlanes FindBox(const PlaneDetection& detection, double angle_tol_rad) {
+  BoxPlanes box;
+  if (detection.planes.empty()) return box;
+  box.floor = &detection.planes[0];
+  const Eigen::Vector3d up = box.floor->plane.normal;
+  for (const DetectedPlane& p : detection.planes) {
+    const double height = box.floor->plane.offset_m - p.plane.offset_m;
+    if (&p != box.floor && UnorientedAngle(p.plane.normal, up) < angle_tol_rad &&
+        height > 0.05 && height < 0.30 && p.area_m2 < 0.1 && box.top == nullptr) {
+      box.top = &p;
+    }
+  }
+  if (box.top == nullptr) return box;
+  for (const DetectedPlane& p : detection.planes) {
+    if (std::abs(UnorientedAngle(p.plane.normal, up) - M_PI / 2) < angle_tol_rad &&
+        (p.centroid_m - box.top->centroid_m).norm() < 0.25 && p.area_m2 < 0.1) {
+      box.sides.push_back(&p);
+    }
+  }
+  return box;
+}
+
+TEST(KinectBox, FloorIsOnePlaneAndTheBoxHasATopAndTwoSides) {
+  for (const char* frame : kBoxFrames) {
+    PLANEGRIP_REQUIRE_DATA(frame);
+    const PlaneDetection detection = DetectKinectFrame(frame);
+    ASSERT_EQ(detection.status, DetectionStatus::kOk) << frame;
+    const BoxPlanes box = FindBox(detection, 3 * kDeg);
+    ASSERT_NE(box.floor, nullptr) << frame;
+    // One floor: no other large plane parallel to it at the same height.
+    for (const DetectedPlane& p : detection.planes) {
+      if (&p == box.floor) continue;
+      const bool same_plane = UnorientedAngle(p.plane.normal, box.floor->plane.normal) < 3 * kDeg &&
+                              std::abs(p.plane.offset_m - box.floor->plane.offset_m) < 0.02;
+      EXPECT_FALSE(same_plane && p.pixels > 2000) << frame << ": floor split";
+    }
+    EXPECT_GT(box.floor->pixels, 150000) << frame;
+    ASSERT_NE(box.top, nullptr) << frame << ": no box top parallel to the floor";
+    EXPECT_GE(box.sides.size(), 2u) << frame << ": box sides perpendicular to the floor";
+  }
+}
+
+// The camera pans between these frames (every vertical plane turns about the floor normal by
+// the same +0.8 deg, then +1.3 deg, while the floor and box top stay within 0.4 deg), so the
+// frames must agree on what that motion cannot change: the angles between the large planes
+// (8000 px and more: floor, laptop lid, the box behind, the box top) within 1 deg and the
+// height of the box top above the floor within 5 mm. (The cabinet side at the right image
+// border, 6000-7000 px seen obliquely and cut by the border, varies by 1.2 deg and is left
+// out.)
+TEST(KinectBox, ThreeConsecutiveFramesAgreeOnTheScenesGeometry) {
+  std::vector<PlaneDetection> frames;
+  for (const char* frame : kBoxFrames) {
+    PLANEGRIP_REQUIRE_DATA(frame);
+    frames.push_back(DetectKinectFrame(frame));
+  }
+  const auto match = [](const DetectedPlane& p, const PlaneDetection& other) {
+    const DetectedPlane* best = nullptr;
+    double best_score = 1e9;
+    for (const DetectedPlane& q : other.planes) {
+      if (q.pixels < 2000) continue;
+      const double score =
+          std::acos(std::min(1.0, p.plane.normal.dot(q.plane.normal))) / (5 * kDeg) +
+          std::abs(p.plane.offset_m - q.plane.offset_m) / 0.03;
+      if (score < best_score) best_score = score, best = &q;
+    }
+    return best_score < 1.0 ? best : nullptr;
+  };
+  std::vector<const DetectedPlane*> large;
+  for (const DetectedPlane& p : frames[0].planes) {
+    if (p.pixels >= 8000) large.push_back(&p);
+  }
+  ASSERT_GE(large.size(), 4u);
+  for (size_t f = 1; f < frames.size(); ++f) {
+    std::vector<const DetectedPlane*> matched;
+    for (const DetectedPlane* p : large) {
+      matched.push_back(match(*p, frames[f]));
+      ASSERT_NE(matched.back(), nullptr) << "frame " << f << ": no plane like one of "
+                                         << p->pixels << " px";
+    }
+    for (size_t a = 0; a < large.size(); ++a) {
+      for (size_t b = a + 1; b < large.size(); ++b) {
+        const double first = std::acos(std::clamp(large[a]->plane.normal.dot(large[b]->plane.normal), -1.0, 1.0));
+        const double other = std::acos(std::clamp(matched[a]->plane.normal.dot(matched[b]->plane.normal), -1.0, 1.0));
+        EXPECT_NEAR(first / kDeg, other / kDeg, 1.0) << "frame " << f << ", planes " << a << ", " << b;
+      }
+    }
+    const BoxPlanes box0 = FindBox(frames[0], 3 * kDeg), box = FindBox(frames[f], 3 * kDeg);
+    ASSERT_NE(box0.top, nullptr);
+    ASSERT_NE(box.top, nullptr);
+    EXPECT_NEAR(box0.floor->plane.offset_m - box0.top->plane.offset_m,
+                box.floor->plane.offset_m - box.top->plane.offset_m, 0.005)
+        << "frame " << f << ": box height";
+    EXPECT_LT(std::acos(std::min(1.0, box0.floor->plane.normal.dot(box.floor->plane.normal))),
+              1 * kDeg);
+    EXPECT_NEAR(box0.floor->plane.offset_m, box.floor->plane.offset_m, 0.005);
+  }
+}
+
+TEST(KinectBox, PcdAndPngOfTheSameFrameGiveTheSameFloor) {
+  PLANEGRIP_REQUIRE_DATA("kinect-box/box_142255.814212.pcd");
+  PLANEGRIP_REQUIRE_DATA(kBoxFrames[0]);
+  const PlaneDetection from_png = DetectKinectFrame(kBoxFrames[0]);
+  PlaneDetection from_pcd;
+  PlaneDetector(DetectorPreset("kinect"))
+      .Detect(io::ReadOrganizedPcd(testing::DataFile("kinect-box/box_142255.814212.pcd")),
+              &from_pcd);
+  ASSERT_FALSE(from_png.planes.empty());
+  ASSERT_FALSE(from_pcd.planes.empty());
+  const Plane& a = from_png.planes[0].plane;
+  const Plane& b = from_pcd.planes[0].plane;
+  EXPECT_LT(std::acos(std::min(1.0, a.normal.dot(b.normal))), 1 * kDeg);
+  EXPECT_NEAR(a.offset_m, b.offset_m, 0.01);
+}
+
+TEST(MilkCarton, FloorIsFoundInThePcd) {
+  PLANEGRIP_REQUIRE_DATA("kinect-box/milk_cartoon_all_small_clorox.pcd");
+  PlaneDetection result;
+  PlaneDetector(DetectorPreset("kinect"))
+      .Detect(io::ReadOrganizedPcd(testing::DataFile("kinect-box/milk_cartoon_all_small_clorox.pcd")),
+              &result);
+  ASSERT_EQ(result.status, DetectionStatus::kOk);
+  EXPECT_GT(result.planes[0].pixels, 100000);
+  EXPECT_LT(result.planes[0].rms_m, 0.01);
+}
+
+// Regression floor on the ten tuning images (measured: docs/BENCHMARK.md); the issue's
+// target is measured with `planegrip eval-segcomp`.
+TEST(SegCompAbw, ScoresOnTheTuningImages) {
+  PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
+  PlaneDetector dut(DetectorPreset("segcomp-abw"));
+  PlaneDetection detection;
+  double truth = 0, correct = 0, orientation = 0, over_under = 0, noise = 0;
+  int images = 0;
+  for (int n = 0; n < 10; ++n) {
+    const std::string base = testing::DataFile("segcomp-abw/abw.test." + std::to_string(n));
+    if (!std::filesystem::exists(base + ".range")) continue;
+    const sensor::OrganizedCloud cloud = io::ReadSegCompRange(base + ".range");
+    const io::SunRaster gt = io::ReadSunRaster(base + ".gt-seg");
+    dut.Detect(cloud, &detection);
+    const SegmentationScore s = ScoreDetection(detection, cloud, gt.pixels, 0.8);
+    truth += s.truth_regions, correct += s.correct, orientation += s.orientation_error_rad;
+    over_under += s.over + s.under, noise += s.noise;
+    ++images;
+  }
+  ASSERT_EQ(images, 10);
+  EXPECT_GE(correct / truth, 0.68);
+  EXPECT_LT(orientation / images, 1.5 * kDeg);
+  EXPECT_LT(noise / images, 3.5);
+  EXPECT_LT(over_under / images, 1.6);
+}
+
+}  // namespace
+}  // namespace planegrip::perception
