@@ -15,3 +15,8 @@ planegrip_add_library(io
           io/yaml_config.cpp io/plane_writers.cpp
   DEPENDS planegrip::core planegrip::sensor planegrip::perception
           yaml-cpp nlohmann_json::nlohmann_json PNG::PNG)
+
+# The detector's per-pixel loops sum floats; letting the compiler reorder those sums is what
+# lets it vectorise them. NaN tests stay valid (no -ffinite-math-only).
+set_source_files_properties(perception/plane_detector.cpp sensor/organized_cloud.cpp
+  PROPERTIES COMPILE_OPTIONS "-fassociative-math;-fno-signed-zeros;-fno-trapping-math;-fno-math-errno")

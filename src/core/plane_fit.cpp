@@ -1,6 +1,7 @@
 #include "planegrip/core/plane.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -61,6 +62,44 @@ PlaneFit FitPlane(const PointMoments& moments, const Eigen::Vector3d& viewpoint_
   fit.covariance.bottomLeftCorner<1, 3>() = (-normal_cov * c).transpose();
   fit.covariance(3, 3) = sigma2 / moments.count + c.dot(normal_cov * c);
   return fit;
+}
+
+SmallestEigenpair ComputeSmallestEigenpair(const Eigen::Matrix3d& m) {
+  SmallestEigenpair result;
+  const double a = m(0, 0), b = m(1, 1), c = m(2, 2);
+  const double d = m(0, 1), e = m(1, 2), f = m(0, 2);
+  // det(M - t I) = -t^3 + trace t^2 - minors t + det.
+  const double trace = a + b + c;
+  const double minors = a * b + b * c + a * c - d * d - e * e - f * f;
+  const double det = a * (b * c - e * e) - d * (d * c - e * f) + f * (d * e - b * f);
+  if (!(trace > 0.0) || !(minors > 1e-12 * trace * trace)) return result;  // rank < 2
+  double t = 0.0;
+  for (int iteration = 0; iteration < 32; ++iteration) {
+    const double p = ((-t + trace) * t - minors) * t + det;
+    const double slope = (-3.0 * t + 2.0 * trace) * t - minors;  // negative below lambda_0
+    if (!(slope < 0.0)) break;
+    const double step = -p / slope;
+    t += step;
+    if (!(std::abs(step) > 1e-15 * trace)) break;
+  }
+  result.smallest = std::max(0.0, t);
+  // lambda_1 + lambda_2 = trace - lambda_0; lambda_1 lambda_2 = minors - lambda_0 (sum).
+  const double sum = trace - result.smallest;
+  const double product = std::max(0.0, minors - result.smallest * sum);
+  const double root = std::sqrt(std::max(0.0, 0.25 * sum * sum - product));
+  result.largest = 0.5 * sum + root;
+  result.middle = result.largest > 0.0 ? product / result.largest : 0.0;
+  const Eigen::Matrix3d shifted = m - result.smallest * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d c01 = shifted.row(0).cross(shifted.row(1)).transpose();
+  const Eigen::Vector3d c02 = shifted.row(0).cross(shifted.row(2)).transpose();
+  const Eigen::Vector3d c12 = shifted.row(1).cross(shifted.row(2)).transpose();
+  const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
+  const Eigen::Vector3d& best = n01 >= n02 ? (n01 >= n12 ? c01 : c12) : (n02 >= n12 ? c02 : c12);
+  const double norm = best.norm();
+  if (!(norm > 0.0)) return result;
+  result.vector = best / norm;
+  result.valid = true;
+  return result;
 }
 
 double UnorientedAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "planegrip/core/error.hpp"
@@ -13,6 +14,31 @@ namespace {
 constexpr int kSeedBuckets = 16;
 constexpr int kMaxPlanes = 65535;  // labels are 16-bit
 constexpr int kPixelSums = 10;     // count, sum of 3 coordinates, 6 second moments
+// Per-column arrays of a strip of cells: the sums (count, 3 first, 6 second moments, jumps),
+// then each column's cell reference point, jump threshold and whether it starts a cell.
+constexpr int kColumnSums = 11;
+constexpr int kRefX = 11, kRefY = 12, kRefZ = 13, kJump = 14, kFirstColumn = 15;
+constexpr int kStripArrays = 16;
+// Four floats in a register (SSE on x86, NEON on ARM), through GCC's and Clang's vector
+// extensions; comparisons give all-ones lanes, and Keep4 masks lanes to +0 (a NaN lane is
+// masked away, not multiplied by zero).
+using V4f = float __attribute__((vector_size(16)));
+using V4i = int32_t __attribute__((vector_size(16)));
+inline V4f Load4(const float* p) {
+  V4f v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void Add4(float* p, V4f v) {
+  v += Load4(p);
+  std::memcpy(p, &v, sizeof v);
+}
+inline V4f Keep4(V4f v, V4i mask) { return reinterpret_cast<V4f>(reinterpret_cast<V4i>(v) & mask); }
+inline V4f Abs4(V4f v) {
+  return reinterpret_cast<V4f>(reinterpret_cast<V4i>(v) & V4i{0x7fffffff, 0x7fffffff, 0x7fffffff,
+                                                              0x7fffffff});
+}
+
 constexpr double kHullTolerance_m = 2e-4;  // hull vertices closer to a chord are dropped
 }  // namespace
 
@@ -66,6 +92,7 @@ void PlaneDetector::Prepare(int width, int height) {
   cells_y_ = (height + k - 1) / k;
   const size_t n = static_cast<size_t>(cells_x_) * cells_y_;
   cells_.assign(n, Cell{});
+  strip_.assign(static_cast<size_t>(kStripArrays) * width, 0.0f);
   cell_region_.assign(n, -1);
   cell_plane_.assign(n, 0);
   cell_boundary_.assign(n, 0);
@@ -80,6 +107,11 @@ void PlaneDetector::Prepare(int width, int height) {
 }
 
 // Stage 1: a plane per cell (paper: "small planes"), judged against the sensor noise.
+//
+// Sums are taken relative to a reference point of each cell (its centre pixel, or any valid
+// one), so single precision keeps millimetre residuals. They are accumulated per image
+// column over each strip of k rows, one long branch-free loop across the image width that
+// the compiler vectorises; each cell then adds up its k columns.
 void PlaneDetector::FitCells(const sensor::OrganizedCloud& cloud) {
   const int k = config_.cell_size_px;
   const float vz = static_cast<float>(viewpoint_m_.z());
@@ -87,91 +119,139 @@ void PlaneDetector::FitCells(const sensor::OrganizedCloud& cloud) {
   const float* xs = cloud.x.data();
   const float* ys = cloud.y.data();
   const float* zs = cloud.z.data();
+  const size_t w = static_cast<size_t>(width_);
+  float* ref_x = &strip_[kRefX * w];
+  float* ref_y = &strip_[kRefY * w];
+  float* ref_z = &strip_[kRefZ * w];
+  float* jump = &strip_[kJump * w];
+  float* first = &strip_[kFirstColumn * w];
+  for (int cx = 0; cx < cells_x_; ++cx) {
+    for (int u = cx * k; u < std::min((cx + 1) * k, width_); ++u) first[u] = u == cx * k;
+  }
   for (int cy = 0; cy < cells_y_; ++cy) {
     const int v0 = cy * k, v1 = std::min(v0 + k, height_);
+    // Reference point of each cell of the strip, spread over its columns.
     for (int cx = 0; cx < cells_x_; ++cx) {
       const int u0 = cx * k, u1 = std::min(u0 + k, width_);
-      Cell& cell = cells_[static_cast<size_t>(cy) * cells_x_ + cx];
-      cell.planar = false;
-      cell.valid = 0;
-      // Reference point: the centre pixel, or any valid one; sums are taken relative to it so
-      // single precision keeps the residuals (see PointMoments for the merge).
-      size_t ref = static_cast<size_t>((v0 + v1) / 2) * width_ + (u0 + u1) / 2;
+      size_t ref = static_cast<size_t>((v0 + v1) / 2) * w + (u0 + u1) / 2;
       if (!(zs[ref] == zs[ref])) {
-        ref = std::numeric_limits<size_t>::max();
-        for (int v = v0; v < v1 && ref == std::numeric_limits<size_t>::max(); ++v) {
+        for (int v = v0; v < v1; ++v) {
           for (int u = u0; u < u1; ++u) {
-            const size_t i = static_cast<size_t>(v) * width_ + u;
-            if (zs[i] == zs[i]) {
-              ref = i;
-              break;
-            }
+            const size_t i = static_cast<size_t>(v) * w + u;
+            if (zs[i] == zs[i]) ref = i, v = v1, u = u1;
           }
         }
-        if (ref == std::numeric_limits<size_t>::max()) continue;
       }
-      const float rx = xs[ref], ry = ys[ref], rz = zs[ref];
-      const float jump = jump_ratio * std::abs(rz - vz);
-      float sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
-      int count = 0;
-      bool broken = false;
-      for (int v = v0; v < v1; ++v) {
-        const size_t row = static_cast<size_t>(v) * width_;
-        float previous_z = std::numeric_limits<float>::quiet_NaN();
-        for (int u = u0; u < u1; ++u) {
-          const size_t i = row + u;
-          const float z = zs[i];
-          if (!(z == z)) {
-            previous_z = z;
-            continue;
-          }
-          // Depth discontinuity to the left or above, inside the cell.
-          if (std::abs(z - previous_z) > jump) broken = true;
-          if (v > v0) {
-            const float above = zs[i - width_];
-            if (std::abs(z - above) > jump) broken = true;
-          }
-          previous_z = z;
-          const float dx = xs[i] - rx, dy = ys[i] - ry, dz = z - rz;
-          sx += dx, sy += dy, sz += dz;
-          sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
-          syy += dy * dy, syz += dy * dz, szz += dz * dz;
-          ++count;
-        }
+      const bool valid = zs[ref] == zs[ref];
+      const float rx = valid ? xs[ref] : 0.0f, ry = valid ? ys[ref] : 0.0f;
+      const float rz = valid ? zs[ref] : 0.0f;
+      const float threshold = jump_ratio * std::abs(rz - vz);
+      for (int u = u0; u < u1; ++u) ref_x[u] = rx, ref_y[u] = ry, ref_z[u] = rz, jump[u] = threshold;
+    }
+    std::fill(strip_.begin(), strip_.begin() + kColumnSums * w, 0.0f);
+    float* __restrict n_ = &strip_[0 * w];
+    float* __restrict sx = &strip_[1 * w];
+    float* __restrict sy = &strip_[2 * w];
+    float* __restrict sz = &strip_[3 * w];
+    float* __restrict sxx = &strip_[4 * w];
+    float* __restrict sxy = &strip_[5 * w];
+    float* __restrict sxz = &strip_[6 * w];
+    float* __restrict syy = &strip_[7 * w];
+    float* __restrict syz = &strip_[8 * w];
+    float* __restrict szz = &strip_[9 * w];
+    float* __restrict jumps = &strip_[10 * w];
+    for (int v = v0; v < v1; ++v) {
+      const float* __restrict px = xs + static_cast<size_t>(v) * w;
+      const float* __restrict py = ys + static_cast<size_t>(v) * w;
+      const float* __restrict pz = zs + static_cast<size_t>(v) * w;
+      const float* __restrict above = v > v0 ? pz - w : pz;  // row above, inside the cell
+      // Invalid (NaN) pixels add zero; a comparison with NaN is false, so no jump either.
+      // Four columns at a time with the compiler's vector types (SSE, NEON), then the rest.
+      size_t u = 0;
+      for (; u + 4 <= w; u += 4) {
+        const V4f z = Load4(pz + u);
+        const V4i valid = z == z;
+        const V4f dx = Keep4(Load4(px + u) - Load4(ref_x + u), valid);
+        const V4f dy = Keep4(Load4(py + u) - Load4(ref_y + u), valid);
+        const V4f dz = Keep4(z - Load4(ref_z + u), valid);
+        Add4(n_ + u, Keep4(V4f{1, 1, 1, 1}, valid));
+        Add4(sx + u, dx), Add4(sy + u, dy), Add4(sz + u, dz);
+        Add4(sxx + u, dx * dx), Add4(sxy + u, dx * dy), Add4(sxz + u, dx * dz);
+        Add4(syy + u, dy * dy), Add4(syz + u, dy * dz), Add4(szz + u, dz * dz);
+        const V4f step = Abs4(z - Load4(above + u));
+        Add4(jumps + u, Keep4(V4f{1, 1, 1, 1}, step > Load4(jump + u)));
       }
-      cell.valid = count;
-      const int pixels = (v1 - v0) * (u1 - u0);
-      if (broken || count < 3 || count < config_.min_valid_fraction * pixels) continue;
-      const double n = count;
-      const Eigen::Vector3d mean_shift(sx / n, sy / n, sz / n);
-      Eigen::Matrix3d scatter;
-      scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
-      scatter -= n * mean_shift * mean_shift.transpose();
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-      solver.computeDirect(scatter / n);
-      const Eigen::Vector3d lambda = solver.eigenvalues().cwiseMax(0.0);
-      const Eigen::Vector3d mean = Eigen::Vector3d(rx, ry, rz) + mean_shift;
-      const double depth = std::abs(mean.z() - viewpoint_m_.z());
-      const double limit = config_.planarity_sigmas * Sigma(depth);
-      if (lambda(0) > limit * limit || lambda(1) <= 0.0) continue;
-      Eigen::Vector3d normal = solver.eigenvectors().col(0);
-      if (normal.dot(viewpoint_m_ - mean) < 0.0) normal = -normal;
-      cell.planar = true;
-      cell.moments.count = n;
-      cell.moments.mean = mean;
-      cell.moments.scatter = scatter;
-      cell.normal = normal.cast<float>();
-      cell.mse = static_cast<float>(lambda(0));
-      cell.depth = static_cast<float>(depth);
-      // A regular grid of a x b spacing has in-plane variances a^2 (w^2 - 1) / 12 and
-      // b^2 (h^2 - 1) / 12, so the area per pixel follows from the two larger eigenvalues.
-      const double w = u1 - u0, h = v1 - v0;
-      cell.normal_sigma_rad = static_cast<float>(
-          std::min(1.0, Sigma(depth) / std::sqrt(n * std::max(lambda(1), 1e-18))));
-      cell.footprint_m2 = static_cast<float>(12.0 * std::sqrt(lambda(1) * lambda(2)) /
-                                             std::sqrt(std::max(1.0, (w * w - 1) * (h * h - 1))));
+      for (; u < w; ++u) {
+        const float z = pz[u];
+        if (!(z == z)) continue;
+        const float dx = px[u] - ref_x[u], dy = py[u] - ref_y[u], dz = z - ref_z[u];
+        n_[u] += 1.0f;
+        sx[u] += dx, sy[u] += dy, sz[u] += dz;
+        sxx[u] += dx * dx, sxy[u] += dx * dy, sxz[u] += dx * dz;
+        syy[u] += dy * dy, syz[u] += dy * dz, szz[u] += dz * dz;
+        jumps[u] += std::abs(z - above[u]) > jump[u] ? 1.0f : 0.0f;
+      }
+      // To the left, inside the cell (`first` is 1 where a cell starts, so nothing counts).
+      for (u = 1; u + 4 <= w; u += 4) {
+        const V4f step = Abs4(Load4(pz + u) - Load4(pz + u - 1));
+        Add4(jumps + u, Keep4(V4f{1, 1, 1, 1} - Load4(first + u), step > Load4(jump + u)));
+      }
+      for (; u < w; ++u) {
+        if (first[u] == 0.0f && std::abs(pz[u] - pz[u - 1]) > jump[u]) jumps[u] += 1.0f;
+      }
+    }
+    for (int cx = 0; cx < cells_x_; ++cx) {
+      const int u0 = cx * k, u1 = std::min(u0 + k, width_);
+      float sums[kColumnSums] = {0};
+      for (int a = 0; a < kColumnSums; ++a) {
+        const float* column = &strip_[a * w];
+        for (int u = u0; u < u1; ++u) sums[a] += column[u];
+      }
+      FitCell(sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), u1 - u0, v1 - v0,
+              &cells_[static_cast<size_t>(cy) * cells_x_ + cx]);
     }
   }
+}
+
+// The plane of one cell from its sums: count, 3 first and 6 second moments about `ref`,
+// and the number of depth jumps inside it.
+void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int cell_width,
+                            int cell_height, Cell* cell) const {
+  const int count = static_cast<int>(sums[0]);
+  cell->valid = count;
+  cell->planar = false;
+  const int pixels = cell_width * cell_height;
+  if (sums[10] > 0.0f || count < 3 || count < config_.min_valid_fraction * pixels) return;
+  const double n = count;
+  const Eigen::Vector3d mean_shift(sums[1] / n, sums[2] / n, sums[3] / n);
+  Eigen::Matrix3d scatter;
+  scatter << sums[4], sums[5], sums[6], sums[5], sums[7], sums[8], sums[6], sums[8], sums[9];
+  scatter -= n * mean_shift * mean_shift.transpose();
+  const SmallestEigenpair eigen = ComputeSmallestEigenpair(scatter / n);
+  if (!eigen.valid) return;
+  const Eigen::Vector3d mean = ref + mean_shift;
+  const double depth = std::abs(mean.z() - viewpoint_m_.z());
+  const double limit = config_.planarity_sigmas * Sigma(depth);
+  if (eigen.smallest > limit * limit) return;
+  Eigen::Vector3d normal = eigen.vector;
+  if (normal.dot(viewpoint_m_ - mean) < 0.0) normal = -normal;
+  cell->planar = true;
+  cell->moments.count = n;
+  cell->moments.mean = mean;
+  cell->moments.scatter = scatter;
+  cell->normal = normal.cast<float>();
+  cell->mse = static_cast<float>(eigen.smallest);
+  cell->depth = static_cast<float>(depth);
+  // Normal agreement for this cell: the tolerance widened by three times what the sensor
+  // noise alone does to the normal of a cell this small (sigma / sqrt(N lambda_1)).
+  const double normal_sigma = Sigma(depth) / std::sqrt(n * std::max(eigen.middle, 1e-18));
+  cell->cos_tolerance = static_cast<float>(
+      std::cos(std::min(config_.normal_tolerance_rad + 3.0 * normal_sigma, 0.5 * M_PI)));
+  // A regular grid of a x b spacing has in-plane variances a^2 (w^2 - 1) / 12 and
+  // b^2 (h^2 - 1) / 12, so the area per pixel follows from the two larger eigenvalues.
+  const double cw = cell_width, ch = cell_height;
+  cell->footprint_m2 = static_cast<float>(12.0 * std::sqrt(eigen.middle * eigen.largest) /
+                                          std::sqrt(std::max(1.0, (cw * cw - 1) * (ch * ch - 1))));
 }
 
 // Stage 2: planar cells grow into planes (paper: adjacent small planes with the same normal
@@ -223,11 +303,7 @@ void PlaneDetector::GrowRegions() {
         if (cell_region_[j] >= 0 || !cells_[j].planar) continue;
         const Cell& cell = cells_[j];
         const Eigen::Vector3d normal = cell.normal.cast<double>();
-        // Normal agreement, with the tolerance widened by what the sensor noise alone does
-        // to the normal of a cell this small.
-        const double tolerance = config_.normal_tolerance_rad + 3.0 * cell.normal_sigma_rad;
-        const double cos_tolerance = std::cos(std::min(tolerance, 0.5 * M_PI));
-        if (normal.dot(region.normal) < cos_tolerance) continue;
+        if (normal.dot(region.normal) < cell.cos_tolerance) continue;
         // Distance agreement: the RMS distance of the cell's points from the plane.
         const double offset = region.normal.dot(cell.moments.mean) + region.offset;
         const double mean_square =

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <random>
 
@@ -82,6 +83,49 @@ TEST(UnorientedAngle, IgnoresTheNormalsSign) {
   EXPECT_NEAR(UnorientedAngle({0, 0, 1}, {0, 0, -1}), 0.0, 1e-12);
   EXPECT_NEAR(UnorientedAngle({1, 0, 0}, {0, 1, 0}), M_PI / 2, 1e-12);
   EXPECT_NEAR(UnorientedAngle({1, 0, 0}, {-1, 1, 0}), M_PI / 4, 1e-12);
+}
+
+}  // namespace
+}  // namespace planegrip
+
+namespace planegrip {
+namespace {
+
+TEST(ComputeSmallestEigenpair, MatchesEigensSolverOnRandomPlaneLikeMatrices) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::uniform_real_distribution<double> log_scale(-9.0, 0.0);
+  for (int trial = 0; trial < 5000; ++trial) {
+    // Random rotation, eigenvalues spanning flat (1e-9) to round (1) shapes.
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond(uniform(rng), uniform(rng), uniform(rng), uniform(rng))
+            .normalized()
+            .toRotationMatrix();
+    Eigen::Vector3d lambda(std::pow(10.0, log_scale(rng)), 0.2 + uniform(rng) * 0.1,
+                           0.5 + uniform(rng) * 0.4);
+    if (trial % 3 == 0) lambda(0) = lambda(1) * (0.5 + 0.5 * std::abs(uniform(rng)));
+    const Eigen::Matrix3d m = R * lambda.asDiagonal() * R.transpose();
+    const SmallestEigenpair dut = ComputeSmallestEigenpair(m);
+    ASSERT_TRUE(dut.valid) << trial;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> reference(m);
+    const Eigen::Vector3d expected = reference.eigenvalues();
+    const bool flat = expected(0) < 0.1 * expected(1);
+    EXPECT_NEAR(dut.smallest, expected(0), (flat ? 1e-12 : 1e-10) * expected(2)) << trial;
+    EXPECT_NEAR(dut.middle, expected(1), 1e-9 * expected(2)) << trial;
+    EXPECT_NEAR(dut.largest, expected(2), 1e-9 * expected(2)) << trial;
+    // The vector: M v = lambda_0 v, unless lambda_0 and lambda_1 nearly coincide.
+    if (expected(1) - expected(0) > 1e-3 * expected(2)) {
+      EXPECT_LT((m * dut.vector - dut.smallest * dut.vector).norm(), 1e-9 * expected(2)) << trial;
+      EXPECT_NEAR(std::abs(dut.vector.dot(reference.eigenvectors().col(0))), 1.0, 1e-6) << trial;
+    }
+  }
+}
+
+TEST(ComputeSmallestEigenpair, RankBelowTwoIsInvalid) {
+  EXPECT_FALSE(ComputeSmallestEigenpair(Eigen::Matrix3d::Zero()).valid);
+  const Eigen::Vector3d line(1, 2, 3);
+  EXPECT_FALSE(ComputeSmallestEigenpair(line * line.transpose()).valid);
+  EXPECT_TRUE(ComputeSmallestEigenpair(Eigen::Vector3d(0, 1, 2).asDiagonal()).valid);
 }
 
 }  // namespace

@@ -121,7 +121,7 @@ class PlaneDetector {
     float mse = 0.0f;              // mean squared residual of the cell's plane
     float depth = 0.0f;            // mean depth, for the noise model
     float footprint_m2 = 0.0f;     // surface area per pixel
-    float normal_sigma_rad = 0.0f; // normal's standard deviation from the sensor noise alone
+    float cos_tolerance = 1.0f;    // cosine of the normal tolerance for joining this cell
     int valid = 0;
     bool planar = false;
   };
@@ -139,6 +139,8 @@ class PlaneDetector {
 
   void Prepare(int width, int height);
   void FitCells(const sensor::OrganizedCloud& cloud);
+  void FitCell(const float* sums, const Eigen::Vector3d& ref, int cell_width, int cell_height,
+               Cell* cell) const;
   void GrowRegions();
   void MergeRegions();
   void SelectPlanes();
@@ -154,6 +156,7 @@ class PlaneDetector {
   int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0;
 
   std::vector<Cell> cells_;
+  std::vector<float> strip_;       ///< per-column sums and references of one strip of cells
   std::vector<int> cell_region_;   ///< region index per cell, -1 none
   std::vector<int> cell_plane_;    ///< kept plane index + 1 per cell, 0 none
   std::vector<int> seed_order_;
