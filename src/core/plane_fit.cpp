@@ -64,7 +64,8 @@ PlaneFit FitPlane(const PointMoments& moments, const Eigen::Vector3d& viewpoint_
   return fit;
 }
 
-SmallestEigenpair ComputeSmallestEigenpair(const Eigen::Matrix3d& m) {
+SmallestEigenpair ComputeSmallestEigenpair(const Eigen::Matrix3d& m, double stop_above,
+                                           int max_iterations) {
   SmallestEigenpair result;
   const double a = m(0, 0), b = m(1, 1), c = m(2, 2);
   const double d = m(0, 1), e = m(1, 2), f = m(0, 2);
@@ -73,14 +74,24 @@ SmallestEigenpair ComputeSmallestEigenpair(const Eigen::Matrix3d& m) {
   const double minors = a * b + b * c + a * c - d * d - e * e - f * f;
   const double det = a * (b * c - e * e) - d * (d * c - e * f) + f * (d * e - b * f);
   if (!(trace > 0.0) || !(minors > 1e-12 * trace * trace)) return result;  // rank < 2
+  // Newton from below rises monotonically; it has converged when a step no longer rises
+  // (rounding), or is below 1e-13 of the trace.
   double t = 0.0;
-  for (int iteration = 0; iteration < 32; ++iteration) {
+  for (int iteration = 0; iteration < max_iterations; ++iteration) {
     const double p = ((-t + trace) * t - minors) * t + det;
     const double slope = (-3.0 * t + 2.0 * trace) * t - minors;  // negative below lambda_0
     if (!(slope < 0.0)) break;
     const double step = -p / slope;
+    if (!(step > 1e-13 * trace)) {
+      if (step > 0.0) t += step;
+      break;
+    }
     t += step;
-    if (!(std::abs(step) > 1e-15 * trace)) break;
+    if (t > stop_above) {
+      result.smallest = t;
+      result.above_limit = true;
+      return result;
+    }
   }
   result.smallest = std::max(0.0, t);
   // lambda_1 + lambda_2 = trace - lambda_0; lambda_1 lambda_2 = minors - lambda_0 (sum).

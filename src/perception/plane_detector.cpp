@@ -13,7 +13,6 @@ namespace planegrip::perception {
 namespace {
 constexpr int kSeedBuckets = 16;
 constexpr int kMaxPlanes = 65535;  // labels are 16-bit
-constexpr int kPixelSums = 10;     // count, sum of 3 coordinates, 6 second moments
 // Per-column arrays of a strip of cells: the sums (count, 3 first, 6 second moments, jumps),
 // then each column's cell reference point, jump threshold and whether it starts a cell.
 constexpr int kColumnSums = 11;
@@ -102,7 +101,7 @@ void PlaneDetector::Prepare(int width, int height) {
   regions_.reserve(n);
   plane_regions_.reserve(n);
   order_.reserve(n);
-  pixel_sums_.reserve(n * kPixelSums);
+  boundary_moments_.reserve(n);
   relabel_.reserve(n + 1);
 }
 
@@ -219,6 +218,7 @@ void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int c
                             int cell_height, Cell* cell) const {
   const int count = static_cast<int>(sums[0]);
   cell->valid = count;
+  cell->ref_m = ref.cast<float>();
   cell->planar = false;
   const int pixels = cell_width * cell_height;
   if (sums[10] > 0.0f || count < 3 || count < config_.min_valid_fraction * pixels) return;
@@ -227,12 +227,13 @@ void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int c
   Eigen::Matrix3d scatter;
   scatter << sums[4], sums[5], sums[6], sums[5], sums[7], sums[8], sums[6], sums[8], sums[9];
   scatter -= n * mean_shift * mean_shift.transpose();
-  const SmallestEigenpair eigen = ComputeSmallestEigenpair(scatter / n);
-  if (!eigen.valid) return;
   const Eigen::Vector3d mean = ref + mean_shift;
   const double depth = std::abs(mean.z() - viewpoint_m_.z());
   const double limit = config_.planarity_sigmas * Sigma(depth);
-  if (eigen.smallest > limit * limit) return;
+  // Stops as soon as the cell is known not to be planar; 16 iterations settle any cell
+  // whose normal is determined at all (lambda_0 well below lambda_1).
+  const SmallestEigenpair eigen = ComputeSmallestEigenpair(scatter / n, limit * limit, 16);
+  if (!eigen.valid || eigen.smallest > limit * limit) return;
   Eigen::Vector3d normal = eigen.vector;
   if (normal.dot(viewpoint_m_ - mean) < 0.0) normal = -normal;
   cell->planar = true;
@@ -383,24 +384,33 @@ void PlaneDetector::MergeRegions() {
 
 // Stage 4: planes of max_noise_cells or fewer cells are noise (paper, Section 6.1).
 void PlaneDetector::SelectPlanes() {
+  // Each region's pixels (over its planar cells), which also orders the planes: the list is
+  // in this order, so the label image is written once, in its final numbering.
+  for (Region& region : regions_) region.footprint_sum = 0.0, region.footprint_pixels = 0.0;
+  for (size_t c = 0; c < cells_.size(); ++c) {
+    if (cell_region_[c] < 0) continue;
+    Region& root = regions_[FindRoot(cell_region_[c])];
+    root.footprint_sum += cells_[c].valid * static_cast<double>(cells_[c].footprint_m2);
+    root.footprint_pixels += cells_[c].valid;
+  }
   plane_regions_.clear();
-  relabel_.assign(regions_.size(), 0);  // region root -> plane index + 1
   for (size_t r = 0; r < regions_.size(); ++r) {
-    Region& region = regions_[r];
-    if (region.parent != static_cast<int>(r) || region.cells <= config_.max_noise_cells) continue;
-    if (plane_regions_.size() >= static_cast<size_t>(kMaxPlanes)) break;
-    region.footprint_sum = 0.0;
-    region.footprint_pixels = 0.0;
-    plane_regions_.push_back(static_cast<int>(r));
-    relabel_[r] = static_cast<uint16_t>(plane_regions_.size());
+    const Region& region = regions_[r];
+    if (region.parent == static_cast<int>(r) && region.cells > config_.max_noise_cells) {
+      plane_regions_.push_back(static_cast<int>(r));
+    }
+  }
+  std::sort(plane_regions_.begin(), plane_regions_.end(), [this](int a, int b) {
+    const double pa = regions_[a].footprint_pixels, pb = regions_[b].footprint_pixels;
+    return pa > pb || (pa == pb && a < b);
+  });
+  if (plane_regions_.size() > static_cast<size_t>(kMaxPlanes)) plane_regions_.resize(kMaxPlanes);
+  relabel_.assign(regions_.size(), 0);  // region root -> plane index + 1
+  for (size_t p = 0; p < plane_regions_.size(); ++p) {
+    relabel_[plane_regions_[p]] = static_cast<uint16_t>(p + 1);
   }
   for (size_t c = 0; c < cells_.size(); ++c) {
     cell_plane_[c] = cell_region_[c] >= 0 ? relabel_[FindRoot(cell_region_[c])] : 0;
-    if (cell_plane_[c] > 0) {
-      Region& region = regions_[plane_regions_[cell_plane_[c] - 1]];
-      region.footprint_sum += cells_[c].valid * static_cast<double>(cells_[c].footprint_m2);
-      region.footprint_pixels += cells_[c].valid;
-    }
   }
 }
 
@@ -410,7 +420,7 @@ void PlaneDetector::SelectPlanes() {
 void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetection* result) {
   const int k = config_.cell_size_px;
   const size_t planes = plane_regions_.size();
-  pixel_sums_.assign(planes * kPixelSums, 0.0);
+  boundary_moments_.assign(planes, PointMoments{});
   uint16_t* labels = result->labels.data();
   const float* xs = cloud.x.data();
   const float* ys = cloud.y.data();
@@ -430,20 +440,23 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
       // Candidate planes from the 3 x 3 neighbourhood.
       int candidates[9];
       int count = 0;
-      bool boundary = false;
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const int nx = cx + dx, ny = cy + dy;
           if (nx < 0 || ny < 0 || nx >= cells_x_ || ny >= cells_y_) continue;
           const int p = cell_plane_[ny * cells_x_ + nx];
-          if (p != own) boundary = true;
           if (p == 0) continue;
           bool seen = false;
           for (int i = 0; i < count; ++i) seen = seen || candidates[i] == p;
           if (!seen) candidates[count++] = p;
         }
       }
-      cell_boundary_[c] = boundary && config_.refine_boundaries;
+      // Decided pixel by pixel: a cell without a plane next to one, and a cell next to
+      // another plane (some pixels near the crease may be the other's). A planar cell next
+      // only to cells without a plane keeps its pixels: they lie on its plane within the
+      // noise, and the neighbours are decided pixel by pixel themselves.
+      cell_boundary_[c] = config_.refine_boundaries && count > 0 &&
+                          (own == 0 || count > 1);
       if (!cell_boundary_[c]) {
         const uint16_t label = static_cast<uint16_t>(own);
         for (int v = v0; v < v1; ++v) {
@@ -455,17 +468,14 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
         }
         continue;
       }
+      // Pass 1: each pixel to the nearest candidate within the noise.
       float nx_[9], ny_[9], nz_[9], d_[9];
-      double* sums[9];
-      Eigen::Vector3d shift[9];
       for (int i = 0; i < count; ++i) {
         const Region& region = regions_[plane_regions_[candidates[i] - 1]];
         nx_[i] = static_cast<float>(region.normal.x());
         ny_[i] = static_cast<float>(region.normal.y());
         nz_[i] = static_cast<float>(region.normal.z());
         d_[i] = static_cast<float>(region.offset);
-        sums[i] = &pixel_sums_[(candidates[i] - 1) * kPixelSums];
-        shift[i] = region.moments.mean;
       }
       for (int v = v0; v < v1; ++v) {
         const size_t row = static_cast<size_t>(v) * width_;
@@ -477,20 +487,39 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
           const float x = xs[i], y = ys[i];
           const float depth = std::abs(z - vz);
           float best = factor * (a + depth * (b + q * depth));
-          int chosen = -1;
+          int chosen = 0;
           for (int j = 0; j < count; ++j) {
             const float distance = std::abs(nx_[j] * x + ny_[j] * y + nz_[j] * z + d_[j]);
-            if (distance < best) best = distance, chosen = j;
+            if (distance < best) best = distance, chosen = candidates[j];
           }
-          if (chosen < 0) continue;
-          labels[i] = static_cast<uint16_t>(candidates[chosen]);
-          double* s = sums[chosen];
-          const double px = x - shift[chosen].x(), py = y - shift[chosen].y();
-          const double pz = z - shift[chosen].z();
-          s[0] += 1.0, s[1] += px, s[2] += py, s[3] += pz;
-          s[4] += px * px, s[5] += px * py, s[6] += px * pz;
-          s[7] += py * py, s[8] += py * pz, s[9] += pz * pz;
+          labels[i] = static_cast<uint16_t>(chosen);
         }
+      }
+      // Pass 2: per candidate, the moments of its pixels here, in registers, relative to
+      // the cell's reference point; then merged once into the plane's boundary moments.
+      const Eigen::Vector3f& ref = cells_[c].ref_m;
+      for (int j = 0; j < count; ++j) {
+        const uint16_t label = static_cast<uint16_t>(candidates[j]);
+        float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+        for (int v = v0; v < v1; ++v) {
+          const size_t row = static_cast<size_t>(v) * width_;
+          for (int u = u0; u < u1; ++u) {
+            const size_t i = row + u;
+            if (labels[i] != label) continue;
+            const float dx = xs[i] - ref.x(), dy = ys[i] - ref.y(), dz = zs[i] - ref.z();
+            n += 1, sx += dx, sy += dy, sz += dz;
+            sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
+            syy += dy * dy, syz += dy * dz, szz += dz * dz;
+          }
+        }
+        if (n == 0) continue;
+        PointMoments local;
+        local.count = n;
+        const Eigen::Vector3d mean_shift(sx / n, sy / n, sz / n);
+        local.mean = ref.cast<double>() + mean_shift;
+        local.scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+        local.scatter -= n * mean_shift * mean_shift.transpose();
+        boundary_moments_[label - 1].Merge(local);
       }
     }
   }
@@ -508,21 +537,8 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     out[p].cells = region.cells;
   }
   for (size_t p = 0; p < planes; ++p) {
-    Region& region = regions_[plane_regions_[p]];
-    const double* s = &pixel_sums_[p * kPixelSums];
-    PointMoments boundary;
-    if (s[0] > 0.0) {
-      const double n = s[0];
-      const Eigen::Vector3d mean_shift(s[1] / n, s[2] / n, s[3] / n);
-      Eigen::Matrix3d scatter;
-      scatter << s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9];
-      scatter -= n * mean_shift * mean_shift.transpose();
-      boundary.count = n;
-      boundary.mean = region.moments.mean + mean_shift;
-      boundary.scatter = scatter;
-    }
-    region.moments = boundary;  // interior cells are added below
-    out[p].pixels = static_cast<int>(s[0]);
+    regions_[plane_regions_[p]].moments = boundary_moments_[p];  // interior cells added below
+    out[p].pixels = static_cast<int>(boundary_moments_[p].count);
   }
   // Area: pixels of interior cells take their cell's footprint, boundary pixels the plane's
   // mean footprint.
@@ -537,7 +553,7 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     Region& region = regions_[plane_regions_[p]];
     const double mean_footprint =
         region.footprint_pixels > 0 ? region.footprint_sum / region.footprint_pixels : 0.0;
-    out[p].area_m2 += pixel_sums_[p * kPixelSums] * mean_footprint;
+    out[p].area_m2 += boundary_moments_[p].count * mean_footprint;
     const PlaneFit fit = FitPlane(region.moments, viewpoint_m_);
     if (!fit.valid) {
       out[p].pixels = 0;
@@ -551,29 +567,31 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     out[p].axis_v = fit.plane.normal.cross(out[p].axis_u);
   }
 
-  // Order: most pixels first; planes that lost every pixel are dropped.
+  // Planes keep the order of SelectPlanes; one that lost every pixel (or its fit) is
+  // dropped, and only then are the labels renumbered.
   order_.clear();
   for (size_t p = 0; p < planes; ++p) {
     if (out[p].pixels > 0) order_.push_back(static_cast<int>(p));
   }
-  std::sort(order_.begin(), order_.end(), [&out](int a, int b) {
-    return out[a].pixels > out[b].pixels || (out[a].pixels == out[b].pixels && a < b);
-  });
+  const size_t kept = order_.size();
+  const bool renumber = kept != planes;
   relabel_.assign(planes + 1, 0);
-  for (size_t rank = 0; rank < order_.size(); ++rank) {
+  for (size_t rank = 0; rank < kept; ++rank) {
     relabel_[order_[rank] + 1] = static_cast<uint16_t>(rank + 1);
   }
-  const size_t kept = order_.size();
 
-  // Relabel, and record each kept plane's leftmost and rightmost pixel in every row.
+  // Each kept plane's leftmost and rightmost pixel in every row (renumbering on the way).
   row_min_.assign(kept * height_, std::numeric_limits<int>::max());
   row_max_.assign(kept * height_, -1);
   uint16_t* labels = result->labels.data();
   for (int v = 0; v < height_; ++v) {
     uint16_t* row = labels + static_cast<size_t>(v) * width_;
+    if (renumber) {
+      for (int u = 0; u < width_; ++u) row[u] = relabel_[row[u]];
+    }
     int run_label = 0, run_start = 0;
     for (int u = 0; u <= width_; ++u) {
-      const int label = u < width_ ? (row[u] = relabel_[row[u]]) : 0;
+      const int label = u < width_ ? row[u] : 0;
       if (label == run_label) continue;
       if (run_label > 0) {
         const size_t slot = static_cast<size_t>(run_label - 1) * height_ + v;
@@ -585,7 +603,9 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     }
   }
 
-  // Hulls: the row extremes, projected onto the plane, in its (a, b) coordinates.
+  // Hulls: first in the image, of the row extremes (already in row order); a plane's image
+  // is a projective view of it, which keeps hull vertices; then the vertices' points,
+  // projected onto the plane, in its (a, b) coordinates.
   result->hull_points_m.clear();
   for (size_t rank = 0; rank < kept; ++rank) {
     DetectedPlane& plane = out[order_[rank]];
@@ -593,11 +613,15 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     for (int v = 0; v < height_; ++v) {
       const size_t slot = rank * height_ + v;
       if (row_max_[slot] < 0) continue;
-      for (int u : {row_min_[slot], row_max_[slot]}) {
-        const size_t i = static_cast<size_t>(v) * width_ + u;
-        const Eigen::Vector3d offset = cloud.Point(i).cast<double>() - plane.centroid_m;
-        hull_input_.emplace_back(offset.dot(plane.axis_u), offset.dot(plane.axis_v));
-      }
+      hull_input_.emplace_back(v, row_min_[slot]);
+      if (row_max_[slot] != row_min_[slot]) hull_input_.emplace_back(v, row_max_[slot]);
+    }
+    ConvexHull(&hull_input_, &hull_output_);
+    hull_input_.clear();
+    for (const Eigen::Vector2d& pixel : hull_output_) {
+      const size_t i = static_cast<size_t>(pixel.x()) * width_ + static_cast<size_t>(pixel.y());
+      const Eigen::Vector3d offset = cloud.Point(i).cast<double>() - plane.centroid_m;
+      hull_input_.emplace_back(offset.dot(plane.axis_u), offset.dot(plane.axis_v));
     }
     ConvexHull(&hull_input_, &hull_output_, kHullTolerance_m);
     plane.extent = MinAreaRectangle(hull_output_);

@@ -130,3 +130,22 @@ TEST(ComputeSmallestEigenpair, RankBelowTwoIsInvalid) {
 
 }  // namespace
 }  // namespace planegrip
+
+namespace planegrip {
+namespace {
+
+TEST(ComputeSmallestEigenpair, StopsOnceTheSmallestEigenvalueIsAboveTheLimit) {
+  const Eigen::Matrix3d m = Eigen::Vector3d(0.5, 1.0, 2.0).asDiagonal();
+  const SmallestEigenpair above = ComputeSmallestEigenpair(m, 0.1);
+  EXPECT_TRUE(above.above_limit);
+  EXPECT_FALSE(above.valid);
+  EXPECT_GT(above.smallest, 0.1);
+  EXPECT_LE(above.smallest, 0.5 + 1e-12);  // a lower bound of lambda_0
+  const SmallestEigenpair below = ComputeSmallestEigenpair(m, 0.6);
+  EXPECT_FALSE(below.above_limit);
+  EXPECT_TRUE(below.valid);
+  EXPECT_NEAR(below.smallest, 0.5, 1e-12);
+}
+
+}  // namespace
+}  // namespace planegrip

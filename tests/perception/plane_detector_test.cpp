@@ -284,8 +284,8 @@ TEST(PlaneDetector, LabelsAndPlaneListAgree) {
   }
   for (size_t k = 0; k < result.planes.size(); ++k) {
     EXPECT_EQ(counts[k + 1], result.planes[k].pixels);
-    if (k > 0) {
-      EXPECT_GE(result.planes[k - 1].pixels, result.planes[k].pixels);
+    if (k > 0) {  // ordered by cell pixels: final counts nearly non-increasing
+      EXPECT_GE(result.planes[k - 1].pixels, 0.9 * result.planes[k].pixels);
     }
   }
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 
 namespace planegrip {
 
@@ -51,15 +52,21 @@ struct SmallestEigenpair {
   double middle = 0.0;        ///< lambda_1
   double largest = 0.0;       ///< lambda_2
   Eigen::Vector3d vector = Eigen::Vector3d::UnitZ();  ///< unit eigenvector of lambda_0
+  bool above_limit = false;   ///< lambda_0 exceeds the caller's limit (search stopped)
 };
 
 /// lambda_0 by Newton's method on det(M - t I) from t = 0 (monotone: the polynomial is
 /// convex below its inflection at trace / 3, above lambda_0), lambda_1 and lambda_2 from the
 /// trace and the principal minors, the vector as the largest cross product of two rows of
-/// M - lambda_0 I. No trigonometry, so about five times faster than a closed-form solver;
-/// accurate to 1e-12 of the largest eigenvalue when lambda_0 is well below lambda_1 (plane
-/// fits), to about 1e-10 when they nearly coincide (no plane there anyway).
-SmallestEigenpair ComputeSmallestEigenpair(const Eigen::Matrix3d& m);
+/// M - lambda_0 I. No trigonometry, so several times faster than a closed-form solver.
+/// Accurate to 1e-12 of the largest eigenvalue when lambda_0 is well below lambda_1 (plane
+/// fits) and to about 1e-10 when they nearly coincide, where Newton converges only linearly.
+/// Every iterate is a lower bound of lambda_0, so the search stops early, with
+/// `above_limit` set and `valid` false, once lambda_0 is known to exceed `stop_above`.
+/// After `max_iterations`, `smallest` is the last (lower-bound) iterate.
+SmallestEigenpair ComputeSmallestEigenpair(
+    const Eigen::Matrix3d& m, double stop_above = std::numeric_limits<double>::infinity(),
+    int max_iterations = 64);
 
 /// Angle in radians between two planes' normals, ignoring their orientation (0..pi/2).
 double UnorientedAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b);

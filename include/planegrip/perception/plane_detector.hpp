@@ -77,7 +77,9 @@ struct PlaneDetection {
   DetectionStatus status = DetectionStatus::kNoValidPoints;
   int width = 0;
   int height = 0;
-  std::vector<DetectedPlane> planes;            ///< largest (most pixels) first
+  /// Largest first, by the pixels of the cells that formed them (before boundary pixels
+  /// are assigned one by one, which moves a plane's final count by a few per cent).
+  std::vector<DetectedPlane> planes;
   std::vector<Eigen::Vector3d> hull_points_m;   ///< the planes' convex hulls, concatenated
   std::vector<uint16_t> labels;                 ///< per pixel: 0 none, k = planes[k - 1]
   int valid_pixels = 0;
@@ -122,6 +124,7 @@ class PlaneDetector {
     float depth = 0.0f;            // mean depth, for the noise model
     float footprint_m2 = 0.0f;     // surface area per pixel
     float cos_tolerance = 1.0f;    // cosine of the normal tolerance for joining this cell
+    Eigen::Vector3f ref_m = Eigen::Vector3f::Zero();  // a valid point of the cell
     int valid = 0;
     bool planar = false;
   };
@@ -165,9 +168,9 @@ class PlaneDetector {
   std::vector<Region> regions_;
   std::vector<int> plane_regions_;  ///< region index of each kept plane
   std::vector<uint8_t> cell_boundary_;
-  // Per kept plane: shifted raw sums of boundary pixels (count, 3 first, 6 second moments),
-  // summed footprints, and per-row leftmost/rightmost pixel for the hull.
-  std::vector<double> pixel_sums_;
+  // Per kept plane: the moments of its pixels in boundary cells, and per row its leftmost
+  // and rightmost pixel for the hull.
+  std::vector<PointMoments> boundary_moments_;
   std::vector<int> row_min_, row_max_;
   std::vector<int> order_;
   std::vector<DetectedPlane> sorted_;
