@@ -39,7 +39,8 @@ DepthFrame PicoFlexFrame() {
   scene.X_WC = testing::LookingForward({0.155, 0.450, 0.163}, 10 * kDeg, -45 * kDeg);
   DepthFrame frame;
   frame.camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
-  frame.depth = testing::RenderDepth(scene, frame.camera, 0.004, 1);
+  // 4 mm noise; no return beyond 4 m, the pico flex's range.
+  frame.depth = testing::RenderDepth(scene, frame.camera, 0.004, 1, 4.0);
   frame.config = perception::DetectorPreset("paper");
   return frame;
 }
