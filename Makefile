@@ -5,6 +5,7 @@ BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
 DATA_DIR ?= ../shared/data
 CMAKE_FLAGS ?=
+MAKEFLAGS += --no-print-directory
 
 .PHONY: all deps configure build test demo bench bench-pcl debug format clean
 
@@ -19,8 +20,9 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# Tests that read the shared real data find it at DATA_DIR (skipping, with a message, without it).
 test: build
-	@ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+	@PLANEGRIP_DATA_DIR=$(abspath $(DATA_DIR)) ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
 demo: build
 	@scripts/demo.sh $(BUILD_DIR)/bin/planegrip $(DATA_DIR) out/demo

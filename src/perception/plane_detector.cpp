@@ -102,6 +102,8 @@ void PlaneDetector::Prepare(int width, int height) {
   plane_regions_.reserve(n);
   order_.reserve(n);
   boundary_moments_.reserve(n);
+  near_pairs_.reserve(4 * n);
+  plane_parent_.reserve(n);
   relabel_.reserve(n + 1);
 }
 
@@ -421,6 +423,7 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
   const int k = config_.cell_size_px;
   const size_t planes = plane_regions_.size();
   boundary_moments_.assign(planes, PointMoments{});
+  near_pairs_.clear();
   uint16_t* labels = result->labels.data();
   const float* xs = cloud.x.data();
   const float* ys = cloud.y.data();
@@ -449,6 +452,13 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
           bool seen = false;
           for (int i = 0; i < count; ++i) seen = seen || candidates[i] == p;
           if (!seen) candidates[count++] = p;
+        }
+      }
+      // Planes that meet here are candidates for the final coplanarity merge.
+      for (int i = 1; i < count; ++i) {
+        for (int j = 0; j < i; ++j) {
+          near_pairs_.emplace_back(std::min(candidates[i], candidates[j]) - 1,
+                                   std::max(candidates[i], candidates[j]) - 1);
         }
       }
       // Decided pixel by pixel: a cell without a plane next to one, and a cell next to
@@ -550,10 +560,18 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     out[p - 1].area_m2 += cells_[c].valid * static_cast<double>(cells_[c].footprint_m2);
   }
   for (size_t p = 0; p < planes; ++p) {
-    Region& region = regions_[plane_regions_[p]];
+    const Region& region = regions_[plane_regions_[p]];
     const double mean_footprint =
         region.footprint_pixels > 0 ? region.footprint_sum / region.footprint_pixels : 0.0;
     out[p].area_m2 += boundary_moments_[p].count * mean_footprint;
+  }
+  const bool merged = MergeCoplanarPlanes(&out);
+  for (size_t p = 0; p < planes; ++p) {
+    if (plane_parent_[p] != static_cast<int>(p)) {
+      out[p].pixels = 0;  // merged into another
+      continue;
+    }
+    const Region& region = regions_[plane_regions_[p]];
     const PlaneFit fit = FitPlane(region.moments, viewpoint_m_);
     if (!fit.valid) {
       out[p].pixels = 0;
@@ -573,11 +591,21 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
   for (size_t p = 0; p < planes; ++p) {
     if (out[p].pixels > 0) order_.push_back(static_cast<int>(p));
   }
+  if (merged) {  // a merged plane may now outrank others
+    std::stable_sort(order_.begin(), order_.end(), [this](int a, int b) {
+      return regions_[plane_regions_[a]].footprint_pixels >
+             regions_[plane_regions_[b]].footprint_pixels;
+    });
+  }
   const size_t kept = order_.size();
-  const bool renumber = kept != planes;
+  const bool renumber = kept != planes || merged;
   relabel_.assign(planes + 1, 0);
   for (size_t rank = 0; rank < kept; ++rank) {
     relabel_[order_[rank] + 1] = static_cast<uint16_t>(rank + 1);
+  }
+  for (size_t p = 0; p < planes; ++p) {  // merged planes' pixels go to what they joined
+    const int root = plane_parent_[p];
+    if (root != static_cast<int>(p)) relabel_[p + 1] = relabel_[root + 1];
   }
 
   // Each kept plane's leftmost and rightmost pixel in every row (renumbering on the way).
@@ -635,6 +663,59 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
   sorted_.clear();
   for (size_t rank = 0; rank < kept; ++rank) sorted_.push_back(out[order_[rank]]);
   out.swap(sorted_);  // both keep their storage for the next frame
+}
+
+// Stage 6a: planes that meet (within a 3 x 3 cell neighbourhood) and are the same plane
+// within the noise, judged on their refitted pixels, are merged: normals within the
+// tolerance, and each centroid within merge_distance_sigmas times the smaller of the noise
+// model and the larger of the two planes' RMS residuals of the other's plane. This joins
+// faces that growing split (a scan gap, an edge of noisy cells), which the cell-level merge
+// cannot see. Returns whether anything merged; plane_parent_ maps each plane to its root.
+bool PlaneDetector::MergeCoplanarPlanes(std::vector<DetectedPlane>* out) {
+  const size_t planes = plane_regions_.size();
+  plane_parent_.resize(planes);
+  for (size_t p = 0; p < planes; ++p) plane_parent_[p] = static_cast<int>(p);
+  if (near_pairs_.empty()) return false;
+  std::sort(near_pairs_.begin(), near_pairs_.end());
+  near_pairs_.erase(std::unique(near_pairs_.begin(), near_pairs_.end()), near_pairs_.end());
+  const auto root_of = [this](int p) {
+    while (plane_parent_[p] != p) p = plane_parent_[p] = plane_parent_[plane_parent_[p]];
+    return p;
+  };
+  bool merged = false;
+  for (const auto& [a, b] : near_pairs_) {
+    const int ra = root_of(a), rb = root_of(b);
+    if (ra == rb) continue;
+    Region& region_a = regions_[plane_regions_[ra]];
+    Region& region_b = regions_[plane_regions_[rb]];
+    const PlaneFit fa = FitPlane(region_a.moments, viewpoint_m_);
+    const PlaneFit fb = FitPlane(region_b.moments, viewpoint_m_);
+    if (!fa.valid || !fb.valid || fa.plane.normal.dot(fb.plane.normal) < cos_tolerance_) continue;
+    const double depth = std::max(std::abs(fa.centroid_m.z() - viewpoint_m_.z()),
+                                  std::abs(fb.centroid_m.z() - viewpoint_m_.z()));
+    // The noise model bounds it, and so do the planes' own residuals: a step between
+    // parallel faces is far larger than either face's RMS, a split face's pieces are not.
+    const double limit = config_.merge_distance_sigmas *
+                         std::min(Sigma(depth), std::max(fa.rms_m, fb.rms_m));
+    if (std::abs(fa.plane.SignedDistance(fb.centroid_m)) > limit ||
+        std::abs(fb.plane.SignedDistance(fa.centroid_m)) > limit) {
+      continue;
+    }
+    const int keep = std::min(ra, rb), gone = std::max(ra, rb);
+    Region& kept = regions_[plane_regions_[keep]];
+    const Region& lost = regions_[plane_regions_[gone]];
+    kept.moments.Merge(lost.moments);
+    kept.cells += lost.cells;
+    kept.footprint_pixels += lost.footprint_pixels;
+    kept.footprint_sum += lost.footprint_sum;
+    (*out)[keep].pixels += (*out)[gone].pixels;
+    (*out)[keep].area_m2 += (*out)[gone].area_m2;
+    (*out)[keep].cells += (*out)[gone].cells;
+    plane_parent_[gone] = keep;
+    merged = true;
+  }
+  for (size_t p = 0; p < planes; ++p) plane_parent_[p] = root_of(static_cast<int>(p));
+  return merged;
 }
 
 void PlaneDetector::Detect(const sensor::OrganizedCloud& cloud, PlaneDetection* result) {

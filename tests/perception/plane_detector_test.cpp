@@ -13,10 +13,17 @@
 #include "support/synthetic_scene.hpp"
 
 // Counts heap allocations while enabled, to check that a warmed-up detector allocates nothing.
+// AddressSanitizer replaces the allocator itself, so there the count (and its test) is off.
+#if defined(__SANITIZE_ADDRESS__)
+#define PLANEGRIP_COUNT_ALLOCATIONS 0
+#else
+#define PLANEGRIP_COUNT_ALLOCATIONS 1
+#endif
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
+#if PLANEGRIP_COUNT_ALLOCATIONS
 // GCC cannot see that these replace the global operators as a pair.
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
@@ -29,6 +36,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace planegrip::perception {
 namespace {
@@ -200,6 +208,29 @@ TEST(PlaneDetector, ParallelOffsetFacesStayApart) {
   EXPECT_NEAR(top->plane.offset_m, floor->plane.offset_m - 0.04, 0.002);
 }
 
+TEST(PlaneDetector, AFaceSplitByAScanGapIsStillOnePlane) {
+  // A tilted wall crossed by a 3-pixel band without data: growing cannot cross the band,
+  // the final coplanarity merge must join the two halves.
+  Scene scene;
+  scene.floor = false;
+  scene.boxes.push_back(Box{{1.5, 0.0, 0.0}, {0.1, 4.0, 4.0}, 0.3});
+  scene.X_WC = testing::LookingForward({0.0, 0.0, 0.0}, 0.0);
+  const sensor::PinholeCamera camera = PicoFlex();
+  sensor::DepthImage depth = testing::RenderDepth(scene, camera);
+  for (int v = 0; v < depth.height; ++v) {
+    for (int u = 101; u < 104; ++u) depth.data[v * depth.width + u] = 0;
+  }
+  PlaneDetector dut(DetectorPreset("paper"));
+  PlaneDetection result;
+  dut.Detect(Cloud(depth, camera), &result);
+  ASSERT_EQ(result.planes.size(), 1u);
+  EXPECT_GT(result.planes[0].pixels, 0.95 * (224 - 3) * 171);
+  for (int v = 0; v < depth.height; ++v) {  // both halves carry the one label
+    ASSERT_EQ(result.labels[v * depth.width + 50], 1);
+    ASSERT_EQ(result.labels[v * depth.width + 180], 1);
+  }
+}
+
 TEST(PlaneDetector, BoundaryPixelsFollowTheObjectNotTheCellGrid) {
   Scene scene = BoxScene();
   scene.boxes[0].yaw_rad = 0.3;  // edges not aligned with anything
@@ -291,6 +322,7 @@ TEST(PlaneDetector, LabelsAndPlaneListAgree) {
 }
 
 TEST(PlaneDetector, AllocatesNothingOnceItsBuffersExist) {
+  if (!PLANEGRIP_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocations are not counted under ASan";
   const Scene scene = BoxScene();
   const sensor::PinholeCamera camera = PicoFlex();
   const sensor::DepthImage depth = testing::RenderDepth(scene, camera, 0.003, 9);

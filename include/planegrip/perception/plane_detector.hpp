@@ -149,6 +149,7 @@ class PlaneDetector {
   void SelectPlanes();
   void AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
   void FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
+  bool MergeCoplanarPlanes(std::vector<DetectedPlane>* out);
 
   int FindRoot(int region);
   double Sigma(double depth_m) const { return config_.noise.Sigma(depth_m); }
@@ -171,6 +172,8 @@ class PlaneDetector {
   // Per kept plane: the moments of its pixels in boundary cells, and per row its leftmost
   // and rightmost pixel for the hull.
   std::vector<PointMoments> boundary_moments_;
+  std::vector<std::pair<int, int>> near_pairs_;  ///< planes meeting in a 3 x 3 neighbourhood
+  std::vector<int> plane_parent_;                 ///< union-find of the final merge
   std::vector<int> row_min_, row_max_;
   std::vector<int> order_;
   std::vector<DetectedPlane> sorted_;
