@@ -189,6 +189,7 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
   perception::PlaneDetection detection;
 
   nlohmann::json per_image = nlohmann::json::array();
+  std::vector<double> pair_errors_deg;  // every correct pair of every image
   double sums[8] = {0};  // truth, correct, orientation, over, under, missed, noise, images w/ orient
   std::printf("%-12s %6s %8s %10s %6s %6s %7s %6s\n", "image", "GT", "correct", "orient_deg",
               "over", "under", "missed", "noise");
@@ -211,6 +212,7 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
     sums[0] += s.truth_regions, sums[1] += s.correct, sums[3] += s.over, sums[4] += s.under;
     sums[5] += s.missed, sums[6] += s.noise;
     if (s.correct > 0) sums[2] += orientation_deg, sums[7] += 1;
+    for (double e : s.pair_orientation_errors_rad) pair_errors_deg.push_back(e * kRadToDeg);
     per_image.push_back({{"image", images[k].second}, {"truth_regions", s.truth_regions},
                          {"machine_regions", s.machine_regions}, {"correct", s.correct},
                          {"orientation_error_deg", orientation_deg}, {"over", s.over},
@@ -221,8 +223,11 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
   const double correct_fraction = sums[0] > 0 ? sums[1] / sums[0] : 0.0;
   std::printf("%-12s %6.1f %8.1f %10.2f %6.2f %6.2f %7.2f %6.2f\n", "mean", sums[0] / n,
               sums[1] / n, orientation, sums[3] / n, sums[4] / n, sums[5] / n, sums[6] / n);
+  const double median_orientation = pair_errors_deg.empty() ? 0.0 : Median(pair_errors_deg);
   std::printf("correct detections: %.1f %% of %d ground-truth regions at T = %.2f\n",
               100.0 * correct_fraction, static_cast<int>(sums[0]), options.tolerance);
+  std::printf("orientation error over %zu correct pairs: median %.2f deg (mean per image %.2f)\n",
+              pair_errors_deg.size(), median_orientation, orientation);
   if (!options.json_file.empty()) {
     nlohmann::json json = {
         {"tolerance", options.tolerance},
@@ -231,7 +236,8 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
          {{"truth_regions", sums[0] / n}, {"correct", sums[1] / n},
           {"orientation_error_deg", orientation}, {"over", sums[3] / n},
           {"under", sums[4] / n}, {"missed", sums[5] / n}, {"noise", sums[6] / n}}},
-        {"correct_fraction", correct_fraction}};
+        {"correct_fraction", correct_fraction},
+        {"median_pair_orientation_error_deg", median_orientation}};
     io::WriteJson(options.json_file, json);
   }
   return 0;

@@ -19,7 +19,7 @@ PlaneDetectorConfig DetectorPreset(const std::string& name) {
     // about 5 x 3.5 mm there, against a depth quantisation of 1.26 mm.
     config.cell_size_px = 8;
     config.normal_tolerance_rad = 15.0 * M_PI / 180.0;
-    config.max_noise_cells = 3;
+    config.max_noise_cells = 5;
     config.noise.constant_m = 0.0006;
     config.noise.linear = 0.0;
     config.noise.quadratic_per_m = 0.0;

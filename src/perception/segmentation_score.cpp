@@ -140,7 +140,9 @@ SegmentationScore ScoreDetection(const PlaneDetection& detection,
   for (const auto& [m, t] : score.correct_pairs) {
     const PlaneFit fit = FitPlane(moments[t], viewpoint);
     if (!fit.valid) continue;
-    sum += UnorientedAngle(detection.planes[m - 1].plane.normal, fit.plane.normal);
+    const double angle = UnorientedAngle(detection.planes[m - 1].plane.normal, fit.plane.normal);
+    score.pair_orientation_errors_rad.push_back(angle);
+    sum += angle;
     ++count;
   }
   score.orientation_error_rad = count > 0 ? sum / count : 0.0;

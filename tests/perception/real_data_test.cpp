@@ -187,10 +187,10 @@ TEST(SegCompAbw, ScoresOnTheTuningImages) {
     ++images;
   }
   ASSERT_EQ(images, 10);
-  EXPECT_GE(correct / truth, 0.68);
+  EXPECT_GE(correct / truth, 0.72);
   EXPECT_LT(orientation / images, 1.5 * kDeg);
-  EXPECT_LT(noise / images, 3.5);
-  EXPECT_LT(over_under / images, 1.6);
+  EXPECT_LT(noise / images, 1.6);
+  EXPECT_LT(over_under / images, 0.8);
 }
 
 }  // namespace

@@ -77,6 +77,8 @@ TEST(ScoreDetection, OrientationErrorIsTheAngleToTheTruthPlane) {
   const SegmentationScore dut = ScoreDetection(detection, cloud, truth, 0.8);
   ASSERT_EQ(dut.correct, 1);
   EXPECT_NEAR(dut.orientation_error_rad, std::atan(0.1), 1e-5);
+  ASSERT_EQ(dut.pair_orientation_errors_rad.size(), 1u);
+  EXPECT_NEAR(dut.pair_orientation_errors_rad[0], std::atan(0.1), 1e-5);
 }
 
 }  // namespace

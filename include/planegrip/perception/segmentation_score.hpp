@@ -23,6 +23,8 @@ struct SegmentationScore {
   std::vector<std::pair<int, int>> correct_pairs;
   /// Mean angle between the normals of the correct pairs, radians (0 when there are none).
   double orientation_error_rad = 0.0;
+  /// The angle of each correct pair whose truth region has a plane fit, radians.
+  std::vector<double> pair_orientation_errors_rad;
 };
 
 /// Scores `machine` (0 = no region, k = region k) against `truth` (labels below
