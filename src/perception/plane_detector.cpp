@@ -149,57 +149,52 @@ void PlaneDetector::FitCells(const sensor::OrganizedCloud& cloud) {
       const float threshold = jump_ratio * std::abs(rz - vz);
       for (int u = u0; u < u1; ++u) ref_x[u] = rx, ref_y[u] = ry, ref_z[u] = rz, jump[u] = threshold;
     }
-    std::fill(strip_.begin(), strip_.begin() + kColumnSums * w, 0.0f);
-    float* __restrict n_ = &strip_[0 * w];
-    float* __restrict sx = &strip_[1 * w];
-    float* __restrict sy = &strip_[2 * w];
-    float* __restrict sz = &strip_[3 * w];
-    float* __restrict sxx = &strip_[4 * w];
-    float* __restrict sxy = &strip_[5 * w];
-    float* __restrict sxz = &strip_[6 * w];
-    float* __restrict syy = &strip_[7 * w];
-    float* __restrict syz = &strip_[8 * w];
-    float* __restrict szz = &strip_[9 * w];
-    float* __restrict jumps = &strip_[10 * w];
-    for (int v = v0; v < v1; ++v) {
-      const float* __restrict px = xs + static_cast<size_t>(v) * w;
-      const float* __restrict py = ys + static_cast<size_t>(v) * w;
-      const float* __restrict pz = zs + static_cast<size_t>(v) * w;
-      const float* __restrict above = v > v0 ? pz - w : pz;  // row above, inside the cell
-      // Invalid (NaN) pixels add zero; a comparison with NaN is false, so no jump either.
-      // Four columns at a time with the compiler's vector types (SSE, NEON), then the rest.
-      size_t u = 0;
-      for (; u + 4 <= w; u += 4) {
-        const V4f z = Load4(pz + u);
+    float* __restrict columns = strip_.data();  // kColumnSums arrays of w
+    // Four columns at a time (the compiler's vector types: SSE, NEON) down the strip's rows,
+    // the eleven sums in registers, stored once. Invalid (NaN) pixels add zero; any
+    // comparison with NaN is false, so they add no jump either.
+    const V4f one{1, 1, 1, 1};
+    size_t u = 0;
+    for (; u + 4 <= w; u += 4) {
+      const V4f rx = Load4(ref_x + u), ry = Load4(ref_y + u), rz = Load4(ref_z + u);
+      const V4f limit = Load4(jump + u);
+      const V4f inside = one - Load4(first + u);  // 0 where a cell starts: no left neighbour
+      V4f n{}, sx{}, sy{}, sz{}, sxx{}, sxy{}, sxz{}, syy{}, syz{}, szz{}, jumps{};
+      V4f above{};
+      for (int v = v0; v < v1; ++v) {
+        const size_t row = static_cast<size_t>(v) * w + u;
+        const V4f z = Load4(zs + row);
         const V4i valid = z == z;
-        const V4f dx = Keep4(Load4(px + u) - Load4(ref_x + u), valid);
-        const V4f dy = Keep4(Load4(py + u) - Load4(ref_y + u), valid);
-        const V4f dz = Keep4(z - Load4(ref_z + u), valid);
-        Add4(n_ + u, Keep4(V4f{1, 1, 1, 1}, valid));
-        Add4(sx + u, dx), Add4(sy + u, dy), Add4(sz + u, dz);
-        Add4(sxx + u, dx * dx), Add4(sxy + u, dx * dy), Add4(sxz + u, dx * dz);
-        Add4(syy + u, dy * dy), Add4(syz + u, dy * dz), Add4(szz + u, dz * dz);
-        const V4f step = Abs4(z - Load4(above + u));
-        Add4(jumps + u, Keep4(V4f{1, 1, 1, 1}, step > Load4(jump + u)));
+        const V4f dx = Keep4(Load4(xs + row) - rx, valid);
+        const V4f dy = Keep4(Load4(ys + row) - ry, valid);
+        const V4f dz = Keep4(z - rz, valid);
+        n += Keep4(one, valid);
+        sx += dx, sy += dy, sz += dz;
+        sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
+        syy += dy * dy, syz += dy * dz, szz += dz * dz;
+        // The pixel to the left (for the first block, lane 0 has none: `inside` is 0 there).
+        const V4f left = u > 0 ? Load4(zs + row - 1) : __builtin_shuffle(z, V4i{0, 0, 1, 2});
+        jumps += Keep4(inside, Abs4(z - left) > limit);
+        if (v > v0) jumps += Keep4(one, Abs4(z - above) > limit);
+        above = z;
       }
-      for (; u < w; ++u) {
-        const float z = pz[u];
+      const V4f sums[kColumnSums] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz, jumps};
+      for (int a = 0; a < kColumnSums; ++a) std::memcpy(columns + a * w + u, &sums[a], 16);
+    }
+    for (; u < w; ++u) {  // the last columns, one by one
+      float sums[kColumnSums] = {0};
+      for (int v = v0; v < v1; ++v) {
+        const size_t i = static_cast<size_t>(v) * w + u;
+        const float z = zs[i];
         if (!(z == z)) continue;
-        const float dx = px[u] - ref_x[u], dy = py[u] - ref_y[u], dz = z - ref_z[u];
-        n_[u] += 1.0f;
-        sx[u] += dx, sy[u] += dy, sz[u] += dz;
-        sxx[u] += dx * dx, sxy[u] += dx * dy, sxz[u] += dx * dz;
-        syy[u] += dy * dy, syz[u] += dy * dz, szz[u] += dz * dz;
-        jumps[u] += std::abs(z - above[u]) > jump[u] ? 1.0f : 0.0f;
+        const float dx = xs[i] - ref_x[u], dy = ys[i] - ref_y[u], dz = z - ref_z[u];
+        sums[0] += 1.0f, sums[1] += dx, sums[2] += dy, sums[3] += dz;
+        sums[4] += dx * dx, sums[5] += dx * dy, sums[6] += dx * dz;
+        sums[7] += dy * dy, sums[8] += dy * dz, sums[9] += dz * dz;
+        if (first[u] == 0.0f && std::abs(z - zs[i - 1]) > jump[u]) sums[10] += 1.0f;
+        if (v > v0 && std::abs(z - zs[i - w]) > jump[u]) sums[10] += 1.0f;
       }
-      // To the left, inside the cell (`first` is 1 where a cell starts, so nothing counts).
-      for (u = 1; u + 4 <= w; u += 4) {
-        const V4f step = Abs4(Load4(pz + u) - Load4(pz + u - 1));
-        Add4(jumps + u, Keep4(V4f{1, 1, 1, 1} - Load4(first + u), step > Load4(jump + u)));
-      }
-      for (; u < w; ++u) {
-        if (first[u] == 0.0f && std::abs(pz[u] - pz[u - 1]) > jump[u]) jumps[u] += 1.0f;
-      }
+      for (int a = 0; a < kColumnSums; ++a) columns[a * w + u] = sums[a];
     }
     for (int cx = 0; cx < cells_x_; ++cx) {
       const int u0 = cx * k, u1 = std::min(u0 + k, width_);
