@@ -38,6 +38,17 @@ inline V4f Abs4(V4f v) {
                                                               0x7fffffff});
 }
 
+// Whether the eight labels at p all equal `label`.
+inline bool SameEight(const uint16_t* p, uint16_t label) {
+  using V8u = uint16_t __attribute__((vector_size(16)));
+  V8u v;
+  std::memcpy(&v, p, sizeof v);
+  const V8u same = v == V8u{label, label, label, label, label, label, label, label};
+  uint64_t halves[2];
+  std::memcpy(halves, &same, sizeof halves);
+  return (halves[0] & halves[1]) == ~uint64_t{0};
+}
+
 constexpr double kHullTolerance_m = 2e-4;  // hull vertices closer to a chord are dropped
 }  // namespace
 
@@ -614,6 +625,8 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     }
     int run_label = 0, run_start = 0;
     for (int u = 0; u <= width_; ++u) {
+      // Skip eight at a time while the run goes on (most pixels are inside a run).
+      while (u + 8 <= width_ && SameEight(row + u, static_cast<uint16_t>(run_label))) u += 8;
       const int label = u < width_ ? row[u] : 0;
       if (label == run_label) continue;
       if (run_label > 0) {
