@@ -190,6 +190,10 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
 
   nlohmann::json per_image = nlohmann::json::array();
   std::vector<double> pair_errors_deg;  // every correct pair of every image
+  // Correct detections by ground-truth region size (pixels): where the misses are.
+  const int kBucketEdges[] = {250, 500, 1000, 2000, 5000};
+  constexpr int kBuckets = 6;
+  int bucket_regions[kBuckets] = {0}, bucket_correct[kBuckets] = {0};
   double sums[8] = {0};  // truth, correct, orientation, over, under, missed, noise, images w/ orient
   std::printf("%-12s %6s %8s %10s %6s %6s %7s %6s\n", "image", "GT", "correct", "orient_deg",
               "over", "under", "missed", "noise");
@@ -213,6 +217,12 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
     sums[5] += s.missed, sums[6] += s.noise;
     if (s.correct > 0) sums[2] += orientation_deg, sums[7] += 1;
     for (double e : s.pair_orientation_errors_rad) pair_errors_deg.push_back(e * kRadToDeg);
+    for (const auto& region : s.truth) {
+      int b = 0;
+      while (b < kBuckets - 1 && region.pixels >= kBucketEdges[b]) ++b;
+      ++bucket_regions[b];
+      bucket_correct[b] += region.correct;
+    }
     per_image.push_back({{"image", images[k].second}, {"truth_regions", s.truth_regions},
                          {"machine_regions", s.machine_regions}, {"correct", s.correct},
                          {"orientation_error_deg", orientation_deg}, {"over", s.over},
@@ -228,8 +238,22 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
               100.0 * correct_fraction, static_cast<int>(sums[0]), options.tolerance);
   std::printf("orientation error over %zu correct pairs: median %.2f deg (mean per image %.2f)\n",
               pair_errors_deg.size(), median_orientation, orientation);
+  nlohmann::json by_size = nlohmann::json::array();
+  std::printf("correct by ground-truth region size:");
+  for (int b = 0; b < kBuckets; ++b) {
+    const std::string range = b == 0 ? "<" + std::to_string(kBucketEdges[0])
+                              : b == kBuckets - 1
+                                  ? ">=" + std::to_string(kBucketEdges[kBuckets - 2])
+                                  : std::to_string(kBucketEdges[b - 1]) + "-" +
+                                        std::to_string(kBucketEdges[b]);
+    std::printf("  %s px: %d/%d", range.c_str(), bucket_correct[b], bucket_regions[b]);
+    by_size.push_back({{"pixels", range}, {"regions", bucket_regions[b]},
+                       {"correct", bucket_correct[b]}});
+  }
+  std::printf("\n");
   if (!options.json_file.empty()) {
     nlohmann::json json = {
+        {"correct_by_region_size", by_size},
         {"tolerance", options.tolerance},
         {"images", per_image},
         {"mean",

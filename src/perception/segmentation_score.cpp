@@ -114,6 +114,12 @@ SegmentationScore ScoreSegmentation(const std::vector<uint16_t>& machine,
   for (int m = 1; m <= machine_count; ++m) score.noise += machine_pixels[m] > 0 && !machine_used[m];
   for (int t = 0; t < truth_count; ++t) score.missed += truth_pixels[t] > 0 && !truth_used[t];
   std::sort(score.correct_pairs.begin(), score.correct_pairs.end());
+  for (int t = 0; t < truth_count; ++t) {
+    if (truth_pixels[t] <= 0) continue;
+    bool correct = false;
+    for (const auto& pair : score.correct_pairs) correct = correct || pair.second == t + first_truth_label;
+    score.truth.push_back({t + first_truth_label, static_cast<int>(truth_pixels[t]), correct});
+  }
   return score;
 }
 

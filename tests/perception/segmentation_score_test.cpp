@@ -42,6 +42,11 @@ TEST(ScoreSegmentation, ClassifiesCorrectOverUnderMissedAndNoise) {
   EXPECT_EQ(dut.noise, 1);
   ASSERT_EQ(dut.correct_pairs.size(), 1u);
   EXPECT_EQ(dut.correct_pairs[0], std::make_pair(1, 10));
+  ASSERT_EQ(dut.truth.size(), 5u);
+  EXPECT_EQ(dut.truth[0].label, 10);
+  EXPECT_EQ(dut.truth[0].pixels, 25);
+  EXPECT_TRUE(dut.truth[0].correct);
+  EXPECT_FALSE(dut.truth[1].correct);  // the over-segmented one
 }
 
 TEST(ScoreSegmentation, ToleranceDecidesABorderlineMatch) {

@@ -19,6 +19,13 @@ struct SegmentationScore {
   int under = 0;   ///< machine regions that merge several ground-truth regions
   int missed = 0;
   int noise = 0;
+  /// Each ground-truth region: its label, its pixel count, and whether it was found correctly.
+  struct TruthRegion {
+    int label = 0;
+    int pixels = 0;
+    bool correct = false;
+  };
+  std::vector<TruthRegion> truth;
   /// Correct detections as (machine label, truth label).
   std::vector<std::pair<int, int>> correct_pairs;
   /// Mean angle between the normals of the correct pairs, radians (0 when there are none).
