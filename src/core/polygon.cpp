@@ -15,11 +15,16 @@ double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
 void ConvexHull(std::vector<Eigen::Vector2d>* points, std::vector<Eigen::Vector2d>* hull,
                 double tolerance) {
   std::vector<Eigen::Vector2d>& p = *points;
-  hull->clear();
   std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
   p.erase(std::unique(p.begin(), p.end()), p.end());
+  ConvexHullOfSorted(p, hull, tolerance);
+}
+
+void ConvexHullOfSorted(const std::vector<Eigen::Vector2d>& p, std::vector<Eigen::Vector2d>* hull,
+                        double tolerance) {
+  hull->clear();
   const size_t n = p.size();
   if (n < 3) {
     hull->assign(p.begin(), p.end());

@@ -475,6 +475,12 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
                           (own == 0 || count > 1);
       if (!cell_boundary_[c]) {
         const uint16_t label = static_cast<uint16_t>(own);
+        if (own > 0 && cells_[c].valid == (v1 - v0) * (u1 - u0)) {  // all valid: plain fill
+          for (int v = v0; v < v1; ++v) {
+            std::fill_n(labels + static_cast<size_t>(v) * width_ + u0, u1 - u0, label);
+          }
+          continue;
+        }
         for (int v = v0; v < v1; ++v) {
           const size_t row = static_cast<size_t>(v) * width_;
           for (int u = u0; u < u1; ++u) {
@@ -652,7 +658,7 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
       hull_input_.emplace_back(v, row_min_[slot]);
       if (row_max_[slot] != row_min_[slot]) hull_input_.emplace_back(v, row_max_[slot]);
     }
-    ConvexHull(&hull_input_, &hull_output_);
+    ConvexHullOfSorted(hull_input_, &hull_output_);  // (row, column), in row order
     hull_input_.clear();
     for (const Eigen::Vector2d& pixel : hull_output_) {
       const size_t i = static_cast<size_t>(pixel.x()) * width_ + static_cast<size_t>(pixel.y());

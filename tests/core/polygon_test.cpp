@@ -54,3 +54,23 @@ TEST(MinAreaRectangle, EmptyAndSinglePointGiveZeroSize) {
 
 }  // namespace
 }  // namespace planegrip
+
+namespace planegrip {
+namespace {
+
+TEST(ConvexHullOfSorted, EqualsConvexHullOnSortedInput) {
+  std::mt19937 rng(8);
+  std::uniform_int_distribution<int> coordinate(0, 40);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Eigen::Vector2d> points;
+    for (int i = 0; i < 60; ++i) points.emplace_back(coordinate(rng), coordinate(rng));
+    std::vector<Eigen::Vector2d> expected, dut;
+    ConvexHull(&points, &expected);  // sorts and deduplicates `points`
+    ConvexHullOfSorted(points, &dut);
+    ASSERT_EQ(dut.size(), expected.size());
+    for (size_t i = 0; i < dut.size(); ++i) EXPECT_EQ(dut[i], expected[i]);
+  }
+}
+
+}  // namespace
+}  // namespace planegrip

@@ -13,6 +13,11 @@ namespace planegrip {
 void ConvexHull(std::vector<Eigen::Vector2d>* points, std::vector<Eigen::Vector2d>* hull,
                 double tolerance = 0.0);
 
+/// ConvexHull of points already sorted by x, then y, without repeats (for instance the row
+/// extremes of an image region, as (row, column)); `points` is left as it is.
+void ConvexHullOfSorted(const std::vector<Eigen::Vector2d>& points,
+                        std::vector<Eigen::Vector2d>* hull, double tolerance = 0.0);
+
 /// Area of a simple polygon (positive when counter-clockwise).
 double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
 
