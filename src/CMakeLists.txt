@@ -10,10 +10,19 @@ planegrip_add_library(perception
   SOURCES perception/plane_detector.cpp perception/segmentation_score.cpp perception/detector_presets.cpp
   DEPENDS planegrip::core planegrip::sensor)
 
+planegrip_add_library(planning
+  SOURCES planning/observation_planner.cpp
+  DEPENDS planegrip::core)
+
+planegrip_add_library(sim
+  SOURCES sim/scene.cpp
+  DEPENDS planegrip::core)
+
 planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp
-          io/yaml_config.cpp io/plane_writers.cpp
-  DEPENDS planegrip::core planegrip::sensor planegrip::perception
+          io/yaml_config.cpp io/plane_writers.cpp io/scene_loader.cpp
+          io/plan_writers.cpp
+  DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::sim planegrip::planning
           yaml-cpp nlohmann_json::nlohmann_json PNG::PNG)
 
 # The detector's per-pixel loops sum floats; letting the compiler reorder those sums is what

@@ -31,7 +31,14 @@ planegrip_add_test(perception_test
 planegrip_add_test(io_test
   SOURCES io/png_io_test.cpp io/pcd_reader_test.cpp io/segcomp_reader_test.cpp
           io/yaml_config_test.cpp io/plane_writers_test.cpp io/bad_input_test.cpp
+          io/scene_loader_test.cpp
   DEPENDS planegrip::io)
+planegrip_add_test(planning_test
+  SOURCES planning/observation_planner_test.cpp
+  DEPENDS planegrip::planning)
+planegrip_add_test(sim_test
+  SOURCES sim/scene_test.cpp
+  DEPENDS planegrip::sim)
 planegrip_add_test(app_test
   SOURCES apps/planegrip_cli_test.cpp
   DEPENDS planegrip::io)

@@ -10,12 +10,16 @@
 
 #include "planegrip/core/error.hpp"
 #include "planegrip/io/pcd_reader.hpp"
+#include "planegrip/io/plan_writers.hpp"
+#include "planegrip/io/scene_loader.hpp"
 #include "planegrip/io/plane_writers.hpp"
 #include "planegrip/io/png_io.hpp"
 #include "planegrip/io/segcomp_reader.hpp"
 #include "planegrip/io/yaml_config.hpp"
 #include "planegrip/perception/plane_detector.hpp"
 #include "planegrip/perception/segmentation_score.hpp"
+#include "planegrip/planning/observation_planner.hpp"
+#include "planegrip/sim/scene.hpp"
 
 namespace planegrip::app {
 namespace {
@@ -270,6 +274,41 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
 int RunConfigDump(const ConfigDumpOptions& options) {
   std::fputs(io::DetectorConfigToYaml(perception::DetectorPreset(options.preset)).c_str(), stdout);
   return 0;
+}
+
+int RunPlanViews(const PlanViewsOptions& options) {
+  const sim::Scene scene = io::LoadScene(options.scene_file);
+  // The first view from the start pose; the true front face stands in for the one the
+  // mission will estimate from its planes.
+  const sim::FrontExtent front = sim::TrueFrontExtent(scene.object, scene.robot_start);
+  planning::ObjectExtent extent{front.l_W, front.r_W, front.top_z_m, front.bottom_z_m};
+  const planning::ObservationPlannerConfig config;  // the paper's robot and sensor
+  const planning::ObservationPlan plan = planning::PlanObservations(extent, config);
+  const auto mm = [](double m) { return 1e3 * m; };
+  std::printf("scene %s: front face from (%.1f, %.1f) to (%.1f, %.1f) mm, W = %.1f mm, "
+              "H_o = %.1f mm\n",
+              scene.name.c_str(), mm(extent.r_W.x()), mm(extent.r_W.y()), mm(extent.l_W.x()),
+              mm(extent.l_W.y()), mm(plan.width_m), mm(plan.height_m));
+  std::printf("status: %s%s%s\n", planning::to_string(plan.status).c_str(),
+              plan.message.empty() ? "" : ": ", plan.message.c_str());
+  if (plan.status == planning::ObservationStatus::kOk ||
+      plan.status == planning::ObservationStatus::kViewCheckFailed) {
+    std::printf("D_b = %.1f mm, D_h = %.1f mm, D_t = %s, D = %.1f mm%s\n", mm(plan.d_b_m),
+                mm(plan.d_h_m),
+                std::isinf(plan.d_t_m) ? "infinite"
+                                       : (std::to_string(mm(plan.d_t_m)) + " mm").c_str(),
+                mm(plan.d_m), plan.fallback ? " (fallback (D_b + D_h) / 2)" : "");
+    std::printf("P = (%.1f, %.1f) mm at %.1f deg, Q = (%.1f, %.1f) mm at %.1f deg\n",
+                mm(plan.right.position_m.x()), mm(plan.right.position_m.y()),
+                plan.right.yaw_rad * kRadToDeg, mm(plan.left.position_m.x()),
+                mm(plan.left.position_m.y()), plan.left.yaw_rad * kRadToDeg);
+  }
+  if (!options.json_file.empty()) {
+    nlohmann::json json = io::ObservationPlanToJson(plan);
+    json["scene"] = scene.name;
+    io::WriteJson(options.json_file, json);
+  }
+  return plan.status == planning::ObservationStatus::kOk ? 0 : 1;
 }
 
 }  // namespace planegrip::app

@@ -23,6 +23,11 @@ struct EvalSegCompOptions {
   std::string detector_file;
 };
 
+struct PlanViewsOptions {
+  std::string scene_file;
+  std::string json_file;
+};
+
 struct ConfigDumpOptions {
   std::string preset = "paper";
 };
@@ -31,5 +36,6 @@ struct ConfigDumpOptions {
 int RunDetect(const DetectOptions& options);
 int RunEvalSegComp(const EvalSegCompOptions& options);
 int RunConfigDump(const ConfigDumpOptions& options);
+int RunPlanViews(const PlanViewsOptions& options);
 
 }  // namespace planegrip::app

@@ -41,6 +41,12 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--preset", eval.preset, "Detector preset");
   eval_cmd->add_option("--detector", eval.detector_file, "Detector YAML over the preset");
 
+  PlanViewsOptions views;
+  CLI::App* views_cmd = app.add_subcommand(
+      "plan-views", "Compute the observation positions P and Q (paper, Section 4)");
+  views_cmd->add_option("--scene", views.scene_file, "Scene YAML file")->required();
+  views_cmd->add_option("--json", views.json_file, "Also write the plan as JSON");
+
   ConfigDumpOptions dump;
   CLI::App* config_cmd = app.add_subcommand("config", "Print configuration");
   CLI::App* dump_cmd = config_cmd->add_subcommand("dump", "Print a detector preset as YAML");
@@ -53,7 +59,7 @@ int main(int argc, char** argv) {
                      std::any_of(commands.begin(), commands.end(),
                                  [&](CLI::App* c) { return c->get_name() == argv[1]; });
   if (!known) {
-    std::fprintf(stderr, "planegrip: error: unknown command '%s' (detect, eval-segcomp, config)\n",
+    std::fprintf(stderr, "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, config)\n",
                  argv[1]);
     return 2;
   }
@@ -62,6 +68,7 @@ int main(int argc, char** argv) {
     if (detect_cmd->parsed()) return RunDetect(detect);
     if (eval_cmd->parsed()) return RunEvalSegComp(eval);
     if (dump_cmd->parsed()) return RunConfigDump(dump);
+    if (views_cmd->parsed()) return RunPlanViews(views);
   } catch (const planegrip::InputError& e) {
     std::fprintf(stderr, "planegrip: error: %s\n", e.what());
     return 2;

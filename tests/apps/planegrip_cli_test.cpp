@@ -151,6 +151,36 @@ TEST(PlanegripEvalSegComp, ADirectoryWithoutImagesIsAnError) {
   EXPECT_NE(run.output.find("no abw.test.N.range"), std::string::npos) << run.output;
 }
 
+TEST(PlanegripPlanViews, ReproducesThePapersObservationPositions) {
+  testing::TempDir dir;
+  const Outcome run = RunPlanegrip("plan-views --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
+                                       "/config/scenes/paper_box.yaml --json " +
+                                       dir.File("views.json"),
+                                   dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("P = (154.7, -450.3) mm at 45.0 deg"), std::string::npos) << run.output;
+  const nlohmann::json json = ReadJson(dir.File("views.json"));
+  EXPECT_EQ(json["status"], "ok");
+  EXPECT_TRUE(json["D_t_m"].is_null());
+  EXPECT_NEAR(json["D_b_m"].get<double>(), 0.2759, 1e-4);
+  EXPECT_NEAR(json["D_h_m"].get<double>(), 0.1268, 1e-4);
+  EXPECT_NEAR(json["Q"]["y_m"].get<double>(), 0.4503, 1e-4);
+  EXPECT_NEAR(json["Q"]["yaw_deg"].get<double>(), -45.0, 0.1);
+  EXPECT_TRUE(json["checks"]["P"]["ok"].get<bool>());
+}
+
+TEST(PlanegripPlanViews, ABadSceneIsAnErrorNamingTheKey) {
+  testing::TempDir dir;
+  const Outcome missing = RunPlanegrip("plan-views --scene " + dir.File("none.yaml"), dir);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("none.yaml"), std::string::npos);
+  const Outcome bad = RunPlanegrip(
+      "plan-views --scene " + dir.Write("bad.yaml", "object: {shape: box, size_m: [1, 0, 1]}"),
+      dir);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("object.size_m"), std::string::npos) << bad.output;
+}
+
 TEST(PlanegripConfigDump, PrintsAPresetThatLoadsBack) {
   testing::TempDir dir;
   const Outcome run = RunPlanegrip("config dump --preset segcomp-abw", dir);

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "planegrip/core/pose.hpp"
+
+namespace planegrip::sim {
+
+enum class ObjectShape { kBox, kPrism, kPolyhedron };
+std::string to_string(ObjectShape shape);
+
+/// The object of a scene (docs/scenes.md). Every shape is a convex solid standing on the
+/// floor; its frame O has its origin on the floor under the object's centre, Z up.
+struct ObjectSpec {
+  ObjectShape shape = ObjectShape::kBox;
+  /// Box: length (x), width (y), height (z), metres.
+  Eigen::Vector3d size_m{0.205, 0.270, 0.150};
+  /// Prism: a regular, upright prism of `sides` sides.
+  int sides = 6;
+  double circumradius_m = 0.13;
+  double height_m = 0.15;
+  /// Polyhedron: the convex hull of these points of O (z >= 0), metres.
+  std::vector<Eigen::Vector3d> vertices_m;
+  /// Where it stands: X_WO, the object's centre on the floor and its yaw.
+  Pose2 X_WO{{0.5725, 0.0}, 0.0};
+  double mass_kg = 0.4;
+  double friction = 0.6;
+};
+
+/// A scene: the object and where the robot starts. Loaded by io::LoadScene.
+struct Scene {
+  std::string name;
+  ObjectSpec object;
+  Pose2 robot_start;  ///< X_WB at the start; W's origin is usually this pose
+  unsigned seed = 1;
+};
+
+/// The object's vertices in W (box: 8, prism: 2 x sides, polyhedron: its points).
+std::vector<Eigen::Vector3d> ObjectVerticesInWorld(const ObjectSpec& object);
+
+/// The object's footprint in W: the convex hull of its vertices on the floor,
+/// counter-clockwise.
+std::vector<Eigen::Vector2d> ObjectFootprint(const ObjectSpec& object);
+
+/// The extent of the face a robot at `X_WB` sees in front of it, as the paper's Section 4.1
+/// defines it for the first view: the footprint edge facing the robot (its outward normal
+/// most opposed to the direction from the robot to the object), with l its left end point
+/// and r its right end point as the robot sees them, and the top and bottom heights.
+struct FrontExtent {
+  Eigen::Vector2d l_W = Eigen::Vector2d::Zero();
+  Eigen::Vector2d r_W = Eigen::Vector2d::Zero();
+  double top_z_m = 0.0;
+  double bottom_z_m = 0.0;
+};
+FrontExtent TrueFrontExtent(const ObjectSpec& object, const Pose2& X_WB);
+
+}  // namespace planegrip::sim

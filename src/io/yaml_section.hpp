@@ -1,0 +1,80 @@
+#pragma once
+// Internal to io: strict reading of YAML maps, shared by the config and scene loaders.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "planegrip/core/error.hpp"
+
+namespace planegrip::io::internal {
+
+inline YAML::Node LoadYamlFile(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path + ": cannot open");
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": not valid YAML: " + e.what());
+  }
+}
+
+// A map node whose keys are all among `allowed`; `where` names it in messages.
+class Section {
+ public:
+  Section(std::string file, std::string where, const YAML::Node& node,
+          std::set<std::string> allowed)
+      : file_(std::move(file)), where_(std::move(where)), node_(node) {
+    if (!node_.IsMap()) {
+      throw InputError(file_ + ": " + (where_.empty() ? "the top level" : "'" + where_ + "'") +
+                       " must be a map of keys");
+    }
+    for (const auto& entry : node_) {
+      if (!entry.first.IsScalar()) {
+        throw InputError(file_ + ": " + (where_.empty() ? "top-level" : "'" + where_ + "'") +
+                         " keys must be plain names");
+      }
+      const std::string key = entry.first.Scalar();
+      if (allowed.count(key) == 0) {
+        throw InputError(file_ + ": unknown key '" + Name(key) + "'");
+      }
+    }
+  }
+
+  bool Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+  std::string Name(const std::string& key) const {
+    return where_.empty() ? key : where_ + "." + key;
+  }
+  const YAML::Node Child(const std::string& key) const { return node_[key]; }
+
+  template <typename T>
+  T Get(const std::string& key) const {
+    if (!Has(key)) throw InputError(file_ + ": missing key '" + Name(key) + "'");
+    try {
+      return node_[key].as<T>();
+    } catch (const YAML::Exception&) {
+      throw InputError(file_ + ": key '" + Name(key) + "' has a value of the wrong type");
+    }
+  }
+  template <typename T>
+  void Read(const std::string& key, T* value) const {
+    if (Has(key)) *value = Get<T>(key);
+  }
+  double Positive(const std::string& key) const {
+    const double value = Get<double>(key);
+    if (!(std::isfinite(value) && value > 0.0)) {
+      throw InputError(file_ + ": key '" + Name(key) + "' must be positive and finite");
+    }
+    return value;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_, where_;
+  YAML::Node node_;
+};
+
+}  // namespace planegrip::io::internal

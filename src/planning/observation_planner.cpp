@@ -1,0 +1,150 @@
+#include "planegrip/planning/observation_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "planegrip/core/error.hpp"
+
+namespace planegrip::planning {
+
+std::string to_string(ObservationStatus status) {
+  switch (status) {
+    case ObservationStatus::kInvalidExtent:
+      return "invalid_extent";
+    case ObservationStatus::kTopNeverInView:
+      return "top_never_in_view";
+    case ObservationStatus::kViewCheckFailed:
+      return "view_check_failed";
+    case ObservationStatus::kOk:
+      return "ok";
+  }
+  return "unknown";
+}
+
+void ValidateConfig(const ObservationPlannerConfig& c) {
+  const auto fail = [](const std::string& field, const std::string& range) {
+    throw InputError("observation planner: " + field + " must be " + range);
+  };
+  if (!(c.sensor_height_m > 0.0)) fail("sensor height", "positive");
+  if (!std::isfinite(c.sensor_forward_m)) fail("sensor forward offset", "finite");
+  if (!(c.sensor_pitch_rad > -M_PI / 2 && c.sensor_pitch_rad < M_PI / 2)) {
+    fail("sensor pitch", "in (-90, 90) deg");
+  }
+  if (!(c.vertical_fov_rad > 0.0 && c.vertical_fov_rad < M_PI)) {
+    fail("vertical field of view", "in (0, 180) deg");
+  }
+  if (!(c.half_horizontal_fov_rad > 0.0 && c.half_horizontal_fov_rad < M_PI / 2)) {
+    fail("half horizontal field of view", "in (0, 90) deg");
+  }
+  if (!(c.margin_m >= 0.0)) fail("margin", ">= 0");
+  if (!(c.phi_rad > M_PI / 2 && c.phi_rad < M_PI)) fail("phi", "in (90, 180) deg");
+}
+
+ViewCheck CheckView(const ObjectExtent& extent, const Pose2& X_WB,
+                    const ObservationPlannerConfig& config) {
+  ViewCheck check;
+  const Eigen::Vector2d heading = X_WB.Heading();
+  const Eigen::Vector2d left(-heading.y(), heading.x());
+  const Eigen::Vector2d sensor = X_WB.position_m + config.sensor_forward_m * heading;
+  const double cos_pitch = std::cos(config.sensor_pitch_rad);
+  const double sin_pitch = std::sin(config.sensor_pitch_rad);
+  bool in_front = true;
+  for (const Eigen::Vector2d& end : {extent.l_W, extent.r_W}) {
+    for (double z : {extent.bottom_z_m, extent.top_z_m}) {
+      const Eigen::Vector2d d = end - sensor;
+      const double ahead = d.dot(heading), side = d.dot(left), up = z - config.sensor_height_m;
+      // The optical axis: ahead, pitched down by theta_s.
+      const double along = ahead * cos_pitch - up * sin_pitch;
+      const double above = ahead * sin_pitch + up * cos_pitch;
+      in_front = in_front && along > 0.0;
+      check.max_horizontal_angle_rad =
+          std::max(check.max_horizontal_angle_rad, std::abs(std::atan2(side, along)));
+      check.max_vertical_angle_rad =
+          std::max(check.max_vertical_angle_rad, std::abs(std::atan2(above, along)));
+    }
+  }
+  constexpr double kSlack = 1e-9;
+  check.front_in_horizontal_fov =
+      in_front && check.max_horizontal_angle_rad <= config.half_horizontal_fov_rad + kSlack;
+  check.height_in_vertical_fov =
+      in_front && check.max_vertical_angle_rad <= 0.5 * config.vertical_fov_rad + kSlack;
+  return check;
+}
+
+ObservationPlan PlanObservations(const ObjectExtent& extent,
+                                 const ObservationPlannerConfig& config) {
+  ValidateConfig(config);
+  ObservationPlan plan;
+  plan.height_m = extent.top_z_m - extent.bottom_z_m;  // Eq. (1)
+  plan.width_m = (extent.l_W - extent.r_W).norm();     // Eq. (2), in any orientation
+  if (!(plan.height_m > 0.0) || !(plan.width_m > 0.0)) {
+    plan.message = "the object has no width or no height";
+    return plan;
+  }
+  const double theta_s = config.sensor_pitch_rad, theta_v = config.vertical_fov_rad;
+  const double theta_h = config.half_horizontal_fov_rad, phi = config.phi_rad;
+  const double above_bottom = config.sensor_height_m - extent.bottom_z_m;
+  const double above_top = config.sensor_height_m - extent.top_z_m;
+
+  // Eq. (3): the lowest ray of the view reaches the floor at the object's foot.
+  const double lowest = M_PI / 2 - theta_s - theta_v / 2;
+  plan.d_b_m = (lowest > 0.0 ? above_bottom * std::tan(lowest) : 0.0) + config.margin_m;
+  // Eq. (4): the highest ray of the view at the object's top.
+  const double upward = theta_v / 2 - theta_s;  // elevation of the highest ray
+  if (above_top > 0.0 && upward > 0.0) {
+    plan.d_t_m = std::numeric_limits<double>::infinity();
+  } else if (above_top > 0.0) {
+    plan.d_t_m = above_top * std::tan(M_PI / 2 - theta_s + theta_v / 2);
+  } else if (upward > 0.0) {
+    plan.d_t_m = -above_top / std::tan(upward);  // a nearest distance, not a farthest
+    plan.d_t_is_lower_bound = true;
+  } else {
+    plan.status = ObservationStatus::kTopNeverInView;
+    plan.message = "the object is taller than the sensor and the sensor's view points down";
+    return plan;
+  }
+  // Eq. (5): the axis at one end point, the other end point at the edge of the view.
+  plan.d_h_m = plan.width_m * std::sin(theta_h + phi) / std::sin(theta_h);
+
+  // D: more than D_b and D_h, less than D_t; else the paper's compromise.
+  plan.d_m = std::max(plan.d_b_m, plan.d_h_m);
+  if (plan.d_t_is_lower_bound) {
+    plan.d_m = std::max(plan.d_m, plan.d_t_m);
+  } else if (!(plan.d_m < plan.d_t_m)) {
+    plan.d_m = 0.5 * (plan.d_b_m + plan.d_h_m);
+    plan.fallback = true;
+  }
+
+  // Eqs. (6)-(9).
+  const Eigen::Vector2d a_r = (extent.l_W - extent.r_W) / plan.width_m;
+  const Eigen::Vector2d p_r = Rotation2(phi - M_PI) * a_r;
+  const Eigen::Vector2d p_l = -(Rotation2(M_PI - phi) * a_r);
+  plan.sensor_right_W = extent.r_W - plan.d_m * p_r;
+  plan.sensor_left_W = extent.l_W - plan.d_m * p_l;
+  // The sensor sits sensor_forward_m ahead of the robot centre, along the heading.
+  plan.right = {plan.sensor_right_W - config.sensor_forward_m * p_r, std::atan2(p_r.y(), p_r.x())};
+  plan.left = {plan.sensor_left_W - config.sensor_forward_m * p_l, std::atan2(p_l.y(), p_l.x())};
+
+  plan.check_right = CheckView(extent, plan.right, config);
+  plan.check_left = CheckView(extent, plan.left, config);
+  if (plan.check_right.ok() && plan.check_left.ok()) {
+    plan.status = ObservationStatus::kOk;
+    return plan;
+  }
+  plan.status = ObservationStatus::kViewCheckFailed;
+  for (const auto& [name, check] : {std::make_pair("P (right)", plan.check_right),
+                                    std::make_pair("Q (left)", plan.check_left)}) {
+    if (!check.front_in_horizontal_fov) {
+      plan.message += std::string(plan.message.empty() ? "" : "; ") + "at " + name +
+                      " the front face is not inside the horizontal field of view";
+    }
+    if (!check.height_in_vertical_fov) {
+      plan.message += std::string(plan.message.empty() ? "" : "; ") + "at " + name +
+                      " the object's full height is not inside the vertical field of view";
+    }
+  }
+  return plan;
+}
+
+}  // namespace planegrip::planning

@@ -1,0 +1,96 @@
+#include "planegrip/sim/scene.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "planegrip/core/polygon.hpp"
+
+namespace planegrip::sim {
+
+std::string to_string(ObjectShape shape) {
+  switch (shape) {
+    case ObjectShape::kBox:
+      return "box";
+    case ObjectShape::kPrism:
+      return "prism";
+    case ObjectShape::kPolyhedron:
+      return "polyhedron";
+  }
+  return "unknown";
+}
+
+std::vector<Eigen::Vector3d> ObjectVerticesInWorld(const ObjectSpec& object) {
+  std::vector<Eigen::Vector3d> p_O;
+  switch (object.shape) {
+    case ObjectShape::kBox:
+      for (double sx : {-0.5, 0.5}) {
+        for (double sy : {-0.5, 0.5}) {
+          for (double z : {0.0, object.size_m.z()}) {
+            p_O.emplace_back(sx * object.size_m.x(), sy * object.size_m.y(), z);
+          }
+        }
+      }
+      break;
+    case ObjectShape::kPrism:
+      for (int i = 0; i < object.sides; ++i) {
+        const double angle = 2.0 * M_PI * i / object.sides;
+        const Eigen::Vector2d xy = object.circumradius_m * Eigen::Vector2d(std::cos(angle),
+                                                                           std::sin(angle));
+        p_O.emplace_back(xy.x(), xy.y(), 0.0);
+        p_O.emplace_back(xy.x(), xy.y(), object.height_m);
+      }
+      break;
+    case ObjectShape::kPolyhedron:
+      p_O = object.vertices_m;
+      break;
+  }
+  std::vector<Eigen::Vector3d> p_W;
+  for (const Eigen::Vector3d& p : p_O) {
+    const Eigen::Vector2d xy = object.X_WO * Eigen::Vector2d(p.x(), p.y());
+    p_W.emplace_back(xy.x(), xy.y(), p.z());
+  }
+  return p_W;
+}
+
+std::vector<Eigen::Vector2d> ObjectFootprint(const ObjectSpec& object) {
+  std::vector<Eigen::Vector2d> points, hull;
+  for (const Eigen::Vector3d& p : ObjectVerticesInWorld(object)) points.emplace_back(p.x(), p.y());
+  ConvexHull(&points, &hull, 1e-9);
+  return hull;
+}
+
+FrontExtent TrueFrontExtent(const ObjectSpec& object, const Pose2& X_WB) {
+  const std::vector<Eigen::Vector2d> footprint = ObjectFootprint(object);
+  FrontExtent extent;
+  double top = 0.0, bottom = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& p : ObjectVerticesInWorld(object)) {
+    top = std::max(top, p.z()), bottom = std::min(bottom, p.z());
+  }
+  extent.top_z_m = top;
+  extent.bottom_z_m = std::isfinite(bottom) ? bottom : 0.0;
+  if (footprint.size() < 2) return extent;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& p : footprint) centre += p;
+  centre /= static_cast<double>(footprint.size());
+  const Eigen::Vector2d towards_object = (centre - X_WB.position_m).normalized();
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0, n = footprint.size(); i < n; ++i) {
+    const Eigen::Vector2d a = footprint[i], b = footprint[(i + 1) % n];
+    const Eigen::Vector2d edge = b - a;
+    const Eigen::Vector2d outward(edge.y(), -edge.x());  // counter-clockwise hull: right side
+    const double facing = outward.normalized().dot(towards_object);
+    if (facing < best) {
+      best = facing;
+      // l is the end point further to the robot's left (larger y in its frame).
+      const Eigen::Vector2d left_B = X_WB.Inverse() * a, right_B = X_WB.Inverse() * b;
+      if (left_B.y() >= right_B.y()) {
+        extent.l_W = a, extent.r_W = b;
+      } else {
+        extent.l_W = b, extent.r_W = a;
+      }
+    }
+  }
+  return extent;
+}
+
+}  // namespace planegrip::sim
