@@ -21,6 +21,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(urdfdom REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps/planegrip)

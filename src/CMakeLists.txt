@@ -10,6 +10,10 @@ planegrip_add_library(perception
   SOURCES perception/plane_detector.cpp perception/segmentation_score.cpp perception/detector_presets.cpp
   DEPENDS planegrip::core planegrip::sensor)
 
+planegrip_add_library(kinematics
+  SOURCES kinematics/robot_model.cpp kinematics/leg_ik.cpp
+  DEPENDS planegrip::core)
+
 planegrip_add_library(planning
   SOURCES planning/observation_planner.cpp
   DEPENDS planegrip::core)
@@ -21,8 +25,9 @@ planegrip_add_library(sim
 planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp
           io/yaml_config.cpp io/plane_writers.cpp io/scene_loader.cpp
-          io/plan_writers.cpp
+          io/plan_writers.cpp io/robot_loader.cpp
   DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::sim planegrip::planning
+          planegrip::kinematics urdfdom::urdfdom_model
           yaml-cpp nlohmann_json::nlohmann_json PNG::PNG)
 
 # The detector's per-pixel loops sum floats; letting the compiler reorder those sums is what

@@ -31,11 +31,16 @@ planegrip_add_test(perception_test
 planegrip_add_test(io_test
   SOURCES io/png_io_test.cpp io/pcd_reader_test.cpp io/segcomp_reader_test.cpp
           io/yaml_config_test.cpp io/plane_writers_test.cpp io/bad_input_test.cpp
-          io/scene_loader_test.cpp
+          io/scene_loader_test.cpp io/robot_loader_test.cpp
   DEPENDS planegrip::io)
 planegrip_add_test(planning_test
   SOURCES planning/observation_planner_test.cpp
   DEPENDS planegrip::planning)
+find_package(orocos_kdl REQUIRED)
+planegrip_add_test(kinematics_test
+  SOURCES kinematics/leg_ik_test.cpp kinematics/kdl_crosscheck_test.cpp
+  DEPENDS planegrip::kinematics planegrip::io ${orocos_kdl_LIBRARIES})
+target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 planegrip_add_test(sim_test
   SOURCES sim/scene_test.cpp
   DEPENDS planegrip::sim)

@@ -1,0 +1,69 @@
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <string>
+#include <vector>
+
+namespace planegrip::kinematics {
+
+/// One joint of a leg's chain from the base to its tip, as the URDF gives it.
+struct ChainJoint {
+  std::string name;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< parent to joint frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();           ///< in the joint frame
+  bool fixed = true;
+  int actuated = -1;  ///< index 0..3 of an actuated joint, -1 otherwise
+  int mimic = -1;     ///< for a mimic joint: the actuated index it follows
+  double multiplier = 1.0;
+  double offset = 0.0;
+};
+
+struct JointLimits {
+  double lower_rad = -M_PI;
+  double upper_rad = M_PI;
+  bool Contains(double q) const { return q >= lower_rad - 1e-9 && q <= upper_rad + 1e-9; }
+};
+
+/// A 4-DOF leg: hip yaw, shoulder pitch, elbow pitch, wrist yaw, with the wrist kept level by
+/// a parallelogram (mimic joints). Joint angles q = (yaw, shoulder, elbow, wrist) in radians:
+/// pitch angles lift the link above horizontal, wrist yaw turns the hand left of the leg's
+/// heading.
+struct LegModel {
+  std::string name;    ///< "fl", "fr", "hl", "hr"
+  bool has_hand = false;
+  std::string tip_link;
+  Eigen::Vector3d p_BH = Eigen::Vector3d::Zero();  ///< the hip (yaw axis at shoulder height)
+  double upper_arm_m = 0.0;  ///< L1, shoulder to elbow
+  double forearm_m = 0.0;    ///< L2, elbow to wrist
+  double hand_m = 0.0;       ///< L3, wrist to the tip, level
+  std::array<JointLimits, 4> limits;
+  std::array<std::string, 4> joint_names;
+  std::vector<ChainJoint> chain;  ///< base_link to the tip, for the forward kinematics
+};
+
+/// The robot: its body, legs, and the depth sensor's frame.
+struct RobotModel {
+  std::string name;
+  Eigen::Vector3d body_size_m = Eigen::Vector3d::Zero();  ///< length (x), width (y), height
+  std::vector<LegModel> legs;
+  int left_hand = -1;   ///< index in legs of the hand on the +Y side
+  int right_hand = -1;  ///< and on the -Y side
+  /// X_BC: the camera frame C (X right, Y down, Z along the optical axis) in B.
+  Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
+};
+
+/// X_BT: the tip frame of `leg` in B for actuated joint angles q, through every joint of its
+/// chain (mimic joints follow their source). Independent of the closed-form model.
+Eigen::Isometry3d ForwardKinematics(const LegModel& leg, const std::array<double, 4>& q);
+
+/// The sensor mounting the observation planner needs, from X_BC: forward offset, height and
+/// downward pitch of the optical axis.
+struct SensorMount {
+  double forward_m = 0.0;
+  double height_m = 0.0;
+  double pitch_rad = 0.0;
+};
+SensorMount SensorMountOf(const RobotModel& robot);
+
+}  // namespace planegrip::kinematics

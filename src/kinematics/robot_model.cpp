@@ -1,0 +1,29 @@
+#include "planegrip/kinematics/robot_model.hpp"
+
+#include <cmath>
+
+namespace planegrip::kinematics {
+
+Eigen::Isometry3d ForwardKinematics(const LegModel& leg, const std::array<double, 4>& q) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (const ChainJoint& joint : leg.chain) {
+    X = X * joint.origin;
+    if (joint.fixed) continue;
+    double angle = 0.0;
+    if (joint.actuated >= 0) angle = q[joint.actuated];
+    if (joint.mimic >= 0) angle = joint.multiplier * q[joint.mimic] + joint.offset;
+    X = X * Eigen::AngleAxisd(angle, joint.axis.normalized());
+  }
+  return X;
+}
+
+SensorMount SensorMountOf(const RobotModel& robot) {
+  SensorMount mount;
+  mount.forward_m = robot.X_BC.translation().x();
+  mount.height_m = robot.X_BC.translation().z();
+  const Eigen::Vector3d axis = robot.X_BC.linear().col(2);  // the optical axis in B
+  mount.pitch_rad = std::atan2(-axis.z(), axis.head<2>().norm());
+  return mount;
+}
+
+}  // namespace planegrip::kinematics

@@ -1,0 +1,82 @@
+#include "planegrip/io/robot_loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "planegrip/core/error.hpp"
+#include "support/temp_dir.hpp"
+
+namespace planegrip::io {
+namespace {
+
+const std::string kUrdf = std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf";
+
+std::string Text() {
+  std::ifstream in(kUrdf);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(LoadRobotModel, ReadsThePapersRobot) {
+  const kinematics::RobotModel dut = LoadRobotModel(kUrdf);
+  EXPECT_TRUE(dut.body_size_m.isApprox(Eigen::Vector3d(0.390, 0.420, 0.170)));
+  ASSERT_EQ(dut.legs.size(), 4u);
+  const auto& left = dut.legs[dut.left_hand];
+  EXPECT_TRUE(left.has_hand);
+  EXPECT_GT(left.p_BH.y(), 0.0);
+  EXPECT_TRUE(left.p_BH.isApprox(Eigen::Vector3d(0.195, 0.210, 0.110)));
+  EXPECT_NEAR(left.upper_arm_m, 0.080, 1e-12);
+  EXPECT_NEAR(left.forearm_m, 0.075, 1e-12);
+  EXPECT_NEAR(left.hand_m, 0.030, 1e-12);
+  EXPECT_LT(dut.legs[dut.right_hand].p_BH.y(), 0.0);
+  const kinematics::SensorMount mount = kinematics::SensorMountOf(dut);
+  EXPECT_NEAR(mount.forward_m, 0.170, 1e-9);
+  EXPECT_NEAR(mount.height_m, 0.163, 1e-9);
+  EXPECT_NEAR(mount.pitch_rad, 10 * M_PI / 180, 1e-6);
+  // The optical frame: Z along the pitched axis, X to the robot's right.
+  EXPECT_NEAR(dut.X_BC.linear().col(0).y(), -1.0, 1e-9);
+}
+
+TEST(LoadRobotModel, RejectsRobotsItCannotModelByName) {
+  testing::TempDir dir;
+  const auto error = [&](const std::string& text) -> std::string {
+    try {
+      LoadRobotModel(dir.Write("r.urdf", text));
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  // A hand leg whose wrist yaw is fixed: three actuated joints.
+  std::string three = std::regex_replace(Text(), std::regex("(name=\"fl_wrist_yaw\" type=)\"revolute\""),
+                                         "$1\"fixed\"");
+  EXPECT_NE(error(three).find("leg 'fl'"), std::string::npos);
+  EXPECT_NE(error(three).find("3 actuated joints"), std::string::npos);
+  std::string tilted = std::regex_replace(
+      Text(), std::regex("(<joint name=\"fr_hip_yaw\"[^]*?<axis xyz=)\"0 0 1\""), "$1\"1 0 0\"");
+  EXPECT_NE(error(tilted).find("leg 'fr'"), std::string::npos);
+  EXPECT_NE(error(std::regex_replace(Text(), std::regex("depth_camera_optical"), "cam")).find(
+                "depth_camera_optical"),
+            std::string::npos);
+  EXPECT_NE(error(std::regex_replace(Text(), std::regex("fr_hand_tip"), "fr_tip")).find(
+                "exactly two"),
+            std::string::npos);
+  EXPECT_NE(error("<robot name='x'><link name='a'/></robot>").find("base_link"), std::string::npos);
+  EXPECT_NE(error("this is not xml").find("not a valid URDF"), std::string::npos);
+  // Without its mimic the levelling joint is a fifth actuated joint.
+  EXPECT_NE(error(std::regex_replace(Text(), std::regex("<mimic joint=\"fl_elbow_pitch\"[^>]*/>"), ""))
+                .find("more than four actuated joints"),
+            std::string::npos);
+  // A mimic that does not undo the elbow leaves the wrist tilted.
+  EXPECT_NE(error(std::regex_replace(Text(), std::regex("(<mimic joint=\"fr_elbow_pitch\" multiplier=)\"-1\""),
+                                     "$1\"-0.5\""))
+                .find("not kept level"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace planegrip::io

@@ -1,0 +1,85 @@
+#include "planegrip/kinematics/leg_ik.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "planegrip/io/robot_loader.hpp"
+
+namespace planegrip::kinematics {
+namespace {
+
+RobotModel Robot() {
+  return io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                            "/config/robot/planegrip_quadruped.urdf");
+}
+
+std::array<double, 4> RandomWithinLimits(const LegModel& leg, std::mt19937* rng) {
+  std::array<double, 4> q;
+  for (int j = 0; j < 4; ++j) {
+    q[j] = std::uniform_real_distribution<double>(leg.limits[j].lower_rad,
+                                                  leg.limits[j].upper_rad)(*rng);
+  }
+  return q;
+}
+
+double HandYaw(const Eigen::Isometry3d& X_BT) {
+  const Eigen::Vector3d x = X_BT.linear().col(0);
+  return std::atan2(x.y(), x.x());
+}
+
+TEST(SolveLegIk, ForwardOfInverseIsTheTargetOverThousandsOfRandomTargets) {
+  const RobotModel robot = Robot();
+  std::mt19937 rng(11);
+  int checked = 0;
+  for (const LegModel& leg : robot.legs) {
+    for (int trial = 0; trial < 2000; ++trial) {
+      const std::array<double, 4> q = RandomWithinLimits(leg, &rng);
+      const Eigen::Isometry3d X_BT = ForwardKinematics(leg, q);
+      const LegIkResult dut = SolveLegIk(leg, X_BT.translation(), HandYaw(X_BT));
+      ASSERT_EQ(dut.status, IkStatus::kOk) << leg.name << " trial " << trial;
+      bool found_original = false;
+      for (const LegIkSolution& s : dut.solutions) {
+        const Eigen::Isometry3d back = ForwardKinematics(leg, s.q);
+        EXPECT_LT((back.translation() - X_BT.translation()).norm(), 1e-9);
+        EXPECT_NEAR(std::remainder(HandYaw(back) - HandYaw(X_BT), 2 * M_PI), 0.0, 1e-9);
+        EXPECT_NEAR(back.linear().col(2).z(), 1.0, 1e-9) << "the hand must stay level";
+        bool same = true;
+        for (int j = 0; j < 4; ++j) same = same && std::abs(std::remainder(s.q[j] - q[j], 2 * M_PI)) < 1e-6;
+        found_original = found_original || same;
+      }
+      EXPECT_TRUE(found_original) << "the branch the pose came from is among the solutions";
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 8000);
+}
+
+TEST(SolveLegIk, ReportsWhyItFails) {
+  const RobotModel robot = Robot();
+  const LegModel& leg = robot.legs[robot.left_hand];
+  const LegIkResult far = SolveLegIk(leg, leg.p_BH + Eigen::Vector3d(0.5, 0, 0), 0.0);
+  EXPECT_EQ(far.status, IkStatus::kUnreachable);
+  EXPECT_NE(far.reason.find("beyond"), std::string::npos);
+  EXPECT_TRUE(far.solutions.empty());
+  // Straight behind the hip and low: reachable only reaching back, beyond the hip yaw limit.
+  const LegIkResult behind = SolveLegIk(leg, leg.p_BH + Eigen::Vector3d(-0.16, 0, -0.05), M_PI);
+  EXPECT_EQ(behind.status, IkStatus::kOutsideJointLimits);
+  EXPECT_FALSE(behind.solutions.empty());
+  for (const LegIkSolution& s : behind.solutions) EXPECT_FALSE(s.within_limits);
+}
+
+TEST(SolveLegIk, ReturnsBothElbowBranches) {
+  const RobotModel robot = Robot();
+  const LegModel& leg = robot.legs[robot.left_hand];
+  const LegIkResult dut = SolveLegIk(leg, leg.p_BH + Eigen::Vector3d(0.15, 0.0, -0.05), 0.0);
+  ASSERT_EQ(dut.status, IkStatus::kOk);
+  int up = 0, down = 0;
+  for (const auto& s : dut.solutions) (s.elbow_up ? up : down) += 1;
+  EXPECT_EQ(up, 2);  // forward and reaching back
+  EXPECT_EQ(down, 2);
+  EXPECT_TRUE(dut.solutions[dut.best].elbow_up);
+}
+
+}  // namespace
+}  // namespace planegrip::kinematics
