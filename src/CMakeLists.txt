@@ -15,8 +15,8 @@ planegrip_add_library(kinematics
   DEPENDS planegrip::core)
 
 planegrip_add_library(planning
-  SOURCES planning/observation_planner.cpp
-  DEPENDS planegrip::core)
+  SOURCES planning/observation_planner.cpp planning/grip_planner.cpp
+  DEPENDS planegrip::core planegrip::kinematics)
 
 planegrip_add_library(sim
   SOURCES sim/scene.cpp

@@ -34,8 +34,8 @@ planegrip_add_test(io_test
           io/scene_loader_test.cpp io/robot_loader_test.cpp
   DEPENDS planegrip::io)
 planegrip_add_test(planning_test
-  SOURCES planning/observation_planner_test.cpp
-  DEPENDS planegrip::planning)
+  SOURCES planning/observation_planner_test.cpp planning/grip_planner_test.cpp
+  DEPENDS planegrip::planning planegrip::sim planegrip::io)
 find_package(orocos_kdl REQUIRED)
 planegrip_add_test(kinematics_test
   SOURCES kinematics/leg_ik_test.cpp kinematics/kdl_crosscheck_test.cpp

@@ -9,8 +9,10 @@
 #include <vector>
 
 #include "planegrip/core/error.hpp"
+#include "planegrip/core/polygon.hpp"
 #include "planegrip/io/pcd_reader.hpp"
 #include "planegrip/io/plan_writers.hpp"
+#include "planegrip/io/robot_loader.hpp"
 #include "planegrip/io/scene_loader.hpp"
 #include "planegrip/io/plane_writers.hpp"
 #include "planegrip/io/png_io.hpp"
@@ -18,7 +20,9 @@
 #include "planegrip/io/yaml_config.hpp"
 #include "planegrip/perception/plane_detector.hpp"
 #include "planegrip/perception/segmentation_score.hpp"
+#include "planegrip/planning/grip_planner.hpp"
 #include "planegrip/planning/observation_planner.hpp"
+#include "planegrip/kinematics/robot_model.hpp"
 #include "planegrip/sim/scene.hpp"
 
 namespace planegrip::app {
@@ -49,6 +53,23 @@ sensor::PinholeCamera ParseIntrinsics(const std::string& text, int width, int he
   sensor::PinholeCamera camera{width, height, values[0], values[1], values[2], values[3]};
   sensor::ValidateCamera(camera, "--intrinsics");
   return camera;
+}
+
+// "x_m,y_m,yaw_deg" as a pose.
+Pose2 ParsePose(const std::string& text, const std::string& what) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');) {
+    try {
+      size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size() || !std::isfinite(values.back())) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError(what + ": '" + item + "' is not a number");
+    }
+  }
+  if (values.size() != 3) throw InputError(what + ": expected x_m,y_m,yaw_deg (three numbers)");
+  return {{values[0], values[1]}, values[2] * M_PI / 180.0};
 }
 
 // One input frame: a depth image with its camera (back-projected on every run, as a robot
@@ -282,7 +303,12 @@ int RunPlanViews(const PlanViewsOptions& options) {
   // mission will estimate from its planes.
   const sim::FrontExtent front = sim::TrueFrontExtent(scene.object, scene.robot_start);
   planning::ObjectExtent extent{front.l_W, front.r_W, front.top_z_m, front.bottom_z_m};
-  const planning::ObservationPlannerConfig config;  // the paper's robot and sensor
+  planning::ObservationPlannerConfig config;  // the paper's field of view, m and phi
+  const kinematics::SensorMount mount =
+      kinematics::SensorMountOf(io::LoadRobotModel(options.robot_file));
+  config.sensor_forward_m = mount.forward_m;
+  config.sensor_height_m = mount.height_m;
+  config.sensor_pitch_rad = mount.pitch_rad;
   const planning::ObservationPlan plan = planning::PlanObservations(extent, config);
   const auto mm = [](double m) { return 1e3 * m; };
   std::printf("scene %s: front face from (%.1f, %.1f) to (%.1f, %.1f) mm, W = %.1f mm, "
@@ -309,6 +335,86 @@ int RunPlanViews(const PlanViewsOptions& options) {
     io::WriteJson(options.json_file, json);
   }
   return plan.status == planning::ObservationStatus::kOk ? 0 : 1;
+}
+
+int RunPlanGrip(const PlanGripOptions& options) {
+  const kinematics::RobotModel robot = io::LoadRobotModel(options.robot_file);
+  std::vector<planning::GripFace> faces;
+  std::vector<Eigen::Vector2d> footprint;
+  Pose2 X_WB;
+  if (!options.scene_file.empty()) {
+    const sim::Scene scene = io::LoadScene(options.scene_file);
+    X_WB = ParsePose(options.from, "--from");
+    // Faces are named as the robot saw them from its start (front faces it, left is +Y).
+    std::vector<sim::SceneFace> all = sim::ObjectFaces(scene.object, scene.robot_start);
+    std::vector<std::string> wanted;
+    std::stringstream list(options.faces);
+    for (std::string name; std::getline(list, name, ',');) wanted.push_back(name);
+    for (const std::string& name : wanted) {
+      const bool every = name == "all";
+      bool found = false;
+      for (const sim::SceneFace& f : all) {
+        if (!every && f.name != name) continue;
+        faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
+        found = true;
+      }
+      if (!found) {
+        std::string names;
+        for (const auto& f : all) names += (names.empty() ? "" : ", ") + f.name;
+        throw InputError("--faces: the object has no face '" + name + "' (" + names + ", all)");
+      }
+    }
+    footprint = sim::ObjectFootprint(scene.object);
+  } else if (!options.planes_file.empty()) {
+    X_WB = ParsePose(options.pose, "--pose");
+    // X_WC = X_WB X_BC: the planes' camera frame on the floor.
+    Eigen::Isometry3d X_WB3 = Eigen::Isometry3d::Identity();
+    X_WB3.linear() = Eigen::AngleAxisd(X_WB.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X_WB3.translation() << X_WB.position_m, 0.0;
+    const Eigen::Isometry3d X_WC = X_WB3 * robot.X_BC;
+    std::vector<Eigen::Vector2d> outline;
+    const std::vector<io::DetectedPlaneRecord> planes = io::ReadPlanesJson(options.planes_file);
+    for (size_t i = 0; i < planes.size(); ++i) {
+      planning::GripFace face;
+      face.id = std::to_string(i + 1);  // the plane's label in labels.png
+      face.normal_W = X_WC.linear() * planes[i].normal;  // towards the sensor: out of the object
+      face.centre_W = X_WC * planes[i].centroid_m;
+      for (const auto& h : planes[i].hull_m) face.hull_W.push_back(X_WC * h);
+      face.area_m2 = planes[i].area_m2;
+      // The floor (level, at z = 0) is not part of the object's outline.
+      const bool floor = std::abs(face.normal_W.z()) > 0.9 && std::abs(face.centre_W.z()) < 0.02;
+      if (!floor) {
+        for (const auto& h : face.hull_W) outline.push_back(h.head<2>());
+      }
+      faces.push_back(face);
+    }
+    ConvexHull(&outline, &footprint);
+  } else {
+    throw InputError("plan-grip needs --scene with --faces and --from, or --planes with --pose");
+  }
+  const planning::GripPlan plan =
+      planning::PlanGrip(faces, footprint, X_WB, robot, planning::GripPlannerConfig{});
+  const auto mm = [](double m) { return 1e3 * m; };
+  std::printf("%zu faces, %zu poses considered; status: %s%s%s\n", faces.size(),
+              plan.candidates.size(), planning::to_string(plan.status).c_str(),
+              plan.message.empty() ? "" : ": ", plan.message.c_str());
+  for (const std::string& why : plan.pairs_rejected) std::printf("  left out: %s\n", why.c_str());
+  if (plan.status == planning::GripStatus::kOk) {
+    int feasible = 0;
+    for (const auto& c : plan.candidates) feasible += c.feasible;
+    std::printf("pair (%s, %s); %d feasible poses; R = (%.1f, %.1f) mm at %.1f deg, "
+                "movement %.1f mm, turn %.1f deg\n",
+                faces[plan.face_left].id.c_str(), faces[plan.face_right].id.c_str(), feasible,
+                mm(plan.X_WR.position_m.x()), mm(plan.X_WR.position_m.y()),
+                plan.X_WR.yaw_rad * kRadToDeg, mm(plan.movement_m), plan.turn_rad * kRadToDeg);
+    for (const auto& [name, q] : {std::make_pair("left", plan.q_left),
+                                  std::make_pair("right", plan.q_right)}) {
+      std::printf("  %s arm: hip yaw %.1f, shoulder %.1f, elbow %.1f, wrist %.1f deg\n", name,
+                  q[0] * kRadToDeg, q[1] * kRadToDeg, q[2] * kRadToDeg, q[3] * kRadToDeg);
+    }
+  }
+  if (!options.json_file.empty()) io::WriteJson(options.json_file, io::GripPlanToJson(plan, faces));
+  return plan.status == planning::GripStatus::kOk ? 0 : 1;
 }
 
 }  // namespace planegrip::app

@@ -25,6 +25,17 @@ struct EvalSegCompOptions {
 
 struct PlanViewsOptions {
   std::string scene_file;
+  std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
+  std::string json_file;
+};
+
+struct PlanGripOptions {
+  std::string scene_file;    ///< with `faces`: the true faces of the scene's object
+  std::string faces;         ///< "front,left,right" or "all"
+  std::string from;          ///< "x_m,y_m,yaw_deg": where the robot is
+  std::string planes_file;   ///< or: detected planes (camera frame) ...
+  std::string pose;          ///< ... seen from this robot pose, "x_m,y_m,yaw_deg"
+  std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
   std::string json_file;
 };
 
@@ -37,5 +48,6 @@ int RunDetect(const DetectOptions& options);
 int RunEvalSegComp(const EvalSegCompOptions& options);
 int RunConfigDump(const ConfigDumpOptions& options);
 int RunPlanViews(const PlanViewsOptions& options);
+int RunPlanGrip(const PlanGripOptions& options);
 
 }  // namespace planegrip::app

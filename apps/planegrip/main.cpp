@@ -45,7 +45,24 @@ int main(int argc, char** argv) {
   CLI::App* views_cmd = app.add_subcommand(
       "plan-views", "Compute the observation positions P and Q (paper, Section 4)");
   views_cmd->add_option("--scene", views.scene_file, "Scene YAML file")->required();
+  views_cmd->add_option("--robot", views.robot_file, "Robot URDF (the sensor's mounting)");
   views_cmd->add_option("--json", views.json_file, "Also write the plan as JSON");
+
+  PlanGripOptions grip;
+  CLI::App* grip_cmd = app.add_subcommand(
+      "plan-grip", "Choose the faces to grip and where to stand (paper, Section 3.3)");
+  auto* scene_opt = grip_cmd->add_option("--scene", grip.scene_file, "Scene YAML file");
+  auto* faces_opt = grip_cmd->add_option("--faces", grip.faces,
+                                         "Faces of the scene's object: front,left,right,... or all");
+  auto* from_opt = grip_cmd->add_option("--from", grip.from, "Robot pose x_m,y_m,yaw_deg");
+  auto* planes_opt = grip_cmd->add_option("--planes", grip.planes_file,
+                                          "planes.json from planegrip detect (camera frame)");
+  auto* pose_opt = grip_cmd->add_option("--pose", grip.pose,
+                                        "Robot pose x_m,y_m,yaw_deg the planes were seen from");
+  grip_cmd->add_option("--robot", grip.robot_file, "Robot URDF");
+  grip_cmd->add_option("--json", grip.json_file, "Also write the plan as JSON");
+  scene_opt->needs(faces_opt, from_opt)->excludes(planes_opt)->excludes(pose_opt);
+  planes_opt->needs(pose_opt);
 
   ConfigDumpOptions dump;
   CLI::App* config_cmd = app.add_subcommand("config", "Print configuration");
@@ -59,7 +76,7 @@ int main(int argc, char** argv) {
                      std::any_of(commands.begin(), commands.end(),
                                  [&](CLI::App* c) { return c->get_name() == argv[1]; });
   if (!known) {
-    std::fprintf(stderr, "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, config)\n",
+    std::fprintf(stderr, "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, plan-grip, config)\n",
                  argv[1]);
     return 2;
   }
@@ -69,6 +86,7 @@ int main(int argc, char** argv) {
     if (eval_cmd->parsed()) return RunEvalSegComp(eval);
     if (dump_cmd->parsed()) return RunConfigDump(dump);
     if (views_cmd->parsed()) return RunPlanViews(views);
+    if (grip_cmd->parsed()) return RunPlanGrip(grip);
   } catch (const planegrip::InputError& e) {
     std::fprintf(stderr, "planegrip: error: %s\n", e.what());
     return 2;

@@ -1,6 +1,9 @@
 #include "planegrip/io/plan_writers.hpp"
 
 #include <cmath>
+#include <fstream>
+
+#include "planegrip/core/error.hpp"
 
 namespace planegrip::io {
 namespace {
@@ -43,6 +46,80 @@ nlohmann::json ObservationPlanToJson(const planning::ObservationPlan& plan) {
   json["Q"] = Pose(plan.left);
   json["checks"] = {{"P", Check(plan.check_right)}, {"Q", Check(plan.check_left)}};
   return json;
+}
+
+nlohmann::json GripPlanToJson(const planning::GripPlan& plan,
+                              const std::vector<planning::GripFace>& faces) {
+  const auto id = [&](int index) { return index >= 0 ? faces[index].id : std::string(); };
+  const auto degrees = [](const std::array<double, 4>& q) {
+    return nlohmann::json{q[0] * kRadToDeg, q[1] * kRadToDeg, q[2] * kRadToDeg, q[3] * kRadToDeg};
+  };
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const auto& c : plan.candidates) {
+    candidates.push_back({{"pair", {id(c.face_left), id(c.face_right)}},
+                          {"pose", Pose(c.X_WR)},
+                          {"movement_m", c.movement_m},
+                          {"feasible", c.feasible},
+                          {"rejected_because", c.rejected_because}});
+  }
+  nlohmann::json json = {{"status", planning::to_string(plan.status)},
+                         {"message", plan.message},
+                         {"candidates", candidates},
+                         {"pairs_rejected", plan.pairs_rejected}};
+  if (plan.status == planning::GripStatus::kOk) {
+    json["pair"] = {id(plan.face_left), id(plan.face_right)};
+    json["pose"] = Pose(plan.X_WR);
+    json["movement_m"] = plan.movement_m;
+    json["turn_deg"] = plan.turn_rad * kRadToDeg;
+    json["joints_deg"] = {{"left", degrees(plan.q_left)}, {"right", degrees(plan.q_right)}};
+  }
+  return json;
+}
+
+std::vector<DetectedPlaneRecord> ReadPlanesJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open");
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  if (!json.is_object() || !json.contains("planes") || !json["planes"].is_array()) {
+    throw InputError(path + ": expected an object with a 'planes' array (planegrip detect)");
+  }
+  const auto vec3 = [&](const nlohmann::json& v, const std::string& where) {
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+        !v[2].is_number()) {
+      throw InputError(path + ": " + where + " must be [x, y, z]");
+    }
+    return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  };
+  std::vector<DetectedPlaneRecord> planes;
+  for (size_t i = 0; i < json["planes"].size(); ++i) {
+    const nlohmann::json& p = json["planes"][i];
+    const std::string where = "planes[" + std::to_string(i) + "]";
+    for (const char* key : {"normal", "offset_m", "centroid_m", "area_m2", "hull_m"}) {
+      if (!p.contains(key)) throw InputError(path + ": " + where + " has no '" + key + "'");
+    }
+    DetectedPlaneRecord record;
+    record.normal = vec3(p["normal"], where + ".normal");
+    if (std::abs(record.normal.norm() - 1.0) > 1e-3) {
+      throw InputError(path + ": " + where + ".normal must be a unit vector");
+    }
+    if (!p["offset_m"].is_number() || !p["area_m2"].is_number()) {
+      throw InputError(path + ": " + where + ".offset_m and .area_m2 must be numbers");
+    }
+    record.offset_m = p["offset_m"].get<double>();
+    record.area_m2 = p["area_m2"].get<double>();
+    record.centroid_m = vec3(p["centroid_m"], where + ".centroid_m");
+    if (!p["hull_m"].is_array()) throw InputError(path + ": " + where + ".hull_m must be a list");
+    for (size_t k = 0; k < p["hull_m"].size(); ++k) {
+      record.hull_m.push_back(vec3(p["hull_m"][k], where + ".hull_m[" + std::to_string(k) + "]"));
+    }
+    planes.push_back(record);
+  }
+  return planes;
 }
 
 }  // namespace planegrip::io

@@ -1,8 +1,10 @@
 #include "planegrip/sim/scene.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <limits>
 
+#include "planegrip/core/error.hpp"
 #include "planegrip/core/polygon.hpp"
 
 namespace planegrip::sim {
@@ -91,6 +93,58 @@ FrontExtent TrueFrontExtent(const ObjectSpec& object, const Pose2& X_WB) {
     }
   }
   return extent;
+}
+
+std::vector<SceneFace> ObjectFaces(const ObjectSpec& object, const Pose2& X_WB) {
+  if (object.shape == ObjectShape::kPolyhedron) {
+    throw InputError("named faces are for boxes and prisms, not polyhedra");
+  }
+  const std::vector<Eigen::Vector2d> footprint = ObjectFootprint(object);
+  const double height = object.shape == ObjectShape::kBox ? object.size_m.z() : object.height_m;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& p : footprint) centre += p;
+  centre /= static_cast<double>(footprint.size());
+  const Eigen::Vector2d towards = (centre - X_WB.position_m).normalized();
+  const Eigen::Vector2d robot_left = Rotation2(X_WB.yaw_rad) * Eigen::Vector2d::UnitY();
+  std::vector<SceneFace> faces;
+  const size_t n = footprint.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d a = footprint[i], b = footprint[(i + 1) % n];
+    const Eigen::Vector2d outward = Eigen::Vector2d((b - a).y(), -(b - a).x()).normalized();
+    SceneFace face;
+    face.normal_W = Eigen::Vector3d(outward.x(), outward.y(), 0.0);
+    face.centre_W = Eigen::Vector3d(0.5 * (a + b).x(), 0.5 * (a + b).y(), 0.5 * height);
+    face.outline_W = {{a.x(), a.y(), 0.0}, {b.x(), b.y(), 0.0}, {b.x(), b.y(), height},
+                      {a.x(), a.y(), height}};
+    face.area_m2 = (b - a).norm() * height;
+    faces.push_back(face);
+  }
+  // Names: the most facing, the most away, the most to the robot's left and right.
+  const auto most = [&](const std::function<double(const SceneFace&)>& score) {
+    size_t best = 0;
+    for (size_t i = 1; i < n; ++i) best = score(faces[i]) > score(faces[best]) ? i : best;
+    return best;
+  };
+  const size_t front = most([&](const SceneFace& f) { return -f.normal_W.head<2>().dot(towards); });
+  const size_t back = most([&](const SceneFace& f) { return f.normal_W.head<2>().dot(towards); });
+  const size_t left = most([&](const SceneFace& f) { return f.normal_W.head<2>().dot(robot_left); });
+  const size_t right = most([&](const SceneFace& f) { return -f.normal_W.head<2>().dot(robot_left); });
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = (front + k) % n;
+    faces[i].name = "side" + std::to_string(k);
+  }
+  faces[front].name = "front";
+  if (back != front) faces[back].name = "back";
+  if (left != front && left != back) faces[left].name = "left";
+  if (right != front && right != back && right != left) faces[right].name = "right";
+  SceneFace top;
+  top.name = "top";
+  top.normal_W = Eigen::Vector3d::UnitZ();
+  top.centre_W = Eigen::Vector3d(centre.x(), centre.y(), height);
+  for (const auto& p : footprint) top.outline_W.emplace_back(p.x(), p.y(), height);
+  top.area_m2 = std::abs(PolygonArea(footprint));
+  faces.push_back(top);
+  return faces;
 }
 
 }  // namespace planegrip::sim

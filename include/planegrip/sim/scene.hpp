@@ -56,4 +56,18 @@ struct FrontExtent {
 };
 FrontExtent TrueFrontExtent(const ObjectSpec& object, const Pose2& X_WB);
 
+/// A flat face of the object, in W, with its outward normal.
+struct SceneFace {
+  std::string name;
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> outline_W;  ///< corners, in order
+  double area_m2 = 0.0;
+};
+
+/// The side faces and the top of a box or prism, named as a robot at X_WB sees them: "front"
+/// (facing it), "back", "left" (towards its +Y), "right", "top"; a prism's other sides are
+/// "side1".. counter-clockwise from the front. Throws InputError for a polyhedron.
+std::vector<SceneFace> ObjectFaces(const ObjectSpec& object, const Pose2& X_WB);
+
 }  // namespace planegrip::sim

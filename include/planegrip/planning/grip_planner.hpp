@@ -1,0 +1,83 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "planegrip/core/pose.hpp"
+#include "planegrip/kinematics/robot_model.hpp"
+
+namespace planegrip::planning {
+
+/// A plane of the object that could be gripped, in the world frame W.
+struct GripFace {
+  std::string id;                                      ///< a name or index, for reports
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitX(); ///< unit, pointing out of the object
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> hull_W;                 ///< its outline, in the plane
+  double area_m2 = 0.0;
+};
+
+/// Settings of the grip planner (paper, Section 3.3). Lengths in metres, angles in radians.
+struct GripPlannerConfig {
+  double parallel_tolerance_rad = 10.0 * M_PI / 180.0;  ///< normals same or opposite within
+  double horizontal_tolerance_rad = 30.0 * M_PI / 180.0;  ///< a face this close to level is
+                                                          ///< horizontal: left out
+  double min_area_m2 = 0.004;     ///< smaller faces cannot be gripped
+  double max_span_m = 0.55;       ///< the hands' span (paper: 550 mm)
+  double sample_step_m = 0.01;    ///< spacing of the poses R along f
+  double max_distance_m = 1.0;    ///< R sampled up to this far from C, on both sides
+  double hand_margin_m = 0.01;    ///< a tip must land this far inside its face's outline
+  double body_clearance_m = 0.0;  ///< kept between the body and the object's footprint
+  double tie_tolerance_m = 0.001; ///< movements this close are tied; the smaller turn wins
+};
+
+/// Throws InputError naming the setting when one is out of range.
+void ValidateConfig(const GripPlannerConfig& config);
+
+enum class GripStatus {
+  kNoParallelPair,  ///< no two grippable faces are parallel
+  kTooWide,         ///< parallel pairs exist, but all are wider than the hands' span
+  kHandOffFace,     ///< every pair within the span leaves a hand off its face
+  kNoFeasiblePose,  ///< no pose R on any pair's line f passes reach, limits and clearance
+  kOk,
+};
+std::string to_string(GripStatus status);
+
+/// One pose R considered.
+struct GripCandidate {
+  int face_left = -1;   ///< index into the faces: the one the left hand takes
+  int face_right = -1;
+  Pose2 X_WR;           ///< the robot's pose on the line f, facing along it
+  double movement_m = 0.0;
+  bool feasible = false;
+  std::string rejected_because;  ///< empty when feasible
+  std::array<double, 4> q_left{}, q_right{};
+};
+
+struct GripPlan {
+  GripStatus status = GripStatus::kNoParallelPair;
+  std::string message;
+  int face_left = -1, face_right = -1;
+  Pose2 X_WR;
+  double movement_m = 0.0;        ///< straight-line travel of the robot centre
+  double turn_rad = 0.0;          ///< heading change, the tie-break
+  std::array<double, 4> q_left{}, q_right{};
+  std::vector<GripCandidate> candidates;  ///< every pose considered, in order
+  std::vector<std::string> pairs_rejected;  ///< pairs left out before sampling, and why
+};
+
+/// Plans the grip: candidate pairs of parallel faces (horizontal and small faces left out,
+/// separation within the span); for each, the line AB between the face centres on the floor,
+/// the line f through its midpoint C perpendicular to it, poses R sampled along f on both
+/// sides of C facing C, and inverse kinematics for both hands to their face centres, the
+/// hands pointing along AB. R is feasible when both arms have a solution within limits, the
+/// body clears `footprint_W` (the object's outline on the floor), and each tip lands inside
+/// its face with the margin. The nearest feasible R to `X_WB` wins (movement = translation;
+/// the smaller turn breaks ties), refined by bisection to the edge of the feasible stretch.
+GripPlan PlanGrip(const std::vector<GripFace>& faces,
+                  const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& X_WB,
+                  const kinematics::RobotModel& robot, const GripPlannerConfig& config);
+
+}  // namespace planegrip::planning

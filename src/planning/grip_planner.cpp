@@ -1,0 +1,263 @@
+#include "planegrip/planning/grip_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "planegrip/core/error.hpp"
+#include "planegrip/kinematics/leg_ik.hpp"
+
+namespace planegrip::planning {
+namespace {
+
+// Whether two convex polygons (counter-clockwise or not) overlap, by separating axes.
+bool ConvexOverlap(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b,
+                   double clearance) {
+  if (a.size() < 3 || b.size() < 3) return false;
+  for (const auto* polygon : {&a, &b}) {
+    for (size_t i = 0, n = polygon->size(); i < n; ++i) {
+      const Eigen::Vector2d edge = (*polygon)[(i + 1) % n] - (*polygon)[i];
+      const Eigen::Vector2d axis = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
+      double a_min = std::numeric_limits<double>::infinity(), a_max = -a_min;
+      double b_min = a_min, b_max = -a_min;
+      for (const auto& p : a) a_min = std::min(a_min, p.dot(axis)), a_max = std::max(a_max, p.dot(axis));
+      for (const auto& p : b) b_min = std::min(b_min, p.dot(axis)), b_max = std::max(b_max, p.dot(axis));
+      if (a_max + clearance <= b_min || b_max + clearance <= a_min) return false;
+    }
+  }
+  return true;
+}
+
+// Signed distance of p inside the face's outline (negative outside), in the face's plane.
+double InsideDistance(const GripFace& face, const Eigen::Vector3d& p) {
+  if (face.hull_W.size() < 3) return std::numeric_limits<double>::infinity();  // no outline
+  const Eigen::Vector3d n = face.normal_W.normalized();
+  double inside = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& h : face.hull_W) centre += h;
+  centre /= static_cast<double>(face.hull_W.size());
+  for (size_t i = 0, k = face.hull_W.size(); i < k; ++i) {
+    const Eigen::Vector3d a = face.hull_W[i], b = face.hull_W[(i + 1) % k];
+    Eigen::Vector3d inward = n.cross(b - a).normalized();
+    if (inward.dot(centre - a) < 0.0) inward = -inward;
+    inside = std::min(inside, inward.dot(p - a));
+  }
+  return inside;
+}
+
+std::vector<Eigen::Vector2d> BodyOutline(const kinematics::RobotModel& robot, const Pose2& X_WR) {
+  const double hx = 0.5 * robot.body_size_m.x(), hy = 0.5 * robot.body_size_m.y();
+  return {X_WR * Eigen::Vector2d(hx, hy), X_WR * Eigen::Vector2d(-hx, hy),
+          X_WR * Eigen::Vector2d(-hx, -hy), X_WR * Eigen::Vector2d(hx, -hy)};
+}
+
+struct PairGeometry {
+  int left = -1, right = -1;     // face indices as the robot at R sees them
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  Eigen::Vector2d f = Eigen::Vector2d::Zero();  // unit direction of the line f
+};
+
+}  // namespace
+
+std::string to_string(GripStatus status) {
+  switch (status) {
+    case GripStatus::kNoParallelPair:
+      return "no_parallel_pair";
+    case GripStatus::kTooWide:
+      return "too_wide";
+    case GripStatus::kHandOffFace:
+      return "hand_off_face";
+    case GripStatus::kNoFeasiblePose:
+      return "no_feasible_pose";
+    case GripStatus::kOk:
+      return "ok";
+  }
+  return "unknown";
+}
+
+void ValidateConfig(const GripPlannerConfig& c) {
+  const auto fail = [](const std::string& field, const std::string& range) {
+    throw InputError("grip planner: " + field + " must be " + range);
+  };
+  if (!(c.parallel_tolerance_rad > 0.0 && c.parallel_tolerance_rad < M_PI / 4)) {
+    fail("parallel_tolerance_deg", "in (0, 45)");
+  }
+  if (!(c.horizontal_tolerance_rad >= 0.0 && c.horizontal_tolerance_rad < M_PI / 2)) {
+    fail("horizontal_tolerance_deg", "in [0, 90)");
+  }
+  if (!(c.min_area_m2 >= 0.0)) fail("min_area_m2", ">= 0");
+  if (!(c.max_span_m > 0.0)) fail("max_span_m", "> 0");
+  if (!(c.sample_step_m > 0.0)) fail("sample_step_m", "> 0");
+  if (!(c.max_distance_m > c.sample_step_m)) fail("max_distance_m", "> sample_step_m");
+  if (!(c.hand_margin_m >= 0.0)) fail("hand_margin_m", ">= 0");
+  if (!(c.body_clearance_m >= 0.0)) fail("body_clearance_m", ">= 0");
+  if (!(c.tie_tolerance_m >= 0.0)) fail("tie_tolerance_m", ">= 0");
+}
+
+GripPlan PlanGrip(const std::vector<GripFace>& faces,
+                  const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& X_WB,
+                  const kinematics::RobotModel& robot, const GripPlannerConfig& config) {
+  ValidateConfig(config);
+  GripPlan plan;
+  if (robot.left_hand < 0 || robot.right_hand < 0) {
+    throw InputError("grip planner: the robot model has no left and right hands");
+  }
+  const kinematics::LegModel& left_leg = robot.legs[robot.left_hand];
+  const kinematics::LegModel& right_leg = robot.legs[robot.right_hand];
+
+  // Grippable faces: not horizontal, not small.
+  std::vector<int> usable;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const double tilt = std::acos(std::min(1.0, std::abs(faces[i].normal_W.normalized().z())));
+    if (tilt < M_PI / 2 - config.horizontal_tolerance_rad) {
+      plan.pairs_rejected.push_back("face " + faces[i].id + " is horizontal");
+    } else if (faces[i].area_m2 < config.min_area_m2) {
+      plan.pairs_rejected.push_back("face " + faces[i].id + " is too small to grip");
+    } else {
+      usable.push_back(static_cast<int>(i));
+    }
+  }
+  // Parallel pairs within the span, each hand on its face with the margin.
+  std::vector<PairGeometry> pairs;
+  bool any_parallel = false, any_in_span = false;
+  const double cos_parallel = std::cos(config.parallel_tolerance_rad);
+  for (size_t a = 0; a < usable.size(); ++a) {
+    for (size_t b = a + 1; b < usable.size(); ++b) {
+      const GripFace& fa = faces[usable[a]];
+      const GripFace& fb = faces[usable[b]];
+      const std::string name = "(" + fa.id + ", " + fb.id + ")";
+      if (std::abs(fa.normal_W.normalized().dot(fb.normal_W.normalized())) < cos_parallel) continue;
+      any_parallel = true;
+      const Eigen::Vector2d A = fa.centre_W.head<2>(), B = fb.centre_W.head<2>();
+      const double span = (B - A).norm();
+      if (span > config.max_span_m) {
+        plan.pairs_rejected.push_back(name + " is " + std::to_string(span) +
+                                      " m apart, wider than the hands' span");
+        continue;
+      }
+      if (span < 1e-6) continue;
+      any_in_span = true;
+      if (InsideDistance(fa, fa.centre_W) < config.hand_margin_m ||
+          InsideDistance(fb, fb.centre_W) < config.hand_margin_m) {
+        plan.pairs_rejected.push_back(name + ": a hand would not land inside its face");
+        continue;
+      }
+      PairGeometry pair;
+      pair.c = 0.5 * (A + B);
+      const Eigen::Vector2d ab = (B - A) / span;
+      pair.f = Eigen::Vector2d(-ab.y(), ab.x());
+      pair.left = usable[a];  // fixed per pose below
+      pair.right = usable[b];
+      pairs.push_back(pair);
+    }
+  }
+  if (pairs.empty()) {
+    plan.status = !any_parallel   ? GripStatus::kNoParallelPair
+                  : !any_in_span ? GripStatus::kTooWide
+                                 : GripStatus::kHandOffFace;
+    plan.message = !any_parallel ? "no two grippable faces are parallel"
+                   : !any_in_span ? "every parallel pair is wider than the hands' span"
+                                  : "no pair lets both hands land inside their faces";
+    return plan;
+  }
+
+  // Evaluates one pose: both arms' IK, the body's clearance.
+  const auto evaluate = [&](const PairGeometry& pair, double s) {
+    GripCandidate candidate;
+    const Eigen::Vector2d position = pair.c + s * pair.f;
+    const Eigen::Vector2d facing = -pair.f * (s >= 0.0 ? 1.0 : -1.0);  // towards C
+    candidate.X_WR = {position, std::atan2(facing.y(), facing.x())};
+    candidate.movement_m = (position - X_WB.position_m).norm();
+    // Which face is on the robot's left there.
+    const Pose2 X_RW = candidate.X_WR.Inverse();
+    const Eigen::Vector2d a_R = X_RW * faces[pair.left].centre_W.head<2>();
+    const Eigen::Vector2d b_R = X_RW * faces[pair.right].centre_W.head<2>();
+    const bool a_left = a_R.y() >= b_R.y();
+    candidate.face_left = a_left ? pair.left : pair.right;
+    candidate.face_right = a_left ? pair.right : pair.left;
+    const Eigen::Vector2d left_R = a_left ? a_R : b_R, right_R = a_left ? b_R : a_R;
+    const double left_z = faces[candidate.face_left].centre_W.z();
+    const double right_z = faces[candidate.face_right].centre_W.z();
+    // Hands point along AB: the left one towards the right face and the other way round.
+    const Eigen::Vector2d across = right_R - left_R;
+    const double left_yaw = std::atan2(across.y(), across.x());
+    const double right_yaw = std::atan2(-across.y(), -across.x());
+    const kinematics::LegIkResult left = kinematics::SolveLegIk(
+        left_leg, Eigen::Vector3d(left_R.x(), left_R.y(), left_z), left_yaw);
+    const kinematics::LegIkResult right = kinematics::SolveLegIk(
+        right_leg, Eigen::Vector3d(right_R.x(), right_R.y(), right_z), right_yaw);
+    if (left.status != kinematics::IkStatus::kOk) {
+      candidate.rejected_because = "left arm: " + left.reason;
+    } else if (right.status != kinematics::IkStatus::kOk) {
+      candidate.rejected_because = "right arm: " + right.reason;
+    } else if (ConvexOverlap(BodyOutline(robot, candidate.X_WR), footprint_W,
+                             config.body_clearance_m)) {
+      candidate.rejected_because = "the body would overlap the object";
+    } else {
+      candidate.feasible = true;
+      candidate.q_left = left.solutions[left.best].q;
+      candidate.q_right = right.solutions[right.best].q;
+    }
+    return candidate;
+  };
+
+  int best = -1;
+  double best_s = 0.0;
+  const PairGeometry* best_pair = nullptr;
+  const auto better = [&](const GripCandidate& c, const GripCandidate& incumbent) {
+    if (c.movement_m < incumbent.movement_m - config.tie_tolerance_m) return true;
+    if (c.movement_m > incumbent.movement_m + config.tie_tolerance_m) return false;
+    return std::abs(WrapAngle(c.X_WR.yaw_rad - X_WB.yaw_rad)) <
+           std::abs(WrapAngle(incumbent.X_WR.yaw_rad - X_WB.yaw_rad));
+  };
+  const int steps = static_cast<int>(std::floor(config.max_distance_m / config.sample_step_m));
+  for (const PairGeometry& pair : pairs) {
+    for (int side : {-1, 1}) {
+      for (int i = 1; i <= steps; ++i) {
+        const double s = side * i * config.sample_step_m;
+        plan.candidates.push_back(evaluate(pair, s));
+        const GripCandidate& c = plan.candidates.back();
+        if (c.feasible && (best < 0 || better(c, plan.candidates[best]))) {
+          best = static_cast<int>(plan.candidates.size()) - 1;
+          best_s = s;
+          best_pair = &pair;
+        }
+      }
+    }
+  }
+  if (best < 0) {
+    plan.status = GripStatus::kNoFeasiblePose;
+    plan.message = "no pose on any pair's line f passes reach, joint limits and clearance";
+    return plan;
+  }
+  // Refine: between the best sample and its neighbour towards the current pose, if that one
+  // is infeasible, the edge of the feasible stretch is found by bisection.
+  GripCandidate chosen = plan.candidates[best];
+  for (double direction : {-1.0, 1.0}) {
+    const double s_next = best_s + direction * config.sample_step_m;
+    GripCandidate next = evaluate(*best_pair, s_next);
+    if (next.feasible || !(next.movement_m < chosen.movement_m)) continue;
+    double feasible_s = best_s, infeasible_s = s_next;
+    for (int iteration = 0; iteration < 30; ++iteration) {
+      const double mid = 0.5 * (feasible_s + infeasible_s);
+      GripCandidate probe = evaluate(*best_pair, mid);
+      if (probe.feasible) {
+        feasible_s = mid;
+        chosen = probe;
+      } else {
+        infeasible_s = mid;
+      }
+    }
+  }
+  plan.status = GripStatus::kOk;
+  plan.face_left = chosen.face_left;
+  plan.face_right = chosen.face_right;
+  plan.X_WR = chosen.X_WR;
+  plan.movement_m = chosen.movement_m;
+  plan.turn_rad = WrapAngle(chosen.X_WR.yaw_rad - X_WB.yaw_rad);
+  plan.q_left = chosen.q_left;
+  plan.q_right = chosen.q_right;
+  return plan;
+}
+
+}  // namespace planegrip::planning

@@ -1,0 +1,161 @@
+#include "planegrip/planning/grip_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "planegrip/io/robot_loader.hpp"
+#include "planegrip/sim/scene.hpp"
+
+namespace planegrip::planning {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+kinematics::RobotModel Robot() {
+  return io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                            "/config/robot/planegrip_quadruped.urdf");
+}
+
+std::vector<GripFace> Faces(const sim::ObjectSpec& object, const std::vector<std::string>& names) {
+  std::vector<GripFace> faces;
+  for (const sim::SceneFace& f : sim::ObjectFaces(object, Pose2{})) {
+    for (const std::string& name : names) {
+      if (f.name == name) faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
+    }
+  }
+  return faces;
+}
+
+const Pose2 kQ{{0.15473, 0.45027}, -45 * kDeg};  // the paper's Q
+
+TEST(PlanGrip, ReproducesSection61) {
+  const sim::ObjectSpec box;  // the paper's box
+  const std::vector<GripFace> faces = Faces(box, {"front", "left", "right"});
+  ASSERT_EQ(faces.size(), 3u);
+  const GripPlan dut = PlanGrip(faces, sim::ObjectFootprint(box), kQ, Robot(), {});
+  ASSERT_EQ(dut.status, GripStatus::kOk) << dut.message;
+  EXPECT_EQ(faces[dut.face_left].id, "left");
+  EXPECT_EQ(faces[dut.face_right].id, "right");
+  // The only pair: every candidate is of (left, right).
+  for (const GripCandidate& c : dut.candidates) {
+    EXPECT_TRUE((faces[c.face_left].id == "left" && faces[c.face_right].id == "right") ||
+                (faces[c.face_left].id == "right" && faces[c.face_right].id == "left"));
+  }
+  EXPECT_NEAR(dut.X_WR.position_m.y(), 0.0, 1e-9);      // on the X axis
+  EXPECT_NEAR(dut.X_WR.yaw_rad, 0.0, 1e-9);             // facing +X
+  EXPECT_NEAR(dut.movement_m, 0.457, 0.010);            // paper: 457.2 mm from Q
+  EXPECT_LT(dut.X_WR.position_m.x() + 0.195, 0.470);    // the body clears the box
+  int feasible = 0;
+  for (const GripCandidate& c : dut.candidates) feasible += c.feasible;
+  EXPECT_GE(feasible, 2);  // paper: R1..R4
+}
+
+TEST(PlanGrip, ResultsRotateAndMoveWithTheBox) {
+  const kinematics::RobotModel robot = Robot();
+  const sim::ObjectSpec box;
+  const std::vector<GripFace> faces = Faces(box, {"front", "left", "right"});
+  const GripPlan reference = PlanGrip(faces, sim::ObjectFootprint(box), kQ, robot, {});
+  ASSERT_EQ(reference.status, GripStatus::kOk);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), offset(-3.0, 3.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Pose2 X{{offset(rng), offset(rng)}, angle(rng)};
+    std::vector<GripFace> moved = faces;
+    const Eigen::Matrix2d R = Rotation2(X.yaw_rad);
+    for (GripFace& f : moved) {
+      const auto move = [&](Eigen::Vector3d* p) { p->head<2>() = X * Eigen::Vector2d(p->head<2>()); };
+      move(&f.centre_W);
+      for (auto& h : f.hull_W) move(&h);
+      f.normal_W.head<2>() = R * f.normal_W.head<2>();
+    }
+    std::vector<Eigen::Vector2d> footprint;
+    for (const auto& p : sim::ObjectFootprint(box)) footprint.push_back(X * p);
+    const GripPlan dut = PlanGrip(moved, footprint, X * kQ, robot, {});
+    ASSERT_EQ(dut.status, GripStatus::kOk);
+    EXPECT_LT((dut.X_WR.position_m - X * reference.X_WR.position_m).norm(), 1e-6);
+    EXPECT_NEAR(WrapAngle(dut.X_WR.yaw_rad - reference.X_WR.yaw_rad - X.yaw_rad), 0.0, 1e-6);
+    EXPECT_NEAR(dut.movement_m, reference.movement_m, 1e-6);
+    for (int j = 0; j < 4; ++j) EXPECT_NEAR(dut.q_left[j], reference.q_left[j], 1e-6);
+  }
+}
+
+TEST(PlanGrip, GripsBoxesUpTo550mmWide) {
+  for (double width : {0.18, 0.27, 0.50, 0.55}) {
+    sim::ObjectSpec box;
+    box.size_m.y() = width;
+    const GripPlan dut = PlanGrip(Faces(box, {"front", "left", "right"}),
+                                  sim::ObjectFootprint(box), Pose2{}, Robot(), {});
+    EXPECT_EQ(dut.status, GripStatus::kOk) << width << " m: " << dut.message;
+  }
+}
+
+TEST(PlanGrip, ANarrowBoxIsOutsideTheEnvelope) {
+  // Hips 420 mm apart: for a 205 mm long box under about 150 mm wide the hands cannot swing in
+  // far enough while the body clears the box (docs/robot.md).
+  sim::ObjectSpec box;
+  box.size_m.y() = 0.10;
+  const GripPlan dut = PlanGrip(Faces(box, {"front", "left", "right"}), sim::ObjectFootprint(box),
+                                Pose2{}, Robot(), {});
+  EXPECT_EQ(dut.status, GripStatus::kNoFeasiblePose);
+}
+
+TEST(PlanGrip, ATooWideBoxIsAStatusNamingTheSpan) {
+  sim::ObjectSpec box;
+  box.size_m.y() = 0.60;
+  const GripPlan dut = PlanGrip(Faces(box, {"front", "left", "right"}), sim::ObjectFootprint(box),
+                                Pose2{}, Robot(), {});
+  EXPECT_EQ(dut.status, GripStatus::kTooWide);
+  ASSERT_FALSE(dut.pairs_rejected.empty());
+  EXPECT_NE(dut.pairs_rejected.back().find("span"), std::string::npos);
+  EXPECT_TRUE(dut.candidates.empty());  // never a grip attempt
+}
+
+TEST(PlanGrip, NoParallelPairAndHorizontalFacesLeftOut) {
+  const sim::ObjectSpec box;
+  const GripPlan front_left =
+      PlanGrip(Faces(box, {"front", "left", "top"}), sim::ObjectFootprint(box), Pose2{}, Robot(), {});
+  EXPECT_EQ(front_left.status, GripStatus::kNoParallelPair);
+  bool top_left_out = false;
+  for (const auto& why : front_left.pairs_rejected) {
+    top_left_out = top_left_out || why.find("top is horizontal") != std::string::npos;
+  }
+  EXPECT_TRUE(top_left_out);
+}
+
+TEST(PlanGrip, ABoxTooLongForTheBodyToClearHasNoFeasiblePose) {
+  sim::ObjectSpec long_box;
+  long_box.size_m.x() = 0.9;  // side-face centres 450 mm in from the ends: out of reach
+  const GripPlan dut = PlanGrip(Faces(long_box, {"left", "right"}), sim::ObjectFootprint(long_box),
+                                Pose2{}, Robot(), {});
+  EXPECT_EQ(dut.status, GripStatus::kNoFeasiblePose);
+  bool overlap = false, reach = false;
+  for (const auto& c : dut.candidates) {
+    overlap = overlap || c.rejected_because.find("overlap") != std::string::npos;
+    reach = reach || c.rejected_because.find("reach") != std::string::npos;
+  }
+  EXPECT_TRUE(overlap);
+  EXPECT_TRUE(reach);
+}
+
+TEST(PlanGrip, HandsPointAlongABAndLandOnTheFaceCentres) {
+  const kinematics::RobotModel robot = Robot();
+  const sim::ObjectSpec box;
+  const std::vector<GripFace> faces = Faces(box, {"left", "right"});
+  const GripPlan dut = PlanGrip(faces, sim::ObjectFootprint(box), kQ, robot, {});
+  ASSERT_EQ(dut.status, GripStatus::kOk);
+  const Pose2 X_RW = dut.X_WR.Inverse();
+  for (const auto& [leg, q, face] :
+       {std::make_tuple(robot.left_hand, dut.q_left, dut.face_left),
+        std::make_tuple(robot.right_hand, dut.q_right, dut.face_right)}) {
+    const Eigen::Isometry3d X_RT = kinematics::ForwardKinematics(robot.legs[leg], q);
+    const Eigen::Vector2d target = X_RW * faces[face].centre_W.head<2>();
+    EXPECT_LT((X_RT.translation().head<2>() - target).norm(), 1e-9);
+    EXPECT_NEAR(X_RT.translation().z(), faces[face].centre_W.z(), 1e-9);
+    // Along AB: the hand points across the box, +-Y of the robot here.
+    EXPECT_NEAR(std::abs(X_RT.linear().col(0).y()), 1.0, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace planegrip::planning
