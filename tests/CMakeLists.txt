@@ -46,5 +46,5 @@ planegrip_add_test(sim_test
   DEPENDS planegrip::sim)
 planegrip_add_test(app_test
   SOURCES apps/planegrip_cli_test.cpp
-  DEPENDS planegrip::io)
+  DEPENDS planegrip::io planegrip::sim)
 add_dependencies(app_test planegrip)

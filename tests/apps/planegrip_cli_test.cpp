@@ -2,12 +2,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <Eigen/Geometry>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "planegrip/io/png_io.hpp"
+#include "planegrip/io/robot_loader.hpp"
+#include "planegrip/sim/scene.hpp"
 #include "planegrip/io/yaml_config.hpp"
 #include "support/synthetic_scene.hpp"
 #include "support/temp_dir.hpp"
@@ -179,6 +182,91 @@ TEST(PlanegripPlanViews, ABadSceneIsAnErrorNamingTheKey) {
       dir);
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("object.size_m"), std::string::npos) << bad.output;
+}
+
+TEST(PlanegripPlanGrip, ReproducesSection61FromTheScenesFaces) {
+  testing::TempDir dir;
+  const Outcome run = RunPlanegrip("plan-grip --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
+                                       "/config/scenes/paper_box.yaml --faces front,left,right "
+                                       "--from 0.1547,0.4503,-45 --json " + dir.File("grip.json"),
+                                   dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json json = ReadJson(dir.File("grip.json"));
+  EXPECT_EQ(json["status"], "ok");
+  EXPECT_EQ(json["pair"][0], "left");
+  EXPECT_EQ(json["pair"][1], "right");
+  EXPECT_NEAR(json["pose"]["y_m"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(json["pose"]["yaw_deg"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(json["movement_m"].get<double>(), 0.457, 0.010);
+  EXPECT_EQ(json["joints_deg"]["left"].size(), 4u);
+  EXPECT_GT(json["candidates"].size(), 10u);
+  bool any_reason = false;
+  for (const auto& c : json["candidates"]) {
+    any_reason = any_reason || !c["rejected_because"].get<std::string>().empty();
+  }
+  EXPECT_TRUE(any_reason);
+}
+
+TEST(PlanegripPlanGrip, PlansFromDetectedPlanesInTheCameraFrame) {
+  // The paper box's left and right faces as planes.json records, seen from Q: written in the
+  // camera frame through the URDF's X_BC, the way `planegrip detect` writes them.
+  testing::TempDir dir;
+  const kinematics::RobotModel robot = io::LoadRobotModel(
+      std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  const Pose2 q{{0.1547, 0.4503}, -45 * M_PI / 180};
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.linear() = Eigen::AngleAxisd(q.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_WB.translation() << q.position_m, 0.0;
+  const Eigen::Isometry3d X_CW = (X_WB * robot.X_BC).inverse();
+  nlohmann::json planes = nlohmann::json::array();
+  for (const sim::SceneFace& face : sim::ObjectFaces(sim::ObjectSpec{}, Pose2{})) {
+    if (face.name != "left" && face.name != "right") continue;
+    const Eigen::Vector3d n = X_CW.linear() * face.normal_W, c = X_CW * face.centre_W;
+    nlohmann::json hull = nlohmann::json::array();
+    for (const auto& p : face.outline_W) {
+      const Eigen::Vector3d h = X_CW * p;
+      hull.push_back({h.x(), h.y(), h.z()});
+    }
+    planes.push_back({{"normal", {n.x(), n.y(), n.z()}}, {"offset_m", -n.dot(c)},
+                      {"centroid_m", {c.x(), c.y(), c.z()}}, {"area_m2", face.area_m2},
+                      {"hull_m", hull}});
+  }
+  std::ofstream(dir.File("planes.json")) << nlohmann::json{{"planes", planes}}.dump();
+  const Outcome run = RunPlanegrip("plan-grip --planes " + dir.File("planes.json") +
+                                       " --pose 0.1547,0.4503,-45 --json " + dir.File("grip.json"),
+                                   dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json json = ReadJson(dir.File("grip.json"));
+  EXPECT_NEAR(json["pose"]["x_m"].get<double>(), 0.2334, 0.002);
+  EXPECT_NEAR(json["pose"]["y_m"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(json["movement_m"].get<double>(), 0.457, 0.010);
+}
+
+TEST(PlanegripPlanGrip, FailuresAreStatusesAndBadInputIsAnError) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  const Outcome no_pair = RunPlanegrip(
+      "plan-grip --scene " + scene + " --faces front,left --from 0,0,0 --json " +
+          dir.File("g.json"), dir);
+  EXPECT_EQ(no_pair.exit_code, 1);  // a plan, with a status saying why not
+  EXPECT_EQ(ReadJson(dir.File("g.json"))["status"], "no_parallel_pair");
+  const Outcome unknown = RunPlanegrip("plan-grip --scene " + scene +
+                                           " --faces front,bottom --from 0,0,0", dir);
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("no face 'bottom'"), std::string::npos) << unknown.output;
+  const Outcome pose = RunPlanegrip("plan-grip --scene " + scene + " --faces all --from 0,0", dir);
+  EXPECT_EQ(pose.exit_code, 2);
+  EXPECT_NE(pose.output.find("--from"), std::string::npos);
+  const Outcome planes = RunPlanegrip(
+      "plan-grip --planes " + dir.Write("p.json", "{\"planes\": [{\"normal\": [1, 0]}]}") +
+          " --pose 0,0,0", dir);
+  EXPECT_EQ(planes.exit_code, 2);
+  EXPECT_NE(planes.output.find("planes[0]"), std::string::npos) << planes.output;
+  const Outcome robot = RunPlanegrip("plan-grip --scene " + scene +
+                                         " --faces all --from 0,0,0 --robot " +
+                                         dir.Write("r.urdf", "<robot name='x'/>"), dir);
+  EXPECT_EQ(robot.exit_code, 2);
+  EXPECT_NE(robot.output.find("r.urdf"), std::string::npos);
 }
 
 TEST(PlanegripConfigDump, PrintsAPresetThatLoadsBack) {
