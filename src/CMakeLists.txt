@@ -25,10 +25,10 @@ planegrip_add_library(sim
 planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp
           io/yaml_config.cpp io/plane_writers.cpp io/scene_loader.cpp
-          io/plan_writers.cpp io/robot_loader.cpp
+          io/plan_writers.cpp io/robot_loader.cpp io/figures.cpp
   DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::sim planegrip::planning
           planegrip::kinematics urdfdom::urdfdom_model
-          yaml-cpp nlohmann_json::nlohmann_json PNG::PNG)
+          yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::Cairo)
 
 # The detector's per-pixel loops sum floats; letting the compiler reorder those sums is what
 # lets it vectorise them. NaN tests stay valid (no -ffinite-math-only).

@@ -31,8 +31,8 @@ planegrip_add_test(perception_test
 planegrip_add_test(io_test
   SOURCES io/png_io_test.cpp io/pcd_reader_test.cpp io/segcomp_reader_test.cpp
           io/yaml_config_test.cpp io/plane_writers_test.cpp io/bad_input_test.cpp
-          io/scene_loader_test.cpp io/robot_loader_test.cpp
-  DEPENDS planegrip::io)
+          io/scene_loader_test.cpp io/robot_loader_test.cpp io/figures_test.cpp
+  DEPENDS planegrip::io PkgConfig::Cairo)
 planegrip_add_test(planning_test
   SOURCES planning/observation_planner_test.cpp planning/grip_planner_test.cpp
   DEPENDS planegrip::planning planegrip::sim planegrip::io)

@@ -10,6 +10,7 @@
 
 #include "planegrip/core/error.hpp"
 #include "planegrip/core/polygon.hpp"
+#include "planegrip/io/figures.hpp"
 #include "planegrip/io/pcd_reader.hpp"
 #include "planegrip/io/plan_writers.hpp"
 #include "planegrip/io/robot_loader.hpp"
@@ -304,8 +305,8 @@ int RunPlanViews(const PlanViewsOptions& options) {
   const sim::FrontExtent front = sim::TrueFrontExtent(scene.object, scene.robot_start);
   planning::ObjectExtent extent{front.l_W, front.r_W, front.top_z_m, front.bottom_z_m};
   planning::ObservationPlannerConfig config;  // the paper's field of view, m and phi
-  const kinematics::SensorMount mount =
-      kinematics::SensorMountOf(io::LoadRobotModel(options.robot_file));
+  const kinematics::RobotModel robot = io::LoadRobotModel(options.robot_file);
+  const kinematics::SensorMount mount = kinematics::SensorMountOf(robot);
   config.sensor_forward_m = mount.forward_m;
   config.sensor_height_m = mount.height_m;
   config.sensor_pitch_rad = mount.pitch_rad;
@@ -333,6 +334,12 @@ int RunPlanViews(const PlanViewsOptions& options) {
     nlohmann::json json = io::ObservationPlanToJson(plan);
     json["scene"] = scene.name;
     io::WriteJson(options.json_file, json);
+  }
+  if (!options.figure_prefix.empty()) {
+    io::DrawObservationFigure(options.figure_prefix, plan, sim::ObjectFootprint(scene.object),
+                              scene.robot_start, robot, config);
+    std::printf("wrote %s.png and %s.svg\n", options.figure_prefix.c_str(),
+                options.figure_prefix.c_str());
   }
   return plan.status == planning::ObservationStatus::kOk ? 0 : 1;
 }
@@ -414,6 +421,11 @@ int RunPlanGrip(const PlanGripOptions& options) {
     }
   }
   if (!options.json_file.empty()) io::WriteJson(options.json_file, io::GripPlanToJson(plan, faces));
+  if (!options.figure_prefix.empty()) {
+    io::DrawGripFigure(options.figure_prefix, plan, faces, footprint, X_WB, robot);
+    std::printf("wrote %s.png and %s.svg\n", options.figure_prefix.c_str(),
+                options.figure_prefix.c_str());
+  }
   return plan.status == planning::GripStatus::kOk ? 0 : 1;
 }
 

@@ -27,6 +27,7 @@ struct PlanViewsOptions {
   std::string scene_file;
   std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
   std::string json_file;
+  std::string figure_prefix;  ///< writes PREFIX.png and PREFIX.svg (Fig. 5)
 };
 
 struct PlanGripOptions {
@@ -37,6 +38,7 @@ struct PlanGripOptions {
   std::string pose;          ///< ... seen from this robot pose, "x_m,y_m,yaw_deg"
   std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
   std::string json_file;
+  std::string figure_prefix;  ///< writes PREFIX.png and PREFIX.svg (Figs. 9 and 10)
 };
 
 struct ConfigDumpOptions {

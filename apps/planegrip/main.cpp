@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   views_cmd->add_option("--scene", views.scene_file, "Scene YAML file")->required();
   views_cmd->add_option("--robot", views.robot_file, "Robot URDF (the sensor's mounting)");
   views_cmd->add_option("--json", views.json_file, "Also write the plan as JSON");
+  views_cmd->add_option("--figure", views.figure_prefix, "Write PREFIX.png and PREFIX.svg (Fig. 5)");
 
   PlanGripOptions grip;
   CLI::App* grip_cmd = app.add_subcommand(
@@ -61,6 +62,8 @@ int main(int argc, char** argv) {
                                         "Robot pose x_m,y_m,yaw_deg the planes were seen from");
   grip_cmd->add_option("--robot", grip.robot_file, "Robot URDF");
   grip_cmd->add_option("--json", grip.json_file, "Also write the plan as JSON");
+  grip_cmd->add_option("--figure", grip.figure_prefix,
+                       "Write PREFIX.png and PREFIX.svg (Figs. 9 and 10)");
   scene_opt->needs(faces_opt, from_opt)->excludes(planes_opt)->excludes(pose_opt);
   planes_opt->needs(pose_opt);
 

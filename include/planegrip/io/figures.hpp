@@ -1,0 +1,41 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "planegrip/core/pose.hpp"
+#include "planegrip/kinematics/robot_model.hpp"
+#include "planegrip/planning/grip_planner.hpp"
+#include "planegrip/planning/observation_planner.hpp"
+
+namespace planegrip::io {
+
+/// Top view in the manner of the paper's Fig. 5: the object's footprint, the robot at the
+/// start and at P and Q with the sensor's view cones. Writes `prefix`.png and `prefix`.svg
+/// (the same drawing). Throws InputError naming the file when it cannot be written.
+void DrawObservationFigure(const std::string& prefix, const planning::ObservationPlan& plan,
+                           const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& start,
+                           const kinematics::RobotModel& robot,
+                           const planning::ObservationPlannerConfig& config);
+
+/// Top view in the manner of Figs. 9 and 10: the footprint, the gripped faces' centres and
+/// the line f, every candidate pose (feasible green, rejected grey), the chosen pose with
+/// the body and both arms' postures, and the robot where it was. `prefix`.png and .svg.
+void DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
+                    const std::vector<planning::GripFace>& faces,
+                    const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& current,
+                    const kinematics::RobotModel& robot);
+
+/// The figures' mapping from W to pixels, for checking what is drawn where: the given
+/// points fit with a margin, and +X points up and +Y left, as in the paper's top views.
+struct FigureFrame {
+  double scale_px_per_m = 1.0;
+  Eigen::Vector2d centre_W = Eigen::Vector2d::Zero();
+  int width_px = 800, height_px = 800;
+  Eigen::Vector2d ToPixel(const Eigen::Vector2d& p_W) const;
+};
+FigureFrame FitFigure(const std::vector<Eigen::Vector2d>& points_W, int width_px = 800,
+                      int height_px = 800);
+
+}  // namespace planegrip::io

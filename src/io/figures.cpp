@@ -1,0 +1,217 @@
+#include "planegrip/io/figures.hpp"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "planegrip/core/error.hpp"
+
+namespace planegrip::io {
+namespace {
+
+using Draw = std::function<void(cairo_t*, const FigureFrame&)>;
+
+struct Rgb {
+  double r, g, b;
+};
+constexpr Rgb kObject{0.85, 0.10, 0.75}, kRobot{0.20, 0.35, 0.80}, kPlanned{0.10, 0.55, 0.20};
+constexpr Rgb kRejected{0.65, 0.65, 0.65}, kInk{0.10, 0.10, 0.10}, kCone{0.95, 0.65, 0.10};
+
+void Colour(cairo_t* cr, Rgb c, double alpha = 1.0) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
+
+void Polygon(cairo_t* cr, const FigureFrame& f, const std::vector<Eigen::Vector2d>& points) {
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d p = f.ToPixel(points[i]);
+    i == 0 ? cairo_move_to(cr, p.x(), p.y()) : cairo_line_to(cr, p.x(), p.y());
+  }
+  cairo_close_path(cr);
+}
+
+void Line(cairo_t* cr, const FigureFrame& f, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d pa = f.ToPixel(a), pb = f.ToPixel(b);
+  cairo_move_to(cr, pa.x(), pa.y());
+  cairo_line_to(cr, pb.x(), pb.y());
+  cairo_stroke(cr);
+}
+
+void Label(cairo_t* cr, const FigureFrame& f, const Eigen::Vector2d& at, const std::string& text) {
+  const Eigen::Vector2d p = f.ToPixel(at);
+  Colour(cr, kInk);
+  cairo_move_to(cr, p.x() + 6, p.y() - 6);
+  cairo_show_text(cr, text.c_str());
+}
+
+std::vector<Eigen::Vector2d> Body(const kinematics::RobotModel& robot, const Pose2& X_WB) {
+  const double hx = 0.5 * robot.body_size_m.x(), hy = 0.5 * robot.body_size_m.y();
+  return {X_WB * Eigen::Vector2d(hx, hy), X_WB * Eigen::Vector2d(-hx, hy),
+          X_WB * Eigen::Vector2d(-hx, -hy), X_WB * Eigen::Vector2d(hx, -hy)};
+}
+
+void DrawRobot(cairo_t* cr, const FigureFrame& f, const kinematics::RobotModel& robot,
+               const Pose2& X_WB, Rgb colour, const std::string& name) {
+  Colour(cr, colour, 0.18);
+  Polygon(cr, f, Body(robot, X_WB));
+  cairo_fill_preserve(cr);
+  Colour(cr, colour);
+  cairo_set_line_width(cr, 1.5);
+  cairo_stroke(cr);
+  Line(cr, f, X_WB.position_m, X_WB * Eigen::Vector2d(0.5 * robot.body_size_m.x() + 0.05, 0.0));
+  Label(cr, f, X_WB.position_m, name);
+}
+
+void Footprint(cairo_t* cr, const FigureFrame& f, const std::vector<Eigen::Vector2d>& footprint) {
+  if (footprint.size() < 3) return;
+  Colour(cr, kObject, 0.35);
+  Polygon(cr, f, footprint);
+  cairo_fill_preserve(cr);
+  Colour(cr, kObject);
+  cairo_set_line_width(cr, 2.0);
+  cairo_stroke(cr);
+}
+
+// Renders `draw` into prefix.png and prefix.svg.
+void Render(const std::string& prefix, const FigureFrame& frame, const Draw& draw) {
+  const auto paint = [&](cairo_surface_t* surface) {
+    cairo_t* cr = cairo_create(surface);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, 14);
+    draw(cr, frame);
+    cairo_destroy(cr);
+  };
+  cairo_surface_t* png =
+      cairo_image_surface_create(CAIRO_FORMAT_RGB24, frame.width_px, frame.height_px);
+  paint(png);
+  const std::string png_path = prefix + ".png";
+  const cairo_status_t status = cairo_surface_write_to_png(png, png_path.c_str());
+  cairo_surface_destroy(png);
+  if (status != CAIRO_STATUS_SUCCESS) {
+    throw InputError(png_path + ": cannot write (" + cairo_status_to_string(status) + ")");
+  }
+  const std::string svg_path = prefix + ".svg";
+  cairo_surface_t* svg = cairo_svg_surface_create(svg_path.c_str(), frame.width_px, frame.height_px);
+  if (cairo_surface_status(svg) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(svg);
+    throw InputError(svg_path + ": cannot write");
+  }
+  paint(svg);
+  cairo_surface_finish(svg);
+  const cairo_status_t svg_status = cairo_surface_status(svg);
+  cairo_surface_destroy(svg);
+  if (svg_status != CAIRO_STATUS_SUCCESS) throw InputError(svg_path + ": cannot write");
+}
+
+}  // namespace
+
+Eigen::Vector2d FigureFrame::ToPixel(const Eigen::Vector2d& p_W) const {
+  // +X up, +Y to the left, as the paper's top views.
+  const Eigen::Vector2d d = p_W - centre_W;
+  return {0.5 * width_px - scale_px_per_m * d.y(), 0.5 * height_px - scale_px_per_m * d.x()};
+}
+
+FigureFrame FitFigure(const std::vector<Eigen::Vector2d>& points_W, int width_px, int height_px) {
+  FigureFrame frame;
+  frame.width_px = width_px;
+  frame.height_px = height_px;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (const auto& p : points_W) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  if (points_W.empty()) lo = hi = Eigen::Vector2d::Zero();
+  frame.centre_W = 0.5 * (lo + hi);
+  const double span_x = std::max(hi.x() - lo.x(), 0.1), span_y = std::max(hi.y() - lo.y(), 0.1);
+  frame.scale_px_per_m = 0.85 * std::min(height_px / span_x, width_px / span_y);
+  return frame;
+}
+
+void DrawObservationFigure(const std::string& prefix, const planning::ObservationPlan& plan,
+                           const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& start,
+                           const kinematics::RobotModel& robot,
+                           const planning::ObservationPlannerConfig& config) {
+  std::vector<Eigen::Vector2d> extent = footprint_W;
+  std::vector<Pose2> poses = {start};
+  if (plan.status == planning::ObservationStatus::kOk ||
+      plan.status == planning::ObservationStatus::kViewCheckFailed) {
+    poses.push_back(plan.right);
+    poses.push_back(plan.left);
+  }
+  for (const Pose2& pose : poses) {
+    for (const auto& p : Body(robot, pose)) extent.push_back(p);
+  }
+  const FigureFrame frame = FitFigure(extent);
+  const double cone = 1.3 * std::max(plan.d_m, 0.3);
+  Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
+    Footprint(cr, f, footprint_W);
+    const char* names[] = {"O", "P", "Q"};
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const Pose2& pose = poses[i];
+      const Eigen::Vector2d sensor = pose * Eigen::Vector2d(config.sensor_forward_m, 0.0);
+      Colour(cr, kCone, 0.25);
+      const double h = config.half_horizontal_fov_rad;
+      Polygon(cr, f, {sensor, sensor + cone * Eigen::Vector2d(std::cos(pose.yaw_rad - h), std::sin(pose.yaw_rad - h)),
+                      sensor + cone * Eigen::Vector2d(std::cos(pose.yaw_rad + h), std::sin(pose.yaw_rad + h))});
+      cairo_fill(cr);
+      DrawRobot(cr, f, robot, pose, i == 0 ? kRobot : kPlanned, names[i]);
+    }
+  });
+}
+
+void DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
+                    const std::vector<planning::GripFace>& faces,
+                    const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& current,
+                    const kinematics::RobotModel& robot) {
+  std::vector<Eigen::Vector2d> extent = footprint_W;
+  for (const auto& p : Body(robot, current)) extent.push_back(p);
+  if (plan.status == planning::GripStatus::kOk) {
+    for (const auto& p : Body(robot, plan.X_WR)) extent.push_back(p);
+  }
+  for (const auto& c : plan.candidates) {
+    if (c.feasible) extent.push_back(c.X_WR.position_m);
+  }
+  const FigureFrame frame = FitFigure(extent);
+  Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
+    Footprint(cr, f, footprint_W);
+    for (const auto& c : plan.candidates) {
+      const Eigen::Vector2d p = f.ToPixel(c.X_WR.position_m);
+      Colour(cr, c.feasible ? kPlanned : kRejected);
+      cairo_arc(cr, p.x(), p.y(), c.feasible ? 3.5 : 1.5, 0, 2 * M_PI);
+      cairo_fill(cr);
+    }
+    DrawRobot(cr, f, robot, current, kRobot, "now");
+    if (plan.status != planning::GripStatus::kOk) return;
+    const Eigen::Vector2d a = faces[plan.face_left].centre_W.head<2>();
+    const Eigen::Vector2d b = faces[plan.face_right].centre_W.head<2>();
+    Colour(cr, kInk);
+    cairo_set_line_width(cr, 1.0);
+    Line(cr, f, a, b);  // AB
+    const double dashes[] = {6.0, 4.0};
+    cairo_set_dash(cr, dashes, 2, 0);
+    const Eigen::Vector2d c = 0.5 * (a + b), along = Rotation2(M_PI / 2) * (b - a).normalized();
+    Line(cr, f, c - 1.2 * along, c + 1.2 * along);  // f
+    cairo_set_dash(cr, nullptr, 0, 0);
+    Label(cr, f, a, "A"), Label(cr, f, b, "B");
+    DrawRobot(cr, f, robot, plan.X_WR, kPlanned, "R");
+    // The arms' postures: hip, elbow, wrist, tip, from the chain's forward kinematics.
+    for (const auto& [leg, q] : {std::make_pair(robot.left_hand, plan.q_left),
+                                 std::make_pair(robot.right_hand, plan.q_right)}) {
+      const kinematics::LegModel& model = robot.legs[leg];
+      const Eigen::Vector2d heading(std::cos(q[0]), std::sin(q[0]));
+      const Eigen::Vector2d hip = model.p_BH.head<2>();
+      const Eigen::Vector2d elbow = hip + model.upper_arm_m * std::cos(q[1]) * heading;
+      const Eigen::Vector2d wrist =
+          elbow + model.forearm_m * std::cos(q[1] + q[2]) * heading;
+      const Eigen::Vector2d tip = kinematics::ForwardKinematics(model, q).translation().head<2>();
+      Colour(cr, kPlanned);
+      cairo_set_line_width(cr, 3.0);
+      const std::vector<Eigen::Vector2d> chain = {hip, elbow, wrist, tip};
+      for (size_t i = 0; i + 1 < chain.size(); ++i) {
+        Line(cr, f, plan.X_WR * chain[i], plan.X_WR * chain[i + 1]);
+      }
+    }
+  });
+}
+
+}  // namespace planegrip::io

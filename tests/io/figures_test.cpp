@@ -1,0 +1,88 @@
+#include "planegrip/io/figures.hpp"
+
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "planegrip/io/robot_loader.hpp"
+#include "planegrip/sim/scene.hpp"
+#include "planegrip/core/error.hpp"
+#include "support/temp_dir.hpp"
+
+namespace planegrip::io {
+namespace {
+
+// The colour at a pixel of a PNG, as 0..255 (r, g, b).
+Eigen::Vector3i PixelAt(const std::string& png, const Eigen::Vector2d& p) {
+  cairo_surface_t* image = cairo_image_surface_create_from_png(png.c_str());
+  EXPECT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS);
+  const unsigned char* data = cairo_image_surface_get_data(image);
+  const int stride = cairo_image_surface_get_stride(image);
+  const int x = static_cast<int>(p.x()), y = static_cast<int>(p.y());
+  const uint32_t argb = *reinterpret_cast<const uint32_t*>(data + y * stride + 4 * x);
+  cairo_surface_destroy(image);
+  return {static_cast<int>((argb >> 16) & 0xff), static_cast<int>((argb >> 8) & 0xff),
+          static_cast<int>(argb & 0xff)};
+}
+
+TEST(DrawObservationFigure, DrawsTheObjectAndTheRobotWhereTheyAre) {
+  testing::TempDir dir;
+  const kinematics::RobotModel robot = LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                      "/config/robot/planegrip_quadruped.urdf");
+  const sim::ObjectSpec box;
+  const sim::FrontExtent front = sim::TrueFrontExtent(box, Pose2{});
+  const planning::ObservationPlannerConfig config;
+  const planning::ObservationPlan plan =
+      planning::PlanObservations({front.l_W, front.r_W, front.top_z_m, front.bottom_z_m}, config);
+  DrawObservationFigure(dir.File("fig5"), plan, sim::ObjectFootprint(box), Pose2{}, robot, config);
+  // The same fit the figure makes: footprint and the three bodies.
+  std::vector<Eigen::Vector2d> extent = sim::ObjectFootprint(box);
+  for (const Pose2& pose : {Pose2{}, plan.right, plan.left}) {
+    for (double sx : {-0.5, 0.5}) {
+      for (double sy : {-0.5, 0.5}) {
+        extent.push_back(pose * Eigen::Vector2d(sx * robot.body_size_m.x(), sy * robot.body_size_m.y()));
+      }
+    }
+  }
+  const FigureFrame frame = FitFigure(extent);
+  const Eigen::Vector3i object = PixelAt(dir.File("fig5.png"), frame.ToPixel({0.5725, 0.07}));
+  EXPECT_GT(object.x(), 200);  // magenta: red and blue, little green
+  EXPECT_GT(object.z(), 200);
+  EXPECT_LT(object.y(), 200);
+  // Inside P's body, off its heading line: the planned colour, green over white.
+  const Eigen::Vector3i p = PixelAt(dir.File("fig5.png"),
+                                    frame.ToPixel(plan.right * Eigen::Vector2d(-0.1, 0.1)));
+  EXPECT_GT(p.y(), p.x());
+  EXPECT_GT(p.y(), p.z());
+  // An empty corner stays white.
+  EXPECT_EQ(PixelAt(dir.File("fig5.png"), {2, 2}), Eigen::Vector3i(255, 255, 255));
+  std::ifstream svg(dir.File("fig5.svg"));
+  std::stringstream text;
+  text << svg.rdbuf();
+  EXPECT_NE(text.str().find("<svg"), std::string::npos);
+}
+
+TEST(DrawGripFigure, WritesBothFormatsAndRejectsAnUnwritablePath) {
+  testing::TempDir dir;
+  const kinematics::RobotModel robot = LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                      "/config/robot/planegrip_quadruped.urdf");
+  const sim::ObjectSpec box;
+  std::vector<planning::GripFace> faces;
+  for (const auto& f : sim::ObjectFaces(box, Pose2{})) {
+    if (f.name == "left" || f.name == "right") faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
+  }
+  const planning::GripPlan plan =
+      planning::PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, robot, {});
+  ASSERT_EQ(plan.status, planning::GripStatus::kOk);
+  DrawGripFigure(dir.File("fig10"), plan, faces, sim::ObjectFootprint(box), Pose2{}, robot);
+  EXPECT_GT(std::filesystem::file_size(dir.File("fig10.png")), 1000u);
+  EXPECT_GT(std::filesystem::file_size(dir.File("fig10.svg")), 1000u);
+  EXPECT_THROW(DrawGripFigure(dir.File("no/such/dir/fig"), plan, faces, sim::ObjectFootprint(box),
+                              Pose2{}, robot),
+               InputError);
+}
+
+}  // namespace
+}  // namespace planegrip::io
