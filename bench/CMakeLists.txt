@@ -14,3 +14,10 @@ if(PLANEGRIP_WITH_PCL)
   target_compile_definitions(plane_detection_bench PRIVATE PLANEGRIP_WITH_PCL=1 ${PCL_DEFINITIONS})
 endif()
 set_target_properties(plane_detection_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(planning_bench planning_bench.cpp)
+target_link_libraries(planning_bench PRIVATE planegrip::io planegrip::planning planegrip::sim
+                      benchmark::benchmark)
+target_compile_definitions(planning_bench PRIVATE PLANEGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+planegrip_configure_target(planning_bench)
+set_target_properties(planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -4,7 +4,10 @@ set -euo pipefail
 build=${1:-build}
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores, $(uname -sr)"
 echo "compiler: $(c++ --version | head -1)"
-taskset -c 0 "$build/bench/plane_detection_bench" --benchmark_repetitions=5 \
-  --benchmark_report_aggregates_only=true "${@:2}" 2>/dev/null ||
-  "$build/bench/plane_detection_bench" --benchmark_repetitions=5 \
+for bench in plane_detection_bench planning_bench; do
+  # One core when taskset is there, else as the scheduler likes.
+  runner=()
+  command -v taskset >/dev/null && runner=(taskset -c 0)
+  "${runner[@]}" "$build/bench/$bench" --benchmark_repetitions=5 \
     --benchmark_report_aggregates_only=true "${@:2}"
+done
