@@ -27,6 +27,7 @@ struct PlanViewsOptions {
   std::string scene_file;
   std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
   std::string json_file;
+  std::string camera_file;    ///< sensor YAML for the field of view (default: the paper's)
   std::string figure_prefix;  ///< writes PREFIX.png and PREFIX.svg (Fig. 5)
 };
 

@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
       "plan-views", "Compute the observation positions P and Q (paper, Section 4)");
   views_cmd->add_option("--scene", views.scene_file, "Scene YAML file")->required();
   views_cmd->add_option("--robot", views.robot_file, "Robot URDF (the sensor's mounting)");
+  views_cmd->add_option("--camera", views.camera_file,
+                        "Sensor YAML for the field of view (default: the paper's 62 x 45 deg)");
   views_cmd->add_option("--json", views.json_file, "Also write the plan as JSON");
   views_cmd->add_option("--figure", views.figure_prefix, "Write PREFIX.png and PREFIX.svg (Fig. 5)");
 

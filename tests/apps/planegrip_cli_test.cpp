@@ -172,6 +172,20 @@ TEST(PlanegripPlanViews, ReproducesThePapersObservationPositions) {
   EXPECT_TRUE(json["checks"]["P"]["ok"].get<bool>());
 }
 
+TEST(PlanegripPlanViews, TakesTheFieldOfViewFromASensorFile) {
+  testing::TempDir dir;
+  const Outcome run = RunPlanegrip("plan-views --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
+                                       "/config/scenes/paper_box.yaml --camera " +
+                                       PLANEGRIP_SOURCE_DIR + "/config/sensors/pico_flex.yaml --json " +
+                                       dir.File("v.json"),
+                                   dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  // 60 deg instead of the paper's 62: D_h = 270 sin(165) / sin(30) mm; D is still D_b.
+  const nlohmann::json json = ReadJson(dir.File("v.json"));
+  EXPECT_NEAR(json["D_h_m"].get<double>(), 0.270 * std::sin(165 * M_PI / 180) / 0.5, 1e-4);
+  EXPECT_NEAR(json["P"]["y_m"].get<double>(), -0.4503, 1e-4);
+}
+
 TEST(PlanegripPlanViews, ABadSceneIsAnErrorNamingTheKey) {
   testing::TempDir dir;
   const Outcome missing = RunPlanegrip("plan-views --scene " + dir.File("none.yaml"), dir);
