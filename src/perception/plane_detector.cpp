@@ -91,6 +91,7 @@ void ValidateConfig(const PlaneDetectorConfig& c) {
 PlaneDetector::PlaneDetector(const PlaneDetectorConfig& config) : config_(config) {
   ValidateConfig(config_);
   cos_tolerance_ = std::cos(config_.normal_tolerance_rad);
+  sin_tolerance_ = std::sin(config_.normal_tolerance_rad);
 }
 
 void PlaneDetector::Prepare(int width, int height) {
@@ -249,13 +250,25 @@ void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int c
   cell->moments.mean = mean;
   cell->moments.scatter = scatter;
   cell->normal = normal.cast<float>();
-  cell->mse = static_cast<float>(eigen.smallest);
   cell->depth = static_cast<float>(depth);
   // Normal agreement for this cell: the tolerance widened by three times what the sensor
   // noise alone does to the normal of a cell this small (sigma / sqrt(N lambda_1)).
   const double normal_sigma = Sigma(depth) / std::sqrt(n * std::max(eigen.middle, 1e-18));
-  cell->cos_tolerance = static_cast<float>(
-      std::cos(std::min(config_.normal_tolerance_rad + 3.0 * normal_sigma, 0.5 * M_PI)));
+  const double widening = std::min(3.0 * normal_sigma, 0.5 * M_PI - config_.normal_tolerance_rad);
+  // cos(tolerance + widening) by the angle sum; a short series for the usual small widening.
+  double cos_w, sin_w;
+  if (widening < 0.25) {
+    const double w2 = widening * widening;
+    cos_w = 1.0 - w2 / 2 * (1.0 - w2 / 12 * (1.0 - w2 / 30));  // error < 1e-9
+    sin_w = widening * (1.0 - w2 / 6 * (1.0 - w2 / 20 * (1.0 - w2 / 42)));
+  } else {
+    cos_w = std::cos(widening), sin_w = std::sin(widening);
+  }
+  cell->cos_tolerance = static_cast<float>(cos_tolerance_ * cos_w - sin_tolerance_ * sin_w);
+  // Its seed bucket: how well it fits, relative to its limit.
+  cell->seed_bucket = static_cast<uint8_t>(
+      std::clamp(static_cast<int>(kSeedBuckets * eigen.smallest / (limit * limit)), 0,
+                 kSeedBuckets - 1));
   // A regular grid of a x b spacing has in-plane variances a^2 (w^2 - 1) / 12 and
   // b^2 (h^2 - 1) / 12, so the area per pixel follows from the two larger eigenvalues.
   const double cw = cell_width, ch = cell_height;
@@ -271,11 +284,7 @@ void PlaneDetector::GrowRegions() {
   regions_.clear();
   // Counting sort of the planar cells by how well they fit, relative to their noise limit.
   std::fill(bucket_start_.begin(), bucket_start_.end(), 0);
-  const auto bucket_of = [this](const Cell& cell) {
-    const double limit = config_.planarity_sigmas * Sigma(cell.depth);
-    const int b = static_cast<int>(kSeedBuckets * cell.mse / (limit * limit));
-    return std::clamp(b, 0, kSeedBuckets - 1);
-  };
+  const auto bucket_of = [](const Cell& cell) { return static_cast<int>(cell.seed_bucket); };
   for (size_t i = 0; i < n; ++i) {
     if (cells_[i].planar) ++bucket_start_[bucket_of(cells_[i]) + 1];
   }

@@ -120,10 +120,10 @@ class PlaneDetector {
   struct Cell {
     PointMoments moments;          // valid only when planar
     Eigen::Vector3f normal = Eigen::Vector3f::Zero();
-    float mse = 0.0f;              // mean squared residual of the cell's plane
     float depth = 0.0f;            // mean depth, for the noise model
     float footprint_m2 = 0.0f;     // surface area per pixel
     float cos_tolerance = 1.0f;    // cosine of the normal tolerance for joining this cell
+    uint8_t seed_bucket = 0;       // seed order: residual relative to its limit, 0 best
     Eigen::Vector3f ref_m = Eigen::Vector3f::Zero();  // a valid point of the cell
     int valid = 0;
     bool planar = false;
@@ -156,6 +156,7 @@ class PlaneDetector {
 
   PlaneDetectorConfig config_;
   double cos_tolerance_ = 0.0;
+  double sin_tolerance_ = 0.0;
   Eigen::Vector3d viewpoint_m_ = Eigen::Vector3d::Zero();
   int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0;
 
