@@ -19,8 +19,8 @@ planegrip_add_library(planning
   DEPENDS planegrip::core planegrip::kinematics)
 
 planegrip_add_library(sim
-  SOURCES sim/scene.cpp
-  DEPENDS planegrip::core)
+  SOURCES sim/scene.cpp sim/depth_sensor.cpp
+  DEPENDS planegrip::core planegrip::sensor)
 
 planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp
