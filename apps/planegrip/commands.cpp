@@ -38,26 +38,10 @@ std::string Extension(const std::string& path) {
   return ext;
 }
 
-sensor::PinholeCamera ParseIntrinsics(const std::string& text, int width, int height) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  for (std::string item; std::getline(stream, item, ',');) {
-    try {
-      size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw InputError("--intrinsics: '" + item + "' is not a number");
-    }
-  }
-  if (values.size() != 4) throw InputError("--intrinsics: expected fx,fy,cx,cy (four numbers)");
-  sensor::PinholeCamera camera{width, height, values[0], values[1], values[2], values[3]};
-  sensor::ValidateCamera(camera, "--intrinsics");
-  return camera;
-}
-
-// "x_m,y_m,yaw_deg" as a pose.
-Pose2 ParsePose(const std::string& text, const std::string& what) {
+// A comma-separated list of `count` finite numbers (an option's value), or InputError
+// naming the option and saying what it should hold.
+std::vector<double> ParseNumbers(const std::string& text, const std::string& option,
+                                 size_t count, const std::string& expected) {
   std::vector<double> values;
   std::stringstream stream(text);
   for (std::string item; std::getline(stream, item, ',');) {
@@ -66,11 +50,25 @@ Pose2 ParsePose(const std::string& text, const std::string& what) {
       values.push_back(std::stod(item, &used));
       if (used != item.size() || !std::isfinite(values.back())) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw InputError(what + ": '" + item + "' is not a number");
+      throw InputError(option + ": '" + item + "' is not a number");
     }
   }
-  if (values.size() != 3) throw InputError(what + ": expected x_m,y_m,yaw_deg (three numbers)");
-  return {{values[0], values[1]}, values[2] * M_PI / 180.0};
+  if (values.size() != count) throw InputError(option + ": expected " + expected);
+  return values;
+}
+
+sensor::PinholeCamera ParseIntrinsics(const std::string& text, int width, int height) {
+  const std::vector<double> v =
+      ParseNumbers(text, "--intrinsics", 4, "fx,fy,cx,cy (four numbers)");
+  sensor::PinholeCamera camera{width, height, v[0], v[1], v[2], v[3]};
+  sensor::ValidateCamera(camera, "--intrinsics");
+  return camera;
+}
+
+// "x_m,y_m,yaw_deg" as a pose.
+Pose2 ParsePose(const std::string& text, const std::string& option) {
+  const std::vector<double> v = ParseNumbers(text, option, 3, "x_m,y_m,yaw_deg (three numbers)");
+  return {{v[0], v[1]}, v[2] * M_PI / 180.0};
 }
 
 // One input frame: a depth image with its camera (back-projected on every run, as a robot

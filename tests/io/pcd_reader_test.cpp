@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "planegrip/core/error.hpp"
+#include "support/errors.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
@@ -110,13 +111,8 @@ TEST(LzfDecompress, ExpandsBackReferencesIncludingOverlappingOnes) {
 
 TEST(ReadOrganizedPcd, RejectsBadHeadersWithTheFieldNamed) {
   testing::TempDir dir;
-  const auto message = [&](const std::string& content) -> std::string {
-    try {
-      ReadOrganizedPcd(dir.Write("bad.pcd", content));
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "no error";
+  const auto message = [&](const std::string& content) {
+    return testing::InputErrorOf([&] { ReadOrganizedPcd(dir.Write("bad.pcd", content)); });
   };
   EXPECT_NE(message("garbage\n").find("not a PCD"), std::string::npos);
   EXPECT_NE(message(Header("binary", 6, 1)).find("unorganized"), std::string::npos);

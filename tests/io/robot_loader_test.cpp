@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "planegrip/core/error.hpp"
+#include "support/errors.hpp"
 #include "support/temp_dir.hpp"
 
 namespace planegrip::io {
@@ -43,13 +44,8 @@ TEST(LoadRobotModel, ReadsThePapersRobot) {
 
 TEST(LoadRobotModel, RejectsRobotsItCannotModelByName) {
   testing::TempDir dir;
-  const auto error = [&](const std::string& text) -> std::string {
-    try {
-      LoadRobotModel(dir.Write("r.urdf", text));
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "no error";
+  const auto error = [&](const std::string& text) {
+    return testing::InputErrorOf([&] { LoadRobotModel(dir.Write("r.urdf", text)); });
   };
   // A hand leg whose wrist yaw is fixed: three actuated joints.
   std::string three = std::regex_replace(Text(), std::regex("(name=\"fl_wrist_yaw\" type=)\"revolute\""),

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "planegrip/core/error.hpp"
+#include "support/errors.hpp"
 #include "support/temp_dir.hpp"
 
 namespace planegrip::io {
@@ -35,13 +36,8 @@ TEST(LoadScene, ReadsPrismsAndPolyhedra) {
 
 TEST(LoadScene, NamesTheKeyOfEveryMistake) {
   testing::TempDir dir;
-  const auto error = [&](const std::string& text) -> std::string {
-    try {
-      LoadScene(dir.Write("bad.yaml", text));
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "no error";
+  const auto error = [&](const std::string& text) {
+    return testing::InputErrorOf([&] { LoadScene(dir.Write("bad.yaml", text)); });
   };
   EXPECT_NE(error("robot: {}").find("missing key 'object'"), std::string::npos);
   EXPECT_NE(error("object: {shape: sphere}").find("object.shape"), std::string::npos);

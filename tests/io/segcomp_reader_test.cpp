@@ -6,6 +6,7 @@
 
 #include "planegrip/core/error.hpp"
 #include "planegrip/core/plane.hpp"
+#include "support/errors.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
@@ -36,13 +37,8 @@ TEST(ReadSunRaster, ReadsAnEightBitImageAndDropsRowPadding) {
 
 TEST(ReadSunRaster, RejectsBadFilesByWhatIsWrong) {
   testing::TempDir dir;
-  const auto message = [&](const std::vector<uint8_t>& bytes) -> std::string {
-    try {
-      ReadSunRaster(dir.Write("bad.range", bytes));
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "no error";
+  const auto message = [&](const std::vector<uint8_t>& bytes) {
+    return testing::InputErrorOf([&] { ReadSunRaster(dir.Write("bad.range", bytes)); });
   };
   const std::vector<uint8_t> four(4, 9);
   EXPECT_NE(message({1, 2, 3}).find("too short"), std::string::npos);

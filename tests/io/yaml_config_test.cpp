@@ -3,19 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "planegrip/core/error.hpp"
+#include "support/errors.hpp"
 #include "support/temp_dir.hpp"
 
 namespace planegrip::io {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::InputErrorOf;
+const auto ErrorOf = InputErrorOf;
 
 TEST(LoadDepthSensorConfig, ReadsTheShippedSensors) {
   const std::string dir = std::string(PLANEGRIP_SOURCE_DIR) + "/config/sensors/";

@@ -45,6 +45,22 @@ KDL::Chain KdlChain(const urdf::ModelInterface& model, const std::string& tip,
   return chain;
 }
 
+// KDL's joint values for actuated angles q: actuated joints by name, mimic joints from
+// their source.
+KDL::JntArray KdlValues(const LegModel& leg, const std::vector<urdf::JointConstSharedPtr>& movable,
+                        const std::array<double, 4>& q) {
+  KDL::JntArray values(movable.size());
+  for (size_t i = 0; i < movable.size(); ++i) {
+    const auto& j = movable[i];
+    const std::string source = j->mimic ? j->mimic->joint_name : j->name;
+    const size_t index = static_cast<size_t>(
+        std::find(leg.joint_names.begin(), leg.joint_names.end(), source) - leg.joint_names.begin());
+    EXPECT_LT(index, 4u) << source;
+    values(i) = j->mimic ? j->mimic->multiplier * q[index] + j->mimic->offset : q[index];
+  }
+  return values;
+}
+
 TEST(KdlCrossCheck, ForwardKinematicsAgreeAndIkTargetsAreReachedInKdl) {
   std::ifstream in(kUrdf);
   std::stringstream text;
@@ -63,17 +79,7 @@ TEST(KdlCrossCheck, ForwardKinematicsAgreeAndIkTargetsAreReachedInKdl) {
         q[j] = std::uniform_real_distribution<double>(leg.limits[j].lower_rad,
                                                       leg.limits[j].upper_rad)(rng);
       }
-      // Joint values for KDL: actuated joints by name, mimic joints from their source.
-      KDL::JntArray values(chain.getNrOfJoints());
-      for (size_t i = 0; i < movable.size(); ++i) {
-        const auto& j = movable[i];
-        const std::string source = j->mimic ? j->mimic->joint_name : j->name;
-        const int index = static_cast<int>(
-            std::find(leg.joint_names.begin(), leg.joint_names.end(), source) -
-            leg.joint_names.begin());
-        ASSERT_LT(index, 4);
-        values(i) = j->mimic ? j->mimic->multiplier * q[index] + j->mimic->offset : q[index];
-      }
+      KDL::JntArray values = KdlValues(leg, movable, q);
       KDL::Frame tip;
       ASSERT_GE(fk.JntToCart(values, tip), 0);
       const Eigen::Isometry3d ours = ForwardKinematics(leg, q);
@@ -82,15 +88,7 @@ TEST(KdlCrossCheck, ForwardKinematicsAgreeAndIkTargetsAreReachedInKdl) {
       const Eigen::Vector3d x = ours.linear().col(0);
       const LegIkResult ik = SolveLegIk(leg, ours.translation(), std::atan2(x.y(), x.x()));
       ASSERT_EQ(ik.status, IkStatus::kOk);
-      const auto& s = ik.solutions[ik.best].q;
-      for (size_t i = 0; i < movable.size(); ++i) {
-        const auto& j = movable[i];
-        const std::string source = j->mimic ? j->mimic->joint_name : j->name;
-        const int index = static_cast<int>(
-            std::find(leg.joint_names.begin(), leg.joint_names.end(), source) -
-            leg.joint_names.begin());
-        values(i) = j->mimic ? j->mimic->multiplier * s[index] + j->mimic->offset : s[index];
-      }
+      values = KdlValues(leg, movable, ik.solutions[ik.best].q);
       ASSERT_GE(fk.JntToCart(values, tip), 0);
       EXPECT_LT((Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z()) - ours.translation()).norm(), 1e-9);
     }
