@@ -1,6 +1,6 @@
 add_executable(plane_detection_bench plane_detection_bench.cpp)
 target_link_libraries(plane_detection_bench PRIVATE planegrip::io planegrip::perception
-                      benchmark::benchmark)
+                      planegrip::sim benchmark::benchmark)
 target_include_directories(plane_detection_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(plane_detection_bench PRIVATE
   PLANEGRIP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"

@@ -27,7 +27,7 @@ planegrip_add_test(sensor_test
 planegrip_add_test(perception_test
   SOURCES perception/plane_detector_test.cpp perception/segmentation_score_test.cpp
           perception/real_data_test.cpp
-  DEPENDS planegrip::perception planegrip::io)
+  DEPENDS planegrip::perception planegrip::io planegrip::sim)
 planegrip_add_test(io_test
   SOURCES io/png_io_test.cpp io/pcd_reader_test.cpp io/segcomp_reader_test.cpp
           io/yaml_config_test.cpp io/plane_writers_test.cpp io/bad_input_test.cpp

@@ -62,16 +62,18 @@ ConvexSolid ObjectSolid(const ObjectSpec& object, int id) {
 }
 
 double CastRay(const std::vector<ConvexSolid>& solids, bool floor, const Eigen::Vector3d& o,
-               const Eigen::Vector3d& d, int* surface, Eigen::Vector3d* normal) {
+               const Eigen::Vector3d& d, int* surface, Eigen::Vector3d* normal, int* face) {
   double best = kInf;
-  int hit = 0;
+  int hit = 0, hit_face = -1;
   Eigen::Vector3d hit_normal = Eigen::Vector3d::UnitZ();
   if (floor && d.z() < -1e-12 && o.z() > 0.0) best = -o.z() / d.z(), hit = 1;
   for (const ConvexSolid& solid : solids) {
     double enter = -kInf, exit = kInf;
     Eigen::Vector3d enter_normal = Eigen::Vector3d::Zero();
+    int enter_face = -1;
     bool miss = false;
-    for (const Eigen::Vector4d& plane : solid.planes) {
+    for (size_t k = 0; k < solid.planes.size(); ++k) {
+      const Eigen::Vector4d& plane = solid.planes[k];
       const Eigen::Vector3d n = plane.head<3>();
       const double start = n.dot(o) + plane.w(), rate = n.dot(d);
       if (std::abs(rate) < 1e-15) {
@@ -80,16 +82,17 @@ double CastRay(const std::vector<ConvexSolid>& solids, bool floor, const Eigen::
       }
       const double t = -start / rate;
       if (rate < 0.0) {
-        if (t > enter) enter = t, enter_normal = n;
+        if (t > enter) enter = t, enter_normal = n, enter_face = static_cast<int>(k);
       } else {
         exit = std::min(exit, t);
       }
     }
     if (miss || enter > exit || enter <= 0.0 || !(enter < best)) continue;
-    best = enter, hit = solid.id, hit_normal = enter_normal;
+    best = enter, hit = solid.id, hit_normal = enter_normal, hit_face = enter_face;
   }
   if (surface != nullptr) *surface = std::isfinite(best) ? hit : 0;
   if (normal != nullptr) *normal = hit_normal;
+  if (face != nullptr) *face = hit > 1 ? hit_face : -1;
   return best;
 }
 

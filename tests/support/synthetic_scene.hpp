@@ -9,6 +9,7 @@
 
 #include "planegrip/sensor/camera_model.hpp"
 #include "planegrip/sensor/organized_cloud.hpp"
+#include "planegrip/sim/depth_sensor.hpp"
 
 namespace planegrip::testing {
 
@@ -42,41 +43,27 @@ inline Eigen::Isometry3d LookingForward(const Eigen::Vector3d& p_WC, double pitc
   return X_WC;
 }
 
-// Distance along the unit ray (origin o, direction d, world frame) to the nearest surface;
-// infinity when it hits nothing. `surface` (optional) gets 1 for the floor and
-// 2 + 6 * box + face for a box face (face: 0 -x, 1 +x, 2 -y, 3 +y, 4 -z, 5 +z), 0 for none.
+// The scene's boxes as convex solids, box b with id 2 + 6 b (so a face f reads 2 + 6 b + f).
+inline std::vector<sim::ConvexSolid> Solids(const Scene& scene) {
+  std::vector<sim::ConvexSolid> solids;
+  for (size_t b = 0; b < scene.boxes.size(); ++b) {
+    Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+    X_WP.linear() = Eigen::AngleAxisd(scene.boxes[b].yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X_WP.translation() = scene.boxes[b].center_W;
+    solids.push_back(sim::BoxSolid(X_WP, scene.boxes[b].size, 2 + 6 * static_cast<int>(b)));
+  }
+  return solids;
+}
+
+// Distance along the unit ray to the nearest surface (sim::CastRay), infinity for none;
+// `surface` gets 1 for the floor and 2 + 6 * box + face (face: 0 -x, 1 +x, 2 -y, 3 +y, 4 -z,
+// 5 +z) for a box face, 0 for none.
 inline double CastRay(const Scene& scene, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                       int* surface = nullptr) {
-  double best = std::numeric_limits<double>::infinity();
-  int hit = 0;
-  if (scene.floor && d.z() < -1e-12) best = -o.z() / d.z(), hit = 1;
-  for (size_t b = 0; b < scene.boxes.size(); ++b) {
-    const Box& box = scene.boxes[b];
-    const Eigen::Matrix3d R =
-        Eigen::AngleAxisd(box.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d ob = R.transpose() * (o - box.center_W), db = R.transpose() * d;
-    double t0 = -std::numeric_limits<double>::infinity(), t1 = -t0;
-    int entry_face = -1;
-    bool miss = false;
-    for (int a = 0; a < 3; ++a) {
-      const double half = 0.5 * box.size[a];
-      if (std::abs(db[a]) < 1e-15) {
-        if (std::abs(ob[a]) > half) miss = true;
-        continue;
-      }
-      double ta = (-half - ob[a]) / db[a], tb = (half - ob[a]) / db[a];
-      int face = 2 * a;  // entering through the -a face
-      if (ta > tb) std::swap(ta, tb), face = 2 * a + 1;
-      if (ta > t0) t0 = ta, entry_face = face;
-      t1 = std::min(t1, tb);
-    }
-    if (!miss && t0 <= t1 && t0 > 0.0 && t0 < best) {
-      best = t0;
-      hit = 2 + 6 * static_cast<int>(b) + entry_face;
-    }
-  }
-  if (surface != nullptr) *surface = std::isfinite(best) ? hit : 0;
-  return best;
+  int solid = 0, face = -1;
+  const double t = sim::CastRay(Solids(scene), scene.floor, o, d, &solid, nullptr, &face);
+  if (surface != nullptr) *surface = solid > 1 ? solid + face : solid;
+  return t;
 }
 
 // Which surface each pixel sees (CastRay's numbering), row-major.

@@ -23,10 +23,11 @@ ConvexSolid BoxSolid(const Eigen::Isometry3d& X_WP, const Eigen::Vector3d& size,
 
 /// Ray cast against the floor (z = 0) and the solids. Returns the distance along the unit
 /// ray, or infinity; `surface` gets 1 for the floor, a solid's id, or 0; `normal` the
-/// surface normal there.
+/// surface normal there; `face` the index of the solid's plane that was hit (-1 for the floor
+/// or nothing; for BoxSolid: 0 -x, 1 +x, 2 -y, 3 +y, 4 -z, 5 +z of the box).
 double CastRay(const std::vector<ConvexSolid>& solids, bool floor, const Eigen::Vector3d& o,
                const Eigen::Vector3d& direction, int* surface = nullptr,
-               Eigen::Vector3d* normal = nullptr);
+               Eigen::Vector3d* normal = nullptr, int* face = nullptr);
 
 /// The faults of a time-of-flight sensor (defaults: a pmd pico flex class sensor).
 struct TofNoiseConfig {
