@@ -19,7 +19,7 @@ planegrip_add_library(planning
   DEPENDS planegrip::core planegrip::kinematics)
 
 planegrip_add_library(sim
-  SOURCES sim/scene.cpp sim/depth_sensor.cpp
+  SOURCES sim/scene.cpp sim/depth_sensor.cpp sim/tracked_base.cpp
   DEPENDS planegrip::core planegrip::sensor)
 
 planegrip_add_library(io

@@ -42,7 +42,7 @@ planegrip_add_test(kinematics_test
   DEPENDS planegrip::kinematics planegrip::io ${orocos_kdl_LIBRARIES})
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 planegrip_add_test(sim_test
-  SOURCES sim/scene_test.cpp sim/depth_sensor_test.cpp
+  SOURCES sim/scene_test.cpp sim/depth_sensor_test.cpp sim/tracked_base_test.cpp
   DEPENDS planegrip::sim)
 planegrip_add_test(app_test
   SOURCES apps/planegrip_cli_test.cpp
