@@ -8,6 +8,7 @@ planegrip_add_library(sensor
 
 planegrip_add_library(perception
   SOURCES perception/plane_detector.cpp perception/segmentation_score.cpp perception/detector_presets.cpp
+          perception/object_estimator.cpp
   DEPENDS planegrip::core planegrip::sensor)
 
 planegrip_add_library(kinematics

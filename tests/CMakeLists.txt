@@ -26,7 +26,7 @@ planegrip_add_test(sensor_test
   DEPENDS planegrip::sensor)
 planegrip_add_test(perception_test
   SOURCES perception/plane_detector_test.cpp perception/segmentation_score_test.cpp
-          perception/real_data_test.cpp
+          perception/real_data_test.cpp perception/object_estimator_test.cpp
   DEPENDS planegrip::perception planegrip::io planegrip::sim)
 planegrip_add_test(io_test
   SOURCES io/png_io_test.cpp io/pcd_reader_test.cpp io/segcomp_reader_test.cpp

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "planegrip/core/plane.hpp"
+#include "planegrip/core/pose.hpp"
+#include "planegrip/perception/plane_detector.hpp"
+
+namespace planegrip::perception {
+
+/// A detected plane in the world frame W.
+struct WorldPlane {
+  Plane plane;  ///< unit normal towards the sensor that saw it (out of the object)
+  Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> hull_W;
+  double area_m2 = 0.0;
+  int pixels = 0;
+};
+
+/// The planes of `detection` (camera frame C) in W, for a camera at X_WC.
+std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection, const Eigen::Isometry3d& X_WC);
+
+/// Settings of the object estimate. Lengths in metres, angles in radians.
+struct ObjectEstimatorConfig {
+  double level_tolerance_rad = 10.0 * M_PI / 180.0;     ///< a floor is this close to level
+  double floor_height_tolerance_m = 0.05;               ///< and this close to z = 0
+  double vertical_tolerance_rad = 20.0 * M_PI / 180.0;  ///< a front face this close to upright
+  double min_face_area_m2 = 0.002;                      ///< smaller planes are not faces
+  double max_object_height_m = 1.0;                     ///< faces above this are not the object's
+  double cluster_gap_m = 0.05;  ///< faces whose outlines come this close belong together
+};
+
+enum class ObjectStatus {
+  kNoFloor,      ///< no level plane near z = 0
+  kNoObject,     ///< nothing stands on the floor
+  kNoFrontFace,  ///< no upright face towards the observer
+  kOk,
+};
+std::string to_string(ObjectStatus status);
+
+/// The object as the paper's Section 4.1 needs it from the first view, and its faces.
+struct ObjectEstimate {
+  ObjectStatus status = ObjectStatus::kNoFloor;
+  int floor = -1;          ///< index into the planes
+  std::vector<int> faces;  ///< the object's planes
+  int front = -1;          ///< its face towards the observer
+  Eigen::Vector2d l_W = Eigen::Vector2d::Zero();  ///< the front face's left end (observer's left)
+  Eigen::Vector2d r_W = Eigen::Vector2d::Zero();
+  double top_z_m = 0.0, bottom_z_m = 0.0;
+  double width_m = 0.0, height_m = 0.0;           ///< W = |l - r|, H_o = top - bottom
+  std::vector<Eigen::Vector2d> footprint_W;       ///< outline of its faces on the floor
+};
+
+/// Finds the floor (the largest level plane near z = 0), the object's faces (planes above it,
+/// clustered around the front face: the upright face most facing the observer at X_WB), its
+/// front end points, top and bottom, width and height.
+ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2& X_WB,
+                              const ObjectEstimatorConfig& config);
+
+}  // namespace planegrip::perception

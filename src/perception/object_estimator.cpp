@@ -1,0 +1,136 @@
+#include "planegrip/perception/object_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "planegrip/core/polygon.hpp"
+
+namespace planegrip::perception {
+
+std::string to_string(ObjectStatus status) {
+  switch (status) {
+    case ObjectStatus::kNoFloor:
+      return "no_floor";
+    case ObjectStatus::kNoObject:
+      return "no_object";
+    case ObjectStatus::kNoFrontFace:
+      return "no_front_face";
+    case ObjectStatus::kOk:
+      return "ok";
+  }
+  return "unknown";
+}
+
+std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection, const Eigen::Isometry3d& X_WC) {
+  std::vector<WorldPlane> planes;
+  for (const DetectedPlane& p : detection.planes) {
+    WorldPlane w;
+    w.plane.normal = X_WC.linear() * p.plane.normal;
+    w.centroid_W = X_WC * p.centroid_m;
+    w.plane.offset_m = -w.plane.normal.dot(w.centroid_W);
+    const Eigen::Vector3d* hull = HullBegin(detection, p);
+    for (int i = 0; i < p.hull_size; ++i) w.hull_W.push_back(X_WC * hull[i]);
+    w.area_m2 = p.area_m2;
+    w.pixels = p.pixels;
+    planes.push_back(std::move(w));
+  }
+  return planes;
+}
+
+namespace {
+
+double OutlineGap(const WorldPlane& a, const WorldPlane& b) {
+  double gap = std::numeric_limits<double>::infinity();
+  for (const auto& p : a.hull_W) {
+    for (const auto& q : b.hull_W) gap = std::min(gap, (p - q).norm());
+  }
+  return gap;
+}
+
+}  // namespace
+
+ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2& X_WB,
+                              const ObjectEstimatorConfig& config) {
+  ObjectEstimate estimate;
+  const double cos_level = std::cos(config.level_tolerance_rad);
+  for (size_t i = 0; i < planes.size(); ++i) {
+    const WorldPlane& p = planes[i];
+    if (p.plane.normal.z() > cos_level && std::abs(p.centroid_W.z()) < config.floor_height_tolerance_m &&
+        (estimate.floor < 0 || p.area_m2 > planes[estimate.floor].area_m2)) {
+      estimate.floor = static_cast<int>(i);
+    }
+  }
+  if (estimate.floor < 0) return estimate;
+  const double floor_z = planes[estimate.floor].centroid_W.z();
+  estimate.bottom_z_m = floor_z;
+  // Candidates: planes standing above the floor, big enough to be faces.
+  std::vector<int> above;
+  for (size_t i = 0; i < planes.size(); ++i) {
+    const WorldPlane& p = planes[i];
+    if (static_cast<int>(i) == estimate.floor || p.area_m2 < config.min_face_area_m2) continue;
+    const double height = p.centroid_W.z() - floor_z;
+    if (height > 0.005 && height < config.max_object_height_m) above.push_back(static_cast<int>(i));
+  }
+  if (above.empty()) {
+    estimate.status = ObjectStatus::kNoObject;
+    return estimate;
+  }
+  // The front face: upright, most facing the observer (normal against the line of sight).
+  const double sin_vertical = std::sin(config.vertical_tolerance_rad);
+  double best = 0.0;
+  for (int i : above) {
+    const WorldPlane& p = planes[i];
+    if (std::abs(p.plane.normal.z()) > sin_vertical) continue;
+    const Eigen::Vector2d sight = (p.centroid_W.head<2>() - X_WB.position_m).normalized();
+    const double facing = -p.plane.normal.head<2>().normalized().dot(sight) * std::sqrt(p.area_m2);
+    if (facing > best) best = facing, estimate.front = i;
+  }
+  if (estimate.front < 0) {
+    estimate.status = ObjectStatus::kNoFrontFace;
+    return estimate;
+  }
+  // The object: the faces reachable from the front face through small gaps.
+  std::vector<bool> in(planes.size(), false);
+  in[estimate.front] = true;
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (int i : above) {
+      if (in[i]) continue;
+      for (int j : above) {
+        if (in[j] && OutlineGap(planes[i], planes[j]) < config.cluster_gap_m) {
+          in[i] = true, grew = true;
+          break;
+        }
+      }
+    }
+  }
+  std::vector<Eigen::Vector2d> outline;
+  estimate.top_z_m = floor_z;
+  for (int i : above) {
+    if (!in[i]) continue;
+    estimate.faces.push_back(i);
+    for (const auto& h : planes[i].hull_W) {
+      outline.push_back(h.head<2>());
+      estimate.top_z_m = std::max(estimate.top_z_m, h.z());
+    }
+  }
+  ConvexHull(&outline, &estimate.footprint_W);
+  // l and r: the front face's extremes along its horizontal direction, l on the left.
+  const WorldPlane& front = planes[estimate.front];
+  const Eigen::Vector2d n = front.plane.normal.head<2>().normalized();
+  const Eigen::Vector2d along(n.y(), -n.x());  // the viewing direction -n turned left
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& h : front.hull_W) {
+    const double s = (h.head<2>() - front.centroid_W.head<2>()).dot(along);
+    lo = std::min(lo, s), hi = std::max(hi, s);
+  }
+  estimate.l_W = front.centroid_W.head<2>() + hi * along;
+  estimate.r_W = front.centroid_W.head<2>() + lo * along;
+  estimate.width_m = (estimate.l_W - estimate.r_W).norm();
+  estimate.height_m = estimate.top_z_m - estimate.bottom_z_m;
+  estimate.status = ObjectStatus::kOk;
+  return estimate;
+}
+
+}  // namespace planegrip::perception
