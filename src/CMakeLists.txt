@@ -11,6 +11,10 @@ planegrip_add_library(perception
           perception/object_estimator.cpp
   DEPENDS planegrip::core planegrip::sensor)
 
+planegrip_add_library(mapping
+  SOURCES mapping/plane_map.cpp
+  DEPENDS planegrip::core planegrip::perception)
+
 planegrip_add_library(kinematics
   SOURCES kinematics/robot_model.cpp kinematics/leg_ik.cpp
   DEPENDS planegrip::core)

@@ -41,6 +41,9 @@ planegrip_add_test(kinematics_test
   SOURCES kinematics/leg_ik_test.cpp kinematics/kdl_crosscheck_test.cpp
   DEPENDS planegrip::kinematics planegrip::io ${orocos_kdl_LIBRARIES})
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+planegrip_add_test(mapping_test
+  SOURCES mapping/plane_map_test.cpp
+  DEPENDS planegrip::mapping)
 planegrip_add_test(sim_test
   SOURCES sim/scene_test.cpp sim/depth_sensor_test.cpp sim/tracked_base_test.cpp
   DEPENDS planegrip::sim)
