@@ -23,9 +23,14 @@ planegrip_add_library(planning
   SOURCES planning/observation_planner.cpp planning/grip_planner.cpp
   DEPENDS planegrip::core planegrip::kinematics)
 
+planegrip_add_library(mission
+  SOURCES mission/mission.cpp
+  DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::mapping
+          planegrip::kinematics planegrip::planning)
+
 planegrip_add_library(sim
-  SOURCES sim/scene.cpp sim/depth_sensor.cpp sim/tracked_base.cpp
-  DEPENDS planegrip::core planegrip::sensor)
+  SOURCES sim/scene.cpp sim/depth_sensor.cpp sim/tracked_base.cpp sim/sim_robot.cpp
+  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::mission)
 
 planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp

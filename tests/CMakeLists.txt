@@ -44,6 +44,9 @@ target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_D
 planegrip_add_test(mapping_test
   SOURCES mapping/plane_map_test.cpp
   DEPENDS planegrip::mapping)
+planegrip_add_test(mission_test
+  SOURCES mission/mission_test.cpp
+  DEPENDS planegrip::mission planegrip::sim planegrip::io)
 planegrip_add_test(sim_test
   SOURCES sim/scene_test.cpp sim/depth_sensor_test.cpp sim/tracked_base_test.cpp
   DEPENDS planegrip::sim)

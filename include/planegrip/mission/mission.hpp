@@ -1,0 +1,74 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "planegrip/kinematics/robot_model.hpp"
+#include "planegrip/mapping/plane_map.hpp"
+#include "planegrip/mission/robot.hpp"
+#include "planegrip/perception/object_estimator.hpp"
+#include "planegrip/perception/plane_detector.hpp"
+#include "planegrip/planning/grip_planner.hpp"
+#include "planegrip/planning/observation_planner.hpp"
+
+namespace planegrip::mission {
+
+/// The settings of every stage the mission runs.
+struct MissionConfig {
+  perception::PlaneDetectorConfig detector = perception::DetectorPreset("paper");
+  perception::ObjectEstimatorConfig object;
+  mapping::PlaneMapConfig map;
+  planning::ObservationPlannerConfig observation;
+  planning::GripPlannerConfig grip;
+  bool right_first = true;  ///< O-P-Q (true) or O-Q-P
+};
+
+/// Where a mission ended. Every failure is a named state; the default is a failure.
+enum class MissionState {
+  kNoObjectInView,     ///< the first view shows no object on a floor
+  kViewsNotPlanned,    ///< no observation poses for this object
+  kNoGrippablePair,    ///< the fused faces offer no pair to grip
+  kGripUnreachable,    ///< pairs exist, but no pose lets both hands reach
+  kAtGripPose,         ///< drove to the grip pose; gripping, lifting and carrying need the
+                       ///< physics simulation, not built yet
+};
+std::string to_string(MissionState state);
+
+struct PhaseRecord {
+  std::string name;
+  double compute_ms = 0.0;  ///< the mission's own computation in this phase
+  std::string note;
+};
+
+struct ViewRecord {
+  std::string name;                 ///< "O", "P", "Q"
+  Pose2 pose_believed;              ///< odometry when it was taken
+  sensor::DepthImage depth;
+  perception::PlaneDetection detection;
+  std::vector<perception::WorldPlane> planes;  ///< in the believed world
+};
+
+struct MissionReport {
+  MissionState state = MissionState::kNoObjectInView;
+  std::string message;
+  std::vector<PhaseRecord> phases;
+  std::vector<ViewRecord> views;
+  perception::ObjectEstimate first_estimate;   ///< from O alone (drives the view planning)
+  perception::ObjectEstimate fused_estimate;   ///< from the fused planes
+  planning::ObservationPlan observation;
+  std::vector<perception::WorldPlane> fused_planes;
+  std::vector<planning::GripFace> grip_faces;
+  planning::GripPlan grip;
+  Pose2 final_pose_believed;
+  double compute_ms = 0.0;  ///< perception, fusion and planning, not the robot's motion
+};
+
+/// The method of the paper (Sections 3-6) as one run: observe at O; estimate the object;
+/// plan P and Q; move to each and observe (O-P-Q or O-Q-P); fuse the planes of the three
+/// views in the (believed) world frame; estimate the object again; plan the grip from the
+/// fused object faces; move to R.
+MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
+                         const sensor::PinholeCamera& camera, double depth_scale_m,
+                         const MissionConfig& config);
+
+}  // namespace planegrip::mission

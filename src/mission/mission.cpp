@@ -1,0 +1,131 @@
+#include "planegrip/mission/mission.hpp"
+
+#include <chrono>
+
+namespace planegrip::mission {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+Eigen::Isometry3d CameraPose(const Pose2& X_WB, const kinematics::RobotModel& model) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(X_WB.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() << X_WB.position_m, 0.0;
+  return X * model.X_BC;
+}
+
+}  // namespace
+
+std::string to_string(MissionState state) {
+  switch (state) {
+    case MissionState::kNoObjectInView:
+      return "no_object_in_view";
+    case MissionState::kViewsNotPlanned:
+      return "views_not_planned";
+    case MissionState::kNoGrippablePair:
+      return "no_grippable_pair";
+    case MissionState::kGripUnreachable:
+      return "grip_unreachable";
+    case MissionState::kAtGripPose:
+      return "at_grip_pose";
+  }
+  return "unknown";
+}
+
+MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
+                         const sensor::PinholeCamera& camera, double depth_scale_m,
+                         const MissionConfig& config) {
+  MissionReport report;
+  perception::PlaneDetector detector(config.detector);
+  mapping::PlaneMap map(config.map);
+  sensor::OrganizedCloud cloud;
+
+  // Observe where the robot is, detect, and put the planes in the believed world.
+  const auto observe = [&](const std::string& name) {
+    ViewRecord view;
+    view.name = name;
+    view.pose_believed = robot->Odometry();
+    view.depth = robot->Observe();
+    const auto start = Clock::now();
+    sensor::BackProject(view.depth, camera, depth_scale_m, &cloud);
+    detector.Detect(cloud, &view.detection);
+    view.planes = perception::PlanesInWorld(view.detection, CameraPose(view.pose_believed, model));
+    map.Add(view.planes, static_cast<int>(report.views.size()));
+    const double ms = Ms(start);
+    report.compute_ms += ms;
+    report.phases.push_back({"observe " + name, ms,
+                             std::to_string(view.detection.planes.size()) + " planes"});
+    report.views.push_back(std::move(view));
+  };
+
+  observe("O");
+  auto start = Clock::now();
+  report.first_estimate = perception::EstimateObject(report.views[0].planes,
+                                                     report.views[0].pose_believed, config.object);
+  if (report.first_estimate.status != perception::ObjectStatus::kOk) {
+    report.state = MissionState::kNoObjectInView;
+    report.message = "first view: " + perception::to_string(report.first_estimate.status);
+    report.phases.push_back({"estimate object", Ms(start), report.message});
+    report.final_pose_believed = robot->Odometry();
+    return report;
+  }
+  const perception::ObjectEstimate& first = report.first_estimate;
+  report.observation = planning::PlanObservations(
+      {first.l_W, first.r_W, first.top_z_m, first.bottom_z_m}, config.observation);
+  double ms = Ms(start);
+  report.compute_ms += ms;
+  report.phases.push_back({"plan views", ms, planning::to_string(report.observation.status)});
+  if (report.observation.status != planning::ObservationStatus::kOk &&
+      report.observation.status != planning::ObservationStatus::kViewCheckFailed) {
+    report.state = MissionState::kViewsNotPlanned;
+    report.message = report.observation.message;
+    report.final_pose_believed = robot->Odometry();
+    return report;
+  }
+  const Pose2 right = report.observation.right, left = report.observation.left;
+  for (const auto& [name, pose] : config.right_first
+                                      ? std::vector<std::pair<std::string, Pose2>>{{"P", right}, {"Q", left}}
+                                      : std::vector<std::pair<std::string, Pose2>>{{"Q", left}, {"P", right}}) {
+    robot->MoveTo(pose);
+    report.phases.push_back({"move to " + name, 0.0, ""});
+    observe(name);
+  }
+
+  start = Clock::now();
+  report.fused_planes = map.WorldPlanes();
+  report.fused_estimate =
+      perception::EstimateObject(report.fused_planes, report.views[0].pose_believed, config.object);
+  ms = Ms(start);
+  report.compute_ms += ms;
+  report.phases.push_back({"fuse views", ms, std::to_string(report.fused_planes.size()) + " planes"});
+
+  start = Clock::now();
+  for (int i : report.fused_estimate.faces) {
+    const perception::WorldPlane& p = report.fused_planes[i];
+    report.grip_faces.push_back({std::to_string(i), p.plane.normal, p.centroid_W, p.hull_W, p.area_m2});
+  }
+  const Pose2 here = robot->Odometry();
+  report.grip = planning::PlanGrip(report.grip_faces, report.fused_estimate.footprint_W, here,
+                                   model, config.grip);
+  ms = Ms(start);
+  report.compute_ms += ms;
+  report.phases.push_back({"plan grip", ms, planning::to_string(report.grip.status)});
+  if (report.grip.status != planning::GripStatus::kOk) {
+    report.state = report.grip.status == planning::GripStatus::kNoFeasiblePose
+                       ? MissionState::kGripUnreachable
+                       : MissionState::kNoGrippablePair;
+    report.message = report.grip.message;
+    report.final_pose_believed = here;
+    return report;
+  }
+  report.final_pose_believed = robot->MoveTo(report.grip.X_WR);
+  report.phases.push_back({"move to R", 0.0, ""});
+  report.state = MissionState::kAtGripPose;
+  report.message = "at the grip pose; gripping, lifting and carrying need the physics simulation";
+  return report;
+}
+
+}  // namespace planegrip::mission
