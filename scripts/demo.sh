@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# make demo: detect the planes in a real Kinect frame of a cardboard box and say where the
-# outputs went. (The simulated mission replaces this once it exists.)
+# make demo: the autonomous mission in simulation on the paper's scene (self-contained), then
+# plane detection on a real Kinect frame of a cardboard box when ../shared/data is there.
 set -euo pipefail
 bin=$1 data=$2 out=$3
+"$bin" mission --scene config/scenes/paper_box.yaml --out "$out/mission"
 frame="$data/kinect-box/box_142255.814212_depth_mm.png"
-if [[ ! -f $frame ]]; then
-  echo "demo: $frame not found; set DATA_DIR=<path to the shared data> (make demo DATA_DIR=...)" >&2
-  exit 1
+if [[ -f $frame ]]; then
+  echo
+  "$bin" detect "$frame" --camera config/sensors/kinect_box.yaml --preset kinect --repeat 20 \
+    --out "$out/kinect"
+else
+  echo "demo: $frame not found; skipping the real-data detection (set DATA_DIR=...)"
 fi
-"$bin" detect "$frame" --camera config/sensors/kinect_box.yaml \
-  --preset kinect --repeat 20 --out "$out"

@@ -35,9 +35,9 @@ planegrip_add_library(sim
 planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp
           io/yaml_config.cpp io/plane_writers.cpp io/scene_loader.cpp
-          io/plan_writers.cpp io/robot_loader.cpp io/figures.cpp
+          io/plan_writers.cpp io/robot_loader.cpp io/figures.cpp io/mission_writers.cpp
   DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::sim planegrip::planning
-          planegrip::kinematics urdfdom::urdfdom_model
+          planegrip::kinematics planegrip::mission urdfdom::urdfdom_model
           yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::Cairo)
 
 # The detector's per-pixel loops sum floats; letting the compiler reorder those sums is what

@@ -11,6 +11,7 @@
 #include "planegrip/core/error.hpp"
 #include "planegrip/core/polygon.hpp"
 #include "planegrip/io/figures.hpp"
+#include "planegrip/io/mission_writers.hpp"
 #include "planegrip/io/pcd_reader.hpp"
 #include "planegrip/io/plan_writers.hpp"
 #include "planegrip/io/robot_loader.hpp"
@@ -24,7 +25,9 @@
 #include "planegrip/planning/grip_planner.hpp"
 #include "planegrip/planning/observation_planner.hpp"
 #include "planegrip/kinematics/robot_model.hpp"
+#include "planegrip/mission/mission.hpp"
 #include "planegrip/sim/scene.hpp"
+#include "planegrip/sim/sim_robot.hpp"
 
 namespace planegrip::app {
 namespace {
@@ -430,6 +433,66 @@ int RunPlanGrip(const PlanGripOptions& options) {
                 options.figure_prefix.c_str());
   }
   return plan.status == planning::GripStatus::kOk ? 0 : 1;
+}
+
+int RunMissionCommand(const MissionOptions& options) {
+  sim::Scene scene = io::LoadScene(options.scene_file);
+  if (options.seed >= 0) scene.seed = static_cast<unsigned>(options.seed);
+  const kinematics::RobotModel model = io::LoadRobotModel(options.robot_file);
+  const sensor::DepthSensorConfig sensor =
+      io::LoadDepthSensorConfig(std::string(PLANEGRIP_CONFIG_DIR) + "/sensors/pico_flex.yaml");
+  MakeDirectory(options.out_dir);
+  sim::SimRobot robot(scene, model, sensor.camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
+  mission::MissionConfig config;
+  config.right_first = !options.left_first;
+  std::printf("mission: scene %s, seed %u\n", scene.name.c_str(), scene.seed);
+  const mission::MissionReport report =
+      mission::RunMission(&robot, model, sensor.camera, sensor.depth_scale_m, config);
+  for (const auto& phase : report.phases) {
+    std::printf("  %-16s %7.2f ms  %s\n", phase.name.c_str(), phase.compute_ms, phase.note.c_str());
+  }
+  // The simulator's truth beside the estimates.
+  io::MissionTruth truth;
+  const sim::FrontExtent front = sim::TrueFrontExtent(scene.object, scene.robot_start);
+  truth.width_m = (front.l_W - front.r_W).norm();
+  truth.height_m = front.top_z_m - front.bottom_z_m;
+  truth.view_poses = robot.observed_from();
+  truth.final_pose = robot.truth();
+  const fs::path out(options.out_dir);
+  io::WriteJson((out / "report.json").string(), io::MissionReportToJson(report, truth));
+  for (size_t i = 0; i < report.views.size(); ++i) {
+    const auto& view = report.views[i];
+    io::WriteGray16Png((out / ("view_" + view.name + "_depth.png")).string(), view.depth.width,
+                       view.depth.height, view.depth.data);
+    sensor::OrganizedCloud cloud;
+    sensor::BackProject(view.depth, sensor.camera, sensor.depth_scale_m, &cloud);
+    io::WriteRgbPng((out / ("view_" + view.name + "_overlay.png")).string(), view.depth.width,
+                    view.depth.height, io::RenderOverlay(cloud, view.detection));
+  }
+  io::DrawObservationFigure((out / "views").string(), report.observation,
+                            sim::ObjectFootprint(scene.object), scene.robot_start, model,
+                            config.observation);
+  if (report.grip.status == planning::GripStatus::kOk) {
+    io::DrawGripFigure((out / "grip").string(), report.grip, report.grip_faces,
+                       report.fused_estimate.footprint_W, report.views.back().pose_believed, model);
+  }
+  std::printf("object: estimated %.1f x %.1f mm (first view %.1f x %.1f), true %.1f x %.1f mm\n",
+              1e3 * report.fused_estimate.width_m, 1e3 * report.fused_estimate.height_m,
+              1e3 * report.first_estimate.width_m, 1e3 * report.first_estimate.height_m,
+              1e3 * truth.width_m, 1e3 * truth.height_m);
+  std::printf("end: %s (%s); computation %.1f ms\n", mission::to_string(report.state).c_str(),
+              report.message.c_str(), report.compute_ms);
+  if (report.state == mission::MissionState::kAtGripPose) {
+    std::printf("grip pose R planned (%.1f, %.1f) mm at %.1f deg, reached (true) (%.1f, %.1f) mm "
+                "at %.1f deg\n",
+                1e3 * report.grip.X_WR.position_m.x(), 1e3 * report.grip.X_WR.position_m.y(),
+                report.grip.X_WR.yaw_rad * kRadToDeg, 1e3 * robot.truth().position_m.x(),
+                1e3 * robot.truth().position_m.y(), robot.truth().yaw_rad * kRadToDeg);
+  }
+  std::printf("wrote %s/{report.json, view_*_depth.png, view_*_overlay.png, views.png/svg, "
+              "grip.png/svg}\n", options.out_dir.c_str());
+  // Gripping needs the physics simulation, which does not exist yet: no run is a success.
+  return report.state == mission::MissionState::kAtGripPose ? 0 : 1;
 }
 
 }  // namespace planegrip::app

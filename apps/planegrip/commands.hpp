@@ -42,6 +42,14 @@ struct PlanGripOptions {
   std::string figure_prefix;  ///< writes PREFIX.png and PREFIX.svg (Figs. 9 and 10)
 };
 
+struct MissionOptions {
+  std::string scene_file;
+  std::string out_dir;
+  long long seed = -1;  ///< -1: the scene's
+  std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
+  bool left_first = false;  ///< O-Q-P instead of O-P-Q
+};
+
 struct ConfigDumpOptions {
   std::string preset = "paper";
 };
@@ -52,5 +60,6 @@ int RunEvalSegComp(const EvalSegCompOptions& options);
 int RunConfigDump(const ConfigDumpOptions& options);
 int RunPlanViews(const PlanViewsOptions& options);
 int RunPlanGrip(const PlanGripOptions& options);
+int RunMissionCommand(const MissionOptions& options);
 
 }  // namespace planegrip::app

@@ -69,6 +69,16 @@ int main(int argc, char** argv) {
   scene_opt->needs(faces_opt, from_opt)->excludes(planes_opt)->excludes(pose_opt);
   planes_opt->needs(pose_opt);
 
+  MissionOptions mission;
+  CLI::App* mission_cmd = app.add_subcommand(
+      "mission", "Run the autonomous mission in simulation (observe, plan, move, fuse, grip)");
+  mission_cmd->add_option("--scene", mission.scene_file, "Scene YAML file")->required();
+  mission_cmd->add_option("--out", mission.out_dir, "Output directory")->required();
+  mission_cmd->add_option("--seed", mission.seed, "Seed (default: the scene's)")
+      ->check(CLI::Range(0LL, 4294967295LL));
+  mission_cmd->add_option("--robot", mission.robot_file, "Robot URDF");
+  mission_cmd->add_flag("--left-first", mission.left_first, "Observe O, Q, P instead of O, P, Q");
+
   ConfigDumpOptions dump;
   CLI::App* config_cmd = app.add_subcommand("config", "Print configuration");
   CLI::App* dump_cmd = config_cmd->add_subcommand("dump", "Print a detector preset as YAML");
@@ -81,7 +91,7 @@ int main(int argc, char** argv) {
                      std::any_of(commands.begin(), commands.end(),
                                  [&](CLI::App* c) { return c->get_name() == argv[1]; });
   if (!known) {
-    std::fprintf(stderr, "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, plan-grip, config)\n",
+    std::fprintf(stderr, "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, plan-grip, mission, config)\n",
                  argv[1]);
     return 2;
   }
@@ -92,6 +102,7 @@ int main(int argc, char** argv) {
     if (dump_cmd->parsed()) return RunConfigDump(dump);
     if (views_cmd->parsed()) return RunPlanViews(views);
     if (grip_cmd->parsed()) return RunPlanGrip(grip);
+    if (mission_cmd->parsed()) return RunMissionCommand(mission);
   } catch (const planegrip::InputError& e) {
     std::fprintf(stderr, "planegrip: error: %s\n", e.what());
     return 2;

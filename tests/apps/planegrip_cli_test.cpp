@@ -283,6 +283,30 @@ TEST(PlanegripPlanGrip, FailuresAreStatusesAndBadInputIsAnError) {
   EXPECT_NE(robot.output.find("r.urdf"), std::string::npos);
 }
 
+TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
+  testing::TempDir dir;
+  const Outcome run = RunPlanegrip("mission --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
+                                       "/config/scenes/paper_box.yaml --seed 3 --out " + dir.File("m"),
+                                   dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* phase : {"observe O", "plan views", "observe P", "observe Q", "fuse views",
+                            "plan grip"}) {
+    EXPECT_NE(run.output.find(phase), std::string::npos) << phase;
+  }
+  const nlohmann::json report = ReadJson(dir.File("m/report.json"));
+  EXPECT_EQ(report["terminal_state"], "at_grip_pose");
+  EXPECT_FALSE(report["success"].get<bool>());  // no physics yet: nothing is gripped
+  EXPECT_EQ(report["views"].size(), 3u);
+  EXPECT_NEAR(report["object_estimate"]["first_view"]["width_m"].get<double>(), 0.270, 0.020);
+  EXPECT_DOUBLE_EQ(report["object_truth"]["width_m"].get<double>(), 0.270);
+  EXPECT_EQ(report["grip"]["status"], "ok");
+  for (const char* file : {"m/view_O_depth.png", "m/view_P_overlay.png", "m/views.png", "m/grip.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.File(file))) << file;
+  }
+  const sensor::DepthImage depth = io::ReadDepthPng(dir.File("m/view_O_depth.png"));
+  EXPECT_EQ(depth.width, 224);
+}
+
 TEST(PlanegripConfigDump, PrintsAPresetThatLoadsBack) {
   testing::TempDir dir;
   const Outcome run = RunPlanegrip("config dump --preset segcomp-abw", dir);
