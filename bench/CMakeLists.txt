@@ -21,3 +21,10 @@ target_link_libraries(planning_bench PRIVATE planegrip::io planegrip::planning p
 target_compile_definitions(planning_bench PRIVATE PLANEGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 planegrip_configure_target(planning_bench)
 set_target_properties(planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(mission_bench mission_bench.cpp)
+target_link_libraries(mission_bench PRIVATE planegrip::io planegrip::mission planegrip::sim
+                      benchmark::benchmark)
+target_compile_definitions(mission_bench PRIVATE PLANEGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+planegrip_configure_target(mission_bench)
+set_target_properties(mission_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -4,7 +4,7 @@ set -euo pipefail
 build=${1:-build}
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores, $(uname -sr)"
 echo "compiler: $(c++ --version | head -1)"
-for bench in plane_detection_bench planning_bench; do
+for bench in plane_detection_bench planning_bench mission_bench; do
   # One core when taskset is there, else as the scheduler likes.
   runner=()
   command -v taskset >/dev/null && runner=(taskset -c 0)

@@ -476,9 +476,10 @@ int RunMissionCommand(const MissionOptions& options) {
     io::DrawGripFigure((out / "grip").string(), report.grip, report.grip_faces,
                        report.fused_estimate.footprint_W, report.views.back().pose_believed, model);
   }
-  std::printf("object: estimated %.1f x %.1f mm (first view %.1f x %.1f), true %.1f x %.1f mm\n",
-              1e3 * report.fused_estimate.width_m, 1e3 * report.fused_estimate.height_m,
+  std::printf("object: %.1f x %.1f mm from the first view (fused views: %.1f x %.1f), true "
+              "%.1f x %.1f mm\n",
               1e3 * report.first_estimate.width_m, 1e3 * report.first_estimate.height_m,
+              1e3 * report.fused_estimate.width_m, 1e3 * report.fused_estimate.height_m,
               1e3 * truth.width_m, 1e3 * truth.height_m);
   std::printf("end: %s (%s); computation %.1f ms\n", mission::to_string(report.state).c_str(),
               report.message.c_str(), report.compute_ms);

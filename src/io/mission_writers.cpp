@@ -40,8 +40,15 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report, const M
                      {"pose_true", i < truth.view_poses.size() ? Pose(truth.view_poses[i]) : nullptr},
                      {"planes", planes}});
   }
-  nlohmann::json estimate = Estimate(report.fused_estimate);
-  estimate["first_view"] = Estimate(report.first_estimate);
+  // Width and height as the paper measures them: from the first view (Section 6.2); the
+  // fused map's estimate beside it, and the distance between the faces chosen to grip.
+  nlohmann::json estimate = Estimate(report.first_estimate);
+  estimate["fused"] = Estimate(report.fused_estimate);
+  if (report.grip.status == planning::GripStatus::kOk) {
+    const auto& a = report.grip_faces[report.grip.face_left];
+    const auto& b = report.grip_faces[report.grip.face_right];
+    estimate["grip_faces_apart_m"] = std::abs(a.normal_W.normalized().dot(b.centre_W - a.centre_W));
+  }
   nlohmann::json json = {
       // Gripping is decided by physics, which the simulator does not have yet: no run succeeds.
       {"success", false},

@@ -297,7 +297,8 @@ TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
   EXPECT_EQ(report["terminal_state"], "at_grip_pose");
   EXPECT_FALSE(report["success"].get<bool>());  // no physics yet: nothing is gripped
   EXPECT_EQ(report["views"].size(), 3u);
-  EXPECT_NEAR(report["object_estimate"]["first_view"]["width_m"].get<double>(), 0.270, 0.020);
+  EXPECT_NEAR(report["object_estimate"]["width_m"].get<double>(), 0.270, 0.020);
+  EXPECT_NEAR(report["object_estimate"]["grip_faces_apart_m"].get<double>(), 0.270, 0.030);
   EXPECT_DOUBLE_EQ(report["object_truth"]["width_m"].get<double>(), 0.270);
   EXPECT_EQ(report["grip"]["status"], "ok");
   for (const char* file : {"m/view_O_depth.png", "m/view_P_overlay.png", "m/views.png", "m/grip.svg"}) {

@@ -15,7 +15,8 @@ struct MissionTruth {
 };
 
 /// report.json: {"success", "terminal_state", "message", "phases": [{"name", "compute_ms",
-/// "note"}], "object_estimate": {"width_m", "height_m", "first_view": {...}}, "object_truth",
+/// "note"}], "object_estimate": {"width_m", "height_m" (the first view's, as the paper
+/// measures them), "fused": {...}, "grip_faces_apart_m"}, "object_truth",
 /// "views": [{"name", "pose_believed", "pose_true", "planes"}], "observation": {...},
 /// "grip": {...}, "final_pose": {"believed", "true"}, "compute_ms"}.
 nlohmann::json MissionReportToJson(const mission::MissionReport& report, const MissionTruth& truth);

@@ -1,0 +1,35 @@
+// A mission's own computation (perception, fusion, planning; not the simulator's rendering
+// or motion) on the paper's scene: the time the mission itself reports, one thread.
+#include <benchmark/benchmark.h>
+
+#include "planegrip/io/robot_loader.hpp"
+#include "planegrip/mission/mission.hpp"
+#include "planegrip/sim/sim_robot.hpp"
+
+namespace planegrip {
+namespace {
+
+void BM_MissionCompute_PaperScene(benchmark::State& state) {
+  const kinematics::RobotModel model = io::LoadRobotModel(
+      std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  const sensor::PinholeCamera camera =
+      sensor::CameraFromFov(224, 171, 60 * M_PI / 180, 45 * M_PI / 180);
+  unsigned seed = 1;
+  double last = 0.0;
+  for (auto _ : state) {
+    sim::Scene scene;
+    scene.seed = seed++;
+    sim::SimRobot robot(scene, model, camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
+    const mission::MissionReport report =
+        mission::RunMission(&robot, model, camera, 0.001, mission::MissionConfig{});
+    state.SetIterationTime(report.compute_ms * 1e-3);
+    last = report.compute_ms;
+  }
+  state.counters["last_ms"] = last;
+}
+BENCHMARK(BM_MissionCompute_PaperScene)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace planegrip
+
+BENCHMARK_MAIN();
