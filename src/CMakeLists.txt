@@ -12,7 +12,7 @@ planegrip_add_library(perception
   DEPENDS planegrip::core planegrip::sensor)
 
 planegrip_add_library(mapping
-  SOURCES mapping/plane_map.cpp
+  SOURCES mapping/plane_map.cpp mapping/plane_registration.cpp
   DEPENDS planegrip::core planegrip::perception)
 
 planegrip_add_library(kinematics

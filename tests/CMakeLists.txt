@@ -42,7 +42,7 @@ planegrip_add_test(kinematics_test
   DEPENDS planegrip::kinematics planegrip::io ${orocos_kdl_LIBRARIES})
 target_include_directories(kinematics_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 planegrip_add_test(mapping_test
-  SOURCES mapping/plane_map_test.cpp
+  SOURCES mapping/plane_map_test.cpp mapping/plane_registration_test.cpp
   DEPENDS planegrip::mapping)
 planegrip_add_test(mission_test
   SOURCES mission/mission_test.cpp

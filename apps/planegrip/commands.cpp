@@ -445,6 +445,7 @@ int RunMissionCommand(const MissionOptions& options) {
   sim::SimRobot robot(scene, model, sensor.camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
   mission::MissionConfig config;
   config.right_first = !options.left_first;
+  config.correct_poses = !options.no_pose_correction;
   std::printf("mission: scene %s, seed %u\n", scene.name.c_str(), scene.seed);
   const mission::MissionReport report =
       mission::RunMission(&robot, model, sensor.camera, sensor.depth_scale_m, config);

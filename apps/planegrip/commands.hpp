@@ -48,6 +48,7 @@ struct MissionOptions {
   long long seed = -1;  ///< -1: the scene's
   std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
   bool left_first = false;  ///< O-Q-P instead of O-P-Q
+  bool no_pose_correction = false;  ///< fuse views on odometry alone
 };
 
 struct ConfigDumpOptions {

@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0LL, 4294967295LL));
   mission_cmd->add_option("--robot", mission.robot_file, "Robot URDF");
   mission_cmd->add_flag("--left-first", mission.left_first, "Observe O, Q, P instead of O, P, Q");
+  mission_cmd->add_flag("--no-pose-correction", mission.no_pose_correction,
+                        "Fuse the views on odometry alone (no plane registration)");
 
   ConfigDumpOptions dump;
   CLI::App* config_cmd = app.add_subcommand("config", "Print configuration");

@@ -38,6 +38,9 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report, const M
     views.push_back({{"name", v.name},
                      {"pose_believed", Pose(v.pose_believed)},
                      {"pose_true", i < truth.view_poses.size() ? Pose(truth.view_poses[i]) : nullptr},
+                     {"correction", {{"applied", v.correction.valid},
+                                     {"matches", v.correction.matches},
+                                     {"delta", Pose(v.correction.delta)}}},
                      {"planes", planes}});
   }
   // Width and height as the paper measures them: from the first view (Section 6.2); the

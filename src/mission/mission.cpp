@@ -42,17 +42,31 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   perception::PlaneDetector detector(config.detector);
   mapping::PlaneMap map(config.map);
   sensor::OrganizedCloud cloud;
+  // X_WO: the odometry frame in W, the corrections that plane registration has found.
+  Pose2 X_WO;
+  const auto believed = [&] { return X_WO * robot->Odometry(); };
+  const auto move_to = [&](const Pose2& target_W) { robot->MoveTo(X_WO.Inverse() * target_W); };
 
   // Observe where the robot is, detect, and put the planes in the believed world.
   const auto observe = [&](const std::string& name) {
     ViewRecord view;
     view.name = name;
-    view.pose_believed = robot->Odometry();
+    view.pose_believed = believed();
     view.depth = robot->Observe();
     const auto start = Clock::now();
     sensor::BackProject(view.depth, camera, depth_scale_m, &cloud);
     detector.Detect(cloud, &view.detection);
     view.planes = perception::PlanesInWorld(view.detection, CameraPose(view.pose_believed, model));
+    if (config.correct_poses && !report.views.empty()) {
+      // Register to the map: the odometry's slip since the first view, where planes show it.
+      view.correction = mapping::RegisterToMap(map, view.planes, view.pose_believed.position_m,
+                                               config.registration);
+      if (view.correction.valid) {
+        view.planes = mapping::Apply(view.correction, view.planes);
+        X_WO = view.correction.delta * X_WO;
+        view.pose_believed = believed();
+      }
+    }
     map.Add(view.planes, static_cast<int>(report.views.size()));
     const double ms = Ms(start);
     report.compute_ms += ms;
@@ -69,7 +83,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     report.state = MissionState::kNoObjectInView;
     report.message = "first view: " + perception::to_string(report.first_estimate.status);
     report.phases.push_back({"estimate object", Ms(start), report.message});
-    report.final_pose_believed = robot->Odometry();
+    report.final_pose_believed = believed();
     return report;
   }
   const perception::ObjectEstimate& first = report.first_estimate;
@@ -82,14 +96,14 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
       report.observation.status != planning::ObservationStatus::kViewCheckFailed) {
     report.state = MissionState::kViewsNotPlanned;
     report.message = report.observation.message;
-    report.final_pose_believed = robot->Odometry();
+    report.final_pose_believed = believed();
     return report;
   }
   const Pose2 right = report.observation.right, left = report.observation.left;
   for (const auto& [name, pose] : config.right_first
                                       ? std::vector<std::pair<std::string, Pose2>>{{"P", right}, {"Q", left}}
                                       : std::vector<std::pair<std::string, Pose2>>{{"Q", left}, {"P", right}}) {
-    robot->MoveTo(pose);
+    move_to(pose);
     report.phases.push_back({"move to " + name, 0.0, ""});
     observe(name);
   }
@@ -107,7 +121,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     const perception::WorldPlane& p = report.fused_planes[i];
     report.grip_faces.push_back({std::to_string(i), p.plane.normal, p.centroid_W, p.hull_W, p.area_m2});
   }
-  const Pose2 here = robot->Odometry();
+  const Pose2 here = believed();
   report.grip = planning::PlanGrip(report.grip_faces, report.fused_estimate.footprint_W, here,
                                    model, config.grip);
   ms = Ms(start);
@@ -121,7 +135,8 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     report.final_pose_believed = here;
     return report;
   }
-  report.final_pose_believed = robot->MoveTo(report.grip.X_WR);
+  move_to(report.grip.X_WR);
+  report.final_pose_believed = believed();
   report.phases.push_back({"move to R", 0.0, ""});
   report.state = MissionState::kAtGripPose;
   report.message = "at the grip pose; gripping, lifting and carrying need the physics simulation";

@@ -16,13 +16,13 @@ struct Outcome {
   std::vector<Pose2> observed_from;
 };
 
-Outcome RunScene(const sim::Scene& scene) {
+Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {}) {
   const kinematics::RobotModel model = io::LoadRobotModel(
       std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
   const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
   sim::SimRobot robot(scene, model, camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
   Outcome run;
-  run.report = RunMission(&robot, model, camera, 0.001, MissionConfig{});
+  run.report = RunMission(&robot, model, camera, 0.001, config);
   run.final_truth = robot.truth();
   run.observed_from = robot.observed_from();
   return run;
@@ -49,6 +49,25 @@ TEST(RunMission, ThePaperSceneReachesTheGripPoseWithTheObjectMeasured) {
   // Where the robot really ended, after three moves of slip: within a few centimetres.
   EXPECT_LT((run.final_truth.position_m - r.grip.X_WR.position_m).norm(), 0.05);
   EXPECT_GT(r.compute_ms, 0.0);
+}
+
+TEST(RunMission, RegisteringPlanesToTheMapReducesThePoseError) {
+  // The same seeds (the same slip) with and without plane registration: where the robot
+  // believes it stands at R against where it really is.
+  MissionConfig odometry_only;
+  odometry_only.correct_poses = false;
+  double with = 0.0, without = 0.0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    sim::Scene scene;
+    scene.seed = seed;
+    const Outcome corrected = RunScene(scene), raw = RunScene(scene, odometry_only);
+    ASSERT_EQ(corrected.report.state, MissionState::kAtGripPose);
+    ASSERT_EQ(raw.report.state, MissionState::kAtGripPose);
+    with += (corrected.report.final_pose_believed.position_m - corrected.final_truth.position_m).norm();
+    without += (raw.report.final_pose_believed.position_m - raw.final_truth.position_m).norm();
+    EXPECT_TRUE(corrected.report.views[1].correction.valid);
+  }
+  EXPECT_LT(with, 0.8 * without);
 }
 
 TEST(RunMission, ABoxTooWideToGripEndsWithoutAGripPose) {

@@ -5,6 +5,7 @@
 
 #include "planegrip/kinematics/robot_model.hpp"
 #include "planegrip/mapping/plane_map.hpp"
+#include "planegrip/mapping/plane_registration.hpp"
 #include "planegrip/mission/robot.hpp"
 #include "planegrip/perception/object_estimator.hpp"
 #include "planegrip/perception/plane_detector.hpp"
@@ -18,6 +19,8 @@ struct MissionConfig {
   perception::PlaneDetectorConfig detector = perception::DetectorPreset("paper");
   perception::ObjectEstimatorConfig object;
   mapping::PlaneMapConfig map;
+  mapping::RegistrationConfig registration;
+  bool correct_poses = true;  ///< register each later view's planes to the map
   planning::ObservationPlannerConfig observation;
   planning::GripPlannerConfig grip;
   bool right_first = true;  ///< O-P-Q (true) or O-Q-P
@@ -42,7 +45,8 @@ struct PhaseRecord {
 
 struct ViewRecord {
   std::string name;                 ///< "O", "P", "Q"
-  Pose2 pose_believed;              ///< odometry when it was taken
+  Pose2 pose_believed;              ///< odometry when it was taken, in W (after corrections)
+  mapping::PoseCorrection correction;  ///< what registration to the map changed
   sensor::DepthImage depth;
   perception::PlaneDetection detection;
   std::vector<perception::WorldPlane> planes;  ///< in the believed world
