@@ -37,7 +37,8 @@ bench-pcl:
 
 # Debug build with AddressSanitizer and UndefinedBehaviorSanitizer, then every test.
 debug:
-	@$(MAKE) test BUILD_DIR=build-debug BUILD_TYPE=Debug CMAKE_FLAGS=-DPLANEGRIP_SANITIZE=ON
+	@LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=halt_on_error=1 \
+	  $(MAKE) test BUILD_DIR=build-debug BUILD_TYPE=Debug CMAKE_FLAGS=-DPLANEGRIP_SANITIZE=ON
 
 format:
 	@git ls-files '*.hpp' '*.cpp' | xargs clang-format -i
