@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "planegrip/core/error.hpp"
 #include "support/errors.hpp"
 #include "support/temp_dir.hpp"
@@ -17,6 +19,18 @@ TEST(LoadScene, ReadsThePaperScene) {
   EXPECT_TRUE(dut.object.X_WO.position_m.isApprox(Eigen::Vector2d(0.5725, 0.0)));
   EXPECT_DOUBLE_EQ(dut.object.mass_kg, 0.4);
   EXPECT_EQ(dut.seed, 1u);
+}
+
+TEST(LoadScene, EveryShippedSceneLoads) {
+  int scenes = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const sim::Scene scene = LoadScene(entry.path().string());
+    EXPECT_EQ(scene.name, entry.path().stem().string());
+    ++scenes;
+  }
+  EXPECT_GE(scenes, 6);
 }
 
 TEST(LoadScene, ReadsPrismsAndPolyhedra) {
