@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "planegrip/io/robot_loader.hpp"
+#include "planegrip/io/scene_loader.hpp"
 #include "planegrip/sim/sim_robot.hpp"
 
 namespace planegrip::mission {
@@ -68,6 +69,21 @@ TEST(RunMission, RegisteringPlanesToTheMapReducesThePoseError) {
     EXPECT_TRUE(corrected.report.views[1].correction.valid);
   }
   EXPECT_LT(with, 0.8 * without);
+}
+
+sim::Scene Shipped(const std::string& name) {
+  return io::LoadScene(std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/" + name + ".yaml");
+}
+
+TEST(RunMission, TheShippedBoxScenesReachTheGripPose) {
+  for (const char* name : {"rotated_box", "offset_box", "wide_box"}) {
+    const Outcome run = RunScene(Shipped(name));
+    EXPECT_EQ(run.report.state, MissionState::kAtGripPose) << name << ": " << run.report.message;
+  }
+  const Outcome too_wide = RunScene(Shipped("too_wide_box"));
+  EXPECT_EQ(too_wide.report.state, MissionState::kNoGrippablePair);
+  EXPECT_EQ(too_wide.report.grip.status, planning::GripStatus::kTooWide);
+  EXPECT_TRUE(too_wide.report.grip.candidates.empty());
 }
 
 TEST(RunMission, ABoxTooWideToGripEndsWithoutAGripPose) {
