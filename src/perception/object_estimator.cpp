@@ -116,17 +116,27 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
     }
   }
   ConvexHull(&outline, &estimate.footprint_W);
-  // l and r: the front face's extremes along its horizontal direction, l on the left.
-  const WorldPlane& front = planes[estimate.front];
-  const Eigen::Vector2d n = front.plane.normal.head<2>().normalized();
-  const Eigen::Vector2d along(n.y(), -n.x());  // the viewing direction -n turned left
+  // l and r: the object's extremes across the line of sight from the observer, l on its
+  // left (for a box seen square on, the front face's ends). Of points within 5 mm of an
+  // extreme, the nearest to the observer (the front, not the top's far corner).
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& p : estimate.footprint_W) centre += p;
+  centre /= std::max<double>(1.0, static_cast<double>(estimate.footprint_W.size()));
+  const Eigen::Vector2d sight = (centre - X_WB.position_m).normalized();
+  const Eigen::Vector2d across(-sight.y(), sight.x());  // to the observer's left
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& h : front.hull_W) {
-    const double s = (h.head<2>() - front.centroid_W.head<2>()).dot(along);
+  for (const auto& p : outline) {
+    const double s = (p - X_WB.position_m).dot(across);
     lo = std::min(lo, s), hi = std::max(hi, s);
   }
-  estimate.l_W = front.centroid_W.head<2>() + hi * along;
-  estimate.r_W = front.centroid_W.head<2>() + lo * along;
+  constexpr double kTie = 0.005;
+  double l_near = std::numeric_limits<double>::infinity(), r_near = l_near;
+  for (const auto& p : outline) {
+    const Eigen::Vector2d d = p - X_WB.position_m;
+    const double s = d.dot(across), ahead = d.dot(sight);
+    if (s >= hi - kTie && ahead < l_near) l_near = ahead, estimate.l_W = p;
+    if (s <= lo + kTie && ahead < r_near) r_near = ahead, estimate.r_W = p;
+  }
   estimate.width_m = (estimate.l_W - estimate.r_W).norm();
   estimate.height_m = estimate.top_z_m - estimate.bottom_z_m;
   estimate.status = ObjectStatus::kOk;

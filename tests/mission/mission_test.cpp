@@ -75,8 +75,8 @@ sim::Scene Shipped(const std::string& name) {
   return io::LoadScene(std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/" + name + ".yaml");
 }
 
-TEST(RunMission, TheShippedBoxScenesReachTheGripPose) {
-  for (const char* name : {"rotated_box", "offset_box", "wide_box"}) {
+TEST(RunMission, TheShippedScenesReachTheGripPoseOrRefuseTheTooWideBox) {
+  for (const char* name : {"rotated_box", "offset_box", "wide_box", "hex_prism"}) {
     const Outcome run = RunScene(Shipped(name));
     EXPECT_EQ(run.report.state, MissionState::kAtGripPose) << name << ": " << run.report.message;
   }

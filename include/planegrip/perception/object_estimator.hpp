@@ -46,7 +46,10 @@ struct ObjectEstimate {
   int floor = -1;          ///< index into the planes
   std::vector<int> faces;  ///< the object's planes
   int front = -1;          ///< its face towards the observer
-  Eigen::Vector2d l_W = Eigen::Vector2d::Zero();  ///< the front face's left end (observer's left)
+  /// The object's left and right end points as the observer sees it (paper, Fig. 3): its
+  /// extremes across the line of sight, the nearest of near-ties (for a box seen square on,
+  /// the front face's ends; for a prism, its outline's extremes).
+  Eigen::Vector2d l_W = Eigen::Vector2d::Zero();
   Eigen::Vector2d r_W = Eigen::Vector2d::Zero();
   double top_z_m = 0.0, bottom_z_m = 0.0;
   double width_m = 0.0, height_m = 0.0;           ///< W = |l - r|, H_o = top - bottom
@@ -55,7 +58,7 @@ struct ObjectEstimate {
 
 /// Finds the floor (the largest level plane near z = 0), the object's faces (planes above it,
 /// clustered around the front face: the upright face most facing the observer at X_WB), its
-/// front end points, top and bottom, width and height.
+/// left and right end points, top and bottom, width and height.
 ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2& X_WB,
                               const ObjectEstimatorConfig& config);
 
