@@ -380,11 +380,7 @@ int RunPlanGrip(const PlanGripOptions& options) {
     footprint = sim::ObjectFootprint(scene.object);
   } else if (!options.planes_file.empty()) {
     X_WB = ParsePose(options.pose, "--pose");
-    // X_WC = X_WB X_BC: the planes' camera frame on the floor.
-    Eigen::Isometry3d X_WB3 = Eigen::Isometry3d::Identity();
-    X_WB3.linear() = Eigen::AngleAxisd(X_WB.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    X_WB3.translation() << X_WB.position_m, 0.0;
-    const Eigen::Isometry3d X_WC = X_WB3 * robot.X_BC;
+    const Eigen::Isometry3d X_WC = kinematics::CameraPoseInWorld(robot, X_WB);  // the planes' frame
     std::vector<Eigen::Vector2d> outline;
     const std::vector<io::DetectedPlaneRecord> planes = io::ReadPlanesJson(options.planes_file);
     for (size_t i = 0; i < planes.size(); ++i) {

@@ -10,13 +10,6 @@ double Ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
 }
 
-Eigen::Isometry3d CameraPose(const Pose2& X_WB, const kinematics::RobotModel& model) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(X_WB.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  X.translation() << X_WB.position_m, 0.0;
-  return X * model.X_BC;
-}
-
 }  // namespace
 
 std::string to_string(MissionState state) {
@@ -56,7 +49,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     const auto start = Clock::now();
     sensor::BackProject(view.depth, camera, depth_scale_m, &cloud);
     detector.Detect(cloud, &view.detection);
-    view.planes = perception::PlanesInWorld(view.detection, CameraPose(view.pose_believed, model));
+    view.planes = perception::PlanesInWorld(view.detection, kinematics::CameraPoseInWorld(model, view.pose_believed));
     if (config.correct_poses && !report.views.empty()) {
       // Register to the map: the odometry's slip since the first view, where planes show it.
       view.correction = mapping::RegisterToMap(map, view.planes, view.pose_believed.position_m,

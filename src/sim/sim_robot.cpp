@@ -12,12 +12,8 @@ SimRobot::SimRobot(const Scene& scene, const kinematics::RobotModel& model,
       rng_(scene.seed) {}
 
 sensor::DepthImage SimRobot::Observe() {
-  const Pose2& X_WB = base_.truth();
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(X_WB.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  X.translation() << X_WB.position_m, 0.0;
-  observed_from_.push_back(X_WB);
-  return sensor_.Render(solids_, X * model_.X_BC, &rng_);
+  observed_from_.push_back(base_.truth());
+  return sensor_.Render(solids_, kinematics::CameraPoseInWorld(model_, base_.truth()), &rng_);
 }
 
 Pose2 SimRobot::MoveTo(const Pose2& target) {

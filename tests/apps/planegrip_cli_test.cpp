@@ -228,10 +228,7 @@ TEST(PlanegripPlanGrip, PlansFromDetectedPlanesInTheCameraFrame) {
   const kinematics::RobotModel robot = io::LoadRobotModel(
       std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
   const Pose2 q{{0.1547, 0.4503}, -45 * M_PI / 180};
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  X_WB.linear() = Eigen::AngleAxisd(q.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  X_WB.translation() << q.position_m, 0.0;
-  const Eigen::Isometry3d X_CW = (X_WB * robot.X_BC).inverse();
+  const Eigen::Isometry3d X_CW = kinematics::CameraPoseInWorld(robot, q).inverse();
   nlohmann::json planes = nlohmann::json::array();
   for (const sim::SceneFace& face : sim::ObjectFaces(sim::ObjectSpec{}, Pose2{})) {
     if (face.name != "left" && face.name != "right") continue;

@@ -16,10 +16,7 @@ std::vector<WorldPlane> View(const sim::ObjectSpec& object, const Pose2& X_WB, b
                              unsigned seed = 1) {
   const kinematics::RobotModel robot = io::LoadRobotModel(
       std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
-  Eigen::Isometry3d X_WB3 = Eigen::Isometry3d::Identity();
-  X_WB3.linear() = Eigen::AngleAxisd(X_WB.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  X_WB3.translation() << X_WB.position_m, 0.0;
-  const Eigen::Isometry3d X_WC = X_WB3 * robot.X_BC;
+  const Eigen::Isometry3d X_WC = kinematics::CameraPoseInWorld(robot, X_WB);
   sim::TofNoiseConfig noise;
   noise.enabled = faults;
   const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace planegrip {
@@ -42,5 +43,13 @@ struct Pose2 {
     return {-(Rotation2(-yaw_rad) * position_m), WrapAngle(-yaw_rad)};
   }
 };
+
+/// The floor pose as a 3-D transform: a turn about Z and a shift in the floor plane (z = 0).
+inline Eigen::Isometry3d ToIsometry3(const Pose2& X_AB) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(X_AB.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() << X_AB.position_m, 0.0;
+  return X;
+}
 
 }  // namespace planegrip

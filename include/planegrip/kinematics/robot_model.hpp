@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "planegrip/core/pose.hpp"
+
 namespace planegrip::kinematics {
 
 /// One joint of a leg's chain from the base to its tip, as the URDF gives it.
@@ -65,5 +67,10 @@ struct SensorMount {
   double pitch_rad = 0.0;
 };
 SensorMount SensorMountOf(const RobotModel& robot);
+
+/// X_WC = X_WB X_BC: the camera frame in W for the robot standing at X_WB.
+inline Eigen::Isometry3d CameraPoseInWorld(const RobotModel& robot, const Pose2& X_WB) {
+  return ToIsometry3(X_WB) * robot.X_BC;
+}
 
 }  // namespace planegrip::kinematics
