@@ -1,11 +1,20 @@
-add_executable(plane_detection_bench plane_detection_bench.cpp)
-target_link_libraries(plane_detection_bench PRIVATE planegrip::io planegrip::perception
-                      planegrip::sim benchmark::benchmark)
-target_include_directories(plane_detection_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(plane_detection_bench PRIVATE
-  PLANEGRIP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
-  PLANEGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-planegrip_configure_target(plane_detection_bench)
+# planegrip_add_benchmark(name DEPENDS ...): a Google Benchmark executable in build/bench/.
+function(planegrip_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # test scenes
+  target_compile_definitions(${name} PRIVATE
+    PLANEGRIP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    PLANEGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  planegrip_configure_target(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endfunction()
+
+planegrip_add_benchmark(plane_detection_bench
+  DEPENDS planegrip::io planegrip::perception planegrip::sim)
+planegrip_add_benchmark(planning_bench DEPENDS planegrip::io planegrip::planning planegrip::sim)
+planegrip_add_benchmark(mission_bench DEPENDS planegrip::io planegrip::mission planegrip::sim)
 
 if(PLANEGRIP_WITH_PCL)
   find_package(PCL 1.10 REQUIRED COMPONENTS common features segmentation)
@@ -13,18 +22,3 @@ if(PLANEGRIP_WITH_PCL)
   target_include_directories(plane_detection_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_compile_definitions(plane_detection_bench PRIVATE PLANEGRIP_WITH_PCL=1 ${PCL_DEFINITIONS})
 endif()
-set_target_properties(plane_detection_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-
-add_executable(planning_bench planning_bench.cpp)
-target_link_libraries(planning_bench PRIVATE planegrip::io planegrip::planning planegrip::sim
-                      benchmark::benchmark)
-target_compile_definitions(planning_bench PRIVATE PLANEGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-planegrip_configure_target(planning_bench)
-set_target_properties(planning_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-
-add_executable(mission_bench mission_bench.cpp)
-target_link_libraries(mission_bench PRIVATE planegrip::io planegrip::mission planegrip::sim
-                      benchmark::benchmark)
-target_compile_definitions(mission_bench PRIVATE PLANEGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-planegrip_configure_target(mission_bench)
-set_target_properties(mission_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
