@@ -24,7 +24,7 @@ planegrip_add_library(planning
   DEPENDS planegrip::core planegrip::kinematics)
 
 planegrip_add_library(mission
-  SOURCES mission/mission.cpp
+  SOURCES mission/mission.cpp mission/trials.cpp
   DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::mapping
           planegrip::kinematics planegrip::planning)
 
@@ -36,6 +36,7 @@ planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp
           io/yaml_config.cpp io/plane_writers.cpp io/scene_loader.cpp
           io/plan_writers.cpp io/robot_loader.cpp io/figures.cpp io/mission_writers.cpp
+          io/trial_io.cpp
   DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::sim planegrip::planning
           planegrip::kinematics planegrip::mission urdfdom::urdfdom_model
           yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::Cairo)

@@ -45,12 +45,12 @@ planegrip_add_test(mapping_test
   SOURCES mapping/plane_map_test.cpp mapping/plane_registration_test.cpp
   DEPENDS planegrip::mapping)
 planegrip_add_test(mission_test
-  SOURCES mission/mission_test.cpp
+  SOURCES mission/mission_test.cpp mission/trials_test.cpp
   DEPENDS planegrip::mission planegrip::sim planegrip::io)
 planegrip_add_test(sim_test
   SOURCES sim/scene_test.cpp sim/depth_sensor_test.cpp sim/tracked_base_test.cpp
   DEPENDS planegrip::sim)
 planegrip_add_test(app_test
   SOURCES apps/planegrip_cli_test.cpp
-  DEPENDS planegrip::io planegrip::sim)
+  DEPENDS planegrip::io planegrip::sim planegrip::mission)
 add_dependencies(app_test planegrip)

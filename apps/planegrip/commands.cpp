@@ -12,6 +12,7 @@
 #include "planegrip/core/polygon.hpp"
 #include "planegrip/io/figures.hpp"
 #include "planegrip/io/mission_writers.hpp"
+#include "planegrip/io/trial_io.hpp"
 #include "planegrip/io/pcd_reader.hpp"
 #include "planegrip/io/plan_writers.hpp"
 #include "planegrip/io/robot_loader.hpp"
@@ -26,6 +27,7 @@
 #include "planegrip/planning/observation_planner.hpp"
 #include "planegrip/kinematics/robot_model.hpp"
 #include "planegrip/mission/mission.hpp"
+#include "planegrip/mission/trials.hpp"
 #include "planegrip/sim/scene.hpp"
 #include "planegrip/sim/sim_robot.hpp"
 
@@ -491,6 +493,83 @@ int RunMissionCommand(const MissionOptions& options) {
               "grip.png/svg}\n", options.out_dir.c_str());
   // Gripping needs the physics simulation, which does not exist yet: no run is a success.
   return report.state == mission::MissionState::kAtGripPose ? 0 : 1;
+}
+
+namespace {
+
+void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord> records) {
+  std::sort(records.begin(), records.end(),
+            [](const auto& a, const auto& b) { return a.run < b.run; });
+  const fs::path out(dir);
+  io::WriteRunsCsv((out / "runs.csv").string(), records);
+  const mission::TrialSummary summary = mission::Summarize(records);
+  io::WriteJson((out / "summary.json").string(), io::TrialSummaryToJson(summary));
+  std::printf("%d runs: %d reached the grip pose, %d gripped (physics not simulated yet)\n",
+              summary.runs, summary.reached_grip_pose, summary.successes);
+  std::printf("width error %+.1f +- %.1f mm, height error %+.1f +- %.1f mm, "
+              "at R %.1f +- %.1f mm, computation %.1f ms\n",
+              summary.width_error_mm.mean, summary.width_error_mm.std,
+              summary.height_error_mm.mean, summary.height_error_mm.std,
+              summary.grip_position_error_mm.mean, summary.grip_position_error_mm.std,
+              summary.compute_ms.mean);
+  std::printf("wrote %s/{runs.csv, summary.json}\n", dir.c_str());
+}
+
+}  // namespace
+
+int RunTrials(const TrialsOptions& options) {
+  if (options.scene_file.empty() || options.runs <= 0 || options.out_dir.empty()) {
+    throw InputError("trials needs --scene FILE, --runs N and --out DIR");
+  }
+  int index = -1, count = -1;
+  if (std::sscanf(options.shard.c_str(), "%d/%d", &index, &count) != 2 || count < 1 ||
+      index < 0 || index >= count) {
+    throw InputError("--shard: expected i/n with 0 <= i < n, not '" + options.shard + "'");
+  }
+  const sim::Scene base = io::LoadScene(options.scene_file);
+  const kinematics::RobotModel model = io::LoadRobotModel(options.robot_file);
+  const sensor::DepthSensorConfig sensor =
+      io::LoadDepthSensorConfig(std::string(PLANEGRIP_CONFIG_DIR) + "/sensors/pico_flex.yaml");
+  MakeDirectory(options.out_dir);
+  const sim::FrontExtent front = sim::TrueFrontExtent(base.object, base.robot_start);
+  const double true_width = (front.l_W - front.r_W).norm();
+  const double true_height = front.top_z_m - front.bottom_z_m;
+  const std::vector<int> runs = mission::ShardRuns(options.runs, index, count);
+  std::vector<mission::TrialRecord> records;
+  for (size_t k = 0; k < runs.size(); ++k) {
+    sim::Scene scene = base;
+    scene.seed = mission::TrialSeed(static_cast<unsigned>(options.seed), runs[k]);
+    sim::SimRobot robot(scene, model, sensor.camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
+    const mission::MissionReport report = mission::RunMission(
+        &robot, model, sensor.camera, sensor.depth_scale_m, mission::MissionConfig{});
+    records.push_back(mission::MakeTrialRecord(runs[k], scene.seed, report, true_width,
+                                               true_height, robot.observed_from(), robot.truth()));
+    // Progress bar.
+    const int width = 40, done = static_cast<int>(width * (k + 1) / runs.size());
+    std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(done, '#').c_str(),
+                 std::string(width - done, ' ').c_str(), k + 1, runs.size());
+  }
+  std::fprintf(stderr, "\n");
+  WriteTrialOutputs(options.out_dir, records);
+  return 0;
+}
+
+int RunTrialsMerge(const TrialsMergeOptions& options) {
+  std::vector<mission::TrialRecord> all;
+  std::vector<int> seen;
+  for (const std::string& dir : options.dirs) {
+    for (const mission::TrialRecord& r : io::ReadRunsCsv((fs::path(dir) / "runs.csv").string())) {
+      if (std::find(seen.begin(), seen.end(), r.run) != seen.end()) {
+        throw InputError(dir + "/runs.csv: run " + std::to_string(r.run) +
+                         " is in more than one shard");
+      }
+      seen.push_back(r.run);
+      all.push_back(r);
+    }
+  }
+  MakeDirectory(options.out_dir);
+  WriteTrialOutputs(options.out_dir, all);
+  return 0;
 }
 
 }  // namespace planegrip::app

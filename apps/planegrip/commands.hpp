@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace planegrip::app {
 
@@ -51,6 +52,20 @@ struct MissionOptions {
   bool no_pose_correction = false;  ///< fuse views on odometry alone
 };
 
+struct TrialsOptions {
+  std::string scene_file;
+  int runs = 0;
+  long long seed = 1;
+  std::string out_dir;
+  std::string shard = "0/1";  ///< "i/n": the runs with index % n == i
+  std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
+};
+
+struct TrialsMergeOptions {
+  std::vector<std::string> dirs;
+  std::string out_dir;
+};
+
 struct ConfigDumpOptions {
   std::string preset = "paper";
 };
@@ -62,5 +77,7 @@ int RunConfigDump(const ConfigDumpOptions& options);
 int RunPlanViews(const PlanViewsOptions& options);
 int RunPlanGrip(const PlanGripOptions& options);
 int RunMissionCommand(const MissionOptions& options);
+int RunTrials(const TrialsOptions& options);
+int RunTrialsMerge(const TrialsMergeOptions& options);
 
 }  // namespace planegrip::app

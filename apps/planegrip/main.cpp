@@ -81,6 +81,21 @@ int main(int argc, char** argv) {
   mission_cmd->add_flag("--no-pose-correction", mission.no_pose_correction,
                         "Fuse the views on odometry alone (no plane registration)");
 
+  TrialsOptions trials;
+  CLI::App* trials_cmd = app.add_subcommand(
+      "trials", "Run N independent missions and summarise them (runs.csv, summary.json)");
+  trials_cmd->add_option("--scene", trials.scene_file, "Scene YAML file");
+  trials_cmd->add_option("--runs", trials.runs, "Number of runs")->check(CLI::Range(1, 1000000));
+  trials_cmd->add_option("--seed", trials.seed, "Seed K the runs' seeds derive from")
+      ->check(CLI::Range(0LL, 4294967295LL));
+  trials_cmd->add_option("--out", trials.out_dir, "Output directory");
+  trials_cmd->add_option("--shard", trials.shard, "i/n: run the i-th of n disjoint slices");
+  trials_cmd->add_option("--robot", trials.robot_file, "Robot URDF");
+  TrialsMergeOptions merge;
+  CLI::App* merge_cmd = trials_cmd->add_subcommand("merge", "Combine the shards' results");
+  merge_cmd->add_option("dirs", merge.dirs, "Directories with runs.csv")->required();
+  merge_cmd->add_option("--out", merge.out_dir, "Output directory")->required();
+
   ConfigDumpOptions dump;
   CLI::App* config_cmd = app.add_subcommand("config", "Print configuration");
   CLI::App* dump_cmd = config_cmd->add_subcommand("dump", "Print a detector preset as YAML");
@@ -93,7 +108,7 @@ int main(int argc, char** argv) {
                      std::any_of(commands.begin(), commands.end(),
                                  [&](CLI::App* c) { return c->get_name() == argv[1]; });
   if (!known) {
-    std::fprintf(stderr, "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, plan-grip, mission, config)\n",
+    std::fprintf(stderr, "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, plan-grip, mission, trials, config)\n",
                  argv[1]);
     return 2;
   }
@@ -105,6 +120,8 @@ int main(int argc, char** argv) {
     if (views_cmd->parsed()) return RunPlanViews(views);
     if (grip_cmd->parsed()) return RunPlanGrip(grip);
     if (mission_cmd->parsed()) return RunMissionCommand(mission);
+    if (merge_cmd->parsed()) return RunTrialsMerge(merge);
+    if (trials_cmd->parsed()) return RunTrials(trials);
   } catch (const planegrip::InputError& e) {
     std::fprintf(stderr, "planegrip: error: %s\n", e.what());
     return 2;

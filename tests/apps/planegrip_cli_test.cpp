@@ -10,6 +10,7 @@
 
 #include "planegrip/io/png_io.hpp"
 #include "planegrip/io/robot_loader.hpp"
+#include "planegrip/io/trial_io.hpp"
 #include "planegrip/sim/scene.hpp"
 #include "planegrip/io/yaml_config.hpp"
 #include "support/synthetic_scene.hpp"
@@ -303,6 +304,40 @@ TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
   }
   const sensor::DepthImage depth = io::ReadDepthPng(dir.File("m/view_O_depth.png"));
   EXPECT_EQ(depth.width, 224);
+}
+
+TEST(PlanegripTrials, ShardsMergeIntoTheSameRunsAsOneSeries) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  const std::string common = "trials --scene " + scene + " --runs 6 --seed 11 --out ";
+  ASSERT_EQ(RunPlanegrip(common + dir.File("all"), dir).exit_code, 0);
+  ASSERT_EQ(RunPlanegrip(common + dir.File("a") + " --shard 0/2", dir).exit_code, 0);
+  ASSERT_EQ(RunPlanegrip(common + dir.File("b") + " --shard 1/2", dir).exit_code, 0);
+  const Outcome merged = RunPlanegrip(
+      "trials merge " + dir.File("a") + " " + dir.File("b") + " --out " + dir.File("m"), dir);
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  const auto all = io::ReadRunsCsv(dir.File("all/runs.csv"));
+  const auto joined = io::ReadRunsCsv(dir.File("m/runs.csv"));
+  ASSERT_EQ(all.size(), 6u);
+  ASSERT_EQ(joined.size(), 6u);
+  for (size_t i = 0; i < all.size(); ++i) {  // all but the wall-clock computation time
+    EXPECT_EQ(joined[i].seed, all[i].seed);
+    EXPECT_EQ(joined[i].terminal_state, all[i].terminal_state);
+    EXPECT_DOUBLE_EQ(joined[i].width_error_mm, all[i].width_error_mm);
+    EXPECT_DOUBLE_EQ(joined[i].grip_position_error_mm, all[i].grip_position_error_mm);
+  }
+  const nlohmann::json summary = ReadJson(dir.File("m/summary.json"));
+  EXPECT_EQ(summary["runs"], 6);
+  EXPECT_EQ(summary["reached_grip_pose"], 6);
+  EXPECT_EQ(summary["successes"], 0);
+  // The same shard twice is refused; a bad shard too.
+  const Outcome twice = RunPlanegrip(
+      "trials merge " + dir.File("a") + " " + dir.File("a") + " --out " + dir.File("x"), dir);
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.output.find("more than one shard"), std::string::npos);
+  const Outcome bad = RunPlanegrip(common + dir.File("c") + " --shard 2/2", dir);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--shard"), std::string::npos);
 }
 
 TEST(PlanegripConfigDump, PrintsAPresetThatLoadsBack) {

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "planegrip/mission/trials.hpp"
+
+namespace planegrip::io {
+
+/// runs.csv: a header line, then one line per run (the fields of TrialRecord).
+void WriteRunsCsv(const std::string& path, const std::vector<mission::TrialRecord>& records);
+/// Reads a runs.csv that WriteRunsCsv wrote. Throws InputError naming the file and line.
+std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path);
+
+/// summary.json: {"runs", "successes", "success_rate", "reached_grip_pose",
+/// "width_error_mm": {"mean", "std"}, "height_error_mm", "observation_error_mm": {"P", "Q"},
+/// "grip_position_error_mm", "compute_ms"}.
+nlohmann::json TrialSummaryToJson(const mission::TrialSummary& summary);
+
+}  // namespace planegrip::io

@@ -1,0 +1,83 @@
+#include "planegrip/mission/trials.hpp"
+
+#include <cmath>
+
+namespace planegrip::mission {
+
+TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
+                            double true_width_m, double true_height_m,
+                            const std::vector<Pose2>& true_view_poses, const Pose2& true_final) {
+  TrialRecord r;
+  r.run = run;
+  r.seed = seed;
+  r.terminal_state = to_string(report.state);
+  r.success = false;  // gripping needs the physics simulation
+  r.reached_grip_pose = report.state == MissionState::kAtGripPose;
+  if (report.first_estimate.status == perception::ObjectStatus::kOk) {
+    r.width_error_mm = 1e3 * (report.first_estimate.width_m - true_width_m);
+    r.height_error_mm = 1e3 * (report.first_estimate.height_m - true_height_m);
+  }
+  for (size_t i = 0; i < report.views.size() && i < true_view_poses.size(); ++i) {
+    const double error =
+        1e3 * (report.views[i].pose_believed.position_m - true_view_poses[i].position_m).norm();
+    if (report.views[i].name == "P") r.observation_p_error_mm = error;
+    if (report.views[i].name == "Q") r.observation_q_error_mm = error;
+  }
+  if (r.reached_grip_pose) {
+    r.grip_position_error_mm =
+        1e3 * (report.final_pose_believed.position_m - true_final.position_m).norm();
+  }
+  r.compute_ms = report.compute_ms;
+  return r;
+}
+
+unsigned TrialSeed(unsigned base_seed, int run) {
+  // A multiplicative hash of (base, run): distinct for distinct runs of a series.
+  uint64_t x = (static_cast<uint64_t>(base_seed) << 32) ^ static_cast<uint64_t>(run);
+  x ^= x >> 33, x *= 0xff51afd7ed558ccdULL, x ^= x >> 33, x *= 0xc4ceb9fe1a85ec53ULL, x ^= x >> 33;
+  return static_cast<unsigned>(x & 0xffffffffu);
+}
+
+std::vector<int> ShardRuns(int runs, int shard, int shards) {
+  std::vector<int> mine;
+  for (int i = 0; i < runs; ++i) {
+    if (i % shards == shard) mine.push_back(i);
+  }
+  return mine;
+}
+
+MeanStd Stats(const std::vector<double>& values) {
+  MeanStd s;
+  s.count = static_cast<int>(values.size());
+  if (values.empty()) return s;
+  for (double v : values) s.mean += v;
+  s.mean /= values.size();
+  for (double v : values) s.std += (v - s.mean) * (v - s.mean);
+  s.std = values.size() > 1 ? std::sqrt(s.std / (values.size() - 1)) : 0.0;
+  return s;
+}
+
+TrialSummary Summarize(const std::vector<TrialRecord>& records) {
+  TrialSummary summary;
+  summary.runs = static_cast<int>(records.size());
+  std::vector<double> width, height, p, q, grip, compute;
+  for (const TrialRecord& r : records) {
+    summary.successes += r.success;
+    summary.reached_grip_pose += r.reached_grip_pose;
+    compute.push_back(r.compute_ms);
+    if (r.terminal_state == "no_object_in_view") continue;
+    width.push_back(r.width_error_mm), height.push_back(r.height_error_mm);
+    if (r.observation_p_error_mm > 0.0) p.push_back(r.observation_p_error_mm);
+    if (r.observation_q_error_mm > 0.0) q.push_back(r.observation_q_error_mm);
+    if (r.reached_grip_pose) grip.push_back(r.grip_position_error_mm);
+  }
+  summary.width_error_mm = Stats(width);
+  summary.height_error_mm = Stats(height);
+  summary.observation_p_error_mm = Stats(p);
+  summary.observation_q_error_mm = Stats(q);
+  summary.grip_position_error_mm = Stats(grip);
+  summary.compute_ms = Stats(compute);
+  return summary;
+}
+
+}  // namespace planegrip::mission
