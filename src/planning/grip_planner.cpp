@@ -87,6 +87,12 @@ void ValidateConfig(const GripPlannerConfig& c) {
   }
   if (!(c.min_area_m2 >= 0.0)) fail("min_area_m2", ">= 0");
   if (!(c.max_span_m > 0.0)) fail("max_span_m", "> 0");
+  if (!(c.min_separation_m >= 0.0 && c.min_separation_m < c.max_span_m)) {
+    fail("min_separation_m", "in [0, max_span_m)");
+  }
+  if (!(c.across_tolerance_rad > 0.0 && c.across_tolerance_rad < M_PI / 2)) {
+    fail("across_tolerance_deg", "in (0, 90)");
+  }
   if (!(c.sample_step_m > 0.0)) fail("sample_step_m", "> 0");
   if (!(c.max_distance_m > c.sample_step_m)) fail("max_distance_m", "> sample_step_m");
   if (!(c.hand_margin_m >= 0.0)) fail("hand_margin_m", ">= 0");
@@ -127,15 +133,27 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       const GripFace& fb = faces[usable[b]];
       const std::string name = "(" + fa.id + ", " + fb.id + ")";
       if (std::abs(fa.normal_W.normalized().dot(fb.normal_W.normalized())) < cos_parallel) continue;
-      any_parallel = true;
+      // Parallel is not enough: the two must face away from each other across the object,
+      // with the line between their centres along the normals (where the hands press).
+      const Eigen::Vector3d n = fa.normal_W.normalized();
       const Eigen::Vector2d A = fa.centre_W.head<2>(), B = fb.centre_W.head<2>();
-      const double span = (B - A).norm();
+      const double span = std::abs(n.dot(fb.centre_W - fa.centre_W));  // the grip's width
+      if (span < config.min_separation_m) {
+        plan.pairs_rejected.push_back(name + " lie in one plane: nothing to squeeze");
+        continue;
+      }
+      const Eigen::Vector2d n_xy = n.head<2>().normalized();
+      if ((B - A).norm() < 1e-9 ||
+          std::abs((B - A).normalized().dot(n_xy)) < std::cos(config.across_tolerance_rad)) {
+        plan.pairs_rejected.push_back(name + ": the line between them does not cross them");
+        continue;
+      }
+      any_parallel = true;
       if (span > config.max_span_m) {
         plan.pairs_rejected.push_back(name + " is " + std::to_string(span) +
                                       " m apart, wider than the hands' span");
         continue;
       }
-      if (span < 1e-6) continue;
       any_in_span = true;
       if (InsideDistance(fa, fa.centre_W) < config.hand_margin_m ||
           InsideDistance(fb, fb.centre_W) < config.hand_margin_m) {
@@ -144,7 +162,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       }
       PairGeometry pair;
       pair.c = 0.5 * (A + B);
-      const Eigen::Vector2d ab = (B - A) / span;
+      const Eigen::Vector2d ab = (B - A).normalized();
       pair.f = Eigen::Vector2d(-ab.y(), ab.x());
       pair.left = usable[a];  // fixed per pose below
       pair.right = usable[b];

@@ -84,6 +84,15 @@ TEST(RunMission, TheShippedScenesReachTheGripPoseOrRefuseTheTooWideBox) {
   EXPECT_EQ(too_wide.report.state, MissionState::kNoGrippablePair);
   EXPECT_EQ(too_wide.report.grip.status, planning::GripStatus::kTooWide);
   EXPECT_TRUE(too_wide.report.grip.candidates.empty());
+  // Two seeds (from `trials --seed 1`) where the front face came out in two coplanar pieces,
+  // which a planner once took for a pair; and more seeds: never a grip pose.
+  for (unsigned seed : {2967378388u, 201519891u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u}) {
+    sim::Scene scene = Shipped("too_wide_box");
+    scene.seed = seed;
+    const Outcome run = RunScene(scene);
+    EXPECT_EQ(run.report.state, MissionState::kNoGrippablePair) << seed;
+    EXPECT_TRUE(run.report.grip.candidates.empty()) << seed;
+  }
 }
 
 TEST(RunMission, ABoxTooWideToGripEndsWithoutAGripPose) {

@@ -123,6 +123,23 @@ TEST(PlanGrip, NoParallelPairAndHorizontalFacesLeftOut) {
   EXPECT_TRUE(top_left_out);
 }
 
+TEST(PlanGrip, TwoPiecesOfOneFaceAreNotAPair) {
+  // A front face detected in two coplanar pieces (normals alike, centres 360 mm apart
+  // across the face): parallel, within the span, but nothing between them to squeeze.
+  sim::ObjectSpec wide;
+  wide.size_m.y() = 0.65;
+  std::vector<GripFace> faces = Faces(wide, {"front"});
+  ASSERT_EQ(faces.size(), 1u);
+  GripFace left = faces[0], right = faces[0];
+  left.id = "front-a", right.id = "front-b";
+  left.centre_W.y() += 0.18, right.centre_W.y() -= 0.18;
+  const GripPlan dut = PlanGrip({left, right}, sim::ObjectFootprint(wide), Pose2{}, Robot(), {});
+  EXPECT_EQ(dut.status, GripStatus::kNoParallelPair);
+  EXPECT_TRUE(dut.candidates.empty());
+  ASSERT_FALSE(dut.pairs_rejected.empty());
+  EXPECT_NE(dut.pairs_rejected.back().find("one plane"), std::string::npos);
+}
+
 TEST(PlanGrip, ABoxTooLongForTheBodyToClearHasNoFeasiblePose) {
   sim::ObjectSpec long_box;
   long_box.size_m.x() = 0.9;  // side-face centres 450 mm in from the ends: out of reach

@@ -26,6 +26,10 @@ struct GripPlannerConfig {
                                                           ///< horizontal: left out
   double min_area_m2 = 0.004;     ///< smaller faces cannot be gripped
   double max_span_m = 0.55;       ///< the hands' span (paper: 550 mm)
+  double min_separation_m = 0.03; ///< parallel planes closer than this (along their normal)
+                                  ///< are one surface in pieces: nothing to squeeze
+  double across_tolerance_rad = 20.0 * M_PI / 180.0;  ///< the line between the centres must
+                                                      ///< run along the normals within this
   double sample_step_m = 0.01;    ///< spacing of the poses R along f
   double max_distance_m = 1.0;    ///< R sampled up to this far from C, on both sides
   double hand_margin_m = 0.01;    ///< a tip must land this far inside its face's outline
