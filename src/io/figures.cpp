@@ -44,16 +44,10 @@ void Label(cairo_t* cr, const FigureFrame& f, const Eigen::Vector2d& at, const s
   cairo_show_text(cr, text.c_str());
 }
 
-std::vector<Eigen::Vector2d> Body(const kinematics::RobotModel& robot, const Pose2& X_WB) {
-  const double hx = 0.5 * robot.body_size_m.x(), hy = 0.5 * robot.body_size_m.y();
-  return {X_WB * Eigen::Vector2d(hx, hy), X_WB * Eigen::Vector2d(-hx, hy),
-          X_WB * Eigen::Vector2d(-hx, -hy), X_WB * Eigen::Vector2d(hx, -hy)};
-}
-
 void DrawRobot(cairo_t* cr, const FigureFrame& f, const kinematics::RobotModel& robot,
                const Pose2& X_WB, Rgb colour, const std::string& name) {
   Colour(cr, colour, 0.18);
-  Polygon(cr, f, Body(robot, X_WB));
+  Polygon(cr, f, kinematics::BodyOutline(robot, X_WB));
   cairo_fill_preserve(cr);
   Colour(cr, colour);
   cairo_set_line_width(cr, 1.5);
@@ -139,7 +133,7 @@ void DrawObservationFigure(const std::string& prefix, const planning::Observatio
     poses.push_back(plan.left);
   }
   for (const Pose2& pose : poses) {
-    for (const auto& p : Body(robot, pose)) extent.push_back(p);
+    for (const auto& p : kinematics::BodyOutline(robot, pose)) extent.push_back(p);
   }
   const FigureFrame frame = FitFigure(extent);
   const double cone = 1.3 * std::max(plan.d_m, 0.3);
@@ -164,9 +158,9 @@ void DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
                     const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& current,
                     const kinematics::RobotModel& robot) {
   std::vector<Eigen::Vector2d> extent = footprint_W;
-  for (const auto& p : Body(robot, current)) extent.push_back(p);
+  for (const auto& p : kinematics::BodyOutline(robot, current)) extent.push_back(p);
   if (plan.status == planning::GripStatus::kOk) {
-    for (const auto& p : Body(robot, plan.X_WR)) extent.push_back(p);
+    for (const auto& p : kinematics::BodyOutline(robot, plan.X_WR)) extent.push_back(p);
   }
   for (const auto& c : plan.candidates) {
     if (c.feasible) extent.push_back(c.X_WR.position_m);

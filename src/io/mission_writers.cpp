@@ -5,10 +5,6 @@
 namespace planegrip::io {
 namespace {
 
-nlohmann::json Pose(const Pose2& p) {
-  return {{"x_m", p.position_m.x()}, {"y_m", p.position_m.y()}, {"yaw_deg", p.yaw_rad * 180.0 / M_PI}};
-}
-
 nlohmann::json Estimate(const perception::ObjectEstimate& e) {
   return {{"status", perception::to_string(e.status)},
           {"width_m", e.width_m},
@@ -36,11 +32,11 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report, const M
                         {"pixels", p.pixels}});
     }
     views.push_back({{"name", v.name},
-                     {"pose_believed", Pose(v.pose_believed)},
-                     {"pose_true", i < truth.view_poses.size() ? Pose(truth.view_poses[i]) : nullptr},
+                     {"pose_believed", PoseToJson(v.pose_believed)},
+                     {"pose_true", i < truth.view_poses.size() ? PoseToJson(truth.view_poses[i]) : nullptr},
                      {"correction", {{"applied", v.correction.valid},
                                      {"matches", v.correction.matches},
-                                     {"delta", Pose(v.correction.delta)}}},
+                                     {"delta", PoseToJson(v.correction.delta)}}},
                      {"planes", planes}});
   }
   // Width and height as the paper measures them: from the first view (Section 6.2); the
@@ -63,7 +59,7 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report, const M
       {"views", views},
       {"observation", ObservationPlanToJson(report.observation)},
       {"grip", GripPlanToJson(report.grip, report.grip_faces)},
-      {"final_pose", {{"believed", Pose(report.final_pose_believed)}, {"true", Pose(truth.final_pose)}}},
+      {"final_pose", {{"believed", PoseToJson(report.final_pose_believed)}, {"true", PoseToJson(truth.final_pose)}}},
       {"compute_ms", report.compute_ms}};
   return json;
 }

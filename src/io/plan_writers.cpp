@@ -11,10 +11,6 @@ namespace {
 constexpr double kRadToDeg = 180.0 / M_PI;
 
 nlohmann::json Point(const Eigen::Vector2d& p) { return {{"x_m", p.x()}, {"y_m", p.y()}}; }
-nlohmann::json Pose(const Pose2& pose) {
-  return {{"x_m", pose.position_m.x()}, {"y_m", pose.position_m.y()},
-          {"yaw_deg", pose.yaw_rad * kRadToDeg}};
-}
 nlohmann::json Check(const planning::ViewCheck& check) {
   return {{"ok", check.ok()},
           {"front_in_horizontal_fov", check.front_in_horizontal_fov},
@@ -24,6 +20,11 @@ nlohmann::json Check(const planning::ViewCheck& check) {
 }
 
 }  // namespace
+
+nlohmann::json PoseToJson(const Pose2& pose) {
+  return {{"x_m", pose.position_m.x()}, {"y_m", pose.position_m.y()},
+          {"yaw_deg", pose.yaw_rad * kRadToDeg}};
+}
 
 nlohmann::json ObservationPlanToJson(const planning::ObservationPlan& plan) {
   nlohmann::json json = {{"status", planning::to_string(plan.status)},
@@ -42,8 +43,8 @@ nlohmann::json ObservationPlanToJson(const planning::ObservationPlan& plan) {
   json["fallback"] = plan.fallback;
   json["sensor_right"] = Point(plan.sensor_right_W);
   json["sensor_left"] = Point(plan.sensor_left_W);
-  json["P"] = Pose(plan.right);
-  json["Q"] = Pose(plan.left);
+  json["P"] = PoseToJson(plan.right);
+  json["Q"] = PoseToJson(plan.left);
   json["checks"] = {{"P", Check(plan.check_right)}, {"Q", Check(plan.check_left)}};
   return json;
 }
@@ -57,7 +58,7 @@ nlohmann::json GripPlanToJson(const planning::GripPlan& plan,
   nlohmann::json candidates = nlohmann::json::array();
   for (const auto& c : plan.candidates) {
     candidates.push_back({{"pair", {id(c.face_left), id(c.face_right)}},
-                          {"pose", Pose(c.X_WR)},
+                          {"pose", PoseToJson(c.X_WR)},
                           {"movement_m", c.movement_m},
                           {"feasible", c.feasible},
                           {"rejected_because", c.rejected_because}});
@@ -68,7 +69,7 @@ nlohmann::json GripPlanToJson(const planning::GripPlan& plan,
                          {"pairs_rejected", plan.pairs_rejected}};
   if (plan.status == planning::GripStatus::kOk) {
     json["pair"] = {id(plan.face_left), id(plan.face_right)};
-    json["pose"] = Pose(plan.X_WR);
+    json["pose"] = PoseToJson(plan.X_WR);
     json["movement_m"] = plan.movement_m;
     json["turn_deg"] = plan.turn_rad * kRadToDeg;
     json["joints_deg"] = {{"left", degrees(plan.q_left)}, {"right", degrees(plan.q_right)}};

@@ -9,18 +9,10 @@
 namespace planegrip::mapping {
 namespace {
 
-double OutlineGap(const perception::WorldPlane& a, const perception::WorldPlane& b) {
-  double gap = std::numeric_limits<double>::infinity();
-  for (const auto& p : a.hull_W) {
-    for (const auto& q : b.hull_W) gap = std::min(gap, (p - q).norm());
-  }
-  return gap;
-}
-
 // Whether the outlines of a and b touch (within `gap`), or one lies over the other (a
 // centroid within the other's extent).
 bool Near(const perception::WorldPlane& a, const perception::WorldPlane& b, double gap) {
-  if (OutlineGap(a, b) <= gap) return true;
+  if (perception::OutlineGap(a, b) <= gap) return true;
   const auto within = [](const perception::WorldPlane& outer, const perception::WorldPlane& inner) {
     double reach = 0.0;
     for (const auto& h : outer.hull_W) reach = std::max(reach, (h - outer.centroid_W).norm());

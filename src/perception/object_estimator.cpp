@@ -38,8 +38,6 @@ std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection, const Eig
   return planes;
 }
 
-namespace {
-
 double OutlineGap(const WorldPlane& a, const WorldPlane& b) {
   double gap = std::numeric_limits<double>::infinity();
   for (const auto& p : a.hull_W) {
@@ -47,8 +45,6 @@ double OutlineGap(const WorldPlane& a, const WorldPlane& b) {
   }
   return gap;
 }
-
-}  // namespace
 
 ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2& X_WB,
                               const ObjectEstimatorConfig& config) {

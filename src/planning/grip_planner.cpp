@@ -45,12 +45,6 @@ double InsideDistance(const GripFace& face, const Eigen::Vector3d& p) {
   return inside;
 }
 
-std::vector<Eigen::Vector2d> BodyOutline(const kinematics::RobotModel& robot, const Pose2& X_WR) {
-  const double hx = 0.5 * robot.body_size_m.x(), hy = 0.5 * robot.body_size_m.y();
-  return {X_WR * Eigen::Vector2d(hx, hy), X_WR * Eigen::Vector2d(-hx, hy),
-          X_WR * Eigen::Vector2d(-hx, -hy), X_WR * Eigen::Vector2d(hx, -hy)};
-}
-
 struct PairGeometry {
   int left = -1, right = -1;     // face indices as the robot at R sees them
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
@@ -208,7 +202,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       candidate.rejected_because = "left arm: " + left.reason;
     } else if (right.status != kinematics::IkStatus::kOk) {
       candidate.rejected_because = "right arm: " + right.reason;
-    } else if (ConvexOverlap(BodyOutline(robot, candidate.X_WR), footprint_W,
+    } else if (ConvexOverlap(kinematics::BodyOutline(robot, candidate.X_WR), footprint_W,
                              config.body_clearance_m)) {
       candidate.rejected_because = "the body would overlap the object";
     } else {

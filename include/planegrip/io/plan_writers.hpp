@@ -7,6 +7,9 @@
 
 namespace planegrip::io {
 
+/// A floor pose as {"x_m", "y_m", "yaw_deg"}.
+nlohmann::json PoseToJson(const Pose2& pose);
+
 /// The observation plan as JSON, lengths in metres and angles in degrees:
 /// {"status", "message", "W_m", "H_o_m", "D_b_m", "D_h_m", "D_t_m" (null when infinite),
 /// "D_t_is_lower_bound", "D_m", "fallback", "sensor_right": {"x_m", "y_m"}, "sensor_left",

@@ -68,6 +68,13 @@ struct SensorMount {
 };
 SensorMount SensorMountOf(const RobotModel& robot);
 
+/// The body's rectangle on the floor for the robot at X_WB, counter-clockwise, in W.
+inline std::vector<Eigen::Vector2d> BodyOutline(const RobotModel& robot, const Pose2& X_WB) {
+  const double hx = 0.5 * robot.body_size_m.x(), hy = 0.5 * robot.body_size_m.y();
+  return {X_WB * Eigen::Vector2d(hx, hy), X_WB * Eigen::Vector2d(-hx, hy),
+          X_WB * Eigen::Vector2d(-hx, -hy), X_WB * Eigen::Vector2d(hx, -hy)};
+}
+
 /// X_WC = X_WB X_BC: the camera frame in W for the robot standing at X_WB.
 inline Eigen::Isometry3d CameraPoseInWorld(const RobotModel& robot, const Pose2& X_WB) {
   return ToIsometry3(X_WB) * robot.X_BC;

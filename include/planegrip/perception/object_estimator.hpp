@@ -22,6 +22,9 @@ struct WorldPlane {
 /// The planes of `detection` (camera frame C) in W, for a camera at X_WC.
 std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection, const Eigen::Isometry3d& X_WC);
 
+/// The smallest distance between the outlines' vertices of two planes, metres.
+double OutlineGap(const WorldPlane& a, const WorldPlane& b);
+
 /// Settings of the object estimate. Lengths in metres, angles in radians.
 struct ObjectEstimatorConfig {
   double level_tolerance_rad = 10.0 * M_PI / 180.0;     ///< a floor is this close to level
