@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
-  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libcairo2-dev liburdfdom-dev liborocos-kdl-dev
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libcairo2-dev liburdfdom-dev liborocos-kdl-dev libmujoco-dev
   libgtest-dev libbenchmark-dev
   "$@"
 )

@@ -20,7 +20,7 @@ planegrip_add_library(kinematics
   DEPENDS planegrip::core)
 
 planegrip_add_library(planning
-  SOURCES planning/observation_planner.cpp planning/grip_planner.cpp
+  SOURCES planning/observation_planner.cpp planning/grip_planner.cpp planning/grip_motion.cpp
   DEPENDS planegrip::core planegrip::kinematics)
 
 planegrip_add_library(mission
@@ -29,8 +29,9 @@ planegrip_add_library(mission
           planegrip::kinematics planegrip::planning)
 
 planegrip_add_library(sim
-  SOURCES sim/scene.cpp sim/depth_sensor.cpp sim/tracked_base.cpp sim/sim_robot.cpp
-  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::mission)
+  SOURCES sim/scene.cpp sim/depth_sensor.cpp sim/tracked_base.cpp sim/sim_robot.cpp sim/grip_physics.cpp
+  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::planning planegrip::mission
+          mujoco::mujoco)
 
 planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp

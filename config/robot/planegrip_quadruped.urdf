@@ -35,14 +35,17 @@
   <link name="fl_hip"/>
   <link name="fl_upper_arm">
     <visual><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></visual>
+    <collision><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></collision>
   </link>
   <link name="fl_forearm">
     <visual><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></collision>
   </link>
   <link name="fl_wrist_a"/>
   <link name="fl_wrist_b"/>
   <link name="fl_hand">
     <visual><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></visual>
+    <collision><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></collision>
   </link>
   <link name="fl_hand_tip"/>
   <joint name="fl_hip_yaw" type="revolute">
@@ -85,14 +88,17 @@
   <link name="fr_hip"/>
   <link name="fr_upper_arm">
     <visual><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></visual>
+    <collision><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></collision>
   </link>
   <link name="fr_forearm">
     <visual><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></collision>
   </link>
   <link name="fr_wrist_a"/>
   <link name="fr_wrist_b"/>
   <link name="fr_hand">
     <visual><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></visual>
+    <collision><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></collision>
   </link>
   <link name="fr_hand_tip"/>
   <joint name="fr_hip_yaw" type="revolute">
@@ -135,14 +141,17 @@
   <link name="hl_hip"/>
   <link name="hl_upper_arm">
     <visual><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></visual>
+    <collision><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></collision>
   </link>
   <link name="hl_forearm">
     <visual><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></collision>
   </link>
   <link name="hl_wrist_a"/>
   <link name="hl_wrist_b"/>
   <link name="hl_ankle">
     <visual><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></visual>
+    <collision><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></collision>
   </link>
   <link name="hl_foot"/>
   <joint name="hl_hip_yaw" type="revolute">
@@ -185,14 +194,17 @@
   <link name="hr_hip"/>
   <link name="hr_upper_arm">
     <visual><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></visual>
+    <collision><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></collision>
   </link>
   <link name="hr_forearm">
     <visual><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></collision>
   </link>
   <link name="hr_wrist_a"/>
   <link name="hr_wrist_b"/>
   <link name="hr_ankle">
     <visual><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></visual>
+    <collision><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></collision>
   </link>
   <link name="hr_foot"/>
   <joint name="hr_hip_yaw" type="revolute">

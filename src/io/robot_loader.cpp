@@ -38,6 +38,19 @@ Eigen::Isometry3d ChainTransform(const urdf::ModelInterface& model, const std::s
   return X;
 }
 
+// The boxes among a link's collision geometries (other shapes are left out).
+std::vector<kinematics::LinkBox> CollisionBoxes(const urdf::Link& link) {
+  std::vector<kinematics::LinkBox> boxes;
+  for (const auto& collision : link.collision_array) {
+    if (!collision || !collision->geometry || collision->geometry->type != urdf::Geometry::BOX) {
+      continue;
+    }
+    const auto* box = static_cast<const urdf::Box*>(collision->geometry.get());
+    boxes.push_back({{box->dim.x, box->dim.y, box->dim.z}, ToIsometry(collision->origin)});
+  }
+  return boxes;
+}
+
 kinematics::LegModel LoadLeg(const std::string& path, const urdf::ModelInterface& model,
                              const std::string& tip, bool has_hand) {
   const std::string suffix = has_hand ? "_hand_tip" : "_foot";
@@ -62,6 +75,9 @@ kinematics::LegModel LoadLeg(const std::string& path, const urdf::ModelInterface
     kinematics::ChainJoint c;
     c.name = j->name;
     c.origin = ToIsometry(j->parent_to_joint_origin_transform);
+    if (const urdf::LinkConstSharedPtr child = model.getLink(j->child_link_name)) {
+      c.child_boxes = CollisionBoxes(*child);
+    }
     if (j->type == urdf::Joint::FIXED) {
       leg.chain.push_back(c);
       continue;
@@ -170,6 +186,7 @@ kinematics::RobotModel LoadRobotModel(const std::string& path) {
   }
   const auto* box = static_cast<const urdf::Box*>(body->collision->geometry.get());
   robot.body_size_m = {box->dim.x, box->dim.y, box->dim.z};
+  robot.body_centre_B = (ChainTransform(*model, "body") * ToIsometry(body->collision->origin)).translation();
   std::vector<urdf::LinkSharedPtr> links;
   model->getLinks(links);
   std::vector<std::string> hands, feet;

@@ -9,6 +9,12 @@
 
 namespace planegrip::kinematics {
 
+/// A box of a link's collision geometry: its size and its frame in the link's frame.
+struct LinkBox {
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+};
+
 /// One joint of a leg's chain from the base to its tip, as the URDF gives it.
 struct ChainJoint {
   std::string name;
@@ -19,6 +25,7 @@ struct ChainJoint {
   int mimic = -1;     ///< for a mimic joint: the actuated index it follows
   double multiplier = 1.0;
   double offset = 0.0;
+  std::vector<LinkBox> child_boxes;  ///< the child link's collision boxes, in its frame
 };
 
 struct JointLimits {
@@ -48,6 +55,7 @@ struct LegModel {
 struct RobotModel {
   std::string name;
   Eigen::Vector3d body_size_m = Eigen::Vector3d::Zero();  ///< length (x), width (y), height
+  Eigen::Vector3d body_centre_B = Eigen::Vector3d::Zero();  ///< the body box's centre in B
   std::vector<LegModel> legs;
   int left_hand = -1;   ///< index in legs of the hand on the +Y side
   int right_hand = -1;  ///< and on the -Y side

@@ -1,0 +1,73 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+
+#include "planegrip/kinematics/robot_model.hpp"
+#include "planegrip/planning/grip_planner.hpp"
+
+namespace planegrip::planning {
+
+/// Joint targets (hip yaw, shoulder, elbow, wrist) for the two hands.
+struct ArmPosture {
+  std::array<double, 4> left{};
+  std::array<double, 4> right{};
+};
+
+/// Settings of the grip, lift and carry motion. Lengths in metres, forces in newtons.
+struct GripMotionConfig {
+  double open_clearance_m = 0.04;   ///< the tips wait this far outside their faces
+  double above_top_m = 0.03;        ///< and come down from this far above the object's top
+  double squeeze_force_n = 15.0;    ///< each hand's push on its face
+  /// The joint servos' stiffness (N m/rad) the squeeze is computed for: a position servo
+  /// pushes with this torque per radian of target beyond where the face stops the hand.
+  double servo_stiffness_nm_per_rad = 40.0;
+  double lift_m = 0.06;             ///< the hands rise this much with the object
+  double carry_m = 1.0;             ///< then the robot drives this far forward
+};
+
+/// Throws InputError naming the setting when one is out of range.
+void ValidateConfig(const GripMotionConfig& config);
+
+/// The safe posture the arms drive with and return to after any failure: folded and raised,
+/// hands above the hips.
+ArmPosture StowedPosture();
+
+enum class GripMotionStatus {
+  kOpenUnreachable,  ///< the hands cannot wait outside their faces
+  kLiftUnreachable,  ///< the hands cannot rise with the object
+  kOk,
+};
+std::string to_string(GripMotionStatus status);
+
+/// The postures of a grip from the robot standing at the grip pose, in order: stowed;
+/// above the open posture; open (tips outside their faces); contact (tips on the face
+/// centres, from the grip plan); squeeze (contact plus the servo targets that press each face
+/// with the squeeze force); lifted (the squeeze raised by the lift height). Then a forward
+/// carry of `carry_m`.
+struct GripMotion {
+  GripMotionStatus status = GripMotionStatus::kOk;
+  std::string message;
+  ArmPosture stowed, above, open, contact, squeeze, lifted;
+  Eigen::Vector3d tip_left_B = Eigen::Vector3d::Zero();   ///< the contact points, in B
+  Eigen::Vector3d tip_right_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d push_left_B = Eigen::Vector3d::UnitY(); ///< unit, the way each hand pushes
+  Eigen::Vector3d push_right_B = Eigen::Vector3d::UnitY();
+  double squeeze_force_n = 0.0;
+  double carry_m = 0.0;
+};
+
+/// Plans the motion for a grip plan of status kOk; `object_top_z_m` is the estimated height of
+/// the object's top above the floor (the hands come down outside it from above). The squeeze
+/// targets are q_contact + K^-1 J^T F: the joint offsets at which servos of stiffness K hold
+/// the force F against a face that stops the tip, with J the tip's position Jacobian.
+GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
+                          const kinematics::RobotModel& robot, const GripMotionConfig& config);
+
+/// The 3 x 4 Jacobian of the tip's position in B with respect to the actuated joints, by
+/// central differences of the forward kinematics.
+Eigen::Matrix<double, 3, 4> TipJacobian(const kinematics::LegModel& leg,
+                                        const std::array<double, 4>& q);
+
+}  // namespace planegrip::planning

@@ -1,0 +1,154 @@
+#include "planegrip/planning/grip_motion.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "planegrip/core/error.hpp"
+#include "planegrip/kinematics/leg_ik.hpp"
+
+namespace planegrip::planning {
+namespace {
+
+// The branch within limits that puts the tip at p_BT, nearest in joint space to `near`.
+std::optional<std::array<double, 4>> NearestSolution(const kinematics::LegModel& leg,
+                                                     const Eigen::Vector3d& p_BT, double yaw,
+                                                     const std::array<double, 4>& near) {
+  const kinematics::LegIkResult ik = kinematics::SolveLegIk(leg, p_BT, yaw);
+  std::optional<std::array<double, 4>> best;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (const auto& s : ik.solutions) {
+    if (!s.within_limits) continue;
+    double d = 0.0;
+    for (int j = 0; j < 4; ++j) d += std::abs(WrapAngle(s.q[j] - near[j]));
+    if (d < best_distance) best_distance = d, best = s.q;
+  }
+  return best;
+}
+
+}  // namespace
+
+std::string to_string(GripMotionStatus status) {
+  switch (status) {
+    case GripMotionStatus::kOpenUnreachable:
+      return "open_unreachable";
+    case GripMotionStatus::kLiftUnreachable:
+      return "lift_unreachable";
+    case GripMotionStatus::kOk:
+      return "ok";
+  }
+  return "unknown";
+}
+
+void ValidateConfig(const GripMotionConfig& c) {
+  const auto fail = [](const std::string& field, const std::string& range) {
+    throw InputError("grip motion: " + field + " must be " + range);
+  };
+  if (!(c.open_clearance_m > 0.0 && c.open_clearance_m <= 0.2)) fail("open_clearance_m", "in (0, 0.2]");
+  if (!(c.above_top_m >= 0.0 && c.above_top_m <= 0.2)) fail("above_top_m", "in [0, 0.2]");
+  if (!(c.squeeze_force_n > 0.0 && c.squeeze_force_n <= 200.0)) fail("squeeze_force_n", "in (0, 200]");
+  if (!(c.servo_stiffness_nm_per_rad > 0.0 && std::isfinite(c.servo_stiffness_nm_per_rad))) {
+    fail("servo_stiffness_nm_per_rad", "positive");
+  }
+  if (!(c.lift_m > 0.0 && c.lift_m <= 0.3)) fail("lift_m", "in (0, 0.3]");
+  if (!(std::abs(c.carry_m) <= 10.0)) fail("carry_m", "in [-10, 10]");
+}
+
+ArmPosture StowedPosture() {
+  // Hip straight ahead, upper arm raised 86 deg, forearm 17 deg above level: the tips sit
+  // 110 mm ahead of the hips and 100 mm above them (210 mm over the floor), clear of the
+  // top of an object in front of the body.
+  const std::array<double, 4> q{0.0, 1.5, -1.2, 0.0};
+  return {q, q};
+}
+
+Eigen::Matrix<double, 3, 4> TipJacobian(const kinematics::LegModel& leg,
+                                        const std::array<double, 4>& q) {
+  constexpr double kStep = 1e-6;
+  Eigen::Matrix<double, 3, 4> J;
+  for (int j = 0; j < 4; ++j) {
+    std::array<double, 4> plus = q, minus = q;
+    plus[j] += kStep;
+    minus[j] -= kStep;
+    J.col(j) = (kinematics::ForwardKinematics(leg, plus).translation() -
+                kinematics::ForwardKinematics(leg, minus).translation()) /
+               (2.0 * kStep);
+  }
+  return J;
+}
+
+GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
+                          const kinematics::RobotModel& robot, const GripMotionConfig& config) {
+  ValidateConfig(config);
+  if (plan.status != GripStatus::kOk) {
+    throw std::invalid_argument("PlanGripMotion: the grip plan's status is " + to_string(plan.status));
+  }
+  GripMotion motion;
+  motion.stowed = StowedPosture();
+  motion.contact = {plan.q_left, plan.q_right};
+  motion.squeeze_force_n = config.squeeze_force_n;
+  motion.carry_m = config.carry_m;
+  motion.above = motion.open = motion.squeeze = motion.lifted = motion.contact;
+
+  for (const bool left : {true, false}) {
+    const kinematics::LegModel& leg = robot.legs[left ? robot.left_hand : robot.right_hand];
+    const std::string side = left ? "left" : "right";
+    const std::array<double, 4>& q_contact = left ? plan.q_left : plan.q_right;
+    const Eigen::Isometry3d X_BT = kinematics::ForwardKinematics(leg, q_contact);
+    const Eigen::Vector3d tip = X_BT.translation();
+    // The hand points along AB, at the other face: that is the way it pushes.
+    Eigen::Vector3d push = X_BT.linear().col(0);
+    push.z() = 0.0;
+    push.normalize();
+    const double yaw = std::atan2(push.y(), push.x());
+    (left ? motion.tip_left_B : motion.tip_right_B) = tip;
+    (left ? motion.push_left_B : motion.push_right_B) = push;
+
+    const Eigen::Vector3d open_tip = tip - config.open_clearance_m * push;
+    const auto open = NearestSolution(leg, open_tip, yaw, q_contact);
+    if (!open) {
+      motion.status = GripMotionStatus::kOpenUnreachable;
+      motion.message = side + " hand cannot wait " +
+                       std::to_string(static_cast<int>(std::lround(config.open_clearance_m * 1000))) +
+                       " mm outside its face";
+      return motion;
+    }
+    // Above the open posture: as high over the object's top as the arm reaches, in 1 cm
+    // steps down to the open posture itself.
+    std::array<double, 4> above = *open;
+    for (double z = object_top_z_m + config.above_top_m; z > open_tip.z(); z -= 0.01) {
+      if (const auto q = NearestSolution(leg, {open_tip.x(), open_tip.y(), z}, yaw, *open)) {
+        above = *q;
+        break;
+      }
+    }
+    // Squeeze: servo targets beyond the face, so that the blocked tip pushes with F.
+    const Eigen::Matrix<double, 3, 4> J = TipJacobian(leg, q_contact);
+    const Eigen::Vector4d dq =
+        J.transpose() * (config.squeeze_force_n * push) / config.servo_stiffness_nm_per_rad;
+    std::array<double, 4> squeeze = q_contact;
+    for (int j = 0; j < 4; ++j) squeeze[j] += dq[j];
+    const auto raised = NearestSolution(leg, tip + Eigen::Vector3d(0, 0, config.lift_m), yaw, q_contact);
+    if (!raised) {
+      motion.status = GripMotionStatus::kLiftUnreachable;
+      motion.message = side + " hand cannot rise " +
+                       std::to_string(static_cast<int>(std::lround(config.lift_m * 1000))) +
+                       " mm from its face centre";
+      return motion;
+    }
+    const Eigen::Matrix<double, 3, 4> J_raised = TipJacobian(leg, *raised);
+    const Eigen::Vector4d dq_raised =
+        J_raised.transpose() * (config.squeeze_force_n * push) / config.servo_stiffness_nm_per_rad;
+    std::array<double, 4> lifted = *raised;
+    for (int j = 0; j < 4; ++j) lifted[j] += dq_raised[j];
+    (left ? motion.open.left : motion.open.right) = *open;
+    (left ? motion.above.left : motion.above.right) = above;
+    (left ? motion.squeeze.left : motion.squeeze.right) = squeeze;
+    (left ? motion.lifted.left : motion.lifted.right) = lifted;
+  }
+  motion.message = "ok";
+  return motion;
+}
+
+}  // namespace planegrip::planning

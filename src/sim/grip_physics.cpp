@@ -1,0 +1,513 @@
+#include "planegrip/sim/grip_physics.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <sstream>
+
+#include "planegrip/core/error.hpp"
+
+namespace planegrip::sim {
+namespace {
+
+std::string Vec(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v.x() << ' ' << v.y() << ' ' << v.z();
+  return s.str();
+}
+
+std::string Quat(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  std::ostringstream s;
+  s.precision(9);
+  s << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
+  return s.str();
+}
+
+std::string Num(double x) {
+  std::ostringstream s;
+  s.precision(9);
+  s << x;
+  return s.str();
+}
+
+Eigen::Matrix3d Yaw(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+// Collision bits: the floor 1, the robot 2, the object both. The robot's parts do not collide
+// with each other or the floor, only with the object.
+constexpr const char* kFloorBits = R"(contype="1" conaffinity="1")";
+constexpr const char* kRobotBits = R"(contype="2" conaffinity="0")";
+constexpr const char* kObjectBits = R"(contype="3" conaffinity="3")";
+
+std::string LegBodies(const kinematics::LegModel& leg, const PhysicsConfig& config, size_t index) {
+  if (index == leg.chain.size()) return "";
+  const kinematics::ChainJoint& c = leg.chain[index];
+  std::ostringstream s;
+  s << "<body name=\"" << c.name << "\" pos=\"" << Vec(c.origin.translation()) << "\" quat=\""
+    << Quat(c.origin.linear()) << "\">";
+  if (!c.fixed) {
+    double lower = -M_PI, upper = M_PI;
+    if (c.actuated >= 0) lower = leg.limits[c.actuated].lower_rad, upper = leg.limits[c.actuated].upper_rad;
+    s << "<joint name=\"" << c.name << "\" type=\"hinge\" axis=\"" << Vec(c.axis.normalized())
+      << "\" range=\"" << Num(lower) << ' ' << Num(upper) << "\" damping=\""
+      << Num(config.servo_damping_nms_per_rad) << "\" armature=\"0.002\"/>";
+  }
+  if (c.child_boxes.empty()) {
+    s << R"(<inertial pos="0 0 0" mass="0.005" diaginertia="1e-6 1e-6 1e-6"/>)";
+  }
+  for (size_t k = 0; k < c.child_boxes.size(); ++k) {
+    const kinematics::LinkBox& box = c.child_boxes[k];
+    s << "<geom name=\"" << c.name << '_' << k << "\" type=\"box\" size=\"" << Vec(0.5 * box.size_m)
+      << "\" pos=\"" << Vec(box.origin.translation()) << "\" quat=\"" << Quat(box.origin.linear())
+      << "\" mass=\"" << Num(config.link_mass_kg / static_cast<double>(c.child_boxes.size())) << "\" "
+      << kRobotBits << "/>";
+    if (c.actuated == 3) {
+      // The hand's pad: four spheres in the corners of the box, flush with its face towards
+      // the tip. A general convex object (a mesh) touches each in its own point, as a box
+      // touches a box in four; with the one contact point MuJoCo finds between a box and a
+      // mesh, the object would turn and slide about it.
+      const Eigen::Vector3d h = 0.5 * box.size_m;
+      const double r = std::min({0.25 * h.y(), 0.25 * h.z(), 0.005});
+      for (const double y : {-1.0, 1.0}) {
+        for (const double z : {-1.0, 1.0}) {
+          const Eigen::Vector3d p(h.x() - r, y * (h.y() - r), z * (h.z() - r));
+          s << "<geom name=\"" << c.name << "_pad" << k << (y > 0 ? 'l' : 'r') << (z > 0 ? 'u' : 'd')
+            << "\" type=\"sphere\" size=\"" << Num(r) << "\" pos=\"" << Vec(box.origin * p)
+            << "\" mass=\"0.001\" " << kRobotBits << "/>";
+        }
+      }
+    }
+  }
+  s << LegBodies(leg, config, index + 1) << "</body>";
+  return s.str();
+}
+
+// The object's geometry in its frame O (origin on the floor under its centre).
+std::string ObjectGeom(const ObjectSpec& object, std::string* assets) {
+  std::ostringstream s;
+  s << "<geom name=\"object\" ";
+  if (object.shape == ObjectShape::kBox) {
+    s << "type=\"box\" size=\"" << Vec(0.5 * object.size_m) << "\" pos=\"0 0 " << Num(0.5 * object.size_m.z())
+      << "\"";
+  } else {
+    ObjectSpec at_origin = object;
+    at_origin.X_WO = Pose2();
+    std::ostringstream v;
+    v.precision(9);
+    for (const Eigen::Vector3d& p : ObjectVerticesInWorld(at_origin)) v << p.x() << ' ' << p.y() << ' ' << p.z() << ' ';
+    *assets = "<asset><mesh name=\"object\" vertex=\"" + v.str() + "\"/></asset>";
+    s << "type=\"mesh\" mesh=\"object\"";
+  }
+  s << " mass=\"" << Num(object.mass_kg) << "\" friction=\"" << Num(object.friction)
+    << " 0.005 0.0001\" priority=\"1\" condim=\"4\" " << kObjectBits << "/>";
+  return s.str();
+}
+
+double Smooth(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+// Minimum-jerk progress along a path, 0 to 1, and its rate per unit of t.
+double MinimumJerk(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
+}
+double MinimumJerkRate(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return 30.0 * t * t * (1.0 - t) * (1.0 - t);
+}
+
+}  // namespace
+
+void ValidateConfig(const PhysicsConfig& c) {
+  const auto fail = [](const std::string& field, const std::string& range) {
+    throw InputError("physics: " + field + " must be " + range);
+  };
+  if (!(c.timestep_s > 0.0 && c.timestep_s <= 0.005)) fail("timestep_s", "in (0, 0.005]");
+  if (!(c.servo_stiffness_nm_per_rad > 0.0 && std::isfinite(c.servo_stiffness_nm_per_rad))) fail("servo_stiffness_nm_per_rad", "positive");
+  if (!(c.servo_damping_nms_per_rad >= 0.0 && std::isfinite(c.servo_damping_nms_per_rad))) fail("servo_damping_nms_per_rad", "non-negative");
+  if (!(c.servo_torque_limit_nm > 0.0 && std::isfinite(c.servo_torque_limit_nm))) fail("servo_torque_limit_nm", "positive");
+  if (!(c.link_mass_kg > 0.0 && c.link_mass_kg <= 10.0)) fail("link_mass_kg", "in (0, 10]");
+  if (!(c.posture_time_s > 0.0 && c.posture_time_s <= 10.0)) fail("posture_time_s", "in (0, 10]");
+  if (!(c.hold_time_s >= 0.0 && c.hold_time_s <= 10.0)) fail("hold_time_s", "in [0, 10]");
+  if (!(c.carry_speed_m_s > 0.0 && c.carry_speed_m_s <= 2.0)) fail("carry_speed_m_s", "in (0, 2]");
+  if (!(c.clearance_m > 0.0 && c.clearance_m < 0.3)) fail("clearance_m", "in (0, 0.3)");
+  if (!(c.between_hands_m > 0.0 && c.between_hands_m < 0.3)) fail("between_hands_m", "in (0, 0.3)");
+  if (!(c.trace_interval_s > 0.0)) fail("trace_interval_s", "positive");
+}
+
+std::string BuildGripMjcf(const ObjectSpec& object, const kinematics::RobotModel& robot,
+                          const PhysicsConfig& config) {
+  std::string assets;
+  const std::string object_geom = ObjectGeom(object, &assets);
+  std::ostringstream s;
+  s << "<mujoco model=\"planegrip_grip\">"
+    << "<compiler angle=\"radian\" autolimits=\"true\"/>"
+    << "<option timestep=\"" << Num(config.timestep_s)
+    << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\"/>" << assets << "<worldbody>"
+    << "<geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" friction=\"0.8 0.005 0.0001\" "
+    << kFloorBits << "/>"
+    << "<body name=\"object\" pos=\"" << Vec({object.X_WO.position_m.x(), object.X_WO.position_m.y(), 0.0})
+    << "\" quat=\"" << Quat(Yaw(object.X_WO.yaw_rad)) << "\"><freejoint name=\"object\"/>" << object_geom
+    << "</body>"
+    // The base: a heavy body on two slides and a yaw hinge whose positions and velocities the
+    // simulator sets along the path at every step (a kinematic base that still moves what
+    // its hands hold by friction, which a teleported mocap body would not).
+    << "<body name=\"base\">"
+    << "<joint name=\"base_x\" type=\"slide\" axis=\"1 0 0\"/><joint name=\"base_y\" type=\"slide\" axis=\"0 1 0\"/>"
+    << "<joint name=\"base_yaw\" type=\"hinge\" axis=\"0 0 1\"/>"
+    << "<inertial pos=\"0 0 0.1\" mass=\"50\" diaginertia=\"2 2 2\"/>"
+    << "<geom name=\"body\" type=\"box\" size=\"" << Vec(0.5 * robot.body_size_m) << "\" pos=\""
+    << Vec(robot.body_centre_B) << "\" " << kRobotBits << "/>";
+  for (const int hand : {robot.left_hand, robot.right_hand}) s << LegBodies(robot.legs[hand], config, 0);
+  s << "</body></worldbody><equality>";
+  for (const int hand : {robot.left_hand, robot.right_hand}) {
+    const kinematics::LegModel& leg = robot.legs[hand];
+    for (const kinematics::ChainJoint& c : leg.chain) {
+      if (c.mimic < 0) continue;
+      s << "<joint joint1=\"" << c.name << "\" joint2=\"" << leg.joint_names[c.mimic] << "\" polycoef=\""
+        << Num(c.offset) << ' ' << Num(c.multiplier) << " 0 0 0\"/>";
+    }
+  }
+  s << "</equality><actuator>";
+  for (const int hand : {robot.left_hand, robot.right_hand}) {
+    for (const std::string& joint : robot.legs[hand].joint_names) {
+      s << "<position name=\"" << joint << "\" joint=\"" << joint << "\" kp=\""
+        << Num(config.servo_stiffness_nm_per_rad) << "\" forcerange=\"" << Num(-config.servo_torque_limit_nm)
+        << ' ' << Num(config.servo_torque_limit_nm) << "\"/>";
+    }
+  }
+  s << "</actuator></mujoco>";
+  return s.str();
+}
+
+struct GripPhysics::Impl {
+  mjModel* model = nullptr;
+  mjData* data = nullptr;
+  ObjectSpec object;
+  kinematics::RobotModel robot;
+  Pose2 X_WB;
+  PhysicsConfig config;
+  std::vector<Eigen::Vector3d> vertices_O;  // the object's vertices in its frame
+  int object_body = -1, object_geom = -1;
+  std::array<int, 3> base_qpos{}, base_dof{};  // x, y, yaw
+  struct Hand {
+    std::array<int, 4> actuator{};
+    std::array<int, 4> qpos{};
+    int tip_body = -1;
+    std::vector<int> hand_bodies;  // the bodies from the wrist yaw on: the hand
+  };
+  std::array<Hand, 2> hands;  // left, right
+  std::vector<int> robot_dofs;
+
+  ~Impl() {
+    if (data) mj_deleteData(data);
+    if (model) mj_deleteModel(model);
+  }
+
+  int Id(int type, const std::string& name) const {
+    const int id = mj_name2id(model, type, name.c_str());
+    if (id < 0) throw std::logic_error("physics: no '" + name + "' in the built model");
+    return id;
+  }
+
+  void Index() {
+    object_body = Id(mjOBJ_BODY, "object");
+    object_geom = Id(mjOBJ_GEOM, "object");
+    const char* base_joints[3] = {"base_x", "base_y", "base_yaw"};
+    for (int k = 0; k < 3; ++k) {
+      const int joint = Id(mjOBJ_JOINT, base_joints[k]);
+      base_qpos[k] = model->jnt_qposadr[joint];
+      base_dof[k] = model->jnt_dofadr[joint];
+    }
+    ObjectSpec at_origin = object;
+    at_origin.X_WO = Pose2();
+    vertices_O = ObjectVerticesInWorld(at_origin);
+    for (int side = 0; side < 2; ++side) {
+      const kinematics::LegModel& leg = robot.legs[side == 0 ? robot.left_hand : robot.right_hand];
+      Hand& h = hands[side];
+      for (int j = 0; j < 4; ++j) {
+        h.actuator[j] = Id(mjOBJ_ACTUATOR, leg.joint_names[j]);
+        h.qpos[j] = model->jnt_qposadr[Id(mjOBJ_JOINT, leg.joint_names[j])];
+      }
+      bool in_hand = false;
+      for (const kinematics::ChainJoint& c : leg.chain) {
+        if (c.actuated == 3) in_hand = true;
+        if (in_hand) h.hand_bodies.push_back(Id(mjOBJ_BODY, c.name));
+      }
+      h.tip_body = Id(mjOBJ_BODY, leg.chain.back().name);
+      for (const kinematics::ChainJoint& c : leg.chain) {
+        if (!c.fixed) robot_dofs.push_back(model->jnt_dofadr[Id(mjOBJ_JOINT, c.name)]);
+      }
+    }
+  }
+
+  // Puts the arms at a posture at rest (the mimic joints follow), with the servos holding it.
+  void SetPosture(const planning::ArmPosture& posture) {
+    for (int side = 0; side < 2; ++side) {
+      const kinematics::LegModel& leg = robot.legs[side == 0 ? robot.left_hand : robot.right_hand];
+      const std::array<double, 4>& q = side == 0 ? posture.left : posture.right;
+      for (const kinematics::ChainJoint& c : leg.chain) {
+        if (c.fixed) continue;
+        const int adr = model->jnt_qposadr[Id(mjOBJ_JOINT, c.name)];
+        data->qpos[adr] = c.actuated >= 0 ? q[c.actuated] : c.multiplier * q[c.mimic] + c.offset;
+      }
+      for (int j = 0; j < 4; ++j) data->ctrl[hands[side].actuator[j]] = q[j];
+    }
+    mj_forward(model, data);
+  }
+
+  void Command(const planning::ArmPosture& a, const planning::ArmPosture& b, double s) {
+    for (int j = 0; j < 4; ++j) {
+      data->ctrl[hands[0].actuator[j]] = a.left[j] + s * (b.left[j] - a.left[j]);
+      data->ctrl[hands[1].actuator[j]] = a.right[j] + s * (b.right[j] - a.right[j]);
+    }
+  }
+
+  // Puts the base at X, moving with velocity v (world frame) and no turn rate.
+  void SetBase(const Pose2& X, const Eigen::Vector2d& v) {
+    data->qpos[base_qpos[0]] = X.position_m.x();
+    data->qpos[base_qpos[1]] = X.position_m.y();
+    data->qpos[base_qpos[2]] = X.yaw_rad;
+    data->qvel[base_dof[0]] = v.x();
+    data->qvel[base_dof[1]] = v.y();
+    data->qvel[base_dof[2]] = 0.0;
+  }
+
+  void Step() {
+    // Gravity compensation of the arms' own links, from the last step's bias forces.
+    for (int dof : robot_dofs) data->qfrc_applied[dof] = data->qfrc_bias[dof];
+    mj_step(model, data);
+  }
+
+  bool Unstable() const {
+    if (data->warning[mjWARN_BADQACC].number > 0 || data->warning[mjWARN_BADQPOS].number > 0 ||
+        data->warning[mjWARN_BADQVEL].number > 0) {
+      return true;
+    }
+    for (int i = 0; i < model->nq; ++i) {
+      if (!std::isfinite(data->qpos[i])) return true;
+    }
+    return false;
+  }
+
+  Eigen::Vector3d BodyPosition(int body) const {
+    return {data->xpos[3 * body], data->xpos[3 * body + 1], data->xpos[3 * body + 2]};
+  }
+
+  double Clearance() const {
+    const Eigen::Vector3d p = BodyPosition(object_body);
+    Eigen::Matrix3d R;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) R(r, c) = data->xmat[9 * object_body + 3 * r + c];
+    }
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& v : vertices_O) lowest = std::min(lowest, (p + R * v).z());
+    return lowest;
+  }
+
+  // The distance of the object's centre of mass from the segment between the two tips.
+  double OffHands() const {
+    const Eigen::Vector3d c(data->xipos[3 * object_body], data->xipos[3 * object_body + 1],
+                            data->xipos[3 * object_body + 2]);
+    const Eigen::Vector3d a = BodyPosition(hands[0].tip_body), b = BodyPosition(hands[1].tip_body);
+    const Eigen::Vector3d ab = b - a;
+    const double t = ab.squaredNorm() > 0.0 ? std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (c - (a + t * ab)).norm();
+  }
+
+  // The normal force of the object's contacts with each hand.
+  std::array<double, 2> HandForces() const {
+    std::array<double, 2> force{0.0, 0.0};
+    for (int i = 0; i < data->ncon; ++i) {
+      const mjContact& con = data->contact[i];
+      int other = -1;
+      if (con.geom1 == object_geom) other = con.geom2;
+      if (con.geom2 == object_geom) other = con.geom1;
+      if (other < 0) continue;
+      const int body = model->geom_bodyid[other];
+      for (int side = 0; side < 2; ++side) {
+        const auto& bodies = hands[side].hand_bodies;
+        if (std::find(bodies.begin(), bodies.end(), body) == bodies.end()) continue;
+        mjtNum f[6];
+        mj_contactForce(model, data, i, f);
+        force[side] += f[0];
+      }
+    }
+    return force;
+  }
+
+  double MaxPostureError(const planning::ArmPosture& posture) const {
+    double worst = 0.0;
+    for (int j = 0; j < 4; ++j) {
+      worst = std::max(worst, std::abs(data->qpos[hands[0].qpos[j]] - posture.left[j]));
+      worst = std::max(worst, std::abs(data->qpos[hands[1].qpos[j]] - posture.right[j]));
+    }
+    return worst;
+  }
+};
+
+GripPhysics::GripPhysics(const ObjectSpec& object, const kinematics::RobotModel& robot,
+                         const Pose2& X_WB, const PhysicsConfig& config)
+    : impl_(std::make_unique<Impl>()) {
+  ValidateConfig(config);
+  if (robot.left_hand < 0 || robot.right_hand < 0) throw InputError("physics: the robot has no hands");
+  mjcf_ = BuildGripMjcf(object, robot, config);
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* name = "planegrip_grip.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(mjcf_.size())) != 0) {
+    throw std::runtime_error("physics: could not make MuJoCo's virtual file");
+  }
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], mjcf_.data(), mjcf_.size());
+  char error[1024] = "";
+  impl_->model = mj_loadXML(name, vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (!impl_->model) throw InputError(std::string("physics: MuJoCo rejected the model: ") + error);
+  impl_->data = mj_makeData(impl_->model);
+  impl_->object = object;
+  impl_->robot = robot;
+  impl_->X_WB = X_WB;
+  impl_->config = config;
+  impl_->Index();
+}
+
+GripPhysics::~GripPhysics() = default;
+
+PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
+  Impl& sim = *impl_;
+  const PhysicsConfig& config = sim.config;
+  PhysicsResult result;
+  mj_resetData(sim.model, sim.data);
+  sim.SetBase(sim.X_WB, Eigen::Vector2d::Zero());
+  sim.SetPosture(motion.stowed);
+  double next_sample = 0.0;
+  planning::ArmPosture commanded = motion.stowed;
+  Pose2 base = sim.X_WB;
+
+  const auto sample = [&](const std::string& phase) {
+    if (sim.data->time + 1e-12 < next_sample) return;
+    next_sample += config.trace_interval_s;
+    PhysicsSample s;
+    s.t_s = sim.data->time;
+    s.phase = phase;
+    s.object_W = {sim.data->xipos[3 * sim.object_body], sim.data->xipos[3 * sim.object_body + 1],
+                  sim.data->xipos[3 * sim.object_body + 2]};
+    s.tip_left_W = sim.BodyPosition(sim.hands[0].tip_body);
+    s.tip_right_W = sim.BodyPosition(sim.hands[1].tip_body);
+    s.clearance_m = sim.Clearance();
+    s.off_hands_m = sim.OffHands();
+    const auto f = sim.HandForces();
+    s.force_left_n = f[0];
+    s.force_right_n = f[1];
+    result.trace.push_back(std::move(s));
+  };
+  // Moves the arms from the commanded posture to `to` (and the base by `carry_m` along its
+  // heading) over `duration`; `check` may stop it early with a failure.
+  const auto segment = [&](const std::string& phase, const planning::ArmPosture& to, double duration,
+                           double carry_m, const std::function<std::string()>& check) -> bool {
+    const planning::ArmPosture from = commanded;
+    const Pose2 base_from = base;
+    const int steps = std::max(1, static_cast<int>(std::lround(duration / config.timestep_s)));
+    const Eigen::Vector2d heading(std::cos(base_from.yaw_rad), std::sin(base_from.yaw_rad));
+    for (int i = 1; i <= steps; ++i) {
+      const double s = static_cast<double>(i) / steps;
+      sim.Command(from, to, Smooth(s));
+      // The base where its path has it at the start of this step (still, outside a carry).
+      const double s0 = static_cast<double>(i - 1) / steps;
+      base = {base_from.position_m + carry_m * MinimumJerk(s0) * heading, base_from.yaw_rad};
+      sim.SetBase(base, carry_m * MinimumJerkRate(s0) / (steps * config.timestep_s) * heading);
+      sim.Step();
+      if (sim.Unstable()) {
+        result.failure = "the physics became unstable";
+        result.failed_phase = phase;
+        return false;
+      }
+      sample(phase);
+      if (check) {
+        const std::string why = check();
+        if (!why.empty()) {
+          result.failure = why;
+          result.failed_phase = phase;
+          commanded = to;
+          return false;
+        }
+      }
+    }
+    commanded = to;
+    return true;
+  };
+  const auto mm = [](double m) { return std::to_string(static_cast<int>(std::lround(m * 1000.0))) + " mm"; };
+  const auto held = [&]() -> std::string {
+    const double clearance = sim.Clearance();
+    const double off = sim.OffHands();
+    result.min_clearance_carry_m = std::min(result.min_clearance_carry_m, clearance);
+    result.max_off_hands_m = std::max(result.max_off_hands_m, off);
+    if (clearance < config.clearance_m) {
+      return "the object slipped: its lowest point came down to " + mm(clearance) +
+             " above the floor (held means at least " + mm(config.clearance_m) + ")";
+    }
+    if (off > config.between_hands_m) {
+      return "the object slipped: its centre moved " + mm(off) + " from the line between the hands";
+    }
+    return "";
+  };
+
+  bool ok = segment("settle", motion.stowed, config.hold_time_s, 0.0, nullptr) &&
+            segment("above", motion.above, config.posture_time_s, 0.0, nullptr) &&
+            segment("open", motion.open, config.posture_time_s, 0.0, nullptr) &&
+            segment("squeeze", motion.squeeze, config.posture_time_s, 0.0, nullptr) &&
+            segment("hold", motion.squeeze, config.hold_time_s, 0.0, nullptr);
+  if (ok) {
+    const auto f = sim.HandForces();
+    result.squeeze_force_left_n = f[0];
+    result.squeeze_force_right_n = f[1];
+    ok = segment("lift", motion.lifted, config.posture_time_s, 0.0, nullptr) &&
+         segment("hold lifted", motion.lifted, config.hold_time_s, 0.0, nullptr);
+  }
+  if (ok) {
+    result.clearance_after_lift_m = sim.Clearance();
+    result.min_clearance_carry_m = result.clearance_after_lift_m;
+    result.max_off_hands_m = sim.OffHands();
+    if (result.clearance_after_lift_m < config.clearance_m) {
+      ok = false;
+      result.failed_phase = "lift";
+      result.failure = "the object was not lifted: its lowest point is " + mm(result.clearance_after_lift_m) +
+                       " above the floor (held means at least " + mm(config.clearance_m) + ")";
+    } else if (result.max_off_hands_m > config.between_hands_m) {
+      ok = false;
+      result.failed_phase = "lift";
+      result.failure = "the object is not between the hands: its centre is " + mm(result.max_off_hands_m) +
+                       " from the line between them";
+    }
+    result.lifted = ok;
+  }
+  if (ok) {
+    const double carry_time = 1.875 * std::abs(motion.carry_m) / config.carry_speed_m_s;
+    ok = segment("carry", motion.lifted, std::max(carry_time, config.timestep_s), motion.carry_m, held) &&
+         segment("hold carried", motion.lifted, config.hold_time_s, 0.0, held);
+    result.carried = ok;
+  }
+  result.carried_m = (Eigen::Vector2d(sim.data->qpos[sim.base_qpos[0]], sim.data->qpos[sim.base_qpos[1]]) -
+                      sim.X_WB.position_m).norm();
+  if (!ok && result.failure != "the physics became unstable") {
+    // Let go and stow the arms: open, up, fold.
+    segment("release", motion.open, config.posture_time_s, 0.0, nullptr) &&
+        segment("raise", motion.above, config.posture_time_s, 0.0, nullptr) &&
+        segment("stow", motion.stowed, config.posture_time_s, 0.0, nullptr) &&
+        segment("hold stowed", motion.stowed, config.hold_time_s, 0.0, nullptr);
+    result.arms_stowed = sim.MaxPostureError(motion.stowed) < 0.05;
+  }
+  result.sim_time_s = sim.data->time;
+  return result;
+}
+
+}  // namespace planegrip::sim
