@@ -457,7 +457,9 @@ int RunMissionCommand(const MissionOptions& options) {
   truth.height_m = front.top_z_m - front.bottom_z_m;
   truth.view_poses = robot.observed_from();
   truth.final_pose = robot.truth();
+  truth.physics = &robot.physics();
   const fs::path out(options.out_dir);
+  io::WriteWorldPlanesPly((out / "fused_planes.ply").string(), report.fused_planes);
   io::WriteJson((out / "report.json").string(), io::MissionReportToJson(report, truth));
   for (size_t i = 0; i < report.views.size(); ++i) {
     const auto& view = report.views[i];
@@ -482,20 +484,40 @@ int RunMissionCommand(const MissionOptions& options) {
               1e3 * truth.width_m, 1e3 * truth.height_m);
   std::printf("end: %s (%s); computation %.1f ms\n", mission::to_string(report.state).c_str(),
               report.message.c_str(), report.compute_ms);
-  if (report.state == mission::MissionState::kAtGripPose) {
+  if (report.grip.status == planning::GripStatus::kOk) {
     std::printf("grip pose R planned (%.1f, %.1f) mm at %.1f deg, reached (true) (%.1f, %.1f) mm "
                 "at %.1f deg\n",
                 1e3 * report.grip.X_WR.position_m.x(), 1e3 * report.grip.X_WR.position_m.y(),
                 report.grip.X_WR.yaw_rad * kRadToDeg, 1e3 * robot.truth().position_m.x(),
                 1e3 * robot.truth().position_m.y(), robot.truth().yaw_rad * kRadToDeg);
   }
+  if (!robot.physics().trace.empty()) {
+    const sim::PhysicsResult& physics = robot.physics();
+    std::printf("physics: squeeze %.1f / %.1f N, object %.1f mm clear of the floor after the "
+                "lift, carried %.2f m (lowest %.1f mm, moved in the hands %.1f mm)\n",
+                physics.squeeze_force_left_n, physics.squeeze_force_right_n,
+                1e3 * physics.clearance_after_lift_m, physics.carried_m,
+                1e3 * physics.min_clearance_carry_m, 1e3 * physics.max_slip_m);
+    io::WritePhysicsTraceCsv((out / "physics.csv").string(), physics);
+  }
+  std::printf("arms: %s\n", report.arms_stowed ? "stowed" : "holding the object");
   std::printf("wrote %s/{report.json, view_*_depth.png, view_*_overlay.png, views.png/svg, "
-              "grip.png/svg}\n", options.out_dir.c_str());
-  // Gripping needs the physics simulation, which does not exist yet: no run is a success.
-  return report.state == mission::MissionState::kAtGripPose ? 0 : 1;
+              "grip.png/svg, fused_planes.ply, physics.csv}\n", options.out_dir.c_str());
+  return report.state == mission::MissionState::kCarried ? 0 : 1;
 }
 
 namespace {
+
+// The true faces of the scene's object as the robot at its start sees them (none for a
+// polyhedron, whose faces have no names).
+std::vector<mission::TrueFace> TrueFaces(const sim::Scene& scene) {
+  std::vector<mission::TrueFace> faces;
+  if (scene.object.shape == sim::ObjectShape::kPolyhedron) return faces;
+  for (const sim::SceneFace& f : sim::ObjectFaces(scene.object, scene.robot_start)) {
+    faces.push_back({f.name, f.normal_W, f.centre_W});
+  }
+  return faces;
+}
 
 void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord> records) {
   std::sort(records.begin(), records.end(),
@@ -504,8 +526,11 @@ void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord>
   io::WriteRunsCsv((out / "runs.csv").string(), records);
   const mission::TrialSummary summary = mission::Summarize(records);
   io::WriteJson((out / "summary.json").string(), io::TrialSummaryToJson(summary));
-  std::printf("%d runs: %d reached the grip pose, %d gripped (physics not simulated yet)\n",
-              summary.runs, summary.reached_grip_pose, summary.successes);
+  std::printf("%d runs: %d reached the grip pose, %d gripped and carried\n", summary.runs,
+              summary.reached_grip_pose, summary.successes);
+  for (const auto& [state, count] : summary.terminal_states) {
+    std::printf("  %-20s %d\n", state.c_str(), count);
+  }
   std::printf("width error %+.1f +- %.1f mm, height error %+.1f +- %.1f mm, "
               "at R %.1f +- %.1f mm, computation %.1f ms\n",
               summary.width_error_mm.mean, summary.width_error_mm.std,
@@ -534,6 +559,7 @@ int RunTrials(const TrialsOptions& options) {
   const sim::FrontExtent front = sim::TrueFrontExtent(base.object, base.robot_start);
   const double true_width = (front.l_W - front.r_W).norm();
   const double true_height = front.top_z_m - front.bottom_z_m;
+  const std::vector<mission::TrueFace> true_faces = TrueFaces(base);
   const std::vector<int> runs = mission::ShardRuns(options.runs, index, count);
   std::vector<mission::TrialRecord> records;
   for (size_t k = 0; k < runs.size(); ++k) {
@@ -543,7 +569,8 @@ int RunTrials(const TrialsOptions& options) {
     const mission::MissionReport report = mission::RunMission(
         &robot, model, sensor.camera, sensor.depth_scale_m, mission::MissionConfig{});
     records.push_back(mission::MakeTrialRecord(runs[k], scene.seed, report, true_width,
-                                               true_height, robot.observed_from(), robot.truth()));
+                                               true_height, robot.observed_from(), robot.truth(),
+                                               true_faces));
     // Progress bar.
     const int width = 40, done = static_cast<int>(width * (k + 1) / runs.size());
     std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(done, '#').c_str(),

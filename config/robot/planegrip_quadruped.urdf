@@ -3,9 +3,11 @@
      Body 390 x 420 x 170 mm on two tracks; four 4-DOF legs (hip yaw, shoulder pitch, elbow
      pitch, wrist yaw; a parallelogram linkage keeps the wrist level, written as two mimic
      joints); hands on the front two; the depth sensor 170 mm ahead of the body centre,
-     163 mm above the floor, pitched 10 deg down. The paper gives no link lengths or joint
-     limits: these are chosen so that its Section 6.1 grip comes out as reported and objects
-     up to 550 mm wide can be gripped (docs/robot.md). base_link is frame B: the centre of
+     163 mm above the floor, pitched 10 deg down. The paper gives no link lengths, joint
+     limits or leg mounts: the legs hinge on brackets at the top of the body, 50 mm outside
+     its sides (hips at x +-160, y +-260, z 195 mm), upper arm 120 mm, forearm 115 mm, hand 30 mm,
+     chosen so that its Section 6.1 grip comes out as reported and boxes up to 550 mm wide
+     can be gripped with the arms clear of the box's corners (docs/robot.md). base_link is frame B: the centre of
      the body on the floor plane, X forward, Y left, Z up. -->
 <robot name="planegrip_quadruped">
   <link name="base_link"/>
@@ -34,12 +36,12 @@
   <!-- leg fl -->
   <link name="fl_hip"/>
   <link name="fl_upper_arm">
-    <visual><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></visual>
-    <collision><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></collision>
+    <visual><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></visual>
+    <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></collision>
   </link>
   <link name="fl_forearm">
-    <visual><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></visual>
-    <collision><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></collision>
+    <visual><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></collision>
   </link>
   <link name="fl_wrist_a"/>
   <link name="fl_wrist_b"/>
@@ -50,7 +52,7 @@
   <link name="fl_hand_tip"/>
   <joint name="fl_hip_yaw" type="revolute">
     <parent link="base_link"/><child link="fl_hip"/>
-    <origin xyz="0.195 0.21 0.11" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <origin xyz="0.16 0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-1.5708" upper="1.5708" effort="20" velocity="2"/>
   </joint>
   <joint name="fl_shoulder_pitch" type="revolute">
@@ -60,12 +62,12 @@
   </joint>
   <joint name="fl_elbow_pitch" type="revolute">
     <parent link="fl_upper_arm"/><child link="fl_forearm"/>
-    <origin xyz="0.08 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-2.6180" upper="2.6180" effort="20" velocity="2"/>
   </joint>
   <joint name="fl_wrist_level_a" type="revolute">
     <parent link="fl_forearm"/><child link="fl_wrist_a"/>
-    <origin xyz="0.075 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.115 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-3.1416" upper="3.1416" effort="20" velocity="2"/>
     <mimic joint="fl_shoulder_pitch" multiplier="-1" offset="0"/>
   </joint>
@@ -87,12 +89,12 @@
   <!-- leg fr -->
   <link name="fr_hip"/>
   <link name="fr_upper_arm">
-    <visual><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></visual>
-    <collision><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></collision>
+    <visual><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></visual>
+    <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></collision>
   </link>
   <link name="fr_forearm">
-    <visual><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></visual>
-    <collision><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></collision>
+    <visual><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></collision>
   </link>
   <link name="fr_wrist_a"/>
   <link name="fr_wrist_b"/>
@@ -103,7 +105,7 @@
   <link name="fr_hand_tip"/>
   <joint name="fr_hip_yaw" type="revolute">
     <parent link="base_link"/><child link="fr_hip"/>
-    <origin xyz="0.195 -0.21 0.11" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <origin xyz="0.16 -0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-1.5708" upper="1.5708" effort="20" velocity="2"/>
   </joint>
   <joint name="fr_shoulder_pitch" type="revolute">
@@ -113,12 +115,12 @@
   </joint>
   <joint name="fr_elbow_pitch" type="revolute">
     <parent link="fr_upper_arm"/><child link="fr_forearm"/>
-    <origin xyz="0.08 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-2.6180" upper="2.6180" effort="20" velocity="2"/>
   </joint>
   <joint name="fr_wrist_level_a" type="revolute">
     <parent link="fr_forearm"/><child link="fr_wrist_a"/>
-    <origin xyz="0.075 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.115 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-3.1416" upper="3.1416" effort="20" velocity="2"/>
     <mimic joint="fr_shoulder_pitch" multiplier="-1" offset="0"/>
   </joint>
@@ -140,12 +142,12 @@
   <!-- leg hl -->
   <link name="hl_hip"/>
   <link name="hl_upper_arm">
-    <visual><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></visual>
-    <collision><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></collision>
+    <visual><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></visual>
+    <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></collision>
   </link>
   <link name="hl_forearm">
-    <visual><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></visual>
-    <collision><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></collision>
+    <visual><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></collision>
   </link>
   <link name="hl_wrist_a"/>
   <link name="hl_wrist_b"/>
@@ -156,7 +158,7 @@
   <link name="hl_foot"/>
   <joint name="hl_hip_yaw" type="revolute">
     <parent link="base_link"/><child link="hl_hip"/>
-    <origin xyz="-0.195 0.21 0.11" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <origin xyz="-0.16 0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-1.5708" upper="1.5708" effort="20" velocity="2"/>
   </joint>
   <joint name="hl_shoulder_pitch" type="revolute">
@@ -166,12 +168,12 @@
   </joint>
   <joint name="hl_elbow_pitch" type="revolute">
     <parent link="hl_upper_arm"/><child link="hl_forearm"/>
-    <origin xyz="0.08 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-2.6180" upper="2.6180" effort="20" velocity="2"/>
   </joint>
   <joint name="hl_wrist_level_a" type="revolute">
     <parent link="hl_forearm"/><child link="hl_wrist_a"/>
-    <origin xyz="0.075 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.115 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-3.1416" upper="3.1416" effort="20" velocity="2"/>
     <mimic joint="hl_shoulder_pitch" multiplier="-1" offset="0"/>
   </joint>
@@ -193,12 +195,12 @@
   <!-- leg hr -->
   <link name="hr_hip"/>
   <link name="hr_upper_arm">
-    <visual><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></visual>
-    <collision><origin xyz="0.04 0 0"/><geometry><box size="0.08 0.030 0.030"/></geometry></collision>
+    <visual><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></visual>
+    <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></collision>
   </link>
   <link name="hr_forearm">
-    <visual><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></visual>
-    <collision><origin xyz="0.0375 0 0"/><geometry><box size="0.075 0.025 0.025"/></geometry></collision>
+    <visual><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></collision>
   </link>
   <link name="hr_wrist_a"/>
   <link name="hr_wrist_b"/>
@@ -209,7 +211,7 @@
   <link name="hr_foot"/>
   <joint name="hr_hip_yaw" type="revolute">
     <parent link="base_link"/><child link="hr_hip"/>
-    <origin xyz="-0.195 -0.21 0.11" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <origin xyz="-0.16 -0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-1.5708" upper="1.5708" effort="20" velocity="2"/>
   </joint>
   <joint name="hr_shoulder_pitch" type="revolute">
@@ -219,12 +221,12 @@
   </joint>
   <joint name="hr_elbow_pitch" type="revolute">
     <parent link="hr_upper_arm"/><child link="hr_forearm"/>
-    <origin xyz="0.08 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-2.6180" upper="2.6180" effort="20" velocity="2"/>
   </joint>
   <joint name="hr_wrist_level_a" type="revolute">
     <parent link="hr_forearm"/><child link="hr_wrist_a"/>
-    <origin xyz="0.075 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.115 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-3.1416" upper="3.1416" effort="20" velocity="2"/>
     <mimic joint="hr_shoulder_pitch" multiplier="-1" offset="0"/>
   </joint>

@@ -1,6 +1,10 @@
 #include "planegrip/io/mission_writers.hpp"
 
+#include <sstream>
+
+#include "planegrip/io/file_bytes.hpp"
 #include "planegrip/io/plan_writers.hpp"
+#include "planegrip/io/plane_writers.hpp"
 
 namespace planegrip::io {
 namespace {
@@ -12,6 +16,10 @@ nlohmann::json Estimate(const perception::ObjectEstimate& e) {
           {"l_m", {e.l_W.x(), e.l_W.y()}},
           {"r_m", {e.r_W.x(), e.r_W.y()}},
           {"faces", e.faces.size()}};
+}
+
+nlohmann::json Posture(const planning::ArmPosture& p) {
+  return {{"left_rad", p.left}, {"right_rad", p.right}};
 }
 
 }  // namespace
@@ -48,9 +56,38 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report, const M
     const auto& b = report.grip_faces[report.grip.face_right];
     estimate["grip_faces_apart_m"] = std::abs(a.normal_W.normalized().dot(b.centre_W - a.centre_W));
   }
+  nlohmann::json motion = nullptr;
+  if (report.grip.status == planning::GripStatus::kOk) {
+    const auto& m = report.motion;
+    motion = {{"status", planning::to_string(m.status)},
+              {"message", m.message},
+              {"stowed", Posture(m.stowed)},
+              {"above", Posture(m.above)},
+              {"open", Posture(m.open)},
+              {"contact", Posture(m.contact)},
+              {"squeeze", Posture(m.squeeze)},
+              {"lifted", Posture(m.lifted)},
+              {"squeeze_force_n", m.squeeze_force_n},
+              {"carry_m", m.carry_m}};
+  }
+  const auto& man = report.manipulation;
+  nlohmann::json physics = nullptr;
+  if (truth.physics != nullptr && !truth.physics->trace.empty()) {
+    const sim::PhysicsResult& p = *truth.physics;
+    physics = {{"lifted", p.lifted},
+               {"carried", p.carried},
+               {"failure", p.failure},
+               {"failed_phase", p.failed_phase},
+               {"clearance_after_lift_m", p.clearance_after_lift_m},
+               {"min_clearance_carry_m", p.min_clearance_carry_m},
+               {"max_off_hands_m", p.max_off_hands_m},
+               {"max_slip_m", p.max_slip_m},
+               {"carried_m", p.carried_m},
+               {"squeeze_force_n", {p.squeeze_force_left_n, p.squeeze_force_right_n}},
+               {"sim_time_s", p.sim_time_s}};
+  }
   nlohmann::json json = {
-      // Gripping is decided by physics, which the simulator does not have yet: no run succeeds.
-      {"success", false},
+      {"success", report.state == mission::MissionState::kCarried},
       {"terminal_state", mission::to_string(report.state)},
       {"message", report.message},
       {"phases", phases},
@@ -59,9 +96,68 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report, const M
       {"views", views},
       {"observation", ObservationPlanToJson(report.observation)},
       {"grip", GripPlanToJson(report.grip, report.grip_faces)},
+      {"motion", motion},
+      {"manipulation", {{"lifted", man.lifted},
+                        {"carried", man.carried},
+                        {"failure", man.failure},
+                        {"failed_phase", man.failed_phase}}},
+      {"physics", physics},
+      {"arms_stowed", report.arms_stowed},
       {"final_pose", {{"believed", PoseToJson(report.final_pose_believed)}, {"true", PoseToJson(truth.final_pose)}}},
       {"compute_ms", report.compute_ms}};
   return json;
+}
+
+void WritePhysicsTraceCsv(const std::string& path, const sim::PhysicsResult& physics) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "t_s,phase,object_x_m,object_y_m,object_z_m,tip_left_x_m,tip_left_y_m,tip_left_z_m,"
+         "tip_right_x_m,tip_right_y_m,tip_right_z_m,clearance_m,off_hands_m,force_left_n,"
+         "force_right_n\n";
+  for (const sim::PhysicsSample& s : physics.trace) {
+    out << s.t_s << ',' << s.phase;
+    for (const Eigen::Vector3d* v : {&s.object_W, &s.tip_left_W, &s.tip_right_W}) {
+      out << ',' << v->x() << ',' << v->y() << ',' << v->z();
+    }
+    out << ',' << s.clearance_m << ',' << s.off_hands_m << ',' << s.force_left_n << ','
+        << s.force_right_n << "\n";
+  }
+  const std::string text = out.str();
+  WriteFileBytes(path, text.data(), text.size());
+}
+
+void WriteWorldPlanesPly(const std::string& path, const std::vector<perception::WorldPlane>& planes) {
+  size_t vertices = 0, faces = 0;
+  for (const auto& p : planes) {
+    if (p.hull_W.size() >= 3) vertices += p.hull_W.size(), ++faces;
+  }
+  std::ostringstream out;
+  out.precision(7);
+  out << "ply\nformat ascii 1.0\ncomment planegrip fused planes, world frame, metres\n"
+      << "element vertex " << vertices << "\nproperty float x\nproperty float y\nproperty float z\n"
+      << "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+      << "element face " << faces << "\nproperty list uchar int vertex_indices\nend_header\n";
+  int label = 0;
+  for (const auto& p : planes) {
+    ++label;
+    if (p.hull_W.size() < 3) continue;
+    uint8_t rgb[3];
+    LabelColor(label, rgb);
+    for (const Eigen::Vector3d& v : p.hull_W) {
+      out << v.x() << ' ' << v.y() << ' ' << v.z() << ' ' << int{rgb[0]} << ' ' << int{rgb[1]} << ' '
+          << int{rgb[2]} << "\n";
+    }
+  }
+  size_t first = 0;
+  for (const auto& p : planes) {
+    if (p.hull_W.size() < 3) continue;
+    out << p.hull_W.size();
+    for (size_t k = 0; k < p.hull_W.size(); ++k) out << ' ' << first + k;
+    out << "\n";
+    first += p.hull_W.size();
+  }
+  const std::string text = out.str();
+  WriteFileBytes(path, text.data(), text.size());
 }
 
 }  // namespace planegrip::io

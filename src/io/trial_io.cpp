@@ -1,5 +1,6 @@
 #include "planegrip/io/trial_io.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -9,9 +10,22 @@
 namespace planegrip::io {
 namespace {
 
-constexpr const char* kHeader =
+constexpr const char* kHeaderStart =
     "run,seed,terminal_state,success,reached_grip_pose,width_error_mm,height_error_mm,"
-    "observation_p_error_mm,observation_q_error_mm,grip_position_error_mm,compute_ms";
+    "observation_p_error_mm,observation_q_error_mm,grip_position_error_mm,lift_clearance_mm,"
+    "squeeze_force_n,compute_ms";
+constexpr size_t kFields = 13 + 9;
+
+// The header: the fixed columns, then centre_error_mm_<face>_<view> for the nine pairs.
+std::string Header() {
+  std::string header = kHeaderStart;
+  for (const char* face : mission::kTrialFaces) {
+    for (const char* view : mission::kTrialViews) {
+      header += std::string(",centre_error_mm_") + face + "_" + view;
+    }
+  }
+  return header;
+}
 
 nlohmann::json Json(const mission::MeanStd& s) {
   return {{"mean", s.mean}, {"std", s.std}, {"count", s.count}};
@@ -22,12 +36,20 @@ nlohmann::json Json(const mission::MeanStd& s) {
 void WriteRunsCsv(const std::string& path, const std::vector<mission::TrialRecord>& records) {
   std::ostringstream out;
   out.precision(10);
-  out << kHeader << "\n";
+  out << Header() << "\n";
   for (const auto& r : records) {
     out << r.run << ',' << r.seed << ',' << r.terminal_state << ',' << r.success << ','
         << r.reached_grip_pose << ',' << r.width_error_mm << ',' << r.height_error_mm << ','
         << r.observation_p_error_mm << ',' << r.observation_q_error_mm << ','
-        << r.grip_position_error_mm << ',' << r.compute_ms << "\n";
+        << r.grip_position_error_mm << ',' << r.lift_clearance_mm << ',' << r.squeeze_force_n
+        << ',' << r.compute_ms;
+    for (const auto& row : r.plane_centre_error_mm) {
+      for (double e : row) {
+        out << ',';
+        if (std::isfinite(e)) out << e;  // empty: the face was not detected in that view
+      }
+    }
+    out << "\n";
   }
   const std::string text = out.str();
   WriteFileBytes(path, text.data(), text.size());
@@ -37,7 +59,7 @@ std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open");
   std::string line;
-  if (!std::getline(in, line) || line != kHeader) {
+  if (!std::getline(in, line) || line != Header()) {
     throw InputError(path + ": not a runs.csv of planegrip trials (header differs)");
   }
   std::vector<mission::TrialRecord> records;
@@ -46,9 +68,10 @@ std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {
     std::vector<std::string> f;
     std::stringstream fields(line);
     for (std::string item; std::getline(fields, item, ',');) f.push_back(item);
-    if (f.size() != 11) {
+    if (!line.empty() && line.back() == ',') f.push_back("");  // getline drops a last empty field
+    if (f.size() != kFields) {
       throw InputError(path + ": line " + std::to_string(number) + " has " +
-                       std::to_string(f.size()) + " fields, not 11");
+                       std::to_string(f.size()) + " fields, not " + std::to_string(kFields));
     }
     try {
       mission::TrialRecord r;
@@ -62,7 +85,13 @@ std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {
       r.observation_p_error_mm = std::stod(f[7]);
       r.observation_q_error_mm = std::stod(f[8]);
       r.grip_position_error_mm = std::stod(f[9]);
-      r.compute_ms = std::stod(f[10]);
+      r.lift_clearance_mm = std::stod(f[10]);
+      r.squeeze_force_n = std::stod(f[11]);
+      r.compute_ms = std::stod(f[12]);
+      for (size_t k = 0; k < 9; ++k) {
+        const std::string& e = f[13 + k];
+        r.plane_centre_error_mm[k / 3][k % 3] = e.empty() ? std::nan("") : std::stod(e);
+      }
       records.push_back(r);
     } catch (const std::exception&) {
       throw InputError(path + ": line " + std::to_string(number) + " has a field that is not a number");
@@ -72,16 +101,27 @@ std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {
 }
 
 nlohmann::json TrialSummaryToJson(const mission::TrialSummary& s) {
+  nlohmann::json states = nlohmann::json::object();
+  for (const auto& [state, count] : s.terminal_states) states[state] = count;
+  nlohmann::json centres = nlohmann::json::object();
+  for (size_t f = 0; f < 3; ++f) {
+    for (size_t v = 0; v < 3; ++v) {
+      centres[mission::kTrialFaces[f]][mission::kTrialViews[v]] = Json(s.plane_centre_error_mm[f][v]);
+    }
+  }
   return {{"runs", s.runs},
           {"successes", s.successes},
           {"success_rate", s.runs > 0 ? static_cast<double>(s.successes) / s.runs : 0.0},
           {"reached_grip_pose", s.reached_grip_pose},
-          {"note", "gripping needs the physics simulation, not built yet: no run succeeds"},
+          {"terminal_states", states},
           {"width_error_mm", Json(s.width_error_mm)},
           {"height_error_mm", Json(s.height_error_mm)},
           {"observation_error_mm", {{"P", Json(s.observation_p_error_mm)},
                                     {"Q", Json(s.observation_q_error_mm)}}},
+          {"plane_centre_error_mm", centres},
           {"grip_position_error_mm", Json(s.grip_position_error_mm)},
+          {"lift_clearance_mm", Json(s.lift_clearance_mm)},
+          {"squeeze_force_n", Json(s.squeeze_force_n)},
           {"compute_ms", Json(s.compute_ms)}};
 }
 

@@ -17,6 +17,25 @@ Eigen::Isometry3d ForwardKinematics(const LegModel& leg, const std::array<double
   return X;
 }
 
+std::vector<Eigen::Vector3d> LegPoints(const LegModel& leg, const std::array<double, 4>& q) {
+  std::vector<Eigen::Vector3d> points;
+  const auto add = [&](const Eigen::Vector3d& p) {
+    if (points.empty() || (points.back() - p).norm() > 1e-9) points.push_back(p);
+  };
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (const ChainJoint& joint : leg.chain) {
+    X = X * joint.origin;
+    if (joint.fixed) continue;
+    add(X.translation());
+    double angle = 0.0;
+    if (joint.actuated >= 0) angle = q[joint.actuated];
+    if (joint.mimic >= 0) angle = joint.multiplier * q[joint.mimic] + joint.offset;
+    X = X * Eigen::AngleAxisd(angle, joint.axis.normalized());
+  }
+  add(X.translation());
+  return points;
+}
+
 SensorMount SensorMountOf(const RobotModel& robot) {
   SensorMount mount;
   mount.forward_m = robot.X_BC.translation().x();

@@ -1,6 +1,7 @@
 #include "planegrip/mission/mission.hpp"
 
 #include <chrono>
+#include <cmath>
 
 namespace planegrip::mission {
 namespace {
@@ -22,8 +23,12 @@ std::string to_string(MissionState state) {
       return "no_grippable_pair";
     case MissionState::kGripUnreachable:
       return "grip_unreachable";
-    case MissionState::kAtGripPose:
-      return "at_grip_pose";
+    case MissionState::kNoContact:
+      return "no_contact";
+    case MissionState::kObjectSlipped:
+      return "object_slipped";
+    case MissionState::kCarried:
+      return "carried";
   }
   return "unknown";
 }
@@ -39,6 +44,15 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   Pose2 X_WO;
   const auto believed = [&] { return X_WO * robot->Odometry(); };
   const auto move_to = [&](const Pose2& target_W) { robot->MoveTo(X_WO.Inverse() * target_W); };
+  // Every failure: a named state, the arms stowed.
+  const auto fail = [&](MissionState state, const std::string& message) -> MissionReport& {
+    report.state = state;
+    report.message = message;
+    report.final_pose_believed = believed();
+    robot->StowArms();
+    report.arms_stowed = robot->ArmsStowed();
+    return report;
+  };
 
   // Observe where the robot is, detect, and put the planes in the believed world.
   const auto observe = [&](const std::string& name) {
@@ -73,11 +87,9 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   report.first_estimate = perception::EstimateObject(report.views[0].planes,
                                                      report.views[0].pose_believed, config.object);
   if (report.first_estimate.status != perception::ObjectStatus::kOk) {
-    report.state = MissionState::kNoObjectInView;
-    report.message = "first view: " + perception::to_string(report.first_estimate.status);
-    report.phases.push_back({"estimate object", Ms(start), report.message});
-    report.final_pose_believed = believed();
-    return report;
+    const std::string message = "first view: " + perception::to_string(report.first_estimate.status);
+    report.phases.push_back({"estimate object", Ms(start), message});
+    return fail(MissionState::kNoObjectInView, message);
   }
   const perception::ObjectEstimate& first = report.first_estimate;
   report.observation = planning::PlanObservations(
@@ -87,10 +99,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   report.phases.push_back({"plan views", ms, planning::to_string(report.observation.status)});
   if (report.observation.status != planning::ObservationStatus::kOk &&
       report.observation.status != planning::ObservationStatus::kViewCheckFailed) {
-    report.state = MissionState::kViewsNotPlanned;
-    report.message = report.observation.message;
-    report.final_pose_believed = believed();
-    return report;
+    return fail(MissionState::kViewsNotPlanned, report.observation.message);
   }
   const Pose2 right = report.observation.right, left = report.observation.left;
   for (const auto& [name, pose] : config.right_first
@@ -121,18 +130,35 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   report.compute_ms += ms;
   report.phases.push_back({"plan grip", ms, planning::to_string(report.grip.status)});
   if (report.grip.status != planning::GripStatus::kOk) {
-    report.state = report.grip.status == planning::GripStatus::kNoFeasiblePose
-                       ? MissionState::kGripUnreachable
-                       : MissionState::kNoGrippablePair;
-    report.message = report.grip.message;
-    report.final_pose_believed = here;
-    return report;
+    return fail(report.grip.status == planning::GripStatus::kNoFeasiblePose
+                    ? MissionState::kGripUnreachable
+                    : MissionState::kNoGrippablePair,
+                report.grip.message);
+  }
+  start = Clock::now();
+  report.motion = planning::PlanGripMotion(report.grip, report.fused_estimate.top_z_m, model,
+                                           config.grip, config.motion);
+  ms = Ms(start);
+  report.compute_ms += ms;
+  report.phases.push_back({"plan arm motion", ms, planning::to_string(report.motion.status)});
+  if (report.motion.status != planning::GripMotionStatus::kOk) {
+    return fail(MissionState::kGripUnreachable, report.motion.message);
   }
   move_to(report.grip.X_WR);
-  report.final_pose_believed = believed();
   report.phases.push_back({"move to R", 0.0, ""});
-  report.state = MissionState::kAtGripPose;
-  report.message = "at the grip pose; gripping, lifting and carrying need the physics simulation";
+  report.final_pose_believed = believed();
+  report.manipulation = robot->GripLiftCarry(report.motion);
+  report.arms_stowed = robot->ArmsStowed();
+  report.phases.push_back({"grip, lift, carry", 0.0,
+                           report.manipulation.carried ? "carried" : report.manipulation.failure});
+  if (!report.manipulation.carried) {
+    return fail(report.manipulation.failed_phase == "close" ? MissionState::kNoContact
+                                                            : MissionState::kObjectSlipped,
+                report.manipulation.failed_phase + ": " + report.manipulation.failure);
+  }
+  report.state = MissionState::kCarried;
+  report.message = "gripped, lifted and carried " +
+                   std::to_string(static_cast<int>(std::lround(report.motion.carry_m * 100))) + " cm";
   return report;
 }
 

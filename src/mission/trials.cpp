@@ -1,18 +1,23 @@
 #include "planegrip/mission/trials.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace planegrip::mission {
 
 TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
                             double true_width_m, double true_height_m,
-                            const std::vector<Pose2>& true_view_poses, const Pose2& true_final) {
+                            const std::vector<Pose2>& true_view_poses, const Pose2& true_final,
+                            const std::vector<TrueFace>& true_faces) {
   TrialRecord r;
   r.run = run;
   r.seed = seed;
   r.terminal_state = to_string(report.state);
-  r.success = false;  // gripping needs the physics simulation
-  r.reached_grip_pose = report.state == MissionState::kAtGripPose;
+  r.success = report.state == MissionState::kCarried;
+  r.reached_grip_pose = report.state == MissionState::kCarried ||
+                        report.state == MissionState::kObjectSlipped ||
+                        report.state == MissionState::kNoContact;
   if (report.first_estimate.status == perception::ObjectStatus::kOk) {
     r.width_error_mm = 1e3 * (report.first_estimate.width_m - true_width_m);
     r.height_error_mm = 1e3 * (report.first_estimate.height_m - true_height_m);
@@ -26,6 +31,29 @@ TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
   if (r.reached_grip_pose) {
     r.grip_position_error_mm =
         1e3 * (report.final_pose_believed.position_m - true_final.position_m).norm();
+  }
+  if (r.reached_grip_pose) {
+    r.lift_clearance_mm = 1e3 * report.manipulation.lift_clearance_m;
+    r.squeeze_force_n = 0.5 * (report.manipulation.squeeze_force_left_n +
+                               report.manipulation.squeeze_force_right_n);
+  }
+  for (auto& row : r.plane_centre_error_mm) row.fill(std::nan(""));
+  for (size_t f = 0; f < kTrialFaces.size(); ++f) {
+    const auto face = std::find_if(true_faces.begin(), true_faces.end(),
+                                   [&](const TrueFace& t) { return t.name == kTrialFaces[f]; });
+    if (face == true_faces.end()) continue;
+    const Eigen::Vector3d n = face->normal_W.normalized();
+    for (const ViewRecord& view : report.views) {
+      const auto v = std::find(kTrialViews.begin(), kTrialViews.end(), view.name);
+      if (v == kTrialViews.end()) continue;
+      double best = std::numeric_limits<double>::infinity();
+      for (const perception::WorldPlane& p : view.planes) {
+        if (p.plane.normal.normalized().dot(n) < std::cos(20.0 * M_PI / 180.0)) continue;
+        if (std::abs(n.dot(p.centroid_W - face->centre_W)) > 0.1) continue;
+        best = std::min(best, 1e3 * (p.centroid_W - face->centre_W).norm());
+      }
+      if (std::isfinite(best)) r.plane_centre_error_mm[f][v - kTrialViews.begin()] = best;
+    }
   }
   r.compute_ms = report.compute_ms;
   return r;
@@ -60,16 +88,39 @@ MeanStd Stats(const std::vector<double>& values) {
 TrialSummary Summarize(const std::vector<TrialRecord>& records) {
   TrialSummary summary;
   summary.runs = static_cast<int>(records.size());
-  std::vector<double> width, height, p, q, grip, compute;
+  std::vector<double> width, height, p, q, grip, lift, force, compute;
+  std::array<std::array<std::vector<double>, 3>, 3> centres;
   for (const TrialRecord& r : records) {
     summary.successes += r.success;
     summary.reached_grip_pose += r.reached_grip_pose;
     compute.push_back(r.compute_ms);
+    auto state = std::find_if(summary.terminal_states.begin(), summary.terminal_states.end(),
+                              [&](const auto& s) { return s.first == r.terminal_state; });
+    if (state == summary.terminal_states.end()) {
+      summary.terminal_states.push_back({r.terminal_state, 1});
+    } else {
+      ++state->second;
+    }
+    for (size_t f = 0; f < 3; ++f) {
+      for (size_t v = 0; v < 3; ++v) {
+        if (std::isfinite(r.plane_centre_error_mm[f][v])) centres[f][v].push_back(r.plane_centre_error_mm[f][v]);
+      }
+    }
     if (r.terminal_state == "no_object_in_view") continue;
     width.push_back(r.width_error_mm), height.push_back(r.height_error_mm);
     if (r.observation_p_error_mm > 0.0) p.push_back(r.observation_p_error_mm);
     if (r.observation_q_error_mm > 0.0) q.push_back(r.observation_q_error_mm);
-    if (r.reached_grip_pose) grip.push_back(r.grip_position_error_mm);
+    if (r.reached_grip_pose) {
+      grip.push_back(r.grip_position_error_mm);
+      lift.push_back(r.lift_clearance_mm);
+      force.push_back(r.squeeze_force_n);
+    }
+  }
+  std::sort(summary.terminal_states.begin(), summary.terminal_states.end());
+  summary.lift_clearance_mm = Stats(lift);
+  summary.squeeze_force_n = Stats(force);
+  for (size_t f = 0; f < 3; ++f) {
+    for (size_t v = 0; v < 3; ++v) summary.plane_centre_error_mm[f][v] = Stats(centres[f][v]);
   }
   summary.width_error_mm = Stats(width);
   summary.height_error_mm = Stats(height);

@@ -112,6 +112,31 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
     }
   }
   ConvexHull(&outline, &estimate.footprint_W);
+  // The object is convex and its upright faces' planes bound it: trim the outline (whose
+  // extremes are edge pixels, the noisiest) to their half-planes, n.p <= n.c with n the
+  // outward (sensor-facing) normal. The top: the highest level face, if one was seen.
+  double level_top = -std::numeric_limits<double>::infinity();
+  for (int i : estimate.faces) {
+    const WorldPlane& p = planes[i];
+    if (std::abs(p.plane.normal.z()) > std::cos(config.vertical_tolerance_rad)) {
+      level_top = std::max(level_top, p.centroid_W.z());
+      continue;
+    }
+    if (std::abs(p.plane.normal.z()) > sin_vertical) continue;
+    const Eigen::Vector2d n = p.plane.normal.head<2>().normalized();
+    const double limit = n.dot(p.centroid_W.head<2>());
+    std::vector<Eigen::Vector2d> clipped;
+    const auto& poly = estimate.footprint_W;
+    for (size_t k = 0, m = poly.size(); k < m; ++k) {
+      const Eigen::Vector2d& a = poly[k];
+      const Eigen::Vector2d& b = poly[(k + 1) % m];
+      const double da = n.dot(a) - limit, db = n.dot(b) - limit;
+      if (da <= 0.0) clipped.push_back(a);
+      if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) clipped.push_back(a + (b - a) * (da / (da - db)));
+    }
+    if (clipped.size() >= 3) estimate.footprint_W = std::move(clipped);
+  }
+  if (std::isfinite(level_top)) estimate.top_z_m = level_top;
   // l and r: the object's extremes across the line of sight from the observer, l on its
   // left (for a box seen square on, the front face's ends). Of points within 5 mm of an
   // extreme, the nearest to the observer (the front, not the top's far corner).

@@ -45,22 +45,40 @@ void ValidateConfig(const GripMotionConfig& c) {
   const auto fail = [](const std::string& field, const std::string& range) {
     throw InputError("grip motion: " + field + " must be " + range);
   };
-  if (!(c.open_clearance_m > 0.0 && c.open_clearance_m <= 0.2)) fail("open_clearance_m", "in (0, 0.2]");
   if (!(c.above_top_m >= 0.0 && c.above_top_m <= 0.2)) fail("above_top_m", "in [0, 0.2]");
   if (!(c.squeeze_force_n > 0.0 && c.squeeze_force_n <= 200.0)) fail("squeeze_force_n", "in (0, 200]");
+  if (!(c.contact_force_n > 0.0 && c.contact_force_n < c.squeeze_force_n)) {
+    fail("contact_force_n", "in (0, squeeze_force_n)");
+  }
+  if (!(c.close_speed_m_s > 0.0 && c.close_speed_m_s <= 1.0)) fail("close_speed_m_s", "in (0, 1]");
   if (!(c.servo_stiffness_nm_per_rad > 0.0 && std::isfinite(c.servo_stiffness_nm_per_rad))) {
     fail("servo_stiffness_nm_per_rad", "positive");
   }
-  if (!(c.lift_m > 0.0 && c.lift_m <= 0.3)) fail("lift_m", "in (0, 0.3]");
   if (!(std::abs(c.carry_m) <= 10.0)) fail("carry_m", "in [-10, 10]");
 }
 
 ArmPosture StowedPosture() {
-  // Hip straight ahead, upper arm raised 86 deg, forearm 17 deg above level: the tips sit
-  // 110 mm ahead of the hips and 100 mm above them (210 mm over the floor), clear of the
-  // top of an object in front of the body.
-  const std::array<double, 4> q{0.0, 1.5, -1.2, 0.0};
+  // Hip straight ahead, upper arm raised 80 deg, forearm folded 57 deg below level: for
+  // planegrip's legs (hips 195 mm up, 120 mm links) the wrists sit 86 mm ahead of the hips
+  // and 17 mm above them, clear of the top of an object in front of the body.
+  const std::array<double, 4> q{0.0, 1.4, -2.4, 0.0};
   return {q, q};
+}
+
+std::array<double, 4> SqueezeTargets(const kinematics::LegModel& leg, const std::array<double, 4>& q,
+                                     const Eigen::Vector3d& push, double force_n,
+                                     double stiffness_nm_per_rad) {
+  const Eigen::Vector4d dq = TipJacobian(leg, q).transpose() * (force_n * push) / stiffness_nm_per_rad;
+  std::array<double, 4> target = q;
+  for (int j = 0; j < 4; ++j) target[j] += dq[j];
+  return target;
+}
+
+bool NearestLegIk(const kinematics::LegModel& leg, const Eigen::Vector3d& p_BT, double yaw,
+                  const std::array<double, 4>& near, std::array<double, 4>* q) {
+  const auto best = NearestSolution(leg, p_BT, yaw, near);
+  if (best) *q = *best;
+  return best.has_value();
 }
 
 Eigen::Matrix<double, 3, 4> TipJacobian(const kinematics::LegModel& leg,
@@ -79,7 +97,9 @@ Eigen::Matrix<double, 3, 4> TipJacobian(const kinematics::LegModel& leg,
 }
 
 GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
-                          const kinematics::RobotModel& robot, const GripMotionConfig& config) {
+                          const kinematics::RobotModel& robot, const GripPlannerConfig& grip,
+                          const GripMotionConfig& config) {
+  ValidateConfig(grip);
   ValidateConfig(config);
   if (plan.status != GripStatus::kOk) {
     throw std::invalid_argument("PlanGripMotion: the grip plan's status is " + to_string(plan.status));
@@ -88,8 +108,14 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
   motion.stowed = StowedPosture();
   motion.contact = {plan.q_left, plan.q_right};
   motion.squeeze_force_n = config.squeeze_force_n;
+  motion.servo_stiffness_nm_per_rad = config.servo_stiffness_nm_per_rad;
+  motion.open_clearance_m = grip.approach_clearance_m;
+  motion.lift_m = grip.lift_m;
   motion.carry_m = config.carry_m;
-  motion.above = motion.open = motion.squeeze = motion.lifted = motion.contact;
+  motion.contact_force_n = config.contact_force_n;
+  motion.reach_past_m = grip.reach_past_m;
+  motion.close_speed_m_s = config.close_speed_m_s;
+  motion.turned = motion.above = motion.open = motion.squeeze = motion.lifted = motion.contact;
 
   for (const bool left : {true, false}) {
     const kinematics::LegModel& leg = robot.legs[left ? robot.left_hand : robot.right_hand];
@@ -105,12 +131,12 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
     (left ? motion.tip_left_B : motion.tip_right_B) = tip;
     (left ? motion.push_left_B : motion.push_right_B) = push;
 
-    const Eigen::Vector3d open_tip = tip - config.open_clearance_m * push;
+    const Eigen::Vector3d open_tip = tip - grip.approach_clearance_m * push;
     const auto open = NearestSolution(leg, open_tip, yaw, q_contact);
     if (!open) {
       motion.status = GripMotionStatus::kOpenUnreachable;
       motion.message = side + " hand cannot wait " +
-                       std::to_string(static_cast<int>(std::lround(config.open_clearance_m * 1000))) +
+                       std::to_string(static_cast<int>(std::lround(grip.approach_clearance_m * 1000))) +
                        " mm outside its face";
       return motion;
     }
@@ -124,26 +150,25 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
       }
     }
     // Squeeze: servo targets beyond the face, so that the blocked tip pushes with F.
-    const Eigen::Matrix<double, 3, 4> J = TipJacobian(leg, q_contact);
-    const Eigen::Vector4d dq =
-        J.transpose() * (config.squeeze_force_n * push) / config.servo_stiffness_nm_per_rad;
-    std::array<double, 4> squeeze = q_contact;
-    for (int j = 0; j < 4; ++j) squeeze[j] += dq[j];
-    const auto raised = NearestSolution(leg, tip + Eigen::Vector3d(0, 0, config.lift_m), yaw, q_contact);
+    const std::array<double, 4> squeeze = SqueezeTargets(
+        leg, q_contact, push, config.squeeze_force_n, config.servo_stiffness_nm_per_rad);
+    const auto raised = NearestSolution(leg, tip + Eigen::Vector3d(0, 0, grip.lift_m), yaw, q_contact);
     if (!raised) {
       motion.status = GripMotionStatus::kLiftUnreachable;
       motion.message = side + " hand cannot rise " +
-                       std::to_string(static_cast<int>(std::lround(config.lift_m * 1000))) +
+                       std::to_string(static_cast<int>(std::lround(grip.lift_m * 1000))) +
                        " mm from its face centre";
       return motion;
     }
-    const Eigen::Matrix<double, 3, 4> J_raised = TipJacobian(leg, *raised);
-    const Eigen::Vector4d dq_raised =
-        J_raised.transpose() * (config.squeeze_force_n * push) / config.servo_stiffness_nm_per_rad;
-    std::array<double, 4> lifted = *raised;
-    for (int j = 0; j < 4; ++j) lifted[j] += dq_raised[j];
+    const std::array<double, 4> lifted = SqueezeTargets(
+        leg, *raised, push, config.squeeze_force_n, config.servo_stiffness_nm_per_rad);
     (left ? motion.open.left : motion.open.right) = *open;
     (left ? motion.above.left : motion.above.right) = above;
+    // Turned: the stowed arm swung about the hip (and the wrist) to the heading of "above".
+    std::array<double, 4> turned = motion.stowed.left;
+    turned[0] = above[0];
+    turned[3] = above[3];
+    (left ? motion.turned.left : motion.turned.right) = turned;
     (left ? motion.squeeze.left : motion.squeeze.right) = squeeze;
     (left ? motion.lifted.left : motion.lifted.right) = lifted;
   }

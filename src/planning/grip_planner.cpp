@@ -45,6 +45,29 @@ double InsideDistance(const GripFace& face, const Eigen::Vector3d& p) {
   return inside;
 }
 
+// Distance from p to a convex polygon (0 inside).
+double PolygonDistance(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
+  if (polygon.size() < 3) return std::numeric_limits<double>::infinity();
+  double area = 0.0;
+  for (size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % n];
+    area += a.x() * b.y() - b.x() * a.y();
+  }
+  const double orientation = area >= 0.0 ? 1.0 : -1.0;
+  bool inside = true;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % n];
+    const Eigen::Vector2d e = b - a;
+    if (orientation * (e.x() * (p - a).y() - e.y() * (p - a).x()) < 0.0) inside = false;
+    const double t = std::clamp((p - a).dot(e) / std::max(e.squaredNorm(), 1e-18), 0.0, 1.0);
+    nearest = std::min(nearest, (p - (a + t * e)).norm());
+  }
+  return inside ? 0.0 : nearest;
+}
+
 struct PairGeometry {
   int left = -1, right = -1;     // face indices as the robot at R sees them
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
@@ -92,6 +115,32 @@ void ValidateConfig(const GripPlannerConfig& c) {
   if (!(c.hand_margin_m >= 0.0)) fail("hand_margin_m", ">= 0");
   if (!(c.body_clearance_m >= 0.0)) fail("body_clearance_m", ">= 0");
   if (!(c.tie_tolerance_m >= 0.0)) fail("tie_tolerance_m", ">= 0");
+  if (!(c.approach_clearance_m >= 0.0 && c.approach_clearance_m <= 0.2)) {
+    fail("approach_clearance_m", "in [0, 0.2]");
+  }
+  if (!(c.lift_m >= 0.0 && c.lift_m <= 0.3)) fail("lift_m", "in [0, 0.3]");
+  if (!(c.reach_past_m >= 0.0 && c.reach_past_m <= 0.2)) fail("reach_past_m", "in [0, 0.2]");
+  if (!(c.arm_clearance_m >= 0.0 && c.arm_clearance_m <= 0.2)) fail("arm_clearance_m", "in [0, 0.2]");
+}
+
+bool ArmHitsObject(const kinematics::LegModel& leg, const std::array<double, 4>& q,
+                   const Pose2& X_WB, const std::vector<Eigen::Vector2d>& footprint_W,
+                   double top_z_m, double clearance_m) {
+  const std::vector<Eigen::Vector3d> points = kinematics::LegPoints(leg, q);
+  const Eigen::Isometry3d X = ToIsometry3(X_WB);
+  // The links from the hip to the wrist: every segment but the hand's, sampled every 5 mm.
+  for (size_t i = 0; i + 2 < points.size(); ++i) {
+    const Eigen::Vector3d a = X * points[i], b = X * points[i + 1];
+    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.005)));
+    for (int k = 0; k <= samples; ++k) {
+      const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(k) / samples);
+      const double below_top = top_z_m - p.z();  // > 0: at the object's height
+      const double d = PolygonDistance(footprint_W, p.head<2>());
+      const double distance = below_top >= 0.0 ? d : std::hypot(d, below_top);
+      if (distance < clearance_m) return true;
+    }
+  }
+  return false;
 }
 
 GripPlan PlanGrip(const std::vector<GripFace>& faces,
@@ -173,7 +222,14 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     return plan;
   }
 
-  // Evaluates one pose: both arms' IK, the body's clearance.
+  // The object's top, for the arms' clearance: the highest point of the faces' outlines.
+  double top_z = 0.0;
+  for (const GripFace& f : faces) {
+    top_z = std::max(top_z, f.centre_W.z());
+    for (const auto& h : f.hull_W) top_z = std::max(top_z, h.z());
+  }
+
+  // Evaluates one pose: both arms' IK, the body's clearance, the arms' clearance.
   const auto evaluate = [&](const PairGeometry& pair, double s) {
     GripCandidate candidate;
     const Eigen::Vector2d position = pair.c + s * pair.f;
@@ -198,17 +254,59 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
         left_leg, Eigen::Vector3d(left_R.x(), left_R.y(), left_z), left_yaw);
     const kinematics::LegIkResult right = kinematics::SolveLegIk(
         right_leg, Eigen::Vector3d(right_R.x(), right_R.y(), right_z), right_yaw);
+    // The approach (outside the face, along the hand) and the lift (above the centre).
+    const auto reaches = [&](const kinematics::LegModel& leg, const Eigen::Vector2d& at, double z,
+                             double yaw) {
+      const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw));
+      const Eigen::Vector2d out = at - config.approach_clearance_m * along;
+      const Eigen::Vector2d past = at + config.reach_past_m * along;
+      return kinematics::SolveLegIk(leg, {out.x(), out.y(), z}, yaw).status == kinematics::IkStatus::kOk &&
+             kinematics::SolveLegIk(leg, {past.x(), past.y(), z}, yaw).status == kinematics::IkStatus::kOk &&
+             kinematics::SolveLegIk(leg, {at.x(), at.y(), z + config.lift_m}, yaw).status ==
+                 kinematics::IkStatus::kOk;
+    };
     if (left.status != kinematics::IkStatus::kOk) {
       candidate.rejected_because = "left arm: " + left.reason;
     } else if (right.status != kinematics::IkStatus::kOk) {
       candidate.rejected_because = "right arm: " + right.reason;
+    } else if (!reaches(left_leg, left_R, left_z, left_yaw)) {
+      candidate.rejected_because = "left arm: cannot reach the approach, past the face or the lift";
+    } else if (!reaches(right_leg, right_R, right_z, right_yaw)) {
+      candidate.rejected_because = "right arm: cannot reach the approach, past the face or the lift";
     } else if (ConvexOverlap(kinematics::BodyOutline(robot, candidate.X_WR), footprint_W,
                              config.body_clearance_m)) {
       candidate.rejected_because = "the body would overlap the object";
     } else {
-      candidate.feasible = true;
-      candidate.q_left = left.solutions[left.best].q;
-      candidate.q_right = right.solutions[right.best].q;
+      // The first branch (elbow up before down) of each arm whose links clear the object,
+      // at the face and waiting outside it.
+      const auto clear_branch = [&](const kinematics::LegModel& leg, const kinematics::LegIkResult& ik,
+                                    const Eigen::Vector2d& at, double z, double yaw) -> int {
+        const Eigen::Vector2d out = at - config.approach_clearance_m * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+        const kinematics::LegIkResult approach = kinematics::SolveLegIk(leg, {out.x(), out.y(), z}, yaw);
+        for (size_t b = 0; b < ik.solutions.size(); ++b) {
+          const auto& s = ik.solutions[b];
+          if (!s.within_limits) continue;
+          if (ArmHitsObject(leg, s.q, candidate.X_WR, footprint_W, top_z, config.arm_clearance_m)) continue;
+          for (const auto& a : approach.solutions) {
+            if (a.within_limits && a.elbow_up == s.elbow_up && a.reaching_back == s.reaching_back &&
+                !ArmHitsObject(leg, a.q, candidate.X_WR, footprint_W, top_z, config.arm_clearance_m)) {
+              return static_cast<int>(b);
+            }
+          }
+        }
+        return -1;
+      };
+      const int l = clear_branch(left_leg, left, left_R, left_z, left_yaw);
+      const int r = l < 0 ? -1 : clear_branch(right_leg, right, right_R, right_z, right_yaw);
+      if (l < 0) {
+        candidate.rejected_because = "left arm: would pass through the object";
+      } else if (r < 0) {
+        candidate.rejected_because = "right arm: would pass through the object";
+      } else {
+        candidate.feasible = true;
+        candidate.q_left = left.solutions[l].q;
+        candidate.q_right = right.solutions[r].q;
+      }
     }
     return candidate;
   };

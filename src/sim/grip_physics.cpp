@@ -140,7 +140,8 @@ void ValidateConfig(const PhysicsConfig& c) {
   if (!(c.hold_time_s >= 0.0 && c.hold_time_s <= 10.0)) fail("hold_time_s", "in [0, 10]");
   if (!(c.carry_speed_m_s > 0.0 && c.carry_speed_m_s <= 2.0)) fail("carry_speed_m_s", "in (0, 2]");
   if (!(c.clearance_m > 0.0 && c.clearance_m < 0.3)) fail("clearance_m", "in (0, 0.3)");
-  if (!(c.between_hands_m > 0.0 && c.between_hands_m < 0.3)) fail("between_hands_m", "in (0, 0.3)");
+  if (!(c.slip_m > 0.0 && c.slip_m < 0.3)) fail("slip_m", "in (0, 0.3)");
+  if (!(c.contact_loss_s >= 0.0 && c.contact_loss_s <= 1.0)) fail("contact_loss_s", "in [0, 1]");
   if (!(c.trace_interval_s > 0.0)) fail("trace_interval_s", "positive");
 }
 
@@ -152,7 +153,8 @@ std::string BuildGripMjcf(const ObjectSpec& object, const kinematics::RobotModel
   s << "<mujoco model=\"planegrip_grip\">"
     << "<compiler angle=\"radian\" autolimits=\"true\"/>"
     << "<option timestep=\"" << Num(config.timestep_s)
-    << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\"/>" << assets << "<worldbody>"
+    << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"4\"/>" << assets
+    << "<worldbody>"
     << "<geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" friction=\"0.8 0.005 0.0001\" "
     << kFloorBits << "/>"
     << "<body name=\"object\" pos=\"" << Vec({object.X_WO.position_m.x(), object.X_WO.position_m.y(), 0.0})
@@ -324,6 +326,17 @@ struct GripPhysics::Impl {
     return (c - (a + t * ab)).norm();
   }
 
+  // The object's centre of mass relative to the midpoint of the tips, and where along the
+  // segment between the tips it projects (0 at the left tip, 1 at the right).
+  Eigen::Vector3d RelativeToHands(double* along) const {
+    const Eigen::Vector3d c(data->xipos[3 * object_body], data->xipos[3 * object_body + 1],
+                            data->xipos[3 * object_body + 2]);
+    const Eigen::Vector3d a = BodyPosition(hands[0].tip_body), b = BodyPosition(hands[1].tip_body);
+    const Eigen::Vector3d ab = b - a;
+    *along = ab.squaredNorm() > 0.0 ? (c - a).dot(ab) / ab.squaredNorm() : 0.0;
+    return c - 0.5 * (a + b);
+  }
+
   // The normal force of the object's contacts with each hand.
   std::array<double, 2> HandForces() const {
     std::array<double, 2> force{0.0, 0.0};
@@ -390,6 +403,7 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
   sim.SetBase(sim.X_WB, Eigen::Vector2d::Zero());
   sim.SetPosture(motion.stowed);
   double next_sample = 0.0;
+  const auto mm = [](double m) { return std::to_string(static_cast<int>(std::lround(m * 1000.0))) + " mm"; };
   planning::ArmPosture commanded = motion.stowed;
   Pose2 base = sim.X_WB;
 
@@ -445,55 +459,149 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
     commanded = to;
     return true;
   };
-  const auto mm = [](double m) { return std::to_string(static_cast<int>(std::lround(m * 1000.0))) + " mm"; };
+  // Held: clear of the floor, touching both hands, between them, and not sliding in them.
+  Eigen::Vector3d grip_offset = Eigen::Vector3d::Zero();  // the object in the hands after the lift
+  std::array<double, 2> untouched_s{0.0, 0.0};
   const auto held = [&]() -> std::string {
     const double clearance = sim.Clearance();
-    const double off = sim.OffHands();
+    double along = 0.0;
+    const Eigen::Vector3d offset = sim.RelativeToHands(&along);
+    const double slip = (offset - grip_offset).norm();
+    const auto force = sim.HandForces();
     result.min_clearance_carry_m = std::min(result.min_clearance_carry_m, clearance);
-    result.max_off_hands_m = std::max(result.max_off_hands_m, off);
+    result.max_off_hands_m = std::max(result.max_off_hands_m, sim.OffHands());
+    result.max_slip_m = std::max(result.max_slip_m, slip);
     if (clearance < config.clearance_m) {
       return "the object slipped: its lowest point came down to " + mm(clearance) +
              " above the floor (held means at least " + mm(config.clearance_m) + ")";
     }
-    if (off > config.between_hands_m) {
-      return "the object slipped: its centre moved " + mm(off) + " from the line between the hands";
+    if (!(along > 0.0 && along < 1.0)) return "the object slipped out from between the hands";
+    // Contact points come and go from step to step; a hand that stays off for a while has let go.
+    for (int side = 0; side < 2; ++side) {
+      untouched_s[side] = force[side] > 0.0 ? 0.0 : untouched_s[side] + config.timestep_s;
+      if (untouched_s[side] > config.contact_loss_s) {
+        return std::string("the object slipped: it lost touch with the ") + (side == 0 ? "left" : "right") + " hand";
+      }
+    }
+    if (slip > config.slip_m) {
+      return "the object slipped: it moved " + mm(slip) + " in the hands (held means less than " +
+             mm(config.slip_m) + ")";
     }
     return "";
   };
 
+  // The hands close from the open posture along their push until each feels its face (the
+  // controller's guarded move), then squeeze from there.
+  const auto leg = [&](int side) -> const kinematics::LegModel& {
+    return sim.robot.legs[side == 0 ? sim.robot.left_hand : sim.robot.right_hand];
+  };
+  const auto push = [&](int side) { return side == 0 ? motion.push_left_B : motion.push_right_B; };
+  const auto yaw = [&](int side) { return std::atan2(push(side).y(), push(side).x()); };
+  std::array<Eigen::Vector3d, 2> contact_tip;
+  planning::ArmPosture squeeze = motion.open, lifted = motion.open;
+  const auto close = [&]() -> bool {
+    std::array<bool, 2> touched{false, false};
+    std::array<double, 2> travelled{0.0, 0.0};
+    std::array<Eigen::Vector3d, 2> open_tip;
+    for (int side = 0; side < 2; ++side) {
+      open_tip[side] = (side == 0 ? motion.tip_left_B : motion.tip_right_B) - motion.open_clearance_m * push(side);
+      contact_tip[side] = open_tip[side];
+    }
+    const double limit = motion.open_clearance_m + motion.reach_past_m;
+    const double step = motion.close_speed_m_s * config.timestep_s;
+    planning::ArmPosture target = commanded;
+    while (!(touched[0] && touched[1])) {
+      for (int side = 0; side < 2; ++side) {
+        if (touched[side]) continue;
+        if (travelled[side] + step > limit) {
+          result.failed_phase = "close";
+          result.failure = std::string("the ") + (side == 0 ? "left" : "right") + " hand found no face within " +
+                           mm(motion.reach_past_m) + " past where the map has it";
+          commanded = target;
+          return false;
+        }
+        travelled[side] += step;
+        const Eigen::Vector3d tip = open_tip[side] + travelled[side] * push(side);
+        std::array<double, 4>& q = side == 0 ? target.left : target.right;
+        if (!planning::NearestLegIk(leg(side), tip, yaw(side), q, &q)) {
+          result.failed_phase = "close";
+          result.failure = std::string("the ") + (side == 0 ? "left" : "right") +
+                           " hand reached its limit without finding its face";
+          commanded = target;
+          return false;
+        }
+        contact_tip[side] = tip;
+      }
+      sim.Command(target, target, 1.0);
+      sim.Step();
+      if (sim.Unstable()) {
+        result.failure = "the physics became unstable";
+        result.failed_phase = "close";
+        return false;
+      }
+      sample("close");
+      const auto force = sim.HandForces();
+      for (int side = 0; side < 2; ++side) touched[side] = touched[side] || force[side] > motion.contact_force_n;
+    }
+    commanded = target;
+    result.contact_travel_m = {travelled[0] - motion.open_clearance_m, travelled[1] - motion.open_clearance_m};
+    squeeze.left = planning::SqueezeTargets(leg(0), target.left, push(0), motion.squeeze_force_n,
+                                            motion.servo_stiffness_nm_per_rad);
+    squeeze.right = planning::SqueezeTargets(leg(1), target.right, push(1), motion.squeeze_force_n,
+                                             motion.servo_stiffness_nm_per_rad);
+    return true;
+  };
+
   bool ok = segment("settle", motion.stowed, config.hold_time_s, 0.0, nullptr) &&
+            segment("turn", motion.turned, config.posture_time_s, 0.0, nullptr) &&
             segment("above", motion.above, config.posture_time_s, 0.0, nullptr) &&
             segment("open", motion.open, config.posture_time_s, 0.0, nullptr) &&
-            segment("squeeze", motion.squeeze, config.posture_time_s, 0.0, nullptr) &&
-            segment("hold", motion.squeeze, config.hold_time_s, 0.0, nullptr);
+            close() &&
+            segment("squeeze", squeeze, config.posture_time_s, 0.0, nullptr) &&
+            segment("hold", squeeze, config.hold_time_s, 0.0, nullptr);
   if (ok) {
     const auto f = sim.HandForces();
     result.squeeze_force_left_n = f[0];
     result.squeeze_force_right_n = f[1];
-    ok = segment("lift", motion.lifted, config.posture_time_s, 0.0, nullptr) &&
-         segment("hold lifted", motion.lifted, config.hold_time_s, 0.0, nullptr);
+    // Lift: the tips up from where they met their faces, pressing as in the squeeze.
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Vector3d up = contact_tip[side] + Eigen::Vector3d(0.0, 0.0, motion.lift_m);
+      std::array<double, 4> q = side == 0 ? squeeze.left : squeeze.right;
+      if (!planning::NearestLegIk(leg(side), up, yaw(side), q, &q)) {
+        ok = false;
+        result.failed_phase = "lift";
+        result.failure = std::string("the ") + (side == 0 ? "left" : "right") + " hand cannot rise " +
+                         mm(motion.lift_m) + " from where it met its face";
+        break;
+      }
+      (side == 0 ? lifted.left : lifted.right) = planning::SqueezeTargets(
+          leg(side), q, push(side), motion.squeeze_force_n, motion.servo_stiffness_nm_per_rad);
+    }
+    ok = ok && segment("lift", lifted, config.posture_time_s, 0.0, nullptr) &&
+         segment("hold lifted", lifted, config.hold_time_s, 0.0, nullptr);
   }
   if (ok) {
     result.clearance_after_lift_m = sim.Clearance();
     result.min_clearance_carry_m = result.clearance_after_lift_m;
     result.max_off_hands_m = sim.OffHands();
+    double along = 0.0;
+    grip_offset = sim.RelativeToHands(&along);
     if (result.clearance_after_lift_m < config.clearance_m) {
       ok = false;
       result.failed_phase = "lift";
       result.failure = "the object was not lifted: its lowest point is " + mm(result.clearance_after_lift_m) +
                        " above the floor (held means at least " + mm(config.clearance_m) + ")";
-    } else if (result.max_off_hands_m > config.between_hands_m) {
+    } else if (const std::string why = held(); !why.empty()) {
       ok = false;
       result.failed_phase = "lift";
-      result.failure = "the object is not between the hands: its centre is " + mm(result.max_off_hands_m) +
-                       " from the line between them";
+      result.failure = why;
     }
     result.lifted = ok;
   }
   if (ok) {
     const double carry_time = 1.875 * std::abs(motion.carry_m) / config.carry_speed_m_s;
-    ok = segment("carry", motion.lifted, std::max(carry_time, config.timestep_s), motion.carry_m, held) &&
-         segment("hold carried", motion.lifted, config.hold_time_s, 0.0, held);
+    ok = segment("carry", lifted, std::max(carry_time, config.timestep_s), motion.carry_m, held) &&
+         segment("hold carried", lifted, config.hold_time_s, 0.0, held);
     result.carried = ok;
   }
   result.carried_m = (Eigen::Vector2d(sim.data->qpos[sim.base_qpos[0]], sim.data->qpos[sim.base_qpos[1]]) -
@@ -502,6 +610,7 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
     // Let go and stow the arms: open, up, fold.
     segment("release", motion.open, config.posture_time_s, 0.0, nullptr) &&
         segment("raise", motion.above, config.posture_time_s, 0.0, nullptr) &&
+        segment("fold", motion.turned, config.posture_time_s, 0.0, nullptr) &&
         segment("stow", motion.stowed, config.posture_time_s, 0.0, nullptr) &&
         segment("hold stowed", motion.stowed, config.hold_time_s, 0.0, nullptr);
     result.arms_stowed = sim.MaxPostureError(motion.stowed) < 0.05;

@@ -288,18 +288,24 @@ TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
                                    dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   for (const char* phase : {"observe O", "plan views", "observe P", "observe Q", "fuse views",
-                            "plan grip"}) {
+                            "plan grip", "plan arm motion", "grip, lift, carry", "physics:"}) {
     EXPECT_NE(run.output.find(phase), std::string::npos) << phase;
   }
   const nlohmann::json report = ReadJson(dir.File("m/report.json"));
-  EXPECT_EQ(report["terminal_state"], "at_grip_pose");
-  EXPECT_FALSE(report["success"].get<bool>());  // no physics yet: nothing is gripped
+  EXPECT_EQ(report["terminal_state"], "carried");
+  EXPECT_TRUE(report["success"].get<bool>());
+  EXPECT_TRUE(report["physics"]["carried"].get<bool>());
+  EXPECT_GE(report["physics"]["clearance_after_lift_m"].get<double>(), 0.03);
+  EXPECT_NEAR(report["physics"]["carried_m"].get<double>(), 1.0, 1e-3);
+  EXPECT_FALSE(report["arms_stowed"].get<bool>());  // holding the box
+  EXPECT_EQ(report["motion"]["status"], "ok");
   EXPECT_EQ(report["views"].size(), 3u);
   EXPECT_NEAR(report["object_estimate"]["width_m"].get<double>(), 0.270, 0.020);
   EXPECT_NEAR(report["object_estimate"]["grip_faces_apart_m"].get<double>(), 0.270, 0.030);
   EXPECT_DOUBLE_EQ(report["object_truth"]["width_m"].get<double>(), 0.270);
   EXPECT_EQ(report["grip"]["status"], "ok");
-  for (const char* file : {"m/view_O_depth.png", "m/view_P_overlay.png", "m/views.png", "m/grip.svg"}) {
+  for (const char* file : {"m/view_O_depth.png", "m/view_P_overlay.png", "m/views.png", "m/grip.svg",
+                           "m/fused_planes.ply", "m/physics.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.File(file))) << file;
   }
   const sensor::DepthImage depth = io::ReadDepthPng(dir.File("m/view_O_depth.png"));
@@ -329,7 +335,10 @@ TEST(PlanegripTrials, ShardsMergeIntoTheSameRunsAsOneSeries) {
   const nlohmann::json summary = ReadJson(dir.File("m/summary.json"));
   EXPECT_EQ(summary["runs"], 6);
   EXPECT_EQ(summary["reached_grip_pose"], 6);
-  EXPECT_EQ(summary["successes"], 0);
+  EXPECT_EQ(summary["successes"], 6);
+  EXPECT_DOUBLE_EQ(summary["success_rate"].get<double>(), 1.0);
+  EXPECT_EQ(summary["terminal_states"]["carried"], 6);
+  EXPECT_GT(summary["plane_centre_error_mm"]["front"]["O"]["count"].get<int>(), 0);
   // The same shard twice is refused; a bad shard too.
   const Outcome twice = RunPlanegrip(
       "trials merge " + dir.File("a") + " " + dir.File("a") + " --out " + dir.File("x"), dir);

@@ -29,9 +29,9 @@ TEST(LoadRobotModel, ReadsThePapersRobot) {
   const auto& left = dut.legs[dut.left_hand];
   EXPECT_TRUE(left.has_hand);
   EXPECT_GT(left.p_BH.y(), 0.0);
-  EXPECT_TRUE(left.p_BH.isApprox(Eigen::Vector3d(0.195, 0.210, 0.110)));
-  EXPECT_NEAR(left.upper_arm_m, 0.080, 1e-12);
-  EXPECT_NEAR(left.forearm_m, 0.075, 1e-12);
+  EXPECT_TRUE(left.p_BH.isApprox(Eigen::Vector3d(0.16, 0.26, 0.195)));
+  EXPECT_NEAR(left.upper_arm_m, 0.120, 1e-12);
+  EXPECT_NEAR(left.forearm_m, 0.115, 1e-12);
   EXPECT_NEAR(left.hand_m, 0.030, 1e-12);
   EXPECT_LT(dut.legs[dut.right_hand].p_BH.y(), 0.0);
   const kinematics::SensorMount mount = kinematics::SensorMountOf(dut);

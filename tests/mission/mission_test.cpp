@@ -11,10 +11,44 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
+// The simulated robot, with every call the mission makes written down.
+class RecordingRobot : public Robot {
+ public:
+  explicit RecordingRobot(sim::SimRobot* robot) : robot_(robot) {}
+  sensor::DepthImage Observe() override {
+    calls.push_back("observe");
+    return robot_->Observe();
+  }
+  Pose2 MoveTo(const Pose2& target) override {
+    calls.push_back("move");
+    targets.push_back(target);
+    return robot_->MoveTo(target);
+  }
+  Pose2 Odometry() const override { return robot_->Odometry(); }
+  ManipulationResult GripLiftCarry(const planning::GripMotion& motion) override {
+    calls.push_back("grip");
+    return robot_->GripLiftCarry(motion);
+  }
+  void StowArms() override {
+    calls.push_back("stow");
+    robot_->StowArms();
+  }
+  bool ArmsStowed() const override { return robot_->ArmsStowed(); }
+
+  std::vector<std::string> calls;
+  std::vector<Pose2> targets;
+
+ private:
+  sim::SimRobot* robot_;
+};
+
 struct Outcome {
   MissionReport report;
   Pose2 final_truth;
   std::vector<Pose2> observed_from;
+  std::vector<std::string> calls;
+  std::vector<Pose2> targets;
+  sim::PhysicsResult physics;
 };
 
 Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {}) {
@@ -22,19 +56,33 @@ Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {}) {
       std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
   const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
   sim::SimRobot robot(scene, model, camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
+  RecordingRobot recording(&robot);
   Outcome run;
-  run.report = RunMission(&robot, model, camera, 0.001, config);
+  run.report = RunMission(&recording, model, camera, 0.001, config);
   run.final_truth = robot.truth();
   run.observed_from = robot.observed_from();
+  run.calls = recording.calls;
+  run.targets = recording.targets;
+  run.physics = robot.physics();
   return run;
 }
 
-TEST(RunMission, ThePaperSceneReachesTheGripPoseWithTheObjectMeasured) {
+using Calls = std::vector<std::string>;
+const Calls kToTheGrip = {"observe", "move", "observe", "move", "observe", "move", "grip"};
+const Calls kFusedButNoGrip = {"observe", "move", "observe", "move", "observe", "stow"};
+
+TEST(RunMission, ThePaperSceneGripsLiftsAndCarriesTheBox) {
   sim::Scene scene;  // the paper's box and start
   scene.seed = 1;
   const Outcome run = RunScene(scene);
   const MissionReport& r = run.report;
-  ASSERT_EQ(r.state, MissionState::kAtGripPose) << r.message;
+  ASSERT_EQ(r.state, MissionState::kCarried) << r.message;
+  EXPECT_EQ(run.calls, kToTheGrip);
+  EXPECT_TRUE(r.manipulation.lifted);
+  EXPECT_TRUE(r.manipulation.carried);
+  EXPECT_FALSE(r.arms_stowed);  // holding the box
+  EXPECT_GE(run.physics.min_clearance_carry_m, 0.03);
+  EXPECT_NEAR(run.physics.carried_m, 1.0, 1e-3);
   ASSERT_EQ(r.views.size(), 3u);
   EXPECT_EQ(r.views[1].name, "P");
   // The first view's estimate drives P and Q (paper: 260.1 x 148.0 mm of 270 x 150).
@@ -62,8 +110,8 @@ TEST(RunMission, RegisteringPlanesToTheMapReducesThePoseError) {
     sim::Scene scene;
     scene.seed = seed;
     const Outcome corrected = RunScene(scene), raw = RunScene(scene, odometry_only);
-    ASSERT_EQ(corrected.report.state, MissionState::kAtGripPose);
-    ASSERT_EQ(raw.report.state, MissionState::kAtGripPose);
+    ASSERT_EQ(corrected.report.state, MissionState::kCarried);
+    ASSERT_EQ(raw.report.state, MissionState::kCarried);
     with += (corrected.report.final_pose_believed.position_m - corrected.final_truth.position_m).norm();
     without += (raw.report.final_pose_believed.position_m - raw.final_truth.position_m).norm();
     EXPECT_TRUE(corrected.report.views[1].correction.valid);
@@ -75,13 +123,15 @@ sim::Scene Shipped(const std::string& name) {
   return io::LoadScene(std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/" + name + ".yaml");
 }
 
-TEST(RunMission, TheShippedScenesReachTheGripPoseOrRefuseTheTooWideBox) {
+TEST(RunMission, TheShippedScenesAreCarriedOrTheTooWideBoxRefused) {
   for (const char* name : {"rotated_box", "offset_box", "wide_box", "hex_prism"}) {
     const Outcome run = RunScene(Shipped(name));
-    EXPECT_EQ(run.report.state, MissionState::kAtGripPose) << name << ": " << run.report.message;
+    EXPECT_EQ(run.report.state, MissionState::kCarried) << name << ": " << run.report.message;
   }
   const Outcome too_wide = RunScene(Shipped("too_wide_box"));
   EXPECT_EQ(too_wide.report.state, MissionState::kNoGrippablePair);
+  EXPECT_EQ(too_wide.calls, kFusedButNoGrip);  // never a grip attempt; the arms stay stowed
+  EXPECT_TRUE(too_wide.report.arms_stowed);
   EXPECT_EQ(too_wide.report.grip.status, planning::GripStatus::kTooWide);
   EXPECT_TRUE(too_wide.report.grip.candidates.empty());
   // Two seeds (from `trials --seed 1`) where the front face came out in two coplanar pieces,
@@ -105,12 +155,62 @@ TEST(RunMission, ABoxTooWideToGripEndsWithoutAGripPose) {
   EXPECT_TRUE(run.report.grip.candidates.empty());
 }
 
-TEST(RunMission, NoObjectInViewIsANamedEnd) {
+TEST(RunMission, NoObjectInViewIsANamedEndWithTheArmsStowed) {
   sim::Scene scene;
   scene.object.X_WO.position_m = {8.0, 0.0};  // beyond the sensor's range
   const Outcome run = RunScene(scene);
   EXPECT_EQ(run.report.state, MissionState::kNoObjectInView);
   EXPECT_EQ(run.report.views.size(), 1u);
+  EXPECT_EQ(run.calls, (Calls{"observe", "stow"}));
+  EXPECT_TRUE(run.report.arms_stowed);
+}
+
+TEST(RunMission, AnObjectWhoseTopTheSensorNeverSeesIsNotPlannedFor) {
+  // A sensor whose whole view points down (17 deg high, pitched 10 deg down) and a box
+  // taller than the sensor: no distance shows its top (Eq. 4).
+  sim::Scene scene;
+  scene.object.size_m.z() = 0.25;
+  MissionConfig config;
+  config.observation.vertical_fov_rad = 0.3;
+  const Outcome run = RunScene(scene, config);
+  EXPECT_EQ(run.report.state, MissionState::kViewsNotPlanned) << to_string(run.report.state) << ": " << run.report.message;
+  EXPECT_EQ(run.calls, (Calls{"observe", "stow"}));
+  EXPECT_TRUE(run.report.arms_stowed);
+}
+
+TEST(RunMission, ANarrowBoxTheHandsCannotReachIsUnreachable) {
+  sim::Scene scene;
+  scene.object.size_m = {0.30, 0.12, 0.15};  // the hands cannot swing in to 120 mm
+  const Outcome run = RunScene(scene);
+  EXPECT_EQ(run.report.state, MissionState::kGripUnreachable) << to_string(run.report.state) << ": " << run.report.message;
+  EXPECT_EQ(run.calls, kFusedButNoGrip);
+  EXPECT_TRUE(run.report.arms_stowed);
+}
+
+TEST(RunMission, ABoxTooHeavyForTheSqueezeSlipsAndTheArmsAreStowed) {
+  sim::Scene scene;
+  scene.object.mass_kg = 3.0;  // 29 N against 2 x 0.6 x 15 N of friction
+  const Outcome run = RunScene(scene);
+  EXPECT_EQ(run.report.state, MissionState::kObjectSlipped) << run.report.message;
+  Calls expected = kToTheGrip;
+  expected.push_back("stow");
+  EXPECT_EQ(run.calls, expected);
+  EXPECT_FALSE(run.report.manipulation.lifted);
+  EXPECT_NE(run.report.message.find("not lifted"), std::string::npos) << run.report.message;
+  EXPECT_TRUE(run.report.arms_stowed);
+}
+
+TEST(RunMission, TheLeftViewFirstOrderVisitsQBeforeP) {
+  sim::Scene scene;
+  MissionConfig config;
+  config.right_first = false;
+  const Outcome run = RunScene(scene, config);
+  EXPECT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
+  ASSERT_EQ(run.report.views.size(), 3u);
+  EXPECT_EQ(run.report.views[1].name, "Q");
+  EXPECT_EQ(run.report.views[2].name, "P");
+  ASSERT_GE(run.targets.size(), 1u);
+  EXPECT_GT(run.targets[0].position_m.y(), 0.3);  // Q is on the left (+Y)
 }
 
 }  // namespace

@@ -28,33 +28,63 @@ TEST(ShardRuns, SplitsTheRunsIntoDisjointSlicesThatCoverThemAll) {
   EXPECT_EQ(ShardRuns(10, 0, 1).size(), 10u);
 }
 
+TrialRecord Record(int run, const std::string& state, bool reached, double width, double grip,
+                   double compute) {
+  TrialRecord r;
+  r.run = run;
+  r.seed = static_cast<unsigned>(run + 1);
+  r.terminal_state = state;
+  r.success = state == "carried";
+  r.reached_grip_pose = reached;
+  r.width_error_mm = width;
+  r.grip_position_error_mm = grip;
+  r.compute_ms = compute;
+  for (auto& row : r.plane_centre_error_mm) row.fill(std::nan(""));
+  return r;
+}
+
 TEST(Summarize, CountsAndAveragesTheRuns) {
-  std::vector<TrialRecord> records(3);
-  records[0] = {0, 1, "at_grip_pose", false, true, 2.0, -1.0, 5.0, 7.0, 6.0, 1.5};
-  records[1] = {1, 2, "at_grip_pose", false, true, 4.0, 1.0, 3.0, 9.0, 10.0, 2.5};
-  records[2] = {2, 3, "no_object_in_view", false, false, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0};
+  std::vector<TrialRecord> records = {Record(0, "carried", true, 2.0, 6.0, 1.5),
+                                      Record(1, "object_slipped", true, 4.0, 10.0, 2.5),
+                                      Record(2, "no_object_in_view", false, 0.0, 0.0, 1.0)};
+  records[0].plane_centre_error_mm[1][2] = 8.0;  // left face, seen from Q
+  records[1].plane_centre_error_mm[1][2] = 12.0;
   const TrialSummary dut = Summarize(records);
   EXPECT_EQ(dut.runs, 3);
   EXPECT_EQ(dut.reached_grip_pose, 2);
-  EXPECT_EQ(dut.successes, 0);
+  EXPECT_EQ(dut.successes, 1);
   EXPECT_DOUBLE_EQ(dut.width_error_mm.mean, 3.0);  // the run that saw nothing is left out
   EXPECT_NEAR(dut.width_error_mm.std, std::sqrt(2.0), 1e-12);
   EXPECT_DOUBLE_EQ(dut.grip_position_error_mm.mean, 8.0);
   EXPECT_EQ(dut.compute_ms.count, 3);
+  EXPECT_DOUBLE_EQ(dut.plane_centre_error_mm[1][2].mean, 10.0);
+  EXPECT_EQ(dut.plane_centre_error_mm[1][2].count, 2);
+  EXPECT_EQ(dut.plane_centre_error_mm[0][0].count, 0);  // never detected: no figure
+  const std::vector<std::pair<std::string, int>> states = {
+      {"carried", 1}, {"no_object_in_view", 1}, {"object_slipped", 1}};
+  EXPECT_EQ(dut.terminal_states, states);
 }
 
 TEST(RunsCsv, RoundTripsAndRejectsOtherFiles) {
   testing::TempDir dir;
-  const std::vector<TrialRecord> records = {
-      {4, 123456789u, "at_grip_pose", false, true, 2.25, -0.5, 5.125, 7.0, 6.5, 1.75}};
+  std::vector<TrialRecord> records = {Record(4, "carried", true, 2.25, 6.5, 1.75)};
+  records[0].seed = 123456789u;
+  records[0].observation_p_error_mm = 5.125;
+  records[0].lift_clearance_mm = 52.5;
+  records[0].plane_centre_error_mm[0][0] = 3.5;
   io::WriteRunsCsv(dir.File("runs.csv"), records);
   const std::vector<TrialRecord> back = io::ReadRunsCsv(dir.File("runs.csv"));
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(back[0].run, 4);
   EXPECT_EQ(back[0].seed, 123456789u);
-  EXPECT_EQ(back[0].terminal_state, "at_grip_pose");
+  EXPECT_EQ(back[0].terminal_state, "carried");
+  EXPECT_TRUE(back[0].success);
   EXPECT_TRUE(back[0].reached_grip_pose);
   EXPECT_DOUBLE_EQ(back[0].observation_p_error_mm, 5.125);
+  EXPECT_DOUBLE_EQ(back[0].lift_clearance_mm, 52.5);
+  EXPECT_DOUBLE_EQ(back[0].compute_ms, 1.75);
+  EXPECT_DOUBLE_EQ(back[0].plane_centre_error_mm[0][0], 3.5);
+  EXPECT_TRUE(std::isnan(back[0].plane_centre_error_mm[2][2]));  // not detected stays so
   EXPECT_THROW(io::ReadRunsCsv(dir.Write("other.csv", "a,b\n1,2\n")), InputError);
   std::string text = "run,seed,terminal_state,success,reached_grip_pose,width_error_mm,"
                      "height_error_mm,observation_p_error_mm,observation_q_error_mm,"

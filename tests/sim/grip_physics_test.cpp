@@ -30,7 +30,7 @@ Planned PlanFromTruth(const ObjectSpec& object, const kinematics::RobotModel& ro
   EXPECT_EQ(p.plan.status, planning::GripStatus::kOk) << p.plan.message;
   double top = 0.0;
   for (const auto& v : ObjectVerticesInWorld(object)) top = std::max(top, v.z());
-  p.motion = planning::PlanGripMotion(p.plan, top, robot, motion_config);
+  p.motion = planning::PlanGripMotion(p.plan, top, robot, {}, motion_config);
   EXPECT_EQ(p.motion.status, planning::GripMotionStatus::kOk) << p.motion.message;
   return p;
 }

@@ -67,6 +67,10 @@ struct RobotModel {
 /// chain (mimic joints follow their source). Independent of the closed-form model.
 Eigen::Isometry3d ForwardKinematics(const LegModel& leg, const std::array<double, 4>& q);
 
+/// The leg's points in B for joint angles q: the origin of each revolute joint in chain order
+/// (coincident ones once) and the tip. For planegrip's legs: hip, elbow, wrist, tip.
+std::vector<Eigen::Vector3d> LegPoints(const LegModel& leg, const std::array<double, 4>& q);
+
 /// The sensor mounting the observation planner needs, from X_BC: forward offset, height and
 /// downward pitch of the optical axis.
 struct SensorMount {

@@ -9,6 +9,7 @@
 #include "planegrip/mission/robot.hpp"
 #include "planegrip/perception/object_estimator.hpp"
 #include "planegrip/perception/plane_detector.hpp"
+#include "planegrip/planning/grip_motion.hpp"
 #include "planegrip/planning/grip_planner.hpp"
 #include "planegrip/planning/observation_planner.hpp"
 
@@ -16,6 +17,8 @@ namespace planegrip::mission {
 
 /// The settings of every stage the mission runs.
 struct MissionConfig {
+  MissionConfig() { grip.reach_past_m = 0.04; }  // room to close onto a face the map misplaced
+
   perception::PlaneDetectorConfig detector = perception::DetectorPreset("paper");
   perception::ObjectEstimatorConfig object;
   mapping::PlaneMapConfig map;
@@ -23,17 +26,20 @@ struct MissionConfig {
   bool correct_poses = true;  ///< register each later view's planes to the map
   planning::ObservationPlannerConfig observation;
   planning::GripPlannerConfig grip;
+  planning::GripMotionConfig motion;
   bool right_first = true;  ///< O-P-Q (true) or O-Q-P
 };
 
-/// Where a mission ended. Every failure is a named state; the default is a failure.
+/// Where a mission ended. Every failure is a named state, in which the arms are stowed;
+/// the default is a failure.
 enum class MissionState {
   kNoObjectInView,     ///< the first view shows no object on a floor
   kViewsNotPlanned,    ///< no observation poses for this object
   kNoGrippablePair,    ///< the fused faces offer no pair to grip
-  kGripUnreachable,    ///< pairs exist, but no pose lets both hands reach
-  kAtGripPose,         ///< drove to the grip pose; gripping, lifting and carrying need the
-                       ///< physics simulation, not built yet
+  kGripUnreachable,    ///< pairs exist, but no pose lets both hands reach (or open, or lift)
+  kNoContact,          ///< a hand, closing, found no face where the map had it
+  kObjectSlipped,      ///< gripped, but the object was not lifted or not held in the carry
+  kCarried,            ///< gripped, lifted and carried: the mission's success
 };
 std::string to_string(MissionState state);
 
@@ -63,6 +69,9 @@ struct MissionReport {
   std::vector<perception::WorldPlane> fused_planes;
   std::vector<planning::GripFace> grip_faces;
   planning::GripPlan grip;
+  planning::GripMotion motion;
+  ManipulationResult manipulation;
+  bool arms_stowed = false;  ///< the arms ended stowed (every failure; not while carrying)
   Pose2 final_pose_believed;
   double compute_ms = 0.0;  ///< perception, fusion and planning, not the robot's motion
 };
@@ -70,7 +79,8 @@ struct MissionReport {
 /// The method of the paper (Sections 3-6) as one run: observe at O; estimate the object;
 /// plan P and Q; move to each and observe (O-P-Q or O-Q-P); fuse the planes of the three
 /// views in the (believed) world frame; estimate the object again; plan the grip from the
-/// fused object faces; move to R.
+/// fused object faces; move to R; plan the arms' motion; grip, lift and carry. Every failure
+/// stows the arms and ends in its named state.
 MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
                          const sensor::PinholeCamera& camera, double depth_scale_m,
                          const MissionConfig& config);

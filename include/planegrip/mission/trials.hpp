@@ -1,5 +1,7 @@
 #pragma once
 
+#include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -9,25 +11,44 @@
 
 namespace planegrip::mission {
 
+/// The faces whose plane-centre errors a trial records (the paper's Fig. 13), and the views.
+inline const std::array<const char*, 3> kTrialFaces{"front", "left", "right"};
+inline const std::array<const char*, 3> kTrialViews{"O", "P", "Q"};
+
+/// A face of the true object, for the plane-centre errors: its outward normal and centre, W.
+struct TrueFace {
+  std::string name;
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();
+};
+
 /// One run of a trial series, as runs.csv holds it. Errors in millimetres and degrees.
 struct TrialRecord {
   int run = 0;
   unsigned seed = 0;
   std::string terminal_state;
-  bool success = false;             ///< gripped and carried (needs physics: false for now)
-  bool reached_grip_pose = false;
+  bool success = false;             ///< gripped, lifted and carried
+  bool reached_grip_pose = false;   ///< drove to R and tried to grip
   double width_error_mm = 0.0;      ///< estimated (first view) minus true
   double height_error_mm = 0.0;
   double observation_p_error_mm = 0.0;  ///< believed vs true robot position at P
   double observation_q_error_mm = 0.0;  ///< and at Q
   double grip_position_error_mm = 0.0;  ///< believed vs true robot position at R
+  double lift_clearance_mm = 0.0;       ///< the object's lowest point after the lift
+  double squeeze_force_n = 0.0;         ///< the mean of the two hands' normal forces
+  /// The distance from the centre of the plane detected in each view to the true face's
+  /// centre, [face][view] in kTrialFaces x kTrialViews order; NaN where not detected.
+  std::array<std::array<double, 3>, 3> plane_centre_error_mm{};
   double compute_ms = 0.0;
 };
 
-/// The record of one mission run, given what the simulator knows.
+/// The record of one mission run, given what the simulator knows. A view's plane matches a
+/// true face when their normals agree within 20 deg and its centre is within 0.1 m of the
+/// face's plane; the nearest centre wins.
 TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
                             double true_width_m, double true_height_m,
-                            const std::vector<Pose2>& true_view_poses, const Pose2& true_final);
+                            const std::vector<Pose2>& true_view_poses, const Pose2& true_final,
+                            const std::vector<TrueFace>& true_faces);
 
 /// The seed of run i of a series started with seed K (distinct, reproducible).
 unsigned TrialSeed(unsigned base_seed, int run);
@@ -46,7 +67,9 @@ struct TrialSummary {
   int successes = 0;
   int reached_grip_pose = 0;
   MeanStd width_error_mm, height_error_mm, observation_p_error_mm, observation_q_error_mm,
-      grip_position_error_mm, compute_ms;
+      grip_position_error_mm, lift_clearance_mm, squeeze_force_n, compute_ms;
+  std::array<std::array<MeanStd, 3>, 3> plane_centre_error_mm;  ///< [face][view]
+  std::vector<std::pair<std::string, int>> terminal_states;  ///< each state and its count
 };
 /// Over the runs that measured the object (width and height) or reached the poses.
 TrialSummary Summarize(const std::vector<TrialRecord>& records);

@@ -16,15 +16,22 @@ struct ArmPosture {
 };
 
 /// Settings of the grip, lift and carry motion. Lengths in metres, forces in newtons.
+/// How far the tips wait outside their faces and how high they lift are the grip planner's
+/// (GripPlannerConfig::approach_clearance_m, lift_m): R is chosen so that both are reachable.
 struct GripMotionConfig {
-  double open_clearance_m = 0.04;   ///< the tips wait this far outside their faces
-  double above_top_m = 0.03;        ///< and come down from this far above the object's top
+  double above_top_m = 0.03;        ///< the tips come down outside the faces from this far
+                                    ///< above the object's top
   double squeeze_force_n = 15.0;    ///< each hand's push on its face
   /// The joint servos' stiffness (N m/rad) the squeeze is computed for: a position servo
   /// pushes with this torque per radian of target beyond where the face stops the hand.
   double servo_stiffness_nm_per_rad = 40.0;
-  double lift_m = 0.06;             ///< the hands rise this much with the object
   double carry_m = 1.0;             ///< then the robot drives this far forward
+  /// The hands close from the open posture along their push direction until each feels its
+  /// face (this normal force), up to GripPlannerConfig::reach_past_m past where the face is
+  /// expected: the faces of the fused map can be off by the odometry's error at the view
+  /// that saw them.
+  double contact_force_n = 1.0;
+  double close_speed_m_s = 0.04;
 };
 
 /// Throws InputError naming the setting when one is out of range.
@@ -42,20 +49,24 @@ enum class GripMotionStatus {
 std::string to_string(GripMotionStatus status);
 
 /// The postures of a grip from the robot standing at the grip pose, in order: stowed;
-/// above the open posture; open (tips outside their faces); contact (tips on the face
+/// turned (stowed, swung about the hip to the side it will reach); above the open posture; open (tips outside their faces); contact (tips on the face
 /// centres, from the grip plan); squeeze (contact plus the servo targets that press each face
 /// with the squeeze force); lifted (the squeeze raised by the lift height). Then a forward
 /// carry of `carry_m`.
 struct GripMotion {
   GripMotionStatus status = GripMotionStatus::kOk;
   std::string message;
-  ArmPosture stowed, above, open, contact, squeeze, lifted;
+  ArmPosture stowed, turned, above, open, contact, squeeze, lifted;
   Eigen::Vector3d tip_left_B = Eigen::Vector3d::Zero();   ///< the contact points, in B
   Eigen::Vector3d tip_right_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d push_left_B = Eigen::Vector3d::UnitY(); ///< unit, the way each hand pushes
   Eigen::Vector3d push_right_B = Eigen::Vector3d::UnitY();
   double squeeze_force_n = 0.0;
+  double servo_stiffness_nm_per_rad = 0.0;
+  double open_clearance_m = 0.0;  ///< the open tips are this far back along the push
+  double lift_m = 0.0;
   double carry_m = 0.0;
+  double contact_force_n = 0.0, reach_past_m = 0.0, close_speed_m_s = 0.0;
 };
 
 /// Plans the motion for a grip plan of status kOk; `object_top_z_m` is the estimated height of
@@ -63,7 +74,19 @@ struct GripMotion {
 /// targets are q_contact + K^-1 J^T F: the joint offsets at which servos of stiffness K hold
 /// the force F against a face that stops the tip, with J the tip's position Jacobian.
 GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
-                          const kinematics::RobotModel& robot, const GripMotionConfig& config);
+                          const kinematics::RobotModel& robot, const GripPlannerConfig& grip,
+                          const GripMotionConfig& config);
+
+/// Servo targets that press a tip blocked at joint angles q with `force_n` along the unit
+/// vector `push` (in B): q + K^-1 J^T F.
+std::array<double, 4> SqueezeTargets(const kinematics::LegModel& leg, const std::array<double, 4>& q,
+                                     const Eigen::Vector3d& push, double force_n,
+                                     double stiffness_nm_per_rad);
+
+/// The branch within limits that puts the tip at p_BT with the hand at azimuth `yaw`,
+/// nearest in joint space to `near`; false when none reaches.
+bool NearestLegIk(const kinematics::LegModel& leg, const Eigen::Vector3d& p_BT, double yaw,
+                  const std::array<double, 4>& near, std::array<double, 4>* q);
 
 /// The 3 x 4 Jacobian of the tip's position in B with respect to the actuated joints, by
 /// central differences of the forward kinematics.

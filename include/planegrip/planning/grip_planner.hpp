@@ -35,10 +35,30 @@ struct GripPlannerConfig {
   double hand_margin_m = 0.01;    ///< a tip must land this far inside its face's outline
   double body_clearance_m = 0.0;  ///< kept between the body and the object's footprint
   double tie_tolerance_m = 0.001; ///< movements this close are tied; the smaller turn wins
+  /// Each hand must also reach these, from R: its tip this far outside its face centre, along
+  /// the hand (where it waits before closing; 0 leaves the check out), and this far above it
+  /// (the lift).
+  double approach_clearance_m = 0.04;
+  double lift_m = 0.06;
+  /// And this far past its face centre, along the hand: the margin for closing onto a face
+  /// that is nearer than the map says. The paper plans without it (Section 6.1, 0 here); the
+  /// mission plans with it (MissionConfig).
+  double reach_past_m = 0.0;
+  /// The arms' upper arms and forearms (their axes) keep this far from the object's volume
+  /// (its footprint up to the highest point of the faces' outlines), at the grip and on the
+  /// approach. The hands are left out: they are meant to touch.
+  double arm_clearance_m = 0.015;
 };
 
 /// Throws InputError naming the setting when one is out of range.
 void ValidateConfig(const GripPlannerConfig& config);
+
+/// Whether the leg at joint angles q, on the robot standing at X_WB, brings its upper arm or
+/// forearm within `clearance_m` of the object's volume: the prism over `footprint_W` (convex)
+/// from the floor to `top_z_m`.
+bool ArmHitsObject(const kinematics::LegModel& leg, const std::array<double, 4>& q,
+                   const Pose2& X_WB, const std::vector<Eigen::Vector2d>& footprint_W,
+                   double top_z_m, double clearance_m);
 
 enum class GripStatus {
   kNoParallelPair,  ///< no two grippable faces are parallel
@@ -76,9 +96,10 @@ struct GripPlan {
 /// separation within the span); for each, the line AB between the face centres on the floor,
 /// the line f through its midpoint C perpendicular to it, poses R sampled along f on both
 /// sides of C facing C, and inverse kinematics for both hands to their face centres, the
-/// hands pointing along AB. R is feasible when both arms have a solution within limits, the
-/// body clears `footprint_W` (the object's outline on the floor), and each tip lands inside
-/// its face with the margin. The nearest feasible R to `X_WB` wins (movement = translation;
+/// hands pointing along AB. R is feasible when both arms have a solution within limits (at
+/// the face centres, and at the approach and lift points), the body clears `footprint_W`
+/// (the object's outline on the floor), the arms clear the object's volume, and each tip
+/// lands inside its face with the margin. The nearest feasible R to `X_WB` wins (movement = translation;
 /// the smaller turn breaks ties), refined by bisection to the edge of the feasible stretch.
 GripPlan PlanGrip(const std::vector<GripFace>& faces,
                   const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& X_WB,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,8 +24,12 @@ struct PhysicsConfig {
   double posture_time_s = 1.0;          ///< each change of posture takes this long
   double hold_time_s = 0.5;             ///< and is held this long before the next
   double carry_speed_m_s = 0.3;         ///< the base's top speed while carrying
-  double clearance_m = 0.03;            ///< gripped: the object this far clear of the floor
-  double between_hands_m = 0.03;        ///< and its centre this close to the line between tips
+  /// Gripped: after the lift and all through the carry, the object is this far clear of the
+  /// floor, touches both hands, lies between them (its centre of mass projects between the
+  /// tips), and moves less than slip_m in them (from where it sat after the lift).
+  double clearance_m = 0.03;
+  double slip_m = 0.03;
+  double contact_loss_s = 0.05;  ///< a hand off the object longer than this has let go
   double trace_interval_s = 0.02;       ///< how often the trace samples the run
 };
 
@@ -52,8 +57,11 @@ struct PhysicsResult {
   bool arms_stowed = false;  ///< the arms ended in the stowed posture (after a failure)
   double clearance_after_lift_m = 0.0;
   double min_clearance_carry_m = 0.0;
-  double max_off_hands_m = 0.0;
+  double max_off_hands_m = 0.0;  ///< the centre of mass from the line between the tips
+  double max_slip_m = 0.0;       ///< how far the object moved in the hands over the carry
   double carried_m = 0.0;
+  /// How far past its expected face (negative: short of it) each hand met its face.
+  std::array<double, 2> contact_travel_m{0.0, 0.0};
   double squeeze_force_left_n = 0.0;  ///< measured at the end of the squeeze
   double squeeze_force_right_n = 0.0;
   double sim_time_s = 0.0;
@@ -76,7 +84,7 @@ class GripPhysics {
   GripPhysics(const GripPhysics&) = delete;
   GripPhysics& operator=(const GripPhysics&) = delete;
 
-  /// Runs the motion: stowed, above, open, squeeze, lift, carry. On a failure the hands open
+  /// Runs the motion: stowed, turned, above, open, squeeze, lift, carry. On a failure the hands open
   /// and the arms go back to the stowed posture.
   PhysicsResult Run(const planning::GripMotion& motion);
 
