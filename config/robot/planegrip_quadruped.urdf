@@ -5,9 +5,11 @@
      joints); hands on the front two; the depth sensor 170 mm ahead of the body centre,
      163 mm above the floor, pitched 10 deg down. The paper gives no link lengths, joint
      limits or leg mounts: the legs hinge on brackets at the top of the body, 50 mm outside
-     its sides (hips at x +-160, y +-260, z 195 mm), upper arm 120 mm, forearm 115 mm, hand 30 mm,
-     chosen so that its Section 6.1 grip comes out as reported and boxes up to 550 mm wide
-     can be gripped with the arms clear of the box's corners (docs/robot.md). base_link is frame B: the centre of
+     its sides (hips at x +-150, y +-260, z 195 mm); upper arm and forearm 120 mm; hands
+     100 mm long. Chosen so that its Section 6.1 grip comes out as reported (455 mm from Q,
+     paper 457.2) while the mission, which plans the hands to reach 40 mm past each face,
+     grips boxes 180 to 500 mm wide and the hexagonal prism with the arms clear of their
+     corners (docs/robot.md). base_link is frame B: the centre of
      the body on the floor plane, X forward, Y left, Z up. -->
 <robot name="planegrip_quadruped">
   <link name="base_link"/>
@@ -40,19 +42,19 @@
     <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></collision>
   </link>
   <link name="fl_forearm">
-    <visual><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></visual>
-    <collision><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></collision>
+    <visual><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.025 0.025"/></geometry></collision>
   </link>
   <link name="fl_wrist_a"/>
   <link name="fl_wrist_b"/>
   <link name="fl_hand">
-    <visual><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></visual>
-    <collision><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></collision>
+    <visual><origin xyz="0.05 0 0"/><geometry><box size="0.10 0.050 0.040"/></geometry></visual>
+    <collision><origin xyz="0.05 0 0"/><geometry><box size="0.10 0.050 0.040"/></geometry></collision>
   </link>
   <link name="fl_hand_tip"/>
   <joint name="fl_hip_yaw" type="revolute">
     <parent link="base_link"/><child link="fl_hip"/>
-    <origin xyz="0.16 0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <origin xyz="0.15 0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-1.5708" upper="1.5708" effort="20" velocity="2"/>
   </joint>
   <joint name="fl_shoulder_pitch" type="revolute">
@@ -67,7 +69,7 @@
   </joint>
   <joint name="fl_wrist_level_a" type="revolute">
     <parent link="fl_forearm"/><child link="fl_wrist_a"/>
-    <origin xyz="0.115 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-3.1416" upper="3.1416" effort="20" velocity="2"/>
     <mimic joint="fl_shoulder_pitch" multiplier="-1" offset="0"/>
   </joint>
@@ -84,7 +86,7 @@
   </joint>
   <joint name="fl_tip" type="fixed">
     <parent link="fl_hand"/><child link="fl_hand_tip"/>
-    <origin xyz="0.03 0 0" rpy="0 0 0"/>
+    <origin xyz="0.10 0 0" rpy="0 0 0"/>
   </joint>
   <!-- leg fr -->
   <link name="fr_hip"/>
@@ -93,19 +95,19 @@
     <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></collision>
   </link>
   <link name="fr_forearm">
-    <visual><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></visual>
-    <collision><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></collision>
+    <visual><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.025 0.025"/></geometry></collision>
   </link>
   <link name="fr_wrist_a"/>
   <link name="fr_wrist_b"/>
   <link name="fr_hand">
-    <visual><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></visual>
-    <collision><origin xyz="0.015 0 0"/><geometry><box size="0.03 0.050 0.040"/></geometry></collision>
+    <visual><origin xyz="0.05 0 0"/><geometry><box size="0.10 0.050 0.040"/></geometry></visual>
+    <collision><origin xyz="0.05 0 0"/><geometry><box size="0.10 0.050 0.040"/></geometry></collision>
   </link>
   <link name="fr_hand_tip"/>
   <joint name="fr_hip_yaw" type="revolute">
     <parent link="base_link"/><child link="fr_hip"/>
-    <origin xyz="0.16 -0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <origin xyz="0.15 -0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-1.5708" upper="1.5708" effort="20" velocity="2"/>
   </joint>
   <joint name="fr_shoulder_pitch" type="revolute">
@@ -120,7 +122,7 @@
   </joint>
   <joint name="fr_wrist_level_a" type="revolute">
     <parent link="fr_forearm"/><child link="fr_wrist_a"/>
-    <origin xyz="0.115 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-3.1416" upper="3.1416" effort="20" velocity="2"/>
     <mimic joint="fr_shoulder_pitch" multiplier="-1" offset="0"/>
   </joint>
@@ -137,7 +139,7 @@
   </joint>
   <joint name="fr_tip" type="fixed">
     <parent link="fr_hand"/><child link="fr_hand_tip"/>
-    <origin xyz="0.03 0 0" rpy="0 0 0"/>
+    <origin xyz="0.10 0 0" rpy="0 0 0"/>
   </joint>
   <!-- leg hl -->
   <link name="hl_hip"/>
@@ -146,8 +148,8 @@
     <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></collision>
   </link>
   <link name="hl_forearm">
-    <visual><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></visual>
-    <collision><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></collision>
+    <visual><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.025 0.025"/></geometry></collision>
   </link>
   <link name="hl_wrist_a"/>
   <link name="hl_wrist_b"/>
@@ -158,7 +160,7 @@
   <link name="hl_foot"/>
   <joint name="hl_hip_yaw" type="revolute">
     <parent link="base_link"/><child link="hl_hip"/>
-    <origin xyz="-0.16 0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <origin xyz="-0.15 0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-1.5708" upper="1.5708" effort="20" velocity="2"/>
   </joint>
   <joint name="hl_shoulder_pitch" type="revolute">
@@ -173,7 +175,7 @@
   </joint>
   <joint name="hl_wrist_level_a" type="revolute">
     <parent link="hl_forearm"/><child link="hl_wrist_a"/>
-    <origin xyz="0.115 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-3.1416" upper="3.1416" effort="20" velocity="2"/>
     <mimic joint="hl_shoulder_pitch" multiplier="-1" offset="0"/>
   </joint>
@@ -199,8 +201,8 @@
     <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.030 0.030"/></geometry></collision>
   </link>
   <link name="hr_forearm">
-    <visual><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></visual>
-    <collision><origin xyz="0.0575 0 0"/><geometry><box size="0.115 0.025 0.025"/></geometry></collision>
+    <visual><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.025 0.025"/></geometry></visual>
+    <collision><origin xyz="0.06 0 0"/><geometry><box size="0.12 0.025 0.025"/></geometry></collision>
   </link>
   <link name="hr_wrist_a"/>
   <link name="hr_wrist_b"/>
@@ -211,7 +213,7 @@
   <link name="hr_foot"/>
   <joint name="hr_hip_yaw" type="revolute">
     <parent link="base_link"/><child link="hr_hip"/>
-    <origin xyz="-0.16 -0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <origin xyz="-0.15 -0.26 0.195" rpy="0 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-1.5708" upper="1.5708" effort="20" velocity="2"/>
   </joint>
   <joint name="hr_shoulder_pitch" type="revolute">
@@ -226,7 +228,7 @@
   </joint>
   <joint name="hr_wrist_level_a" type="revolute">
     <parent link="hr_forearm"/><child link="hr_wrist_a"/>
-    <origin xyz="0.115 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0.12 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="-3.1416" upper="3.1416" effort="20" velocity="2"/>
     <mimic joint="hr_shoulder_pitch" multiplier="-1" offset="0"/>
   </joint>

@@ -124,8 +124,12 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     report.grip_faces.push_back({std::to_string(i), p.plane.normal, p.centroid_W, p.hull_W, p.area_m2});
   }
   const Pose2 here = believed();
+  planning::GripPlannerConfig grip_config = config.grip;
+  for (const ViewRecord& view : report.views) {
+    grip_config.seen_from_W.push_back(view.pose_believed.position_m);
+  }
   report.grip = planning::PlanGrip(report.grip_faces, report.fused_estimate.footprint_W, here,
-                                   model, config.grip);
+                                   model, grip_config);
   ms = Ms(start);
   report.compute_ms += ms;
   report.phases.push_back({"plan grip", ms, planning::to_string(report.grip.status)});

@@ -244,6 +244,13 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     candidate.face_left = a_left ? pair.left : pair.right;
     candidate.face_right = a_left ? pair.right : pair.left;
     const Eigen::Vector2d left_R = a_left ? a_R : b_R, right_R = a_left ? b_R : a_R;
+    if (!config.seen_from_W.empty() &&
+        std::none_of(config.seen_from_W.begin(), config.seen_from_W.end(), [&](const Eigen::Vector2d& v) {
+          return (position - pair.c).dot(v - pair.c) > 0.0;
+        })) {
+      candidate.rejected_because = "on the side of the object that no view saw";
+      return candidate;
+    }
     const double left_z = faces[candidate.face_left].centre_W.z();
     const double right_z = faces[candidate.face_right].centre_W.z();
     // Hands point along AB: the left one towards the right face and the other way round.

@@ -71,26 +71,20 @@ FrontExtent TrueFrontExtent(const ObjectSpec& object, const Pose2& X_WB) {
   extent.top_z_m = top;
   extent.bottom_z_m = std::isfinite(bottom) ? bottom : 0.0;
   if (footprint.size() < 2) return extent;
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  for (const Eigen::Vector2d& p : footprint) centre += p;
-  centre /= static_cast<double>(footprint.size());
-  const Eigen::Vector2d towards_object = (centre - X_WB.position_m).normalized();
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0, n = footprint.size(); i < n; ++i) {
-    const Eigen::Vector2d a = footprint[i], b = footprint[(i + 1) % n];
-    const Eigen::Vector2d edge = b - a;
-    const Eigen::Vector2d outward(edge.y(), -edge.x());  // counter-clockwise hull: right side
-    const double facing = outward.normalized().dot(towards_object);
-    if (facing < best) {
-      best = facing;
-      // l is the end point further to the robot's left (larger y in its frame).
-      const Eigen::Vector2d left_B = X_WB.Inverse() * a, right_B = X_WB.Inverse() * b;
-      if (left_B.y() >= right_B.y()) {
-        extent.l_W = a, extent.r_W = b;
-      } else {
-        extent.l_W = b, extent.r_W = a;
-      }
-    }
+  // l and r: the silhouette's extremes across the robot's line of sight (its Y axis), the
+  // nearest to the robot of vertices within 5 mm of an extreme; for a box seen square on,
+  // the front face's ends. The same definition as perception::EstimateObject's.
+  constexpr double kTie = 0.005;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Eigen::Vector2d& p : footprint) {
+    const double s = (X_WB.Inverse() * p).y();
+    lo = std::min(lo, s), hi = std::max(hi, s);
+  }
+  double l_near = std::numeric_limits<double>::infinity(), r_near = l_near;
+  for (const Eigen::Vector2d& p : footprint) {
+    const Eigen::Vector2d p_B = X_WB.Inverse() * p;
+    if (p_B.y() >= hi - kTie && p_B.x() < l_near) l_near = p_B.x(), extent.l_W = p;
+    if (p_B.y() <= lo + kTie && p_B.x() < r_near) r_near = p_B.x(), extent.r_W = p;
   }
   return extent;
 }

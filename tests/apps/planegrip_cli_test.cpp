@@ -249,7 +249,7 @@ TEST(PlanegripPlanGrip, PlansFromDetectedPlanesInTheCameraFrame) {
                                    dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json json = ReadJson(dir.File("grip.json"));
-  EXPECT_NEAR(json["pose"]["x_m"].get<double>(), 0.2334, 0.002);
+  EXPECT_NEAR(json["pose"]["x_m"].get<double>(), 0.2162, 0.002);  // as from the scene's faces
   EXPECT_NEAR(json["pose"]["y_m"].get<double>(), 0.0, 1e-6);
   EXPECT_NEAR(json["movement_m"].get<double>(), 0.457, 0.010);
 }

@@ -29,10 +29,10 @@ TEST(LoadRobotModel, ReadsThePapersRobot) {
   const auto& left = dut.legs[dut.left_hand];
   EXPECT_TRUE(left.has_hand);
   EXPECT_GT(left.p_BH.y(), 0.0);
-  EXPECT_TRUE(left.p_BH.isApprox(Eigen::Vector3d(0.16, 0.26, 0.195)));
+  EXPECT_TRUE(left.p_BH.isApprox(Eigen::Vector3d(0.15, 0.26, 0.195)));
   EXPECT_NEAR(left.upper_arm_m, 0.120, 1e-12);
-  EXPECT_NEAR(left.forearm_m, 0.115, 1e-12);
-  EXPECT_NEAR(left.hand_m, 0.030, 1e-12);
+  EXPECT_NEAR(left.forearm_m, 0.120, 1e-12);
+  EXPECT_NEAR(left.hand_m, 0.100, 1e-12);
   EXPECT_LT(dut.legs[dut.right_hand].p_BH.y(), 0.0);
   const kinematics::SensorMount mount = kinematics::SensorMountOf(dut);
   EXPECT_NEAR(mount.forward_m, 0.170, 1e-9);

@@ -80,8 +80,8 @@ TEST(PlanGrip, ResultsRotateAndMoveWithTheBox) {
   }
 }
 
-TEST(PlanGrip, GripsBoxesUpTo550mmWide) {
-  for (double width : {0.18, 0.27, 0.50, 0.55}) {
+TEST(PlanGrip, GripsBoxesFrom60To520mmWide) {
+  for (double width : {0.06, 0.18, 0.27, 0.50, 0.52}) {
     sim::ObjectSpec box;
     box.size_m.y() = width;
     const GripPlan dut = PlanGrip(Faces(box, {"front", "left", "right"}),
@@ -90,11 +90,12 @@ TEST(PlanGrip, GripsBoxesUpTo550mmWide) {
   }
 }
 
-TEST(PlanGrip, ANarrowBoxIsOutsideTheEnvelope) {
-  // Hips 420 mm apart: for a 205 mm long box under about 150 mm wide the hands cannot swing in
-  // far enough while the body clears the box (docs/robot.md).
+TEST(PlanGrip, ABoxTheArmsCannotReachAroundIsOutsideTheEnvelope) {
+  // 530 mm: within the hands' span (550 mm), but the arms (hips 520 mm apart, 195 mm up)
+  // cannot come down outside its side faces without passing through its top corners or
+  // leaving their reach (docs/robot.md).
   sim::ObjectSpec box;
-  box.size_m.y() = 0.10;
+  box.size_m.y() = 0.53;
   const GripPlan dut = PlanGrip(Faces(box, {"front", "left", "right"}), sim::ObjectFootprint(box),
                                 Pose2{}, Robot(), {});
   EXPECT_EQ(dut.status, GripStatus::kNoFeasiblePose);

@@ -26,11 +26,13 @@ Planned PlanFromTruth(const ObjectSpec& object, const kinematics::RobotModel& ro
     if (f.name != "top") faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
   }
   Planned p;
-  p.plan = planning::PlanGrip(faces, ObjectFootprint(object), X_WB, robot, {});
+  planning::GripPlannerConfig grip;
+  grip.reach_past_m = 0.04;  // as the mission plans: room to close past the expected face
+  p.plan = planning::PlanGrip(faces, ObjectFootprint(object), X_WB, robot, grip);
   EXPECT_EQ(p.plan.status, planning::GripStatus::kOk) << p.plan.message;
   double top = 0.0;
   for (const auto& v : ObjectVerticesInWorld(object)) top = std::max(top, v.z());
-  p.motion = planning::PlanGripMotion(p.plan, top, robot, {}, motion_config);
+  p.motion = planning::PlanGripMotion(p.plan, top, robot, grip, motion_config);
   EXPECT_EQ(p.motion.status, planning::GripMotionStatus::kOk) << p.motion.message;
   return p;
 }
@@ -57,7 +59,8 @@ TEST(GripPhysics, ABoxSqueezedTooLightlySlipsAndTheArmsAreStowed) {
   const kinematics::RobotModel robot = Robot();
   const ObjectSpec box;
   planning::GripMotionConfig light;
-  light.squeeze_force_n = 1.0;  // 2 x 0.6 x 1 N of friction against 3.9 N of weight
+  light.squeeze_force_n = 2.0;  // 2 x 0.6 x 2 N of friction against 3.9 N of weight
+  light.contact_force_n = 0.5;
   const Planned p = PlanFromTruth(box, robot, Pose2{}, light);
   GripPhysics physics(box, robot, p.plan.X_WR, {});
   const PhysicsResult r = physics.Run(p.motion);

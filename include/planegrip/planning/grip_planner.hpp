@@ -48,6 +48,10 @@ struct GripPlannerConfig {
   /// (its footprint up to the highest point of the faces' outlines), at the grip and on the
   /// approach. The hands are left out: they are meant to touch.
   double arm_clearance_m = 0.015;
+  /// Where the object was seen from (W). When given, R must be on a side of the object a view
+  /// saw: (R - C).(v - C) > 0 for some v. Behind the object the map has no faces, so a body
+  /// there could stand in the object.
+  std::vector<Eigen::Vector2d> seen_from_W;
 };
 
 /// Throws InputError naming the setting when one is out of range.

@@ -44,10 +44,10 @@ std::vector<Eigen::Vector3d> ObjectVerticesInWorld(const ObjectSpec& object);
 /// counter-clockwise.
 std::vector<Eigen::Vector2d> ObjectFootprint(const ObjectSpec& object);
 
-/// The extent of the face a robot at `X_WB` sees in front of it, as the paper's Section 4.1
-/// defines it for the first view: the footprint edge facing the robot (its outward normal
-/// most opposed to the direction from the robot to the object), with l its left end point
-/// and r its right end point as the robot sees them, and the top and bottom heights.
+/// The extent a robot at `X_WB` sees in front of it (the paper's Section 4.1, Fig. 3): l and
+/// r the object's extremes across the robot's line of sight (the nearest of vertices within
+/// 5 mm of an extreme: for a box seen square on, its front face's ends), and the top and
+/// bottom heights. What perception::EstimateObject measures, with perfect data.
 struct FrontExtent {
   Eigen::Vector2d l_W = Eigen::Vector2d::Zero();
   Eigen::Vector2d r_W = Eigen::Vector2d::Zero();
