@@ -433,17 +433,43 @@ int RunPlanGrip(const PlanGripOptions& options) {
   return plan.status == planning::GripStatus::kOk ? 0 : 1;
 }
 
+namespace {
+
+// The scene with its run settings; the command line's robot overrides the scene's, and the
+// scene's the default.
+struct RunSetup {
+  io::SceneSettings settings;
+  kinematics::RobotModel model;
+  sensor::DepthSensorConfig sensor;
+};
+RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_file) {
+  RunSetup setup;
+  setup.settings = io::LoadSceneSettings(scene_file);
+  std::string robot = robot_file;
+  if (robot.empty()) robot = setup.settings.robot_file;
+  if (robot.empty()) robot = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
+  setup.model = io::LoadRobotModel(robot);
+  const std::string sensor = setup.settings.sensor_file.empty()
+                                 ? std::string(PLANEGRIP_CONFIG_DIR) + "/sensors/pico_flex.yaml"
+                                 : setup.settings.sensor_file;
+  setup.sensor = io::LoadDepthSensorConfig(sensor);
+  return setup;
+}
+
+}  // namespace
+
 int RunMissionCommand(const MissionOptions& options) {
-  sim::Scene scene = io::LoadScene(options.scene_file);
+  const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
+  sim::Scene scene = setup.settings.scene;
   if (options.seed >= 0) scene.seed = static_cast<unsigned>(options.seed);
-  const kinematics::RobotModel model = io::LoadRobotModel(options.robot_file);
-  const sensor::DepthSensorConfig sensor =
-      io::LoadDepthSensorConfig(std::string(PLANEGRIP_CONFIG_DIR) + "/sensors/pico_flex.yaml");
+  const kinematics::RobotModel& model = setup.model;
+  const sensor::DepthSensorConfig& sensor = setup.sensor;
   MakeDirectory(options.out_dir);
-  sim::SimRobot robot(scene, model, sensor.camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
-  mission::MissionConfig config;
-  config.right_first = !options.left_first;
-  config.correct_poses = !options.no_pose_correction;
+  sim::SimRobot robot(scene, model, sensor.camera, setup.settings.noise, setup.settings.slip,
+                      setup.settings.physics);
+  mission::MissionConfig config = setup.settings.mission;
+  if (options.left_first) config.right_first = false;
+  if (options.no_pose_correction) config.correct_poses = false;
   std::printf("mission: scene %s, seed %u\n", scene.name.c_str(), scene.seed);
   const mission::MissionReport report =
       mission::RunMission(&robot, model, sensor.camera, sensor.depth_scale_m, config);
@@ -551,10 +577,10 @@ int RunTrials(const TrialsOptions& options) {
       index < 0 || index >= count) {
     throw InputError("--shard: expected i/n with 0 <= i < n, not '" + options.shard + "'");
   }
-  const sim::Scene base = io::LoadScene(options.scene_file);
-  const kinematics::RobotModel model = io::LoadRobotModel(options.robot_file);
-  const sensor::DepthSensorConfig sensor =
-      io::LoadDepthSensorConfig(std::string(PLANEGRIP_CONFIG_DIR) + "/sensors/pico_flex.yaml");
+  const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
+  const sim::Scene& base = setup.settings.scene;
+  const kinematics::RobotModel& model = setup.model;
+  const sensor::DepthSensorConfig& sensor = setup.sensor;
   MakeDirectory(options.out_dir);
   const sim::FrontExtent front = sim::TrueFrontExtent(base.object, base.robot_start);
   const double true_width = (front.l_W - front.r_W).norm();
@@ -565,9 +591,10 @@ int RunTrials(const TrialsOptions& options) {
   for (size_t k = 0; k < runs.size(); ++k) {
     sim::Scene scene = base;
     scene.seed = mission::TrialSeed(static_cast<unsigned>(options.seed), runs[k]);
-    sim::SimRobot robot(scene, model, sensor.camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
+    sim::SimRobot robot(scene, model, sensor.camera, setup.settings.noise, setup.settings.slip,
+                        setup.settings.physics);
     const mission::MissionReport report = mission::RunMission(
-        &robot, model, sensor.camera, sensor.depth_scale_m, mission::MissionConfig{});
+        &robot, model, sensor.camera, sensor.depth_scale_m, setup.settings.mission);
     records.push_back(mission::MakeTrialRecord(runs[k], scene.seed, report, true_width,
                                                true_height, robot.observed_from(), robot.truth(),
                                                true_faces));

@@ -47,7 +47,7 @@ struct MissionOptions {
   std::string scene_file;
   std::string out_dir;
   long long seed = -1;  ///< -1: the scene's
-  std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
+  std::string robot_file;  ///< empty: the scene's robot.description, else the default URDF
   bool left_first = false;  ///< O-Q-P instead of O-P-Q
   bool no_pose_correction = false;  ///< fuse views on odometry alone
 };
@@ -58,7 +58,7 @@ struct TrialsOptions {
   long long seed = 1;
   std::string out_dir;
   std::string shard = "0/1";  ///< "i/n": the runs with index % n == i
-  std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
+  std::string robot_file;  ///< empty: the scene's robot.description, else the default URDF
 };
 
 struct TrialsMergeOptions {

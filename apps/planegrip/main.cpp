@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   mission_cmd->add_option("--out", mission.out_dir, "Output directory")->required();
   mission_cmd->add_option("--seed", mission.seed, "Seed (default: the scene's)")
       ->check(CLI::Range(0LL, 4294967295LL));
-  mission_cmd->add_option("--robot", mission.robot_file, "Robot URDF");
+  mission_cmd->add_option("--robot", mission.robot_file, "Robot URDF (default: the scene's robot.description, else the shipped robot)");
   mission_cmd->add_flag("--left-first", mission.left_first, "Observe O, Q, P instead of O, P, Q");
   mission_cmd->add_flag("--no-pose-correction", mission.no_pose_correction,
                         "Fuse the views on odometry alone (no plane registration)");
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0LL, 4294967295LL));
   trials_cmd->add_option("--out", trials.out_dir, "Output directory");
   trials_cmd->add_option("--shard", trials.shard, "i/n: run the i-th of n disjoint slices");
-  trials_cmd->add_option("--robot", trials.robot_file, "Robot URDF");
+  trials_cmd->add_option("--robot", trials.robot_file, "Robot URDF (default: the scene's, else the shipped robot)");
   TrialsMergeOptions merge;
   CLI::App* merge_cmd = trials_cmd->add_subcommand("merge", "Combine the shards' results");
   merge_cmd->add_option("dirs", merge.dirs, "Directories with runs.csv")->required();

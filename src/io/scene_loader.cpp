@@ -27,10 +27,107 @@ std::vector<double> Numbers(const Section& section, const std::string& key, size
 
 }  // namespace
 
-sim::Scene LoadScene(const std::string& path) {
+sim::Scene LoadScene(const std::string& path) { return LoadSceneSettings(path).scene; }
+
+namespace {
+
+// Runs a module's ValidateConfig, naming the scene file and section in its message.
+template <typename Config>
+void Validate(const std::string& path, const std::string& section, const Config& config) {
+  try {
+    ValidateConfig(config);
+  } catch (const InputError& e) {
+    throw InputError(path + ": '" + section + "': " + e.what());
+  }
+}
+
+std::string Beside(const std::string& scene_path, const std::string& file) {
+  const std::filesystem::path p(file);
+  if (p.is_absolute()) return file;
+  return (std::filesystem::path(scene_path).parent_path() / p).lexically_normal().string();
+}
+
+void ReadRunSettings(const std::string& path, const Section& top, SceneSettings* settings) {
+  if (top.Has("sensor")) {
+    settings->sensor_file = Beside(path, top.Get<std::string>("sensor"));
+    if (!std::filesystem::exists(settings->sensor_file)) {
+      throw InputError(path + ": key 'sensor': no such file " + settings->sensor_file);
+    }
+  }
+  if (top.Has("noise")) {
+    const Section n(path, "noise", top.Child("noise"),
+                    {"enabled", "constant_sigma_m", "relative_sigma", "min_range_m", "max_range_m",
+                     "grazing_limit_deg", "edge_jump_m", "flying_pixel_probability"});
+    sim::TofNoiseConfig& c = settings->noise;
+    n.Read("enabled", &c.enabled);
+    n.Read("constant_sigma_m", &c.constant_sigma_m);
+    n.Read("relative_sigma", &c.relative_sigma);
+    n.Read("min_range_m", &c.min_range_m);
+    n.Read("max_range_m", &c.max_range_m);
+    if (n.Has("grazing_limit_deg")) c.grazing_limit_rad = n.Get<double>("grazing_limit_deg") * kDeg;
+    n.Read("edge_jump_m", &c.edge_jump_m);
+    n.Read("flying_pixel_probability", &c.flying_pixel_probability);
+    try {
+      sim::SimulatedDepthSensor check(sensor::CameraFromFov(224, 171, 1.0, 0.8), c);
+    } catch (const InputError& e) {
+      throw InputError(path + ": 'noise': " + e.what());
+    }
+  }
+  if (top.Has("slip")) {
+    const Section n(path, "slip", top.Child("slip"),
+                    {"distance_scale_sigma", "turn_scale_sigma", "drift_sigma_deg_per_m",
+                     "turn_offset_sigma_deg"});
+    sim::SlipConfig& c = settings->slip;
+    n.Read("distance_scale_sigma", &c.distance_scale_sigma);
+    n.Read("turn_scale_sigma", &c.turn_scale_sigma);
+    if (n.Has("drift_sigma_deg_per_m")) c.drift_sigma_rad_per_m = n.Get<double>("drift_sigma_deg_per_m") * kDeg;
+    if (n.Has("turn_offset_sigma_deg")) c.turn_offset_sigma_rad = n.Get<double>("turn_offset_sigma_deg") * kDeg;
+    Validate(path, "slip", c);
+  }
+  mission::MissionConfig& m = settings->mission;
+  if (top.Has("mission")) {
+    const Section n(path, "mission", top.Child("mission"),
+                    {"order", "pose_correction", "squeeze_force_n", "approach_clearance_m",
+                     "reach_past_m", "lift_m", "carry_m"});
+    if (n.Has("order")) {
+      const std::string order = n.Get<std::string>("order");
+      if (order != "OPQ" && order != "OQP") {
+        throw InputError(path + ": key 'mission.order' must be OPQ or OQP, not '" + order + "'");
+      }
+      m.right_first = order == "OPQ";
+    }
+    n.Read("pose_correction", &m.correct_poses);
+    n.Read("squeeze_force_n", &m.motion.squeeze_force_n);
+    n.Read("approach_clearance_m", &m.grip.approach_clearance_m);
+    n.Read("reach_past_m", &m.grip.reach_past_m);
+    n.Read("lift_m", &m.grip.lift_m);
+    n.Read("carry_m", &m.motion.carry_m);
+    Validate(path, "mission", m.grip);
+    Validate(path, "mission", m.motion);
+  }
+  if (top.Has("physics")) {
+    const Section n(path, "physics", top.Child("physics"),
+                    {"timestep_s", "servo_stiffness_nm_per_rad", "clearance_m", "slip_m"});
+    sim::PhysicsConfig& c = settings->physics;
+    n.Read("timestep_s", &c.timestep_s);
+    n.Read("servo_stiffness_nm_per_rad", &c.servo_stiffness_nm_per_rad);
+    n.Read("clearance_m", &c.clearance_m);
+    n.Read("slip_m", &c.slip_m);
+    Validate(path, "physics", c);
+    // The controller knows its servos: the squeeze is computed for the same stiffness.
+    m.motion.servo_stiffness_nm_per_rad = c.servo_stiffness_nm_per_rad;
+  }
+}
+
+}  // namespace
+
+SceneSettings LoadSceneSettings(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
-  const Section top(path, "", root, {"name", "object", "robot", "seed"});
-  sim::Scene scene;
+  const Section top(path, "", root,
+                    {"name", "object", "robot", "seed", "sensor", "noise", "slip", "mission", "physics"});
+  SceneSettings settings;
+  ReadRunSettings(path, top, &settings);
+  sim::Scene& scene = settings.scene;
   scene.name = std::filesystem::path(path).stem().string();
   top.Read("name", &scene.name);
   if (top.Has("seed")) {
@@ -109,7 +206,13 @@ sim::Scene LoadScene(const std::string& path) {
   if (object.Has("friction")) spec.friction = object.Positive("friction");
 
   if (top.Has("robot")) {
-    const Section robot(path, "robot", top.Child("robot"), {"start"});
+    const Section robot(path, "robot", top.Child("robot"), {"start", "description"});
+    if (robot.Has("description")) {
+      settings.robot_file = Beside(path, robot.Get<std::string>("description"));
+      if (!std::filesystem::exists(settings.robot_file)) {
+        throw InputError(path + ": key 'robot.description': no such file " + settings.robot_file);
+      }
+    }
     if (robot.Has("start")) {
       const Section start(path, "robot.start", robot.Child("start"), {"x_m", "y_m", "yaw_deg"});
       start.Read("x_m", &scene.robot_start.position_m.x());
@@ -117,7 +220,7 @@ sim::Scene LoadScene(const std::string& path) {
       if (start.Has("yaw_deg")) scene.robot_start.yaw_rad = start.Get<double>("yaw_deg") * kDeg;
     }
   }
-  return scene;
+  return settings;
 }
 
 }  // namespace planegrip::io

@@ -50,6 +50,7 @@ inline bool SameEight(const uint16_t* p, uint16_t label) {
 }
 
 constexpr double kHullTolerance_m = 2e-4;  // hull vertices closer to a chord are dropped
+constexpr double kRayProjectionMinCos = 0.3;  // hull points move along rays steeper than this
 }  // namespace
 
 std::string to_string(DetectionStatus status) {
@@ -669,9 +670,16 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     }
     ConvexHullOfSorted(hull_input_, &hull_output_);  // (row, column), in row order
     hull_input_.clear();
+    const double n_dot_c = plane.plane.normal.dot(plane.centroid_m);
     for (const Eigen::Vector2d& pixel : hull_output_) {
       const size_t i = static_cast<size_t>(pixel.x()) * width_ + static_cast<size_t>(pixel.y());
-      const Eigen::Vector3d offset = cloud.Point(i).cast<double>() - plane.centroid_m;
+      // Along the pixel's ray onto the plane: an edge pixel whose depth mixes the plane's with
+      // the background's (a flying pixel) then lands on the edge instead of outside it. Where
+      // the ray grazes the plane, the point's own orthogonal projection.
+      Eigen::Vector3d p = cloud.Point(i).cast<double>();
+      const double n_dot_p = plane.plane.normal.dot(p);
+      if (std::abs(n_dot_p) > kRayProjectionMinCos * p.norm()) p *= n_dot_c / n_dot_p;
+      const Eigen::Vector3d offset = p - plane.centroid_m;
       hull_input_.emplace_back(offset.dot(plane.axis_u), offset.dot(plane.axis_v));
     }
     ConvexHull(&hull_input_, &hull_output_, kHullTolerance_m);

@@ -75,5 +75,60 @@ TEST(LoadScene, NamesTheKeyOfEveryMistake) {
   EXPECT_NE(error("object: {shape: box}\nseed: -3").find("seed"), std::string::npos);
 }
 
+TEST(LoadSceneSettings, ReadsTheRunSettingsAndKeepsDefaultsForTheRest) {
+  testing::TempDir dir;
+  dir.Write("cam.yaml", "");  // only needs to exist here
+  std::filesystem::create_directories(dir.File("robots"));
+  dir.Write("robots/r.urdf", "");
+  const SceneSettings dut = LoadSceneSettings(dir.Write(
+      "s.yaml",
+      "object: {shape: box}\n"
+      "robot: {description: robots/r.urdf}\n"
+      "sensor: cam.yaml\n"
+      "noise: {enabled: false, relative_sigma: 0.02, grazing_limit_deg: 70}\n"
+      "slip: {distance_scale_sigma: 0.0, drift_sigma_deg_per_m: 0.5}\n"
+      "mission: {order: OQP, pose_correction: false, squeeze_force_n: 20, carry_m: 0.5,"
+      " reach_past_m: 0.03}\n"
+      "physics: {timestep_s: 0.002, servo_stiffness_nm_per_rad: 60}\n"));
+  EXPECT_EQ(dut.robot_file, dir.File("robots/r.urdf"));
+  EXPECT_EQ(dut.sensor_file, dir.File("cam.yaml"));
+  EXPECT_FALSE(dut.noise.enabled);
+  EXPECT_DOUBLE_EQ(dut.noise.relative_sigma, 0.02);
+  EXPECT_NEAR(dut.noise.grazing_limit_rad, 70 * M_PI / 180, 1e-12);
+  EXPECT_DOUBLE_EQ(dut.noise.constant_sigma_m, sim::TofNoiseConfig{}.constant_sigma_m);
+  EXPECT_DOUBLE_EQ(dut.slip.distance_scale_sigma, 0.0);
+  EXPECT_NEAR(dut.slip.drift_sigma_rad_per_m, 0.5 * M_PI / 180, 1e-12);
+  EXPECT_FALSE(dut.mission.right_first);
+  EXPECT_FALSE(dut.mission.correct_poses);
+  EXPECT_DOUBLE_EQ(dut.mission.motion.squeeze_force_n, 20.0);
+  EXPECT_DOUBLE_EQ(dut.mission.motion.carry_m, 0.5);
+  EXPECT_DOUBLE_EQ(dut.mission.grip.reach_past_m, 0.03);
+  EXPECT_DOUBLE_EQ(dut.physics.timestep_s, 0.002);
+  EXPECT_DOUBLE_EQ(dut.mission.motion.servo_stiffness_nm_per_rad, 60.0);  // follows the servos
+  // Left out: the defaults.
+  const SceneSettings plain = LoadSceneSettings(dir.Write("p.yaml", "object: {shape: box}\n"));
+  EXPECT_TRUE(plain.robot_file.empty());
+  EXPECT_TRUE(plain.mission.right_first);
+  EXPECT_DOUBLE_EQ(plain.mission.grip.reach_past_m, mission::MissionConfig{}.grip.reach_past_m);
+}
+
+TEST(LoadSceneSettings, NamesTheKeyOfEveryMistake) {
+  testing::TempDir dir;
+  const auto error = [&](const std::string& text) {
+    return testing::InputErrorOf(
+        [&] { LoadSceneSettings(dir.Write("bad.yaml", "object: {shape: box}\n" + text)); });
+  };
+  EXPECT_NE(error("noise: {sigma: 1}").find("noise.sigma"), std::string::npos);
+  EXPECT_NE(error("noise: {relative_sigma: -1}").find("relative_sigma"), std::string::npos);
+  EXPECT_NE(error("slip: {turn_scale_sigma: -0.1}").find("'slip'"), std::string::npos);
+  EXPECT_NE(error("mission: {order: PQO}").find("mission.order"), std::string::npos);
+  EXPECT_NE(error("mission: {squeeze_force_n: 0}").find("squeeze_force_n"), std::string::npos);
+  EXPECT_NE(error("mission: {lift: 1}").find("mission.lift"), std::string::npos);
+  EXPECT_NE(error("physics: {timestep_s: 1}").find("timestep_s"), std::string::npos);
+  EXPECT_NE(error("sensor: nowhere.yaml").find("no such file"), std::string::npos);
+  EXPECT_NE(error("robot: {description: nowhere.urdf}").find("robot.description"), std::string::npos);
+  EXPECT_NE(error("gravity: 9.8").find("unknown key 'gravity'"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace planegrip::io

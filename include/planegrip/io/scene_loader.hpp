@@ -2,7 +2,11 @@
 
 #include <string>
 
+#include "planegrip/mission/mission.hpp"
+#include "planegrip/sim/depth_sensor.hpp"
+#include "planegrip/sim/grip_physics.hpp"
 #include "planegrip/sim/scene.hpp"
+#include "planegrip/sim/tracked_base.hpp"
 
 namespace planegrip::io {
 
@@ -16,5 +20,20 @@ namespace planegrip::io {
 /// a prism of fewer than 3 sides, a polyhedron of fewer than 4 points or with z < 0, are
 /// errors naming the file and key.
 sim::Scene LoadScene(const std::string& path);
+
+/// A scene with the settings of a run in it (docs/scenes.md): besides the object, robot start
+/// and seed, the robot description and the sensor file (paths relative to the scene file),
+/// the time-of-flight noise, the base's slip, the mission's settings and the physics. Keys
+/// left out keep the defaults of the structs below.
+struct SceneSettings {
+  sim::Scene scene;
+  std::string robot_file;   ///< empty: the program's default URDF
+  std::string sensor_file;  ///< empty: the program's default (the pico flex)
+  sim::TofNoiseConfig noise;
+  sim::SlipConfig slip;
+  sim::PhysicsConfig physics;
+  mission::MissionConfig mission;
+};
+SceneSettings LoadSceneSettings(const std::string& path);
 
 }  // namespace planegrip::io
