@@ -503,6 +503,23 @@ int RunMissionCommand(const MissionOptions& options) {
     io::DrawGripFigure((out / "grip").string(), report.grip, report.grip_faces,
                        report.fused_estimate.footprint_W, report.views.back().pose_believed, model);
   }
+  // The run from above (Figs. 11 and 12): believed against true poses, fused planes, carry.
+  io::MissionFigure run_figure;
+  run_figure.true_footprint_W = sim::ObjectFootprint(scene.object);
+  for (int face : report.fused_estimate.faces) {
+    std::vector<Eigen::Vector2d> outline, hull;
+    for (const auto& h : report.fused_planes[face].hull_W) outline.push_back(h.head<2>());
+    ConvexHull(&outline, &hull);
+    run_figure.fused_outlines_W.push_back(hull);
+  }
+  for (size_t i = 0; i < report.views.size() && i < truth.view_poses.size(); ++i) {
+    run_figure.poses.push_back({report.views[i].name, report.views[i].pose_believed, truth.view_poses[i]});
+  }
+  if (report.grip.status == planning::GripStatus::kOk) {
+    run_figure.poses.push_back({"R", report.final_pose_believed, truth.final_pose});
+  }
+  for (const auto& sample : robot.physics().trace) run_figure.object_path_W.push_back(sample.object_W.head<2>());
+  io::DrawMissionFigure((out / "run").string(), run_figure, model);
   std::printf("object: %.1f x %.1f mm from the first view (fused views: %.1f x %.1f), true "
               "%.1f x %.1f mm\n",
               1e3 * report.first_estimate.width_m, 1e3 * report.first_estimate.height_m,
@@ -528,7 +545,7 @@ int RunMissionCommand(const MissionOptions& options) {
   }
   std::printf("arms: %s\n", report.arms_stowed ? "stowed" : "holding the object");
   std::printf("wrote %s/{report.json, view_*_depth.png, view_*_overlay.png, views.png/svg, "
-              "grip.png/svg, fused_planes.ply, physics.csv}\n", options.out_dir.c_str());
+              "grip.png/svg, run.png/svg, fused_planes.ply, physics.csv}\n", options.out_dir.c_str());
   return report.state == mission::MissionState::kCarried ? 0 : 1;
 }
 
@@ -552,6 +569,24 @@ void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord>
   io::WriteRunsCsv((out / "runs.csv").string(), records);
   const mission::TrialSummary summary = mission::Summarize(records);
   io::WriteJson((out / "summary.json").string(), io::TrialSummaryToJson(summary));
+  // Figs. 13 and 14: the plane centres' errors per face and view, and the robot's position
+  // errors at P, Q and R.
+  std::vector<io::Bar> centres;
+  for (size_t f = 0; f < mission::kTrialFaces.size(); ++f) {
+    for (size_t v = 0; v < mission::kTrialViews.size(); ++v) {
+      const mission::MeanStd& m = summary.plane_centre_error_mm[f][v];
+      if (m.count == 0) continue;
+      centres.push_back({std::string(mission::kTrialFaces[f]) + "@" + mission::kTrialViews[v], m.mean, m.std, m.count});
+    }
+  }
+  io::DrawBarChart((out / "fig13_plane_centres").string(), "plane centre errors", "mm", centres);
+  io::DrawBarChart((out / "fig14_positions").string(), "robot position errors", "mm",
+                   {{"P", summary.observation_p_error_mm.mean, summary.observation_p_error_mm.std,
+                     summary.observation_p_error_mm.count},
+                    {"Q", summary.observation_q_error_mm.mean, summary.observation_q_error_mm.std,
+                     summary.observation_q_error_mm.count},
+                    {"R (grip)", summary.grip_position_error_mm.mean, summary.grip_position_error_mm.std,
+                     summary.grip_position_error_mm.count}});
   std::printf("%d runs: %d reached the grip pose, %d gripped and carried\n", summary.runs,
               summary.reached_grip_pose, summary.successes);
   for (const auto& [state, count] : summary.terminal_states) {
@@ -563,7 +598,8 @@ void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord>
               summary.height_error_mm.mean, summary.height_error_mm.std,
               summary.grip_position_error_mm.mean, summary.grip_position_error_mm.std,
               summary.compute_ms.mean);
-  std::printf("wrote %s/{runs.csv, summary.json}\n", dir.c_str());
+  std::printf("wrote %s/{runs.csv, summary.json, fig13_plane_centres.png/svg, fig14_positions.png/svg}\n",
+              dir.c_str());
 }
 
 }  // namespace

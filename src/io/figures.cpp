@@ -208,4 +208,108 @@ void DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
   });
 }
 
+void DrawMissionFigure(const std::string& prefix, const MissionFigure& figure,
+                       const kinematics::RobotModel& robot) {
+  std::vector<Eigen::Vector2d> points = figure.true_footprint_W;
+  for (const auto& pose : figure.poses) {
+    for (const Pose2* p : {&pose.believed, &pose.truth}) {
+      for (const auto& c : kinematics::BodyOutline(robot, *p)) points.push_back(c);
+    }
+  }
+  for (const auto& p : figure.object_path_W) points.push_back(p);
+  const FigureFrame frame = FitFigure(points, 900, 900);
+  Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
+    Footprint(cr, f, figure.true_footprint_W);
+    Colour(cr, kPlanned);
+    cairo_set_line_width(cr, 2.0);
+    for (const auto& outline : figure.fused_outlines_W) {
+      if (outline.size() < 2) continue;
+      Polygon(cr, f, outline);
+      cairo_stroke(cr);
+    }
+    for (const auto& pose : figure.poses) {
+      // The truth filled, the belief outlined, and the error between them.
+      Colour(cr, kRobot, 0.25);
+      Polygon(cr, f, kinematics::BodyOutline(robot, pose.truth));
+      cairo_fill(cr);
+      Colour(cr, kRobot);
+      cairo_set_line_width(cr, 1.5);
+      Polygon(cr, f, kinematics::BodyOutline(robot, pose.believed));
+      cairo_stroke(cr);
+      Line(cr, f, pose.believed.position_m,
+           pose.believed * Eigen::Vector2d(0.5 * robot.body_size_m.x() + 0.05, 0.0));
+      Colour(cr, kObject);
+      Line(cr, f, pose.believed.position_m, pose.truth.position_m);
+      Label(cr, f, pose.believed.position_m, pose.name);
+    }
+    if (figure.object_path_W.size() >= 2) {
+      Colour(cr, kCone);
+      cairo_set_line_width(cr, 2.5);
+      for (size_t i = 0; i + 1 < figure.object_path_W.size(); ++i) {
+        Line(cr, f, figure.object_path_W[i], figure.object_path_W[i + 1]);
+      }
+      Label(cr, f, figure.object_path_W.back(), "carried");
+    }
+    Colour(cr, kInk);
+    cairo_move_to(cr, 12, 22);
+    cairo_show_text(cr, "object (magenta), fused planes (green), robot believed (outline) and true (filled)");
+  });
+}
+
+void DrawBarChart(const std::string& prefix, const std::string& title, const std::string& unit,
+                  const std::vector<Bar>& bars) {
+  FigureFrame frame;
+  frame.width_px = std::max(400, 90 * static_cast<int>(bars.size()) + 120);
+  frame.height_px = 480;
+  double top = 0.0;
+  for (const Bar& b : bars) {
+    if (b.count > 0) top = std::max(top, b.mean + b.std);
+  }
+  top = top > 0.0 ? 1.15 * top : 1.0;
+  Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
+    const double left = 70, bottom = f.height_px - 70.0, plot_h = bottom - 50.0;
+    const double slot = (f.width_px - left - 20.0) / std::max<size_t>(1, bars.size());
+    const auto y_of = [&](double v) { return bottom - plot_h * v / top; };
+    Colour(cr, kInk);
+    cairo_set_line_width(cr, 1.0);
+    cairo_move_to(cr, left, 40);
+    cairo_line_to(cr, left, bottom);
+    cairo_line_to(cr, f.width_px - 10.0, bottom);
+    cairo_stroke(cr);
+    cairo_move_to(cr, left, 28);
+    cairo_show_text(cr, (title + " (" + unit + ", mean and standard deviation)").c_str());
+    for (int t = 0; t <= 4; ++t) {
+      const double v = top * t / 4.0;
+      char text[32];
+      std::snprintf(text, sizeof text, "%.1f", v);
+      cairo_move_to(cr, 12, y_of(v) + 5);
+      cairo_show_text(cr, text);
+    }
+    for (size_t i = 0; i < bars.size(); ++i) {
+      const Bar& b = bars[i];
+      const double x = left + slot * (i + 0.2), w = slot * 0.6;
+      Colour(cr, kInk);
+      cairo_move_to(cr, x, bottom + 20);
+      cairo_show_text(cr, b.label.c_str());
+      if (b.count == 0) {
+        cairo_move_to(cr, x, bottom - 10);
+        cairo_show_text(cr, "n/a");
+        continue;
+      }
+      Colour(cr, kRobot, 0.6);
+      cairo_rectangle(cr, x, y_of(b.mean), w, bottom - y_of(b.mean));
+      cairo_fill(cr);
+      Colour(cr, kInk);
+      const double cx = x + 0.5 * w;
+      cairo_move_to(cr, cx, y_of(std::max(0.0, b.mean - b.std)));
+      cairo_line_to(cr, cx, y_of(b.mean + b.std));
+      cairo_stroke(cr);
+      char text[48];
+      std::snprintf(text, sizeof text, "%.1f (n=%d)", b.mean, b.count);
+      cairo_move_to(cr, x, y_of(b.mean + b.std) - 6);
+      cairo_show_text(cr, text);
+    }
+  });
+}
+
 }  // namespace planegrip::io

@@ -305,11 +305,31 @@ TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
   EXPECT_DOUBLE_EQ(report["object_truth"]["width_m"].get<double>(), 0.270);
   EXPECT_EQ(report["grip"]["status"], "ok");
   for (const char* file : {"m/view_O_depth.png", "m/view_P_overlay.png", "m/views.png", "m/grip.svg",
-                           "m/fused_planes.ply", "m/physics.csv"}) {
+                           "m/fused_planes.ply", "m/physics.csv", "m/run.png", "m/run.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.File(file))) << file;
   }
   const sensor::DepthImage depth = io::ReadDepthPng(dir.File("m/view_O_depth.png"));
   EXPECT_EQ(depth.width, 224);
+}
+
+TEST(PlanegripMission, TakesTheRunSettingsFromTheScene) {
+  testing::TempDir dir;
+  const std::string config = std::string(PLANEGRIP_SOURCE_DIR) + "/config";
+  const std::string scene = dir.Write(
+      "s.yaml", "object: {shape: box}\nrobot: {description: " + config +
+                    "/robot/planegrip_quadruped.urdf}\nsensor: " + config +
+                    "/sensors/pico_flex.yaml\nmission: {order: OQP, carry_m: 0.5}\n"
+                    "noise: {enabled: false}\n");
+  const Outcome run = RunPlanegrip("mission --scene " + scene + " --out " + dir.File("m"), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json report = ReadJson(dir.File("m/report.json"));
+  EXPECT_EQ(report["views"][1]["name"], "Q");  // O-Q-P
+  EXPECT_NEAR(report["physics"]["carried_m"].get<double>(), 0.5, 1e-3);
+  // A bad setting stops the program before it runs, naming the key.
+  const std::string bad = dir.Write("b.yaml", "object: {shape: box}\nmission: {order: QPO}\n");
+  const Outcome refused = RunPlanegrip("mission --scene " + bad + " --out " + dir.File("x"), dir);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.output.find("mission.order"), std::string::npos) << refused.output;
 }
 
 TEST(PlanegripTrials, ShardsMergeIntoTheSameRunsAsOneSeries) {
@@ -339,6 +359,9 @@ TEST(PlanegripTrials, ShardsMergeIntoTheSameRunsAsOneSeries) {
   EXPECT_DOUBLE_EQ(summary["success_rate"].get<double>(), 1.0);
   EXPECT_EQ(summary["terminal_states"]["carried"], 6);
   EXPECT_GT(summary["plane_centre_error_mm"]["front"]["O"]["count"].get<int>(), 0);
+  for (const char* file : {"m/fig13_plane_centres.png", "m/fig14_positions.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.File(file))) << file;
+  }
   // The same shard twice is refused; a bad shard too.
   const Outcome twice = RunPlanegrip(
       "trials merge " + dir.File("a") + " " + dir.File("a") + " --out " + dir.File("x"), dir);

@@ -84,5 +84,47 @@ TEST(DrawGripFigure, WritesBothFormatsAndRejectsAnUnwritablePath) {
                InputError);
 }
 
+TEST(DrawMissionFigure, FillsTheTrueBodyAndDrawsTheObjectAndItsPath) {
+  testing::TempDir dir;
+  const kinematics::RobotModel robot = LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                      "/config/robot/planegrip_quadruped.urdf");
+  MissionFigure figure;
+  figure.true_footprint_W = sim::ObjectFootprint(sim::ObjectSpec{});
+  const Pose2 believed{{0.0, 0.0}, 0.0}, truth{{0.01, 0.0}, 0.0};
+  figure.poses.push_back({"O", believed, truth});
+  figure.object_path_W = {{0.5725, 0.0}, {1.5725, 0.0}};
+  DrawMissionFigure(dir.File("run"), figure, robot);
+  std::vector<Eigen::Vector2d> extent = figure.true_footprint_W;
+  for (const Pose2* p : {&believed, &truth}) {
+    for (const auto& c : kinematics::BodyOutline(robot, *p)) extent.push_back(c);
+  }
+  for (const auto& p : figure.object_path_W) extent.push_back(p);
+  const FigureFrame frame = FitFigure(extent, 900, 900);
+  const Eigen::Vector3i body = PixelAt(dir.File("run.png"), frame.ToPixel({-0.1, 0.1}));
+  EXPECT_GT(body.z(), body.x());  // the true body, filled blue
+  EXPECT_LT(body.x(), 250);
+  const Eigen::Vector3i object = PixelAt(dir.File("run.png"), frame.ToPixel({0.52, -0.07}));
+  EXPECT_GT(object.x(), 200);  // magenta
+  EXPECT_LT(object.y(), 200);
+  EXPECT_TRUE(std::ifstream(dir.File("run.svg")).good());
+}
+
+TEST(DrawBarChart, DrawsBarsProportionalToTheMeans) {
+  testing::TempDir dir;
+  DrawBarChart(dir.File("bars"), "errors", "mm", {{"a", 10.0, 1.0, 5}, {"b", 20.0, 2.0, 5}, {"c", 0.0, 0.0, 0}});
+  // Width 400 for three bars: slots of 103.3 px from x = 70; bars from 50 to 410 px high.
+  // Just above the axis both bars are drawn; half-way up only the taller one.
+  const double slot = (400 - 70 - 20) / 3.0, bottom = 480 - 70, top = 1.15 * 22.0;
+  const auto centre = [&](int i) { return 70 + slot * (i + 0.5); };
+  const auto y_of = [&](double v) { return bottom - (bottom - 50) * v / top; };
+  const Eigen::Vector3i a_low = PixelAt(dir.File("bars.png"), {centre(0) - 10, y_of(5.0)});
+  const Eigen::Vector3i a_high = PixelAt(dir.File("bars.png"), {centre(0) - 10, y_of(15.0)});
+  const Eigen::Vector3i b_high = PixelAt(dir.File("bars.png"), {centre(1) - 10, y_of(15.0)});
+  EXPECT_LT(a_low.x(), 200);                              // filled
+  EXPECT_EQ(a_high, Eigen::Vector3i(255, 255, 255));      // above bar a
+  EXPECT_LT(b_high.x(), 200);                             // inside bar b
+  EXPECT_EQ(PixelAt(dir.File("bars.png"), {centre(2) - 10, y_of(5.0)}), Eigen::Vector3i(255, 255, 255));
+}
+
 }  // namespace
 }  // namespace planegrip::io

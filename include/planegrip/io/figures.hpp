@@ -27,6 +27,32 @@ void DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
                     const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& current,
                     const kinematics::RobotModel& robot);
 
+/// What a mission's top view shows (the paper's Figs. 11 and 12): the true object, the fused
+/// planes' outlines on the floor, the robot at each pose as believed (outline) and as it
+/// truly was (filled), and the path of the object's centre while it was carried.
+struct MissionFigure {
+  std::vector<Eigen::Vector2d> true_footprint_W;
+  std::vector<std::vector<Eigen::Vector2d>> fused_outlines_W;
+  struct Pose {
+    std::string name;
+    Pose2 believed, truth;
+  };
+  std::vector<Pose> poses;
+  std::vector<Eigen::Vector2d> object_path_W;
+};
+void DrawMissionFigure(const std::string& prefix, const MissionFigure& figure,
+                       const kinematics::RobotModel& robot);
+
+/// A bar chart of means with +-1 standard deviation whiskers, one bar per entry, for the
+/// trials' figures (the paper's Figs. 13 and 14). `prefix`.png and .svg.
+struct Bar {
+  std::string label;
+  double mean = 0.0, std = 0.0;
+  int count = 0;  ///< 0: no data, drawn as "n/a"
+};
+void DrawBarChart(const std::string& prefix, const std::string& title, const std::string& unit,
+                  const std::vector<Bar>& bars);
+
 /// The figures' mapping from W to pixels, for checking what is drawn where: the given
 /// points fit with a margin, and +X points up and +Y left, as in the paper's top views.
 struct FigureFrame {
