@@ -2,6 +2,32 @@
 
 namespace planegrip::sim {
 
+std::vector<ConvexSolid> RobotSolids(const kinematics::RobotModel& model, const Pose2& X_WB,
+                                     const planning::ArmPosture& arms, int first_id) {
+  std::vector<ConvexSolid> solids;
+  const Eigen::Isometry3d X_W = ToIsometry3(X_WB);
+  const planning::ArmPosture stowed = planning::StowedPosture();
+  for (int i = 0; i < static_cast<int>(model.legs.size()); ++i) {
+    const kinematics::LegModel& leg = model.legs[i];
+    const std::array<double, 4>& q = i == model.left_hand    ? arms.left
+                                     : i == model.right_hand ? arms.right
+                                                             : stowed.left;
+    Eigen::Isometry3d X = X_W;
+    for (const kinematics::ChainJoint& joint : leg.chain) {
+      X = X * joint.origin;
+      if (!joint.fixed) {
+        const double angle = joint.actuated >= 0 ? q[joint.actuated]
+                                                 : joint.multiplier * q[joint.mimic] + joint.offset;
+        X = X * Eigen::AngleAxisd(angle, joint.axis.normalized());
+      }
+      for (const kinematics::LinkBox& box : joint.child_boxes) {
+        solids.push_back(BoxSolid(X * box.origin, box.size_m, first_id + static_cast<int>(solids.size())));
+      }
+    }
+  }
+  return solids;
+}
+
 SimRobot::SimRobot(const Scene& scene, const kinematics::RobotModel& model,
                    const sensor::PinholeCamera& camera, const TofNoiseConfig& noise,
                    const SlipConfig& slip, const PhysicsConfig& physics)
@@ -11,11 +37,15 @@ SimRobot::SimRobot(const Scene& scene, const kinematics::RobotModel& model,
       sensor_(camera, noise),
       base_(scene.robot_start, slip, scene.seed * 2654435761u + 1u),
       solids_{ObjectSolid(scene.object)},
-      rng_(scene.seed) {}
+      rng_(scene.seed),
+      arms_(planning::StowedPosture()) {}
 
 sensor::DepthImage SimRobot::Observe() {
   observed_from_.push_back(base_.truth());
-  return sensor_.Render(solids_, kinematics::CameraPoseInWorld(model_, base_.truth()), &rng_);
+  // The object and the robot's own legs, which the camera sees where they come into its view.
+  std::vector<ConvexSolid> solids = solids_;
+  for (ConvexSolid& part : RobotSolids(model_, base_.truth(), arms_)) solids.push_back(std::move(part));
+  return sensor_.Render(solids, kinematics::CameraPoseInWorld(model_, base_.truth()), &rng_);
 }
 
 Pose2 SimRobot::MoveTo(const Pose2& target) {

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "planegrip/core/error.hpp"
+#include "planegrip/io/robot_loader.hpp"
+#include "planegrip/sim/sim_robot.hpp"
 #include "support/synthetic_scene.hpp"
 
 namespace planegrip::sim {
@@ -150,6 +152,36 @@ TEST(SimulatedDepthSensor, RejectsBadSettings) {
   noise = {};
   noise.flying_pixel_probability = 2.0;
   EXPECT_THROW(SimulatedDepthSensor(PicoFlex(), noise), InputError);
+}
+
+}  // namespace
+}  // namespace planegrip::sim
+
+namespace planegrip::sim {
+namespace {
+
+TEST(RobotSolids, TheCameraSeesAnArmOnlyWhenItSwingsIntoTheView) {
+  const kinematics::RobotModel model = io::LoadRobotModel(
+      std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * M_PI / 180, 45 * M_PI / 180);
+  TofNoiseConfig exact;
+  exact.enabled = false;
+  const SimulatedDepthSensor sensor(camera, exact);
+  const auto robot_pixels = [&](const planning::ArmPosture& arms) {
+    std::mt19937 rng(1);
+    std::vector<int> surfaces;
+    sensor.Render(RobotSolids(model, Pose2{}, arms), kinematics::CameraPoseInWorld(model, Pose2{}),
+                  &rng, &surfaces);
+    int count = 0;
+    for (int s : surfaces) count += s >= 10;  // RobotSolids' ids
+    return count;
+  };
+  // Stowed (as the robot observes), the arms are outside the 60 x 45 deg view.
+  EXPECT_EQ(robot_pixels(planning::StowedPosture()), 0);
+  // The left arm swung 52 deg inward and level passes in front of the lens.
+  planning::ArmPosture across = planning::StowedPosture();
+  across.left = {-0.9, -0.3, 0.0, 0.0};
+  EXPECT_GT(robot_pixels(across), 1000);
 }
 
 }  // namespace

@@ -12,6 +12,12 @@
 
 namespace planegrip::sim {
 
+/// The robot's own parts as the depth sensor sees them: every collision box of every leg,
+/// for the hand legs at `arms` and the hind legs stowed, on the robot standing at X_WB. Not
+/// the body, which holds the camera (it looks out of the body's front).
+std::vector<ConvexSolid> RobotSolids(const kinematics::RobotModel& model, const Pose2& X_WB,
+                                     const planning::ArmPosture& arms, int first_id = 10);
+
 /// The robot in simulation: a tracked base that slips, a time-of-flight camera on its
 /// URDF mount, the scene's object on the floor, and the grip, lift and carry in MuJoCo from
 /// where the base truly stands. Keeps the true poses and the physics run for the report.
@@ -41,6 +47,7 @@ class SimRobot : public mission::Robot {
   PhysicsConfig physics_;
   PhysicsResult physics_result_;
   bool arms_stowed_ = true;  // the robot arrives with its arms stowed
+  planning::ArmPosture arms_;  // where the arms are (stowed while observing)
   SimulatedDepthSensor sensor_;
   TrackedBase base_;
   std::vector<ConvexSolid> solids_;
