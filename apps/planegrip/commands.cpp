@@ -471,11 +471,12 @@ int RunMissionCommand(const MissionOptions& options) {
   if (options.left_first) config.right_first = false;
   if (options.no_pose_correction) config.correct_poses = false;
   std::printf("mission: scene %s, seed %u\n", scene.name.c_str(), scene.seed);
+  config.on_phase = [](const mission::PhaseRecord& phase) {
+    std::printf("  %-18s %7.2f ms  %s\n", phase.name.c_str(), phase.compute_ms, phase.note.c_str());
+    std::fflush(stdout);
+  };
   const mission::MissionReport report =
       mission::RunMission(&robot, model, sensor.camera, sensor.depth_scale_m, config);
-  for (const auto& phase : report.phases) {
-    std::printf("  %-16s %7.2f ms  %s\n", phase.name.c_str(), phase.compute_ms, phase.note.c_str());
-  }
   // The simulator's truth beside the estimates.
   io::MissionTruth truth;
   const sim::FrontExtent front = sim::TrueFrontExtent(scene.object, scene.robot_start);

@@ -44,6 +44,11 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   Pose2 X_WO;
   const auto believed = [&] { return X_WO * robot->Odometry(); };
   const auto move_to = [&](const Pose2& target_W) { robot->MoveTo(X_WO.Inverse() * target_W); };
+  // Each phase is recorded, and told to the caller as it ends.
+  const auto add_phase = [&](PhaseRecord phase) {
+    report.phases.push_back(std::move(phase));
+    if (config.on_phase) config.on_phase(report.phases.back());
+  };
   // Every failure: a named state, the arms stowed.
   const auto fail = [&](MissionState state, const std::string& message) -> MissionReport& {
     report.state = state;
@@ -77,7 +82,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     map.Add(view.planes, static_cast<int>(report.views.size()));
     const double ms = Ms(start);
     report.compute_ms += ms;
-    report.phases.push_back({"observe " + name, ms,
+    add_phase({"observe " + name, ms,
                              std::to_string(view.detection.planes.size()) + " planes"});
     report.views.push_back(std::move(view));
   };
@@ -88,7 +93,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
                                                      report.views[0].pose_believed, config.object);
   if (report.first_estimate.status != perception::ObjectStatus::kOk) {
     const std::string message = "first view: " + perception::to_string(report.first_estimate.status);
-    report.phases.push_back({"estimate object", Ms(start), message});
+    add_phase({"estimate object", Ms(start), message});
     return fail(MissionState::kNoObjectInView, message);
   }
   const perception::ObjectEstimate& first = report.first_estimate;
@@ -96,7 +101,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
       {first.l_W, first.r_W, first.top_z_m, first.bottom_z_m}, config.observation);
   double ms = Ms(start);
   report.compute_ms += ms;
-  report.phases.push_back({"plan views", ms, planning::to_string(report.observation.status)});
+  add_phase({"plan views", ms, planning::to_string(report.observation.status)});
   if (report.observation.status != planning::ObservationStatus::kOk &&
       report.observation.status != planning::ObservationStatus::kViewCheckFailed) {
     return fail(MissionState::kViewsNotPlanned, report.observation.message);
@@ -106,7 +111,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
                                       ? std::vector<std::pair<std::string, Pose2>>{{"P", right}, {"Q", left}}
                                       : std::vector<std::pair<std::string, Pose2>>{{"Q", left}, {"P", right}}) {
     move_to(pose);
-    report.phases.push_back({"move to " + name, 0.0, ""});
+    add_phase({"move to " + name, 0.0, ""});
     observe(name);
   }
 
@@ -116,7 +121,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
       perception::EstimateObject(report.fused_planes, report.views[0].pose_believed, config.object);
   ms = Ms(start);
   report.compute_ms += ms;
-  report.phases.push_back({"fuse views", ms, std::to_string(report.fused_planes.size()) + " planes"});
+  add_phase({"fuse views", ms, std::to_string(report.fused_planes.size()) + " planes"});
 
   start = Clock::now();
   for (int i : report.fused_estimate.faces) {
@@ -132,7 +137,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
                                    model, grip_config);
   ms = Ms(start);
   report.compute_ms += ms;
-  report.phases.push_back({"plan grip", ms, planning::to_string(report.grip.status)});
+  add_phase({"plan grip", ms, planning::to_string(report.grip.status)});
   if (report.grip.status != planning::GripStatus::kOk) {
     return fail(report.grip.status == planning::GripStatus::kNoFeasiblePose
                     ? MissionState::kGripUnreachable
@@ -144,16 +149,16 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
                                            config.grip, config.motion);
   ms = Ms(start);
   report.compute_ms += ms;
-  report.phases.push_back({"plan arm motion", ms, planning::to_string(report.motion.status)});
+  add_phase({"plan arm motion", ms, planning::to_string(report.motion.status)});
   if (report.motion.status != planning::GripMotionStatus::kOk) {
     return fail(MissionState::kGripUnreachable, report.motion.message);
   }
   move_to(report.grip.X_WR);
-  report.phases.push_back({"move to R", 0.0, ""});
+  add_phase({"move to R", 0.0, ""});
   report.final_pose_believed = believed();
   report.manipulation = robot->GripLiftCarry(report.motion);
   report.arms_stowed = robot->ArmsStowed();
-  report.phases.push_back({"grip, lift, carry", 0.0,
+  add_phase({"grip, lift, carry", 0.0,
                            report.manipulation.carried ? "carried" : report.manipulation.failure});
   if (!report.manipulation.carried) {
     return fail(report.manipulation.failed_phase == "close" ? MissionState::kNoContact

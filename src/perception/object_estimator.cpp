@@ -113,8 +113,11 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
   }
   ConvexHull(&outline, &estimate.footprint_W);
   // The object is convex and its upright faces' planes bound it: trim the outline (whose
-  // extremes are edge pixels, the noisiest) to their half-planes, n.p <= n.c with n the
-  // outward (sensor-facing) normal. The top: the highest level face, if one was seen.
+  // extremes are edge pixels, the noisiest) to their half-planes, n.p <= n.c + 10 mm with n
+  // the outward (sensor-facing) normal; the 10 mm keep a face's own outline, which lies on
+  // its plane, from being cut by a degree of error in the normal. The top: the highest level
+  // face, if one was seen.
+  constexpr double kClipTolerance_m = 0.01;
   double level_top = -std::numeric_limits<double>::infinity();
   for (int i : estimate.faces) {
     const WorldPlane& p = planes[i];
@@ -124,7 +127,7 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
     }
     if (std::abs(p.plane.normal.z()) > sin_vertical) continue;
     const Eigen::Vector2d n = p.plane.normal.head<2>().normalized();
-    const double limit = n.dot(p.centroid_W.head<2>());
+    const double limit = n.dot(p.centroid_W.head<2>()) + kClipTolerance_m;
     std::vector<Eigen::Vector2d> clipped;
     const auto& poly = estimate.footprint_W;
     for (size_t k = 0, m = poly.size(); k < m; ++k) {
@@ -146,13 +149,13 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
   const Eigen::Vector2d sight = (centre - X_WB.position_m).normalized();
   const Eigen::Vector2d across(-sight.y(), sight.x());  // to the observer's left
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& p : outline) {
+  for (const auto& p : estimate.footprint_W) {
     const double s = (p - X_WB.position_m).dot(across);
     lo = std::min(lo, s), hi = std::max(hi, s);
   }
   constexpr double kTie = 0.005;
   double l_near = std::numeric_limits<double>::infinity(), r_near = l_near;
-  for (const auto& p : outline) {
+  for (const auto& p : estimate.footprint_W) {
     const Eigen::Vector2d d = p - X_WB.position_m;
     const double s = d.dot(across), ahead = d.dot(sight);
     if (s >= hi - kTie && ahead < l_near) l_near = ahead, estimate.l_W = p;

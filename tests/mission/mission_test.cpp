@@ -200,6 +200,18 @@ TEST(RunMission, ABoxTooHeavyForTheSqueezeSlipsAndTheArmsAreStowed) {
   EXPECT_TRUE(run.report.arms_stowed);
 }
 
+TEST(RunMission, TellsEachPhaseAsItEnds) {
+  sim::Scene scene;
+  scene.object.X_WO.position_m = {8.0, 0.0};  // a short mission: nothing in view
+  MissionConfig config;
+  std::vector<std::string> told;
+  config.on_phase = [&](const PhaseRecord& phase) { told.push_back(phase.name); };
+  const Outcome run = RunScene(scene, config);
+  ASSERT_EQ(told.size(), run.report.phases.size());
+  for (size_t i = 0; i < told.size(); ++i) EXPECT_EQ(told[i], run.report.phases[i].name);
+  EXPECT_EQ(told.front(), "observe O");
+}
+
 TEST(RunMission, TheLeftViewFirstOrderVisitsQBeforeP) {
   sim::Scene scene;
   MissionConfig config;

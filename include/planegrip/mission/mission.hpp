@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,12 @@
 
 namespace planegrip::mission {
 
+struct PhaseRecord {
+  std::string name;
+  double compute_ms = 0.0;  ///< the mission's own computation in this phase
+  std::string note;
+};
+
 /// The settings of every stage the mission runs.
 struct MissionConfig {
   MissionConfig() { grip.reach_past_m = 0.04; }  // room to close onto a face the map misplaced
@@ -28,6 +35,8 @@ struct MissionConfig {
   planning::GripPlannerConfig grip;
   planning::GripMotionConfig motion;
   bool right_first = true;  ///< O-P-Q (true) or O-Q-P
+  /// Called as each phase ends (for a program to show progress); may be empty.
+  std::function<void(const PhaseRecord&)> on_phase;
 };
 
 /// Where a mission ended. Every failure is a named state, in which the arms are stowed;
@@ -43,11 +52,6 @@ enum class MissionState {
 };
 std::string to_string(MissionState state);
 
-struct PhaseRecord {
-  std::string name;
-  double compute_ms = 0.0;  ///< the mission's own computation in this phase
-  std::string note;
-};
 
 struct ViewRecord {
   std::string name;                 ///< "O", "P", "Q"
