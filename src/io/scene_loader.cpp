@@ -87,8 +87,8 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
   mission::MissionConfig& m = settings->mission;
   if (top.Has("mission")) {
     const Section n(path, "mission", top.Child("mission"),
-                    {"order", "pose_correction", "squeeze_force_n", "approach_clearance_m",
-                     "reach_past_m", "lift_m", "carry_m"});
+                    {"order", "pose_correction", "back_offs", "squeeze_force_n",
+                     "approach_clearance_m", "reach_past_m", "lift_m", "carry_m"});
     if (n.Has("order")) {
       const std::string order = n.Get<std::string>("order");
       if (order != "OPQ" && order != "OQP") {
@@ -97,6 +97,10 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
       m.right_first = order == "OPQ";
     }
     n.Read("pose_correction", &m.correct_poses);
+    n.Read("back_offs", &m.max_back_offs);
+    if (m.max_back_offs < 0 || m.max_back_offs > 5) {
+      throw InputError(path + ": key 'mission.back_offs' must be in 0..5");
+    }
     n.Read("squeeze_force_n", &m.motion.squeeze_force_n);
     n.Read("approach_clearance_m", &m.grip.approach_clearance_m);
     n.Read("reach_past_m", &m.grip.reach_past_m);

@@ -1,5 +1,6 @@
 #include "planegrip/mission/mission.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -9,6 +10,24 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+// Which side of the image plane `front` (an index into the detection's planes) reaches, if
+// any: then the object may go on beyond the view there.
+struct Cut {
+  bool left = false, right = false;  // the image's left (u = 0) and right borders
+  bool any() const { return left || right; }
+};
+Cut FrontCutByView(const perception::PlaneDetection& detection, int front) {
+  Cut cut;
+  if (front < 0 || detection.width < 3 || detection.labels.empty()) return cut;
+  const uint16_t label = static_cast<uint16_t>(front + 1);
+  for (int v = 0; v < detection.height; ++v) {
+    const uint16_t* row = detection.labels.data() + static_cast<size_t>(v) * detection.width;
+    cut.left = cut.left || row[0] == label || row[1] == label;
+    cut.right = cut.right || row[detection.width - 1] == label || row[detection.width - 2] == label;
+  }
+  return cut;
 }
 
 }  // namespace
@@ -87,10 +106,43 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     report.views.push_back(std::move(view));
   };
 
+  // The first view. When the object's front runs out of the view at a side, its width is
+  // unknown (only a lower bound): back off along the heading, as far again as the front is
+  // from the sensor, and look again (at most `max_back_offs` times).
   observe("O");
   auto start = Clock::now();
   report.first_estimate = perception::EstimateObject(report.views[0].planes,
                                                      report.views[0].pose_believed, config.object);
+  for (int tries = 0; tries < config.max_back_offs && report.first_estimate.status == perception::ObjectStatus::kOk;
+       ++tries) {
+    const Cut cut = FrontCutByView(report.views[0].detection, report.first_estimate.front);
+    if (!cut.any()) break;
+    // Far enough back that the front seen so far, stretched by a quarter of its width (at
+    // least 50 mm) on each cut side, fits the view with 20 mm to spare.
+    const Pose2 here = believed();
+    const Eigen::Vector2d heading(std::cos(here.yaw_rad), std::sin(here.yaw_rad));
+    const Eigen::Vector2d left_of(-heading.y(), heading.x());
+    const Eigen::Vector2d sensor_W = kinematics::CameraPoseInWorld(model, here).translation().head<2>();
+    const perception::ObjectEstimate& seen = report.first_estimate;
+    const double stretch = std::max(0.25 * seen.width_m, 0.05);
+    const double lat_l = left_of.dot(seen.l_W - sensor_W) + (cut.left ? stretch : 0.0);
+    const double lat_r = left_of.dot(seen.r_W - sensor_W) - (cut.right ? stretch : 0.0);
+    const double ahead = 0.5 * heading.dot(seen.l_W + seen.r_W - 2.0 * sensor_W);
+    const double half_fov = std::atan(0.5 * camera.width_px / camera.fx_px);
+    const double needed = (std::max(std::abs(lat_l), std::abs(lat_r)) + 0.02) / std::tan(half_fov);
+    const double back = std::clamp(needed - ahead, 0.05, config.max_back_off_m);
+    add_phase({"estimate object", Ms(start),
+               "the front runs out of the view: backing off " +
+                   std::to_string(static_cast<int>(std::lround(back * 1000))) + " mm"});
+    report.views.clear();
+    map = mapping::PlaneMap(config.map);
+    move_to({here.position_m - back * heading, here.yaw_rad});
+    add_phase({"back off", 0.0, ""});
+    observe("O");
+    start = Clock::now();
+    report.first_estimate = perception::EstimateObject(report.views[0].planes,
+                                                       report.views[0].pose_believed, config.object);
+  }
   if (report.first_estimate.status != perception::ObjectStatus::kOk) {
     const std::string message = "first view: " + perception::to_string(report.first_estimate.status);
     add_phase({"estimate object", Ms(start), message});

@@ -124,6 +124,7 @@ TEST(LoadSceneSettings, NamesTheKeyOfEveryMistake) {
   EXPECT_NE(error("mission: {order: PQO}").find("mission.order"), std::string::npos);
   EXPECT_NE(error("mission: {squeeze_force_n: 0}").find("squeeze_force_n"), std::string::npos);
   EXPECT_NE(error("mission: {lift: 1}").find("mission.lift"), std::string::npos);
+  EXPECT_NE(error("mission: {back_offs: 9}").find("mission.back_offs"), std::string::npos);
   EXPECT_NE(error("physics: {timestep_s: 1}").find("timestep_s"), std::string::npos);
   EXPECT_NE(error("sensor: nowhere.yaml").find("no such file"), std::string::npos);
   EXPECT_NE(error("robot: {description: nowhere.urdf}").find("robot.description"), std::string::npos);

@@ -200,6 +200,23 @@ TEST(RunMission, ABoxTooHeavyForTheSqueezeSlipsAndTheArmsAreStowed) {
   EXPECT_TRUE(run.report.arms_stowed);
 }
 
+TEST(RunMission, BacksOffWhenTheFrontRunsOutOfTheFirstView) {
+  // 100 mm to the left of the paper's box: from O the view holds only 220 mm of its front.
+  sim::Scene scene;
+  scene.object.X_WO.position_m.y() = 0.10;
+  MissionConfig back_off;
+  back_off.max_back_offs = 2;
+  const Outcome run = RunScene(scene, back_off);
+  EXPECT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
+  ASSERT_GE(run.calls.size(), 2u);
+  EXPECT_EQ(run.calls[1], "move");  // backed off before planning the views
+  ASSERT_FALSE(run.targets.empty());
+  EXPECT_LT(run.targets[0].position_m.x(), -0.1);
+  EXPECT_NEAR(run.report.first_estimate.width_m, 0.270, 0.015);  // the whole front, now
+  // Without backing off (the default) the width is what the view held.
+  EXPECT_LT(RunScene(scene).report.first_estimate.width_m, 0.240);
+}
+
 TEST(RunMission, TellsEachPhaseAsItEnds) {
   sim::Scene scene;
   scene.object.X_WO.position_m = {8.0, 0.0};  // a short mission: nothing in view

@@ -35,6 +35,13 @@ struct MissionConfig {
   planning::GripPlannerConfig grip;
   planning::GripMotionConfig motion;
   bool right_first = true;  ///< O-P-Q (true) or O-Q-P
+  /// When the object's front face reaches the side of the first view, back off this many
+  /// times at most (each far enough for the front seen so far, stretched by a quarter on the
+  /// cut side, to fit; up to max_back_off_m) and look again. Off by default: it measures an
+  /// offset box's whole front, but the detector's fronts seen from 0.7 m and more come out in
+  /// pieces, which cost the 500 mm box 4 grips in 20 (docs/BENCHMARK.md).
+  int max_back_offs = 0;
+  double max_back_off_m = 0.5;
   /// Called as each phase ends (for a program to show progress); may be empty.
   std::function<void(const PhaseRecord&)> on_phase;
 };
