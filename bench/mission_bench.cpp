@@ -11,8 +11,8 @@ namespace planegrip {
 namespace {
 
 void BM_MissionCompute_PaperScene(benchmark::State& state) {
-  const kinematics::RobotModel model = io::LoadRobotModel(
-      std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  const kinematics::RobotModel model = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
   const sensor::PinholeCamera camera =
       sensor::CameraFromFov(224, 171, 60 * M_PI / 180, 45 * M_PI / 180);
   unsigned seed = 1;
@@ -33,16 +33,18 @@ BENCHMARK(BM_MissionCompute_PaperScene)->UseManualTime()->Unit(benchmark::kMilli
 // The simulator's cost, not the mission's: one grip, lift and 1 m carry in MuJoCo (about 12 s
 // of simulated time at 1 ms steps), from the grip planned on the paper box's true faces.
 void BM_GripPhysics_PaperBox(benchmark::State& state) {
-  const kinematics::RobotModel model = io::LoadRobotModel(
-      std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  const kinematics::RobotModel model = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
   const sim::ObjectSpec box;
   std::vector<planning::GripFace> faces;
   for (const sim::SceneFace& f : sim::ObjectFaces(box, Pose2{})) {
     if (f.name != "top") faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
   }
   const mission::MissionConfig config;
-  const planning::GripPlan plan = planning::PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, model, config.grip);
-  const planning::GripMotion motion = planning::PlanGripMotion(plan, 0.15, model, config.grip, config.motion);
+  const planning::GripPlan plan =
+      planning::PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, model, config.grip);
+  const planning::GripMotion motion =
+      planning::PlanGripMotion(plan, 0.15, model, config.grip, config.motion);
   bool carried = true;
   for (auto _ : state) {
     sim::GripPhysics physics(box, model, plan.X_WR, {});

@@ -12,22 +12,22 @@
 #include "planegrip/core/polygon.hpp"
 #include "planegrip/io/figures.hpp"
 #include "planegrip/io/mission_writers.hpp"
-#include "planegrip/io/trial_io.hpp"
 #include "planegrip/io/pcd_reader.hpp"
 #include "planegrip/io/plan_writers.hpp"
-#include "planegrip/io/robot_loader.hpp"
-#include "planegrip/io/scene_loader.hpp"
 #include "planegrip/io/plane_writers.hpp"
 #include "planegrip/io/png_io.hpp"
+#include "planegrip/io/robot_loader.hpp"
+#include "planegrip/io/scene_loader.hpp"
 #include "planegrip/io/segcomp_reader.hpp"
+#include "planegrip/io/trial_io.hpp"
 #include "planegrip/io/yaml_config.hpp"
+#include "planegrip/kinematics/robot_model.hpp"
+#include "planegrip/mission/mission.hpp"
+#include "planegrip/mission/trials.hpp"
 #include "planegrip/perception/plane_detector.hpp"
 #include "planegrip/perception/segmentation_score.hpp"
 #include "planegrip/planning/grip_planner.hpp"
 #include "planegrip/planning/observation_planner.hpp"
-#include "planegrip/kinematics/robot_model.hpp"
-#include "planegrip/mission/mission.hpp"
-#include "planegrip/mission/trials.hpp"
 #include "planegrip/sim/scene.hpp"
 #include "planegrip/sim/sim_robot.hpp"
 
@@ -45,8 +45,8 @@ std::string Extension(const std::string& path) {
 
 // A comma-separated list of `count` finite numbers (an option's value), or InputError
 // naming the option and saying what it should hold.
-std::vector<double> ParseNumbers(const std::string& text, const std::string& option,
-                                 size_t count, const std::string& expected) {
+std::vector<double> ParseNumbers(const std::string& text, const std::string& option, size_t count,
+                                 const std::string& expected) {
   std::vector<double> values;
   std::stringstream stream(text);
   for (std::string item; std::getline(stream, item, ',');) {
@@ -63,8 +63,7 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& opt
 }
 
 sensor::PinholeCamera ParseIntrinsics(const std::string& text, int width, int height) {
-  const std::vector<double> v =
-      ParseNumbers(text, "--intrinsics", 4, "fx,fy,cx,cy (four numbers)");
+  const std::vector<double> v = ParseNumbers(text, "--intrinsics", 4, "fx,fy,cx,cy (four numbers)");
   sensor::PinholeCamera camera{width, height, v[0], v[1], v[2], v[3]};
   sensor::ValidateCamera(camera, "--intrinsics");
   return camera;
@@ -187,8 +186,8 @@ int RunDetect(const DetectOptions& options) {
   for (size_t k = 0; k < detection.planes.size() && k < 12; ++k) {
     const perception::DetectedPlane& p = detection.planes[k];
     std::printf("  %2zu  n = (%+.3f %+.3f %+.3f)  d = %.3f m  %6d px  %.4f m^2  rms %.1f mm\n",
-                k + 1, p.plane.normal.x(), p.plane.normal.y(), p.plane.normal.z(),
-                p.plane.offset_m, p.pixels, p.area_m2, 1e3 * p.rms_m);
+                k + 1, p.plane.normal.x(), p.plane.normal.y(), p.plane.normal.z(), p.plane.offset_m,
+                p.pixels, p.area_m2, 1e3 * p.rms_m);
   }
   if (detection.planes.size() > 12) std::printf("  ... %zu more\n", detection.planes.size() - 12);
   std::printf("wrote %s/{planes.json, labels.png, overlay.png, planes.ply}\n",
@@ -213,7 +212,8 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
     throw InputError(options.dir + ": no abw.test.N.range with an abw.test.N.gt-seg beside it");
   }
   perception::PlaneDetectorConfig config = perception::DetectorPreset(options.preset);
-  if (!options.detector_file.empty()) config = io::LoadDetectorConfig(options.detector_file, config);
+  if (!options.detector_file.empty())
+    config = io::LoadDetectorConfig(options.detector_file, config);
   perception::PlaneDetector detector(config);
   perception::PlaneDetection detection;
 
@@ -223,7 +223,8 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
   const int kBucketEdges[] = {250, 500, 1000, 2000, 5000};
   constexpr int kBuckets = 6;
   int bucket_regions[kBuckets] = {0}, bucket_correct[kBuckets] = {0};
-  double sums[8] = {0};  // truth, correct, orientation, over, under, missed, noise, images w/ orient
+  double sums[8] = {
+      0};  // truth, correct, orientation, over, under, missed, noise, images w/ orient
   std::printf("%-12s %6s %8s %10s %6s %6s %7s %6s\n", "image", "GT", "correct", "orient_deg",
               "over", "under", "missed", "noise");
   for (size_t k = 0; k < images.size(); ++k) {
@@ -240,8 +241,8 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
         perception::ScoreDetection(detection, cloud, truth.pixels, options.tolerance);
     const double orientation_deg = s.orientation_error_rad * kRadToDeg;
     std::fprintf(stderr, "\r");
-    std::printf("%-12s %6d %8d %10.2f %6d %6d %7d %6d\n", images[k].second.c_str(),
-                s.truth_regions, s.correct, orientation_deg, s.over, s.under, s.missed, s.noise);
+    std::printf("%-12s %6d %8d %10.2f %6d %6d %7d %6d\n", images[k].second.c_str(), s.truth_regions,
+                s.correct, orientation_deg, s.over, s.under, s.missed, s.noise);
     sums[0] += s.truth_regions, sums[1] += s.correct, sums[3] += s.over, sums[4] += s.under;
     sums[5] += s.missed, sums[6] += s.noise;
     if (s.correct > 0) sums[2] += orientation_deg, sums[7] += 1;
@@ -252,10 +253,15 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
       ++bucket_regions[b];
       bucket_correct[b] += region.correct;
     }
-    per_image.push_back({{"image", images[k].second}, {"truth_regions", s.truth_regions},
-                         {"machine_regions", s.machine_regions}, {"correct", s.correct},
-                         {"orientation_error_deg", orientation_deg}, {"over", s.over},
-                         {"under", s.under}, {"missed", s.missed}, {"noise", s.noise}});
+    per_image.push_back({{"image", images[k].second},
+                         {"truth_regions", s.truth_regions},
+                         {"machine_regions", s.machine_regions},
+                         {"correct", s.correct},
+                         {"orientation_error_deg", orientation_deg},
+                         {"over", s.over},
+                         {"under", s.under},
+                         {"missed", s.missed},
+                         {"noise", s.noise}});
   }
   const double n = static_cast<double>(images.size());
   const double orientation = sums[7] > 0 ? sums[2] / sums[7] : 0.0;
@@ -270,27 +276,30 @@ int RunEvalSegComp(const EvalSegCompOptions& options) {
   nlohmann::json by_size = nlohmann::json::array();
   std::printf("correct by ground-truth region size:");
   for (int b = 0; b < kBuckets; ++b) {
-    const std::string range = b == 0 ? "<" + std::to_string(kBucketEdges[0])
-                              : b == kBuckets - 1
-                                  ? ">=" + std::to_string(kBucketEdges[kBuckets - 2])
-                                  : std::to_string(kBucketEdges[b - 1]) + "-" +
-                                        std::to_string(kBucketEdges[b]);
+    const std::string range =
+        b == 0 ? "<" + std::to_string(kBucketEdges[0])
+        : b == kBuckets - 1
+            ? ">=" + std::to_string(kBucketEdges[kBuckets - 2])
+            : std::to_string(kBucketEdges[b - 1]) + "-" + std::to_string(kBucketEdges[b]);
     std::printf("  %s px: %d/%d", range.c_str(), bucket_correct[b], bucket_regions[b]);
-    by_size.push_back({{"pixels", range}, {"regions", bucket_regions[b]},
-                       {"correct", bucket_correct[b]}});
+    by_size.push_back(
+        {{"pixels", range}, {"regions", bucket_regions[b]}, {"correct", bucket_correct[b]}});
   }
   std::printf("\n");
   if (!options.json_file.empty()) {
-    nlohmann::json json = {
-        {"correct_by_region_size", by_size},
-        {"tolerance", options.tolerance},
-        {"images", per_image},
-        {"mean",
-         {{"truth_regions", sums[0] / n}, {"correct", sums[1] / n},
-          {"orientation_error_deg", orientation}, {"over", sums[3] / n},
-          {"under", sums[4] / n}, {"missed", sums[5] / n}, {"noise", sums[6] / n}}},
-        {"correct_fraction", correct_fraction},
-        {"median_pair_orientation_error_deg", median_orientation}};
+    nlohmann::json json = {{"correct_by_region_size", by_size},
+                           {"tolerance", options.tolerance},
+                           {"images", per_image},
+                           {"mean",
+                            {{"truth_regions", sums[0] / n},
+                             {"correct", sums[1] / n},
+                             {"orientation_error_deg", orientation},
+                             {"over", sums[3] / n},
+                             {"under", sums[4] / n},
+                             {"missed", sums[5] / n},
+                             {"noise", sums[6] / n}}},
+                           {"correct_fraction", correct_fraction},
+                           {"median_pair_orientation_error_deg", median_orientation}};
     io::WriteJson(options.json_file, json);
   }
   return 0;
@@ -320,19 +329,19 @@ int RunPlanViews(const PlanViewsOptions& options) {
   }
   const planning::ObservationPlan plan = planning::PlanObservations(extent, config);
   const auto mm = [](double m) { return 1e3 * m; };
-  std::printf("scene %s: front face from (%.1f, %.1f) to (%.1f, %.1f) mm, W = %.1f mm, "
-              "H_o = %.1f mm\n",
-              scene.name.c_str(), mm(extent.r_W.x()), mm(extent.r_W.y()), mm(extent.l_W.x()),
-              mm(extent.l_W.y()), mm(plan.width_m), mm(plan.height_m));
+  std::printf(
+      "scene %s: front face from (%.1f, %.1f) to (%.1f, %.1f) mm, W = %.1f mm, "
+      "H_o = %.1f mm\n",
+      scene.name.c_str(), mm(extent.r_W.x()), mm(extent.r_W.y()), mm(extent.l_W.x()),
+      mm(extent.l_W.y()), mm(plan.width_m), mm(plan.height_m));
   std::printf("status: %s%s%s\n", planning::to_string(plan.status).c_str(),
               plan.message.empty() ? "" : ": ", plan.message.c_str());
   if (plan.status == planning::ObservationStatus::kOk ||
       plan.status == planning::ObservationStatus::kViewCheckFailed) {
-    std::printf("D_b = %.1f mm, D_h = %.1f mm, D_t = %s, D = %.1f mm%s\n", mm(plan.d_b_m),
-                mm(plan.d_h_m),
-                std::isinf(plan.d_t_m) ? "infinite"
-                                       : (std::to_string(mm(plan.d_t_m)) + " mm").c_str(),
-                mm(plan.d_m), plan.fallback ? " (fallback (D_b + D_h) / 2)" : "");
+    std::printf(
+        "D_b = %.1f mm, D_h = %.1f mm, D_t = %s, D = %.1f mm%s\n", mm(plan.d_b_m), mm(plan.d_h_m),
+        std::isinf(plan.d_t_m) ? "infinite" : (std::to_string(mm(plan.d_t_m)) + " mm").c_str(),
+        mm(plan.d_m), plan.fallback ? " (fallback (D_b + D_h) / 2)" : "");
     std::printf("P = (%.1f, %.1f) mm at %.1f deg, Q = (%.1f, %.1f) mm at %.1f deg\n",
                 mm(plan.right.position_m.x()), mm(plan.right.position_m.y()),
                 plan.right.yaw_rad * kRadToDeg, mm(plan.left.position_m.x()),
@@ -387,7 +396,7 @@ int RunPlanGrip(const PlanGripOptions& options) {
     const std::vector<io::DetectedPlaneRecord> planes = io::ReadPlanesJson(options.planes_file);
     for (size_t i = 0; i < planes.size(); ++i) {
       planning::GripFace face;
-      face.id = std::to_string(i + 1);  // the plane's label in labels.png
+      face.id = std::to_string(i + 1);                   // the plane's label in labels.png
       face.normal_W = X_WC.linear() * planes[i].normal;  // towards the sensor: out of the object
       face.centre_W = X_WC * planes[i].centroid_m;
       for (const auto& h : planes[i].hull_m) face.hull_W.push_back(X_WC * h);
@@ -413,13 +422,14 @@ int RunPlanGrip(const PlanGripOptions& options) {
   if (plan.status == planning::GripStatus::kOk) {
     int feasible = 0;
     for (const auto& c : plan.candidates) feasible += c.feasible;
-    std::printf("pair (%s, %s); %d feasible poses; R = (%.1f, %.1f) mm at %.1f deg, "
-                "movement %.1f mm, turn %.1f deg\n",
-                faces[plan.face_left].id.c_str(), faces[plan.face_right].id.c_str(), feasible,
-                mm(plan.X_WR.position_m.x()), mm(plan.X_WR.position_m.y()),
-                plan.X_WR.yaw_rad * kRadToDeg, mm(plan.movement_m), plan.turn_rad * kRadToDeg);
-    for (const auto& [name, q] : {std::make_pair("left", plan.q_left),
-                                  std::make_pair("right", plan.q_right)}) {
+    std::printf(
+        "pair (%s, %s); %d feasible poses; R = (%.1f, %.1f) mm at %.1f deg, "
+        "movement %.1f mm, turn %.1f deg\n",
+        faces[plan.face_left].id.c_str(), faces[plan.face_right].id.c_str(), feasible,
+        mm(plan.X_WR.position_m.x()), mm(plan.X_WR.position_m.y()), plan.X_WR.yaw_rad * kRadToDeg,
+        mm(plan.movement_m), plan.turn_rad * kRadToDeg);
+    for (const auto& [name, q] :
+         {std::make_pair("left", plan.q_left), std::make_pair("right", plan.q_right)}) {
       std::printf("  %s arm: hip yaw %.1f, shoulder %.1f, elbow %.1f, wrist %.1f deg\n", name,
                   q[0] * kRadToDeg, q[1] * kRadToDeg, q[2] * kRadToDeg, q[3] * kRadToDeg);
     }
@@ -514,39 +524,46 @@ int RunMissionCommand(const MissionOptions& options) {
     run_figure.fused_outlines_W.push_back(hull);
   }
   for (size_t i = 0; i < report.views.size() && i < truth.view_poses.size(); ++i) {
-    run_figure.poses.push_back({report.views[i].name, report.views[i].pose_believed, truth.view_poses[i]});
+    run_figure.poses.push_back(
+        {report.views[i].name, report.views[i].pose_believed, truth.view_poses[i]});
   }
   if (report.grip.status == planning::GripStatus::kOk) {
     run_figure.poses.push_back({"R", report.final_pose_believed, truth.final_pose});
   }
-  for (const auto& sample : robot.physics().trace) run_figure.object_path_W.push_back(sample.object_W.head<2>());
+  for (const auto& sample : robot.physics().trace)
+    run_figure.object_path_W.push_back(sample.object_W.head<2>());
   io::DrawMissionFigure((out / "run").string(), run_figure, model);
-  std::printf("object: %.1f x %.1f mm from the first view (fused views: %.1f x %.1f), true "
-              "%.1f x %.1f mm\n",
-              1e3 * report.first_estimate.width_m, 1e3 * report.first_estimate.height_m,
-              1e3 * report.fused_estimate.width_m, 1e3 * report.fused_estimate.height_m,
-              1e3 * truth.width_m, 1e3 * truth.height_m);
+  std::printf(
+      "object: %.1f x %.1f mm from the first view (fused views: %.1f x %.1f), true "
+      "%.1f x %.1f mm\n",
+      1e3 * report.first_estimate.width_m, 1e3 * report.first_estimate.height_m,
+      1e3 * report.fused_estimate.width_m, 1e3 * report.fused_estimate.height_m,
+      1e3 * truth.width_m, 1e3 * truth.height_m);
   std::printf("end: %s (%s); computation %.1f ms\n", mission::to_string(report.state).c_str(),
               report.message.c_str(), report.compute_ms);
   if (report.grip.status == planning::GripStatus::kOk) {
-    std::printf("grip pose R planned (%.1f, %.1f) mm at %.1f deg, reached (true) (%.1f, %.1f) mm "
-                "at %.1f deg\n",
-                1e3 * report.grip.X_WR.position_m.x(), 1e3 * report.grip.X_WR.position_m.y(),
-                report.grip.X_WR.yaw_rad * kRadToDeg, 1e3 * robot.truth().position_m.x(),
-                1e3 * robot.truth().position_m.y(), robot.truth().yaw_rad * kRadToDeg);
+    std::printf(
+        "grip pose R planned (%.1f, %.1f) mm at %.1f deg, reached (true) (%.1f, %.1f) mm "
+        "at %.1f deg\n",
+        1e3 * report.grip.X_WR.position_m.x(), 1e3 * report.grip.X_WR.position_m.y(),
+        report.grip.X_WR.yaw_rad * kRadToDeg, 1e3 * robot.truth().position_m.x(),
+        1e3 * robot.truth().position_m.y(), robot.truth().yaw_rad * kRadToDeg);
   }
   if (!robot.physics().trace.empty()) {
     const sim::PhysicsResult& physics = robot.physics();
-    std::printf("physics: squeeze %.1f / %.1f N, object %.1f mm clear of the floor after the "
-                "lift, carried %.2f m (lowest %.1f mm, moved in the hands %.1f mm)\n",
-                physics.squeeze_force_left_n, physics.squeeze_force_right_n,
-                1e3 * physics.clearance_after_lift_m, physics.carried_m,
-                1e3 * physics.min_clearance_carry_m, 1e3 * physics.max_slip_m);
+    std::printf(
+        "physics: squeeze %.1f / %.1f N, object %.1f mm clear of the floor after the "
+        "lift, carried %.2f m (lowest %.1f mm, moved in the hands %.1f mm)\n",
+        physics.squeeze_force_left_n, physics.squeeze_force_right_n,
+        1e3 * physics.clearance_after_lift_m, physics.carried_m,
+        1e3 * physics.min_clearance_carry_m, 1e3 * physics.max_slip_m);
     io::WritePhysicsTraceCsv((out / "physics.csv").string(), physics);
   }
   std::printf("arms: %s\n", report.arms_stowed ? "stowed" : "holding the object");
-  std::printf("wrote %s/{report.json, view_*_depth.png, view_*_overlay.png, views.png/svg, "
-              "grip.png/svg, run.png/svg, fused_planes.ply, physics.csv}\n", options.out_dir.c_str());
+  std::printf(
+      "wrote %s/{report.json, view_*_depth.png, view_*_overlay.png, views.png/svg, "
+      "grip.png/svg, run.png/svg, fused_planes.ply, physics.csv}\n",
+      options.out_dir.c_str());
   return report.state == mission::MissionState::kCarried ? 0 : 1;
 }
 
@@ -577,7 +594,8 @@ void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord>
     for (size_t v = 0; v < mission::kTrialViews.size(); ++v) {
       const mission::MeanStd& m = summary.plane_centre_error_mm[f][v];
       if (m.count == 0) continue;
-      centres.push_back({std::string(mission::kTrialFaces[f]) + "@" + mission::kTrialViews[v], m.mean, m.std, m.count});
+      centres.push_back({std::string(mission::kTrialFaces[f]) + "@" + mission::kTrialViews[v],
+                         m.mean, m.std, m.count});
     }
   }
   io::DrawBarChart((out / "fig13_plane_centres").string(), "plane centre errors", "mm", centres);
@@ -586,21 +604,22 @@ void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord>
                      summary.observation_p_error_mm.count},
                     {"Q", summary.observation_q_error_mm.mean, summary.observation_q_error_mm.std,
                      summary.observation_q_error_mm.count},
-                    {"R (grip)", summary.grip_position_error_mm.mean, summary.grip_position_error_mm.std,
-                     summary.grip_position_error_mm.count}});
+                    {"R (grip)", summary.grip_position_error_mm.mean,
+                     summary.grip_position_error_mm.std, summary.grip_position_error_mm.count}});
   std::printf("%d runs: %d reached the grip pose, %d gripped and carried\n", summary.runs,
               summary.reached_grip_pose, summary.successes);
   for (const auto& [state, count] : summary.terminal_states) {
     std::printf("  %-20s %d\n", state.c_str(), count);
   }
-  std::printf("width error %+.1f +- %.1f mm, height error %+.1f +- %.1f mm, "
-              "at R %.1f +- %.1f mm, computation %.1f ms\n",
-              summary.width_error_mm.mean, summary.width_error_mm.std,
-              summary.height_error_mm.mean, summary.height_error_mm.std,
-              summary.grip_position_error_mm.mean, summary.grip_position_error_mm.std,
-              summary.compute_ms.mean);
-  std::printf("wrote %s/{runs.csv, summary.json, fig13_plane_centres.png/svg, fig14_positions.png/svg}\n",
-              dir.c_str());
+  std::printf(
+      "width error %+.1f +- %.1f mm, height error %+.1f +- %.1f mm, "
+      "at R %.1f +- %.1f mm, computation %.1f ms\n",
+      summary.width_error_mm.mean, summary.width_error_mm.std, summary.height_error_mm.mean,
+      summary.height_error_mm.std, summary.grip_position_error_mm.mean,
+      summary.grip_position_error_mm.std, summary.compute_ms.mean);
+  std::printf(
+      "wrote %s/{runs.csv, summary.json, fig13_plane_centres.png/svg, fig14_positions.png/svg}\n",
+      dir.c_str());
 }
 
 }  // namespace
@@ -610,8 +629,8 @@ int RunTrials(const TrialsOptions& options) {
     throw InputError("trials needs --scene FILE, --runs N and --out DIR");
   }
   int index = -1, count = -1;
-  if (std::sscanf(options.shard.c_str(), "%d/%d", &index, &count) != 2 || count < 1 ||
-      index < 0 || index >= count) {
+  if (std::sscanf(options.shard.c_str(), "%d/%d", &index, &count) != 2 || count < 1 || index < 0 ||
+      index >= count) {
     throw InputError("--shard: expected i/n with 0 <= i < n, not '" + options.shard + "'");
   }
   const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
@@ -632,9 +651,8 @@ int RunTrials(const TrialsOptions& options) {
                         setup.settings.physics);
     const mission::MissionReport report = mission::RunMission(
         &robot, model, sensor.camera, sensor.depth_scale_m, setup.settings.mission);
-    records.push_back(mission::MakeTrialRecord(runs[k], scene.seed, report, true_width,
-                                               true_height, robot.observed_from(), robot.truth(),
-                                               true_faces));
+    records.push_back(mission::MakeTrialRecord(runs[k], scene.seed, report, true_width, true_height,
+                                               robot.observed_from(), robot.truth(), true_faces));
     // Progress bar.
     const int width = 40, done = static_cast<int>(width * (k + 1) / runs.size());
     std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(done, '#').c_str(),

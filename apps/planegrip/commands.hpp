@@ -6,12 +6,12 @@
 namespace planegrip::app {
 
 struct DetectOptions {
-  std::string input;            ///< .png, .pcd or .range
-  std::string camera_file;      ///< sensor YAML (PNG input)
-  std::string intrinsics;       ///< "fx,fy,cx,cy" (PNG input)
-  double depth_scale_m = 0.0;   ///< 0: from the sensor file, else 0.001
-  std::string preset;           ///< empty: chosen from the input type
-  std::string detector_file;    ///< detector YAML over the preset
+  std::string input;           ///< .png, .pcd or .range
+  std::string camera_file;     ///< sensor YAML (PNG input)
+  std::string intrinsics;      ///< "fx,fy,cx,cy" (PNG input)
+  double depth_scale_m = 0.0;  ///< 0: from the sensor file, else 0.001
+  std::string preset;          ///< empty: chosen from the input type
+  std::string detector_file;   ///< detector YAML over the preset
   int repeat = 1;
   std::string out_dir;
 };
@@ -33,11 +33,11 @@ struct PlanViewsOptions {
 };
 
 struct PlanGripOptions {
-  std::string scene_file;    ///< with `faces`: the true faces of the scene's object
-  std::string faces;         ///< "front,left,right" or "all"
-  std::string from;          ///< "x_m,y_m,yaw_deg": where the robot is
-  std::string planes_file;   ///< or: detected planes (camera frame) ...
-  std::string pose;          ///< ... seen from this robot pose, "x_m,y_m,yaw_deg"
+  std::string scene_file;   ///< with `faces`: the true faces of the scene's object
+  std::string faces;        ///< "front,left,right" or "all"
+  std::string from;         ///< "x_m,y_m,yaw_deg": where the robot is
+  std::string planes_file;  ///< or: detected planes (camera frame) ...
+  std::string pose;         ///< ... seen from this robot pose, "x_m,y_m,yaw_deg"
   std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
   std::string json_file;
   std::string figure_prefix;  ///< writes PREFIX.png and PREFIX.svg (Figs. 9 and 10)
@@ -46,9 +46,9 @@ struct PlanGripOptions {
 struct MissionOptions {
   std::string scene_file;
   std::string out_dir;
-  long long seed = -1;  ///< -1: the scene's
-  std::string robot_file;  ///< empty: the scene's robot.description, else the default URDF
-  bool left_first = false;  ///< O-Q-P instead of O-P-Q
+  long long seed = -1;              ///< -1: the scene's
+  std::string robot_file;           ///< empty: the scene's robot.description, else the default URDF
+  bool left_first = false;          ///< O-Q-P instead of O-P-Q
   bool no_pose_correction = false;  ///< fuse views on odometry alone
 };
 
@@ -58,7 +58,7 @@ struct TrialsOptions {
   long long seed = 1;
   std::string out_dir;
   std::string shard = "0/1";  ///< "i/n": the runs with index % n == i
-  std::string robot_file;  ///< empty: the scene's robot.description, else the default URDF
+  std::string robot_file;     ///< empty: the scene's robot.description, else the default URDF
 };
 
 struct TrialsMergeOptions {

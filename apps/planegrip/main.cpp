@@ -20,8 +20,9 @@ int main(int argc, char** argv) {
   auto* camera = detect_cmd->add_option("--camera", detect.camera_file, "Sensor YAML file");
   detect_cmd->add_option("--intrinsics", detect.intrinsics, "Pinhole fx,fy,cx,cy in pixels")
       ->excludes(camera);
-  detect_cmd->add_option("--depth-scale", detect.depth_scale_m,
-                         "Metres per depth unit of a PNG (default 0.001 or the sensor file's)")
+  detect_cmd
+      ->add_option("--depth-scale", detect.depth_scale_m,
+                   "Metres per depth unit of a PNG (default 0.001 or the sensor file's)")
       ->check(CLI::PositiveNumber);
   detect_cmd->add_option("--preset", detect.preset,
                          "Detector preset: paper, kinect, segcomp-abw (default by input type)");
@@ -49,14 +50,15 @@ int main(int argc, char** argv) {
   views_cmd->add_option("--camera", views.camera_file,
                         "Sensor YAML for the field of view (default: the paper's 62 x 45 deg)");
   views_cmd->add_option("--json", views.json_file, "Also write the plan as JSON");
-  views_cmd->add_option("--figure", views.figure_prefix, "Write PREFIX.png and PREFIX.svg (Fig. 5)");
+  views_cmd->add_option("--figure", views.figure_prefix,
+                        "Write PREFIX.png and PREFIX.svg (Fig. 5)");
 
   PlanGripOptions grip;
   CLI::App* grip_cmd = app.add_subcommand(
       "plan-grip", "Choose the faces to grip and where to stand (paper, Section 3.3)");
   auto* scene_opt = grip_cmd->add_option("--scene", grip.scene_file, "Scene YAML file");
-  auto* faces_opt = grip_cmd->add_option("--faces", grip.faces,
-                                         "Faces of the scene's object: front,left,right,... or all");
+  auto* faces_opt = grip_cmd->add_option(
+      "--faces", grip.faces, "Faces of the scene's object: front,left,right,... or all");
   auto* from_opt = grip_cmd->add_option("--from", grip.from, "Robot pose x_m,y_m,yaw_deg");
   auto* planes_opt = grip_cmd->add_option("--planes", grip.planes_file,
                                           "planes.json from planegrip detect (camera frame)");
@@ -76,7 +78,9 @@ int main(int argc, char** argv) {
   mission_cmd->add_option("--out", mission.out_dir, "Output directory")->required();
   mission_cmd->add_option("--seed", mission.seed, "Seed (default: the scene's)")
       ->check(CLI::Range(0LL, 4294967295LL));
-  mission_cmd->add_option("--robot", mission.robot_file, "Robot URDF (default: the scene's robot.description, else the shipped robot)");
+  mission_cmd->add_option(
+      "--robot", mission.robot_file,
+      "Robot URDF (default: the scene's robot.description, else the shipped robot)");
   mission_cmd->add_flag("--left-first", mission.left_first, "Observe O, Q, P instead of O, P, Q");
   mission_cmd->add_flag("--no-pose-correction", mission.no_pose_correction,
                         "Fuse the views on odometry alone (no plane registration)");
@@ -90,7 +94,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0LL, 4294967295LL));
   trials_cmd->add_option("--out", trials.out_dir, "Output directory");
   trials_cmd->add_option("--shard", trials.shard, "i/n: run the i-th of n disjoint slices");
-  trials_cmd->add_option("--robot", trials.robot_file, "Robot URDF (default: the scene's, else the shipped robot)");
+  trials_cmd->add_option("--robot", trials.robot_file,
+                         "Robot URDF (default: the scene's, else the shipped robot)");
   TrialsMergeOptions merge;
   CLI::App* merge_cmd = trials_cmd->add_subcommand("merge", "Combine the shards' results");
   merge_cmd->add_option("dirs", merge.dirs, "Directories with runs.csv")->required();
@@ -108,7 +113,9 @@ int main(int argc, char** argv) {
                      std::any_of(commands.begin(), commands.end(),
                                  [&](CLI::App* c) { return c->get_name() == argv[1]; });
   if (!known) {
-    std::fprintf(stderr, "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, plan-grip, mission, trials, config)\n",
+    std::fprintf(stderr,
+                 "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, "
+                 "plan-grip, mission, trials, config)\n",
                  argv[1]);
     return 2;
   }

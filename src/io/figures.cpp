@@ -20,7 +20,9 @@ struct Rgb {
 constexpr Rgb kObject{0.85, 0.10, 0.75}, kRobot{0.20, 0.35, 0.80}, kPlanned{0.10, 0.55, 0.20};
 constexpr Rgb kRejected{0.65, 0.65, 0.65}, kInk{0.10, 0.10, 0.10}, kCone{0.95, 0.65, 0.10};
 
-void Colour(cairo_t* cr, Rgb c, double alpha = 1.0) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
+void Colour(cairo_t* cr, Rgb c, double alpha = 1.0) {
+  cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+}
 
 void Polygon(cairo_t* cr, const FigureFrame& f, const std::vector<Eigen::Vector2d>& points) {
   for (size_t i = 0; i < points.size(); ++i) {
@@ -87,7 +89,8 @@ void Render(const std::string& prefix, const FigureFrame& frame, const Draw& dra
     throw InputError(png_path + ": cannot write (" + cairo_status_to_string(status) + ")");
   }
   const std::string svg_path = prefix + ".svg";
-  cairo_surface_t* svg = cairo_svg_surface_create(svg_path.c_str(), frame.width_px, frame.height_px);
+  cairo_surface_t* svg =
+      cairo_svg_surface_create(svg_path.c_str(), frame.width_px, frame.height_px);
   if (cairo_surface_status(svg) != CAIRO_STATUS_SUCCESS) {
     cairo_surface_destroy(svg);
     throw InputError(svg_path + ": cannot write");
@@ -145,8 +148,12 @@ void DrawObservationFigure(const std::string& prefix, const planning::Observatio
       const Eigen::Vector2d sensor = pose * Eigen::Vector2d(config.sensor_forward_m, 0.0);
       Colour(cr, kCone, 0.25);
       const double h = config.half_horizontal_fov_rad;
-      Polygon(cr, f, {sensor, sensor + cone * Eigen::Vector2d(std::cos(pose.yaw_rad - h), std::sin(pose.yaw_rad - h)),
-                      sensor + cone * Eigen::Vector2d(std::cos(pose.yaw_rad + h), std::sin(pose.yaw_rad + h))});
+      Polygon(
+          cr, f,
+          {sensor,
+           sensor + cone * Eigen::Vector2d(std::cos(pose.yaw_rad - h), std::sin(pose.yaw_rad - h)),
+           sensor +
+               cone * Eigen::Vector2d(std::cos(pose.yaw_rad + h), std::sin(pose.yaw_rad + h))});
       cairo_fill(cr);
       DrawRobot(cr, f, robot, pose, i == 0 ? kRobot : kPlanned, names[i]);
     }
@@ -195,8 +202,7 @@ void DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
       const Eigen::Vector2d heading(std::cos(q[0]), std::sin(q[0]));
       const Eigen::Vector2d hip = model.p_BH.head<2>();
       const Eigen::Vector2d elbow = hip + model.upper_arm_m * std::cos(q[1]) * heading;
-      const Eigen::Vector2d wrist =
-          elbow + model.forearm_m * std::cos(q[1] + q[2]) * heading;
+      const Eigen::Vector2d wrist = elbow + model.forearm_m * std::cos(q[1] + q[2]) * heading;
       const Eigen::Vector2d tip = kinematics::ForwardKinematics(model, q).translation().head<2>();
       Colour(cr, kPlanned);
       cairo_set_line_width(cr, 3.0);
@@ -252,7 +258,8 @@ void DrawMissionFigure(const std::string& prefix, const MissionFigure& figure,
     }
     Colour(cr, kInk);
     cairo_move_to(cr, 12, 22);
-    cairo_show_text(cr, "object (magenta), fused planes (green), robot believed (outline) and true (filled)");
+    cairo_show_text(
+        cr, "object (magenta), fused planes (green), robot believed (outline) and true (filled)");
   });
 }
 

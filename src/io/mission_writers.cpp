@@ -24,7 +24,8 @@ nlohmann::json Posture(const planning::ArmPosture& p) {
 
 }  // namespace
 
-nlohmann::json MissionReportToJson(const mission::MissionReport& report, const MissionTruth& truth) {
+nlohmann::json MissionReportToJson(const mission::MissionReport& report,
+                                   const MissionTruth& truth) {
   nlohmann::json phases = nlohmann::json::array();
   for (const auto& p : report.phases) {
     phases.push_back({{"name", p.name}, {"compute_ms", p.compute_ms}, {"note", p.note}});
@@ -39,13 +40,15 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report, const M
                         {"area_m2", p.area_m2},
                         {"pixels", p.pixels}});
     }
-    views.push_back({{"name", v.name},
-                     {"pose_believed", PoseToJson(v.pose_believed)},
-                     {"pose_true", i < truth.view_poses.size() ? PoseToJson(truth.view_poses[i]) : nullptr},
-                     {"correction", {{"applied", v.correction.valid},
-                                     {"matches", v.correction.matches},
-                                     {"delta", PoseToJson(v.correction.delta)}}},
-                     {"planes", planes}});
+    views.push_back(
+        {{"name", v.name},
+         {"pose_believed", PoseToJson(v.pose_believed)},
+         {"pose_true", i < truth.view_poses.size() ? PoseToJson(truth.view_poses[i]) : nullptr},
+         {"correction",
+          {{"applied", v.correction.valid},
+           {"matches", v.correction.matches},
+           {"delta", PoseToJson(v.correction.delta)}}},
+         {"planes", planes}});
   }
   // Width and height as the paper measures them: from the first view (Section 6.2); the
   // fused map's estimate beside it, and the distance between the faces chosen to grip.
@@ -97,13 +100,16 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report, const M
       {"observation", ObservationPlanToJson(report.observation)},
       {"grip", GripPlanToJson(report.grip, report.grip_faces)},
       {"motion", motion},
-      {"manipulation", {{"lifted", man.lifted},
-                        {"carried", man.carried},
-                        {"failure", man.failure},
-                        {"failed_phase", man.failed_phase}}},
+      {"manipulation",
+       {{"lifted", man.lifted},
+        {"carried", man.carried},
+        {"failure", man.failure},
+        {"failed_phase", man.failed_phase}}},
       {"physics", physics},
       {"arms_stowed", report.arms_stowed},
-      {"final_pose", {{"believed", PoseToJson(report.final_pose_believed)}, {"true", PoseToJson(truth.final_pose)}}},
+      {"final_pose",
+       {{"believed", PoseToJson(report.final_pose_believed)},
+        {"true", PoseToJson(truth.final_pose)}}},
       {"compute_ms", report.compute_ms}};
   return json;
 }
@@ -126,7 +132,8 @@ void WritePhysicsTraceCsv(const std::string& path, const sim::PhysicsResult& phy
   WriteFileBytes(path, text.data(), text.size());
 }
 
-void WriteWorldPlanesPly(const std::string& path, const std::vector<perception::WorldPlane>& planes) {
+void WriteWorldPlanesPly(const std::string& path,
+                         const std::vector<perception::WorldPlane>& planes) {
   size_t vertices = 0, faces = 0;
   for (const auto& p : planes) {
     if (p.hull_W.size() >= 3) vertices += p.hull_W.size(), ++faces;
@@ -144,8 +151,8 @@ void WriteWorldPlanesPly(const std::string& path, const std::vector<perception::
     uint8_t rgb[3];
     LabelColor(label, rgb);
     for (const Eigen::Vector3d& v : p.hull_W) {
-      out << v.x() << ' ' << v.y() << ' ' << v.z() << ' ' << int{rgb[0]} << ' ' << int{rgb[1]} << ' '
-          << int{rgb[2]} << "\n";
+      out << v.x() << ' ' << v.y() << ' ' << v.z() << ' ' << int{rgb[0]} << ' ' << int{rgb[1]}
+          << ' ' << int{rgb[2]} << "\n";
     }
   }
   size_t first = 0;

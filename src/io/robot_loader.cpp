@@ -16,15 +16,16 @@ namespace {
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                                  pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
   return X;
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // The transform from base_link to `link` through fixed and zero-angle joints.
@@ -186,7 +187,8 @@ kinematics::RobotModel LoadRobotModel(const std::string& path) {
   }
   const auto* box = static_cast<const urdf::Box*>(body->collision->geometry.get());
   robot.body_size_m = {box->dim.x, box->dim.y, box->dim.z};
-  robot.body_centre_B = (ChainTransform(*model, "body") * ToIsometry(body->collision->origin)).translation();
+  robot.body_centre_B =
+      (ChainTransform(*model, "body") * ToIsometry(body->collision->origin)).translation();
   std::vector<urdf::LinkSharedPtr> links;
   model->getLinks(links);
   std::vector<std::string> hands, feet;
@@ -197,8 +199,10 @@ kinematics::RobotModel LoadRobotModel(const std::string& path) {
   std::sort(hands.begin(), hands.end());
   std::sort(feet.begin(), feet.end());
   if (hands.size() != 2) {
-    throw InputError(path + ": needs exactly two links named '*_hand_tip' (the gripping legs), "
-                            "found " + std::to_string(hands.size()));
+    throw InputError(path +
+                     ": needs exactly two links named '*_hand_tip' (the gripping legs), "
+                     "found " +
+                     std::to_string(hands.size()));
   }
   for (const auto& tip : hands) robot.legs.push_back(LoadLeg(path, *model, tip, true));
   for (const auto& tip : feet) robot.legs.push_back(LoadLeg(path, *model, tip, false));

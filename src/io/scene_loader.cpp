@@ -80,8 +80,10 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
     sim::SlipConfig& c = settings->slip;
     n.Read("distance_scale_sigma", &c.distance_scale_sigma);
     n.Read("turn_scale_sigma", &c.turn_scale_sigma);
-    if (n.Has("drift_sigma_deg_per_m")) c.drift_sigma_rad_per_m = n.Get<double>("drift_sigma_deg_per_m") * kDeg;
-    if (n.Has("turn_offset_sigma_deg")) c.turn_offset_sigma_rad = n.Get<double>("turn_offset_sigma_deg") * kDeg;
+    if (n.Has("drift_sigma_deg_per_m"))
+      c.drift_sigma_rad_per_m = n.Get<double>("drift_sigma_deg_per_m") * kDeg;
+    if (n.Has("turn_offset_sigma_deg"))
+      c.turn_offset_sigma_rad = n.Get<double>("turn_offset_sigma_deg") * kDeg;
     Validate(path, "slip", c);
   }
   mission::MissionConfig& m = settings->mission;
@@ -127,8 +129,9 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
 
 SceneSettings LoadSceneSettings(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
-  const Section top(path, "", root,
-                    {"name", "object", "robot", "seed", "sensor", "noise", "slip", "mission", "physics"});
+  const Section top(
+      path, "", root,
+      {"name", "object", "robot", "seed", "sensor", "noise", "slip", "mission", "physics"});
   SceneSettings settings;
   ReadRunSettings(path, top, &settings);
   sim::Scene& scene = settings.scene;
@@ -142,9 +145,9 @@ SceneSettings LoadSceneSettings(const std::string& path) {
     scene.seed = static_cast<unsigned>(seed);
   }
   if (!top.Has("object")) throw InputError(path + ": missing key 'object'");
-  const Section object(path, "object", top.Child("object"),
-                       {"shape", "size_m", "prism", "vertices_m", "position_m", "yaw_deg",
-                        "mass_kg", "friction"});
+  const Section object(
+      path, "object", top.Child("object"),
+      {"shape", "size_m", "prism", "vertices_m", "position_m", "yaw_deg", "mass_kg", "friction"});
   sim::ObjectSpec& spec = scene.object;
   const std::string shape = object.Get<std::string>("shape");
   const auto require_only = [&](const char* key, const char* for_shape) {
@@ -198,8 +201,8 @@ SceneSettings LoadSceneSettings(const std::string& path) {
       spec.vertices_m.emplace_back(p[0], p[1], p[2]);
     }
   } else {
-    throw InputError(path + ": key 'object.shape' must be box, prism or polyhedron, not '" +
-                     shape + "'");
+    throw InputError(path + ": key 'object.shape' must be box, prism or polyhedron, not '" + shape +
+                     "'");
   }
   if (object.Has("position_m")) {
     const std::vector<double> p = Numbers(object, "position_m", 2);

@@ -41,8 +41,8 @@ void WriteRunsCsv(const std::string& path, const std::vector<mission::TrialRecor
     out << r.run << ',' << r.seed << ',' << r.terminal_state << ',' << r.success << ','
         << r.reached_grip_pose << ',' << r.width_error_mm << ',' << r.height_error_mm << ','
         << r.observation_p_error_mm << ',' << r.observation_q_error_mm << ','
-        << r.grip_position_error_mm << ',' << r.lift_clearance_mm << ',' << r.squeeze_force_n
-        << ',' << r.compute_ms;
+        << r.grip_position_error_mm << ',' << r.lift_clearance_mm << ',' << r.squeeze_force_n << ','
+        << r.compute_ms;
     for (const auto& row : r.plane_centre_error_mm) {
       for (double e : row) {
         out << ',';
@@ -94,7 +94,8 @@ std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {
       }
       records.push_back(r);
     } catch (const std::exception&) {
-      throw InputError(path + ": line " + std::to_string(number) + " has a field that is not a number");
+      throw InputError(path + ": line " + std::to_string(number) +
+                       " has a field that is not a number");
     }
   }
   return records;
@@ -106,7 +107,8 @@ nlohmann::json TrialSummaryToJson(const mission::TrialSummary& s) {
   nlohmann::json centres = nlohmann::json::object();
   for (size_t f = 0; f < 3; ++f) {
     for (size_t v = 0; v < 3; ++v) {
-      centres[mission::kTrialFaces[f]][mission::kTrialViews[v]] = Json(s.plane_centre_error_mm[f][v]);
+      centres[mission::kTrialFaces[f]][mission::kTrialViews[v]] =
+          Json(s.plane_centre_error_mm[f][v]);
     }
   }
   return {{"runs", s.runs},
@@ -116,8 +118,8 @@ nlohmann::json TrialSummaryToJson(const mission::TrialSummary& s) {
           {"terminal_states", states},
           {"width_error_mm", Json(s.width_error_mm)},
           {"height_error_mm", Json(s.height_error_mm)},
-          {"observation_error_mm", {{"P", Json(s.observation_p_error_mm)},
-                                    {"Q", Json(s.observation_q_error_mm)}}},
+          {"observation_error_mm",
+           {{"P", Json(s.observation_p_error_mm)}, {"Q", Json(s.observation_q_error_mm)}}},
           {"plane_centre_error_mm", centres},
           {"grip_position_error_mm", Json(s.grip_position_error_mm)},
           {"lift_clearance_mm", Json(s.lift_clearance_mm)},

@@ -9,10 +9,7 @@ Eigen::Isometry3d ForwardKinematics(const LegModel& leg, const std::array<double
   for (const ChainJoint& joint : leg.chain) {
     X = X * joint.origin;
     if (joint.fixed) continue;
-    double angle = 0.0;
-    if (joint.actuated >= 0) angle = q[joint.actuated];
-    if (joint.mimic >= 0) angle = joint.multiplier * q[joint.mimic] + joint.offset;
-    X = X * Eigen::AngleAxisd(angle, joint.axis.normalized());
+    X = X * Eigen::AngleAxisd(JointAngle(joint, q), joint.axis.normalized());
   }
   return X;
 }
@@ -27,10 +24,7 @@ std::vector<Eigen::Vector3d> LegPoints(const LegModel& leg, const std::array<dou
     X = X * joint.origin;
     if (joint.fixed) continue;
     add(X.translation());
-    double angle = 0.0;
-    if (joint.actuated >= 0) angle = q[joint.actuated];
-    if (joint.mimic >= 0) angle = joint.multiplier * q[joint.mimic] + joint.offset;
-    X = X * Eigen::AngleAxisd(angle, joint.axis.normalized());
+    X = X * Eigen::AngleAxisd(JointAngle(joint, q), joint.axis.normalized());
   }
   add(X.translation());
   return points;

@@ -87,7 +87,8 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     const auto start = Clock::now();
     sensor::BackProject(view.depth, camera, depth_scale_m, &cloud);
     detector.Detect(cloud, &view.detection);
-    view.planes = perception::PlanesInWorld(view.detection, kinematics::CameraPoseInWorld(model, view.pose_believed));
+    view.planes = perception::PlanesInWorld(
+        view.detection, kinematics::CameraPoseInWorld(model, view.pose_believed));
     if (config.correct_poses && !report.views.empty()) {
       // Register to the map: the odometry's slip since the first view, where planes show it.
       view.correction = mapping::RegisterToMap(map, view.planes, view.pose_believed.position_m,
@@ -101,8 +102,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     map.Add(view.planes, static_cast<int>(report.views.size()));
     const double ms = Ms(start);
     report.compute_ms += ms;
-    add_phase({"observe " + name, ms,
-                             std::to_string(view.detection.planes.size()) + " planes"});
+    add_phase({"observe " + name, ms, std::to_string(view.detection.planes.size()) + " planes"});
     report.views.push_back(std::move(view));
   };
 
@@ -113,7 +113,8 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   auto start = Clock::now();
   report.first_estimate = perception::EstimateObject(report.views[0].planes,
                                                      report.views[0].pose_believed, config.object);
-  for (int tries = 0; tries < config.max_back_offs && report.first_estimate.status == perception::ObjectStatus::kOk;
+  for (int tries = 0; tries < config.max_back_offs &&
+                      report.first_estimate.status == perception::ObjectStatus::kOk;
        ++tries) {
     const Cut cut = FrontCutByView(report.views[0].detection, report.first_estimate.front);
     if (!cut.any()) break;
@@ -122,7 +123,8 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     const Pose2 here = believed();
     const Eigen::Vector2d heading(std::cos(here.yaw_rad), std::sin(here.yaw_rad));
     const Eigen::Vector2d left_of(-heading.y(), heading.x());
-    const Eigen::Vector2d sensor_W = kinematics::CameraPoseInWorld(model, here).translation().head<2>();
+    const Eigen::Vector2d sensor_W =
+        kinematics::CameraPoseInWorld(model, here).translation().head<2>();
     const perception::ObjectEstimate& seen = report.first_estimate;
     const double stretch = std::max(0.25 * seen.width_m, 0.05);
     const double lat_l = left_of.dot(seen.l_W - sensor_W) + (cut.left ? stretch : 0.0);
@@ -140,11 +142,12 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     add_phase({"back off", 0.0, ""});
     observe("O");
     start = Clock::now();
-    report.first_estimate = perception::EstimateObject(report.views[0].planes,
-                                                       report.views[0].pose_believed, config.object);
+    report.first_estimate = perception::EstimateObject(
+        report.views[0].planes, report.views[0].pose_believed, config.object);
   }
   if (report.first_estimate.status != perception::ObjectStatus::kOk) {
-    const std::string message = "first view: " + perception::to_string(report.first_estimate.status);
+    const std::string message =
+        "first view: " + perception::to_string(report.first_estimate.status);
     add_phase({"estimate object", Ms(start), message});
     return fail(MissionState::kNoObjectInView, message);
   }
@@ -159,9 +162,9 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     return fail(MissionState::kViewsNotPlanned, report.observation.message);
   }
   const Pose2 right = report.observation.right, left = report.observation.left;
-  for (const auto& [name, pose] : config.right_first
-                                      ? std::vector<std::pair<std::string, Pose2>>{{"P", right}, {"Q", left}}
-                                      : std::vector<std::pair<std::string, Pose2>>{{"Q", left}, {"P", right}}) {
+  for (const auto& [name, pose] :
+       config.right_first ? std::vector<std::pair<std::string, Pose2>>{{"P", right}, {"Q", left}}
+                          : std::vector<std::pair<std::string, Pose2>>{{"Q", left}, {"P", right}}) {
     move_to(pose);
     add_phase({"move to " + name, 0.0, ""});
     observe(name);
@@ -178,7 +181,8 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   start = Clock::now();
   for (int i : report.fused_estimate.faces) {
     const perception::WorldPlane& p = report.fused_planes[i];
-    report.grip_faces.push_back({std::to_string(i), p.plane.normal, p.centroid_W, p.hull_W, p.area_m2});
+    report.grip_faces.push_back(
+        {std::to_string(i), p.plane.normal, p.centroid_W, p.hull_W, p.area_m2});
   }
   const Pose2 here = believed();
   planning::GripPlannerConfig grip_config = config.grip;
@@ -211,7 +215,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   report.manipulation = robot->GripLiftCarry(report.motion);
   report.arms_stowed = robot->ArmsStowed();
   add_phase({"grip, lift, carry", 0.0,
-                           report.manipulation.carried ? "carried" : report.manipulation.failure});
+             report.manipulation.carried ? "carried" : report.manipulation.failure});
   if (!report.manipulation.carried) {
     return fail(report.manipulation.failed_phase == "close" ? MissionState::kNoContact
                                                             : MissionState::kObjectSlipped,
@@ -219,7 +223,8 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   }
   report.state = MissionState::kCarried;
   report.message = "gripped, lifted and carried " +
-                   std::to_string(static_cast<int>(std::lround(report.motion.carry_m * 100))) + " cm";
+                   std::to_string(static_cast<int>(std::lround(report.motion.carry_m * 100))) +
+                   " cm";
   return report;
 }
 

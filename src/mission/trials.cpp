@@ -103,7 +103,8 @@ TrialSummary Summarize(const std::vector<TrialRecord>& records) {
     }
     for (size_t f = 0; f < 3; ++f) {
       for (size_t v = 0; v < 3; ++v) {
-        if (std::isfinite(r.plane_centre_error_mm[f][v])) centres[f][v].push_back(r.plane_centre_error_mm[f][v]);
+        if (std::isfinite(r.plane_centre_error_mm[f][v]))
+          centres[f][v].push_back(r.plane_centre_error_mm[f][v]);
       }
     }
     if (r.terminal_state == "no_object_in_view") continue;

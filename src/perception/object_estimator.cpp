@@ -22,7 +22,8 @@ std::string to_string(ObjectStatus status) {
   return "unknown";
 }
 
-std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection, const Eigen::Isometry3d& X_WC) {
+std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection,
+                                      const Eigen::Isometry3d& X_WC) {
   std::vector<WorldPlane> planes;
   for (const DetectedPlane& p : detection.planes) {
     WorldPlane w;
@@ -52,7 +53,8 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
   const double cos_level = std::cos(config.level_tolerance_rad);
   for (size_t i = 0; i < planes.size(); ++i) {
     const WorldPlane& p = planes[i];
-    if (p.plane.normal.z() > cos_level && std::abs(p.centroid_W.z()) < config.floor_height_tolerance_m &&
+    if (p.plane.normal.z() > cos_level &&
+        std::abs(p.centroid_W.z()) < config.floor_height_tolerance_m &&
         (estimate.floor < 0 || p.area_m2 > planes[estimate.floor].area_m2)) {
       estimate.floor = static_cast<int>(i);
     }
@@ -135,7 +137,8 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
       const Eigen::Vector2d& b = poly[(k + 1) % m];
       const double da = n.dot(a) - limit, db = n.dot(b) - limit;
       if (da <= 0.0) clipped.push_back(a);
-      if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) clipped.push_back(a + (b - a) * (da / (da - db)));
+      if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0))
+        clipped.push_back(a + (b - a) * (da / (da - db)));
     }
     if (clipped.size() >= 3) estimate.footprint_W = std::move(clipped);
   }

@@ -34,8 +34,8 @@ inline void Add4(float* p, V4f v) {
 }
 inline V4f Keep4(V4f v, V4i mask) { return reinterpret_cast<V4f>(reinterpret_cast<V4i>(v) & mask); }
 inline V4f Abs4(V4f v) {
-  return reinterpret_cast<V4f>(reinterpret_cast<V4i>(v) & V4i{0x7fffffff, 0x7fffffff, 0x7fffffff,
-                                                              0x7fffffff});
+  return reinterpret_cast<V4f>(reinterpret_cast<V4i>(v) &
+                               V4i{0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff});
 }
 
 // Whether the eight labels at p all equal `label`.
@@ -49,7 +49,7 @@ inline bool SameEight(const uint16_t* p, uint16_t label) {
   return (halves[0] & halves[1]) == ~uint64_t{0};
 }
 
-constexpr double kHullTolerance_m = 2e-4;  // hull vertices closer to a chord are dropped
+constexpr double kHullTolerance_m = 2e-4;     // hull vertices closer to a chord are dropped
 constexpr double kRayProjectionMinCos = 0.3;  // hull points move along rays steeper than this
 }  // namespace
 
@@ -160,7 +160,8 @@ void PlaneDetector::FitCells(const sensor::OrganizedCloud& cloud) {
       const float rx = valid ? xs[ref] : 0.0f, ry = valid ? ys[ref] : 0.0f;
       const float rz = valid ? zs[ref] : 0.0f;
       const float threshold = jump_ratio * std::abs(rz - vz);
-      for (int u = u0; u < u1; ++u) ref_x[u] = rx, ref_y[u] = ry, ref_z[u] = rz, jump[u] = threshold;
+      for (int u = u0; u < u1; ++u)
+        ref_x[u] = rx, ref_y[u] = ry, ref_z[u] = rz, jump[u] = threshold;
     }
     float* __restrict columns = strip_.data();  // kColumnSums arrays of w
     // Four columns at a time (the compiler's vector types: SSE, NEON) down the strip's rows,
@@ -267,9 +268,8 @@ void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int c
   }
   cell->cos_tolerance = static_cast<float>(cos_tolerance_ * cos_w - sin_tolerance_ * sin_w);
   // Its seed bucket: how well it fits, relative to its limit.
-  cell->seed_bucket = static_cast<uint8_t>(
-      std::clamp(static_cast<int>(kSeedBuckets * eigen.smallest / (limit * limit)), 0,
-                 kSeedBuckets - 1));
+  cell->seed_bucket = static_cast<uint8_t>(std::clamp(
+      static_cast<int>(kSeedBuckets * eigen.smallest / (limit * limit)), 0, kSeedBuckets - 1));
   // A regular grid of a x b spacing has in-plane variances a^2 (w^2 - 1) / 12 and
   // b^2 (h^2 - 1) / 12, so the area per pixel follows from the two larger eigenvalues.
   const double cw = cell_width, ch = cell_height;
@@ -481,8 +481,7 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
       // another plane (some pixels near the crease may be the other's). A planar cell next
       // only to cells without a plane keeps its pixels: they lie on its plane within the
       // noise, and the neighbours are decided pixel by pixel themselves.
-      cell_boundary_[c] = config_.refine_boundaries && count > 0 &&
-                          (own == 0 || count > 1);
+      cell_boundary_[c] = config_.refine_boundaries && count > 0 && (own == 0 || count > 1);
       if (!cell_boundary_[c]) {
         const uint16_t label = static_cast<uint16_t>(own);
         if (own > 0 && cells_[c].valid == (v1 - v0) * (u1 - u0)) {  // all valid: plain fill
@@ -726,8 +725,8 @@ bool PlaneDetector::MergeCoplanarPlanes(std::vector<DetectedPlane>* out) {
                                   std::abs(fb.centroid_m.z() - viewpoint_m_.z()));
     // The noise model bounds it, and so do the planes' own residuals: a step between
     // parallel faces is far larger than either face's RMS, a split face's pieces are not.
-    const double limit = config_.merge_distance_sigmas *
-                         std::min(Sigma(depth), std::max(fa.rms_m, fb.rms_m));
+    const double limit =
+        config_.merge_distance_sigmas * std::min(Sigma(depth), std::max(fa.rms_m, fb.rms_m));
     if (std::abs(fa.plane.SignedDistance(fb.centroid_m)) > limit ||
         std::abs(fb.plane.SignedDistance(fa.centroid_m)) > limit) {
       continue;
@@ -754,8 +753,7 @@ void PlaneDetector::Detect(const sensor::OrganizedCloud& cloud, PlaneDetection* 
   if (cloud.width < 0 || cloud.height < 0 || cloud.x.size() != n || cloud.y.size() != n ||
       cloud.z.size() != n) {
     throw InputError("plane detector: the cloud's coordinate arrays do not match its " +
-                     std::to_string(cloud.width) + " x " + std::to_string(cloud.height) +
-                     " size");
+                     std::to_string(cloud.width) + " x " + std::to_string(cloud.height) + " size");
   }
   result->status = DetectionStatus::kNoValidPoints;
   result->width = cloud.width;

@@ -46,7 +46,8 @@ void ValidateConfig(const GripMotionConfig& c) {
     throw InputError("grip motion: " + field + " must be " + range);
   };
   if (!(c.above_top_m >= 0.0 && c.above_top_m <= 0.2)) fail("above_top_m", "in [0, 0.2]");
-  if (!(c.squeeze_force_n > 0.0 && c.squeeze_force_n <= 200.0)) fail("squeeze_force_n", "in (0, 200]");
+  if (!(c.squeeze_force_n > 0.0 && c.squeeze_force_n <= 200.0))
+    fail("squeeze_force_n", "in (0, 200]");
   if (!(c.contact_force_n > 0.0 && c.contact_force_n < c.squeeze_force_n)) {
     fail("contact_force_n", "in (0, squeeze_force_n)");
   }
@@ -65,10 +66,11 @@ ArmPosture StowedPosture() {
   return {q, q};
 }
 
-std::array<double, 4> SqueezeTargets(const kinematics::LegModel& leg, const std::array<double, 4>& q,
-                                     const Eigen::Vector3d& push, double force_n,
-                                     double stiffness_nm_per_rad) {
-  const Eigen::Vector4d dq = TipJacobian(leg, q).transpose() * (force_n * push) / stiffness_nm_per_rad;
+std::array<double, 4> SqueezeTargets(const kinematics::LegModel& leg,
+                                     const std::array<double, 4>& q, const Eigen::Vector3d& push,
+                                     double force_n, double stiffness_nm_per_rad) {
+  const Eigen::Vector4d dq =
+      TipJacobian(leg, q).transpose() * (force_n * push) / stiffness_nm_per_rad;
   std::array<double, 4> target = q;
   for (int j = 0; j < 4; ++j) target[j] += dq[j];
   return target;
@@ -102,7 +104,8 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
   ValidateConfig(grip);
   ValidateConfig(config);
   if (plan.status != GripStatus::kOk) {
-    throw std::invalid_argument("PlanGripMotion: the grip plan's status is " + to_string(plan.status));
+    throw std::invalid_argument("PlanGripMotion: the grip plan's status is " +
+                                to_string(plan.status));
   }
   GripMotion motion;
   motion.stowed = StowedPosture();
@@ -135,9 +138,10 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
     const auto open = NearestSolution(leg, open_tip, yaw, q_contact);
     if (!open) {
       motion.status = GripMotionStatus::kOpenUnreachable;
-      motion.message = side + " hand cannot wait " +
-                       std::to_string(static_cast<int>(std::lround(grip.approach_clearance_m * 1000))) +
-                       " mm outside its face";
+      motion.message =
+          side + " hand cannot wait " +
+          std::to_string(static_cast<int>(std::lround(grip.approach_clearance_m * 1000))) +
+          " mm outside its face";
       return motion;
     }
     // Above the open posture: as high over the object's top as the arm reaches, in 1 cm
@@ -152,7 +156,8 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
     // Squeeze: servo targets beyond the face, so that the blocked tip pushes with F.
     const std::array<double, 4> squeeze = SqueezeTargets(
         leg, q_contact, push, config.squeeze_force_n, config.servo_stiffness_nm_per_rad);
-    const auto raised = NearestSolution(leg, tip + Eigen::Vector3d(0, 0, grip.lift_m), yaw, q_contact);
+    const auto raised =
+        NearestSolution(leg, tip + Eigen::Vector3d(0, 0, grip.lift_m), yaw, q_contact);
     if (!raised) {
       motion.status = GripMotionStatus::kLiftUnreachable;
       motion.message = side + " hand cannot rise " +
@@ -160,8 +165,8 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
                        " mm from its face centre";
       return motion;
     }
-    const std::array<double, 4> lifted = SqueezeTargets(
-        leg, *raised, push, config.squeeze_force_n, config.servo_stiffness_nm_per_rad);
+    const std::array<double, 4> lifted = SqueezeTargets(leg, *raised, push, config.squeeze_force_n,
+                                                        config.servo_stiffness_nm_per_rad);
     (left ? motion.open.left : motion.open.right) = *open;
     (left ? motion.above.left : motion.above.right) = above;
     // Turned: the stowed arm swung about the hip (and the wrist) to the heading of "above".

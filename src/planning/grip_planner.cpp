@@ -20,8 +20,10 @@ bool ConvexOverlap(const std::vector<Eigen::Vector2d>& a, const std::vector<Eige
       const Eigen::Vector2d axis = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
       double a_min = std::numeric_limits<double>::infinity(), a_max = -a_min;
       double b_min = a_min, b_max = -a_min;
-      for (const auto& p : a) a_min = std::min(a_min, p.dot(axis)), a_max = std::max(a_max, p.dot(axis));
-      for (const auto& p : b) b_min = std::min(b_min, p.dot(axis)), b_max = std::max(b_max, p.dot(axis));
+      for (const auto& p : a)
+        a_min = std::min(a_min, p.dot(axis)), a_max = std::max(a_max, p.dot(axis));
+      for (const auto& p : b)
+        b_min = std::min(b_min, p.dot(axis)), b_max = std::max(b_max, p.dot(axis));
       if (a_max + clearance <= b_min || b_max + clearance <= a_min) return false;
     }
   }
@@ -69,7 +71,7 @@ double PolygonDistance(const std::vector<Eigen::Vector2d>& polygon, const Eigen:
 }
 
 struct PairGeometry {
-  int left = -1, right = -1;     // face indices as the robot at R sees them
+  int left = -1, right = -1;  // face indices as the robot at R sees them
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   Eigen::Vector2d f = Eigen::Vector2d::Zero();  // unit direction of the line f
 };
@@ -120,7 +122,8 @@ void ValidateConfig(const GripPlannerConfig& c) {
   }
   if (!(c.lift_m >= 0.0 && c.lift_m <= 0.3)) fail("lift_m", "in [0, 0.3]");
   if (!(c.reach_past_m >= 0.0 && c.reach_past_m <= 0.2)) fail("reach_past_m", "in [0, 0.2]");
-  if (!(c.arm_clearance_m >= 0.0 && c.arm_clearance_m <= 0.2)) fail("arm_clearance_m", "in [0, 0.2]");
+  if (!(c.arm_clearance_m >= 0.0 && c.arm_clearance_m <= 0.2))
+    fail("arm_clearance_m", "in [0, 0.2]");
 }
 
 bool ArmHitsObject(const kinematics::LegModel& leg, const std::array<double, 4>& q,
@@ -213,10 +216,10 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     }
   }
   if (pairs.empty()) {
-    plan.status = !any_parallel   ? GripStatus::kNoParallelPair
+    plan.status = !any_parallel  ? GripStatus::kNoParallelPair
                   : !any_in_span ? GripStatus::kTooWide
                                  : GripStatus::kHandOffFace;
-    plan.message = !any_parallel ? "no two grippable faces are parallel"
+    plan.message = !any_parallel  ? "no two grippable faces are parallel"
                    : !any_in_span ? "every parallel pair is wider than the hands' span"
                                   : "no pair lets both hands land inside their faces";
     return plan;
@@ -245,9 +248,9 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     candidate.face_right = a_left ? pair.right : pair.left;
     const Eigen::Vector2d left_R = a_left ? a_R : b_R, right_R = a_left ? b_R : a_R;
     if (!config.seen_from_W.empty() &&
-        std::none_of(config.seen_from_W.begin(), config.seen_from_W.end(), [&](const Eigen::Vector2d& v) {
-          return (position - pair.c).dot(v - pair.c) > 0.0;
-        })) {
+        std::none_of(
+            config.seen_from_W.begin(), config.seen_from_W.end(),
+            [&](const Eigen::Vector2d& v) { return (position - pair.c).dot(v - pair.c) > 0.0; })) {
       candidate.rejected_because = "on the side of the object that no view saw";
       return candidate;
     }
@@ -257,8 +260,8 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     const Eigen::Vector2d across = right_R - left_R;
     const double left_yaw = std::atan2(across.y(), across.x());
     const double right_yaw = std::atan2(-across.y(), -across.x());
-    const kinematics::LegIkResult left = kinematics::SolveLegIk(
-        left_leg, Eigen::Vector3d(left_R.x(), left_R.y(), left_z), left_yaw);
+    const kinematics::LegIkResult left =
+        kinematics::SolveLegIk(left_leg, Eigen::Vector3d(left_R.x(), left_R.y(), left_z), left_yaw);
     const kinematics::LegIkResult right = kinematics::SolveLegIk(
         right_leg, Eigen::Vector3d(right_R.x(), right_R.y(), right_z), right_yaw);
     // The approach (outside the face, along the hand) and the lift (above the centre).
@@ -267,8 +270,10 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw));
       const Eigen::Vector2d out = at - config.approach_clearance_m * along;
       const Eigen::Vector2d past = at + config.reach_past_m * along;
-      return kinematics::SolveLegIk(leg, {out.x(), out.y(), z}, yaw).status == kinematics::IkStatus::kOk &&
-             kinematics::SolveLegIk(leg, {past.x(), past.y(), z}, yaw).status == kinematics::IkStatus::kOk &&
+      return kinematics::SolveLegIk(leg, {out.x(), out.y(), z}, yaw).status ==
+                 kinematics::IkStatus::kOk &&
+             kinematics::SolveLegIk(leg, {past.x(), past.y(), z}, yaw).status ==
+                 kinematics::IkStatus::kOk &&
              kinematics::SolveLegIk(leg, {at.x(), at.y(), z + config.lift_m}, yaw).status ==
                  kinematics::IkStatus::kOk;
     };
@@ -279,24 +284,30 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     } else if (!reaches(left_leg, left_R, left_z, left_yaw)) {
       candidate.rejected_because = "left arm: cannot reach the approach, past the face or the lift";
     } else if (!reaches(right_leg, right_R, right_z, right_yaw)) {
-      candidate.rejected_because = "right arm: cannot reach the approach, past the face or the lift";
+      candidate.rejected_because =
+          "right arm: cannot reach the approach, past the face or the lift";
     } else if (ConvexOverlap(kinematics::BodyOutline(robot, candidate.X_WR), footprint_W,
                              config.body_clearance_m)) {
       candidate.rejected_because = "the body would overlap the object";
     } else {
       // The first branch (elbow up before down) of each arm whose links clear the object,
       // at the face and waiting outside it.
-      const auto clear_branch = [&](const kinematics::LegModel& leg, const kinematics::LegIkResult& ik,
-                                    const Eigen::Vector2d& at, double z, double yaw) -> int {
-        const Eigen::Vector2d out = at - config.approach_clearance_m * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
-        const kinematics::LegIkResult approach = kinematics::SolveLegIk(leg, {out.x(), out.y(), z}, yaw);
+      const auto clear_branch = [&](const kinematics::LegModel& leg,
+                                    const kinematics::LegIkResult& ik, const Eigen::Vector2d& at,
+                                    double z, double yaw) -> int {
+        const Eigen::Vector2d out =
+            at - config.approach_clearance_m * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+        const kinematics::LegIkResult approach =
+            kinematics::SolveLegIk(leg, {out.x(), out.y(), z}, yaw);
         for (size_t b = 0; b < ik.solutions.size(); ++b) {
           const auto& s = ik.solutions[b];
           if (!s.within_limits) continue;
-          if (ArmHitsObject(leg, s.q, candidate.X_WR, footprint_W, top_z, config.arm_clearance_m)) continue;
+          if (ArmHitsObject(leg, s.q, candidate.X_WR, footprint_W, top_z, config.arm_clearance_m))
+            continue;
           for (const auto& a : approach.solutions) {
             if (a.within_limits && a.elbow_up == s.elbow_up && a.reaching_back == s.reaching_back &&
-                !ArmHitsObject(leg, a.q, candidate.X_WR, footprint_W, top_z, config.arm_clearance_m)) {
+                !ArmHitsObject(leg, a.q, candidate.X_WR, footprint_W, top_z,
+                               config.arm_clearance_m)) {
               return static_cast<int>(b);
             }
           }

@@ -5,10 +5,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <limits>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <sstream>
 
 #include "planegrip/core/error.hpp"
@@ -38,7 +38,9 @@ std::string Num(double x) {
   return s.str();
 }
 
-Eigen::Matrix3d Yaw(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+Eigen::Matrix3d Yaw(double yaw) {
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
 
 // Collision bits: the floor 1, the robot 2, the object both. The robot's parts do not collide
 // with each other or the floor, only with the object.
@@ -54,7 +56,8 @@ std::string LegBodies(const kinematics::LegModel& leg, const PhysicsConfig& conf
     << Quat(c.origin.linear()) << "\">";
   if (!c.fixed) {
     double lower = -M_PI, upper = M_PI;
-    if (c.actuated >= 0) lower = leg.limits[c.actuated].lower_rad, upper = leg.limits[c.actuated].upper_rad;
+    if (c.actuated >= 0)
+      lower = leg.limits[c.actuated].lower_rad, upper = leg.limits[c.actuated].upper_rad;
     s << "<joint name=\"" << c.name << "\" type=\"hinge\" axis=\"" << Vec(c.axis.normalized())
       << "\" range=\"" << Num(lower) << ' ' << Num(upper) << "\" damping=\""
       << Num(config.servo_damping_nms_per_rad) << "\" armature=\"0.002\"/>";
@@ -66,8 +69,8 @@ std::string LegBodies(const kinematics::LegModel& leg, const PhysicsConfig& conf
     const kinematics::LinkBox& box = c.child_boxes[k];
     s << "<geom name=\"" << c.name << '_' << k << "\" type=\"box\" size=\"" << Vec(0.5 * box.size_m)
       << "\" pos=\"" << Vec(box.origin.translation()) << "\" quat=\"" << Quat(box.origin.linear())
-      << "\" mass=\"" << Num(config.link_mass_kg / static_cast<double>(c.child_boxes.size())) << "\" "
-      << kRobotBits << "/>";
+      << "\" mass=\"" << Num(config.link_mass_kg / static_cast<double>(c.child_boxes.size()))
+      << "\" " << kRobotBits << "/>";
     if (c.actuated == 3) {
       // The hand's pad: four spheres in the corners of the box, flush with its face towards
       // the tip. A general convex object (a mesh) touches each in its own point, as a box
@@ -78,9 +81,9 @@ std::string LegBodies(const kinematics::LegModel& leg, const PhysicsConfig& conf
       for (const double y : {-1.0, 1.0}) {
         for (const double z : {-1.0, 1.0}) {
           const Eigen::Vector3d p(h.x() - r, y * (h.y() - r), z * (h.z() - r));
-          s << "<geom name=\"" << c.name << "_pad" << k << (y > 0 ? 'l' : 'r') << (z > 0 ? 'u' : 'd')
-            << "\" type=\"sphere\" size=\"" << Num(r) << "\" pos=\"" << Vec(box.origin * p)
-            << "\" mass=\"0.001\" " << kRobotBits << "/>";
+          s << "<geom name=\"" << c.name << "_pad" << k << (y > 0 ? 'l' : 'r')
+            << (z > 0 ? 'u' : 'd') << "\" type=\"sphere\" size=\"" << Num(r) << "\" pos=\""
+            << Vec(box.origin * p) << "\" mass=\"0.001\" " << kRobotBits << "/>";
         }
       }
     }
@@ -94,14 +97,15 @@ std::string ObjectGeom(const ObjectSpec& object, std::string* assets) {
   std::ostringstream s;
   s << "<geom name=\"object\" ";
   if (object.shape == ObjectShape::kBox) {
-    s << "type=\"box\" size=\"" << Vec(0.5 * object.size_m) << "\" pos=\"0 0 " << Num(0.5 * object.size_m.z())
-      << "\"";
+    s << "type=\"box\" size=\"" << Vec(0.5 * object.size_m) << "\" pos=\"0 0 "
+      << Num(0.5 * object.size_m.z()) << "\"";
   } else {
     ObjectSpec at_origin = object;
     at_origin.X_WO = Pose2();
     std::ostringstream v;
     v.precision(9);
-    for (const Eigen::Vector3d& p : ObjectVerticesInWorld(at_origin)) v << p.x() << ' ' << p.y() << ' ' << p.z() << ' ';
+    for (const Eigen::Vector3d& p : ObjectVerticesInWorld(at_origin))
+      v << p.x() << ' ' << p.y() << ' ' << p.z() << ' ';
     *assets = "<asset><mesh name=\"object\" vertex=\"" + v.str() + "\"/></asset>";
     s << "type=\"mesh\" mesh=\"object\"";
   }
@@ -132,9 +136,12 @@ void ValidateConfig(const PhysicsConfig& c) {
     throw InputError("physics: " + field + " must be " + range);
   };
   if (!(c.timestep_s > 0.0 && c.timestep_s <= 0.005)) fail("timestep_s", "in (0, 0.005]");
-  if (!(c.servo_stiffness_nm_per_rad > 0.0 && std::isfinite(c.servo_stiffness_nm_per_rad))) fail("servo_stiffness_nm_per_rad", "positive");
-  if (!(c.servo_damping_nms_per_rad >= 0.0 && std::isfinite(c.servo_damping_nms_per_rad))) fail("servo_damping_nms_per_rad", "non-negative");
-  if (!(c.servo_torque_limit_nm > 0.0 && std::isfinite(c.servo_torque_limit_nm))) fail("servo_torque_limit_nm", "positive");
+  if (!(c.servo_stiffness_nm_per_rad > 0.0 && std::isfinite(c.servo_stiffness_nm_per_rad)))
+    fail("servo_stiffness_nm_per_rad", "positive");
+  if (!(c.servo_damping_nms_per_rad >= 0.0 && std::isfinite(c.servo_damping_nms_per_rad)))
+    fail("servo_damping_nms_per_rad", "non-negative");
+  if (!(c.servo_torque_limit_nm > 0.0 && std::isfinite(c.servo_torque_limit_nm)))
+    fail("servo_torque_limit_nm", "positive");
   if (!(c.link_mass_kg > 0.0 && c.link_mass_kg <= 10.0)) fail("link_mass_kg", "in (0, 10]");
   if (!(c.posture_time_s > 0.0 && c.posture_time_s <= 10.0)) fail("posture_time_s", "in (0, 10]");
   if (!(c.hold_time_s >= 0.0 && c.hold_time_s <= 10.0)) fail("hold_time_s", "in [0, 10]");
@@ -153,38 +160,41 @@ std::string BuildGripMjcf(const ObjectSpec& object, const kinematics::RobotModel
   s << "<mujoco model=\"planegrip_grip\">"
     << "<compiler angle=\"radian\" autolimits=\"true\"/>"
     << "<option timestep=\"" << Num(config.timestep_s)
-    << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"4\"/>" << assets
-    << "<worldbody>"
+    << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"4\"/>"
+    << assets << "<worldbody>"
     << "<geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" friction=\"0.8 0.005 0.0001\" "
     << kFloorBits << "/>"
-    << "<body name=\"object\" pos=\"" << Vec({object.X_WO.position_m.x(), object.X_WO.position_m.y(), 0.0})
-    << "\" quat=\"" << Quat(Yaw(object.X_WO.yaw_rad)) << "\"><freejoint name=\"object\"/>" << object_geom
+    << "<body name=\"object\" pos=\""
+    << Vec({object.X_WO.position_m.x(), object.X_WO.position_m.y(), 0.0}) << "\" quat=\""
+    << Quat(Yaw(object.X_WO.yaw_rad)) << "\"><freejoint name=\"object\"/>" << object_geom
     << "</body>"
     // The base: a heavy body on two slides and a yaw hinge whose positions and velocities the
     // simulator sets along the path at every step (a kinematic base that still moves what
     // its hands hold by friction, which a teleported mocap body would not).
     << "<body name=\"base\">"
-    << "<joint name=\"base_x\" type=\"slide\" axis=\"1 0 0\"/><joint name=\"base_y\" type=\"slide\" axis=\"0 1 0\"/>"
+    << "<joint name=\"base_x\" type=\"slide\" axis=\"1 0 0\"/><joint name=\"base_y\" "
+       "type=\"slide\" axis=\"0 1 0\"/>"
     << "<joint name=\"base_yaw\" type=\"hinge\" axis=\"0 0 1\"/>"
     << "<inertial pos=\"0 0 0.1\" mass=\"50\" diaginertia=\"2 2 2\"/>"
     << "<geom name=\"body\" type=\"box\" size=\"" << Vec(0.5 * robot.body_size_m) << "\" pos=\""
     << Vec(robot.body_centre_B) << "\" " << kRobotBits << "/>";
-  for (const int hand : {robot.left_hand, robot.right_hand}) s << LegBodies(robot.legs[hand], config, 0);
+  for (const int hand : {robot.left_hand, robot.right_hand})
+    s << LegBodies(robot.legs[hand], config, 0);
   s << "</body></worldbody><equality>";
   for (const int hand : {robot.left_hand, robot.right_hand}) {
     const kinematics::LegModel& leg = robot.legs[hand];
     for (const kinematics::ChainJoint& c : leg.chain) {
       if (c.mimic < 0) continue;
-      s << "<joint joint1=\"" << c.name << "\" joint2=\"" << leg.joint_names[c.mimic] << "\" polycoef=\""
-        << Num(c.offset) << ' ' << Num(c.multiplier) << " 0 0 0\"/>";
+      s << "<joint joint1=\"" << c.name << "\" joint2=\"" << leg.joint_names[c.mimic]
+        << "\" polycoef=\"" << Num(c.offset) << ' ' << Num(c.multiplier) << " 0 0 0\"/>";
     }
   }
   s << "</equality><actuator>";
   for (const int hand : {robot.left_hand, robot.right_hand}) {
     for (const std::string& joint : robot.legs[hand].joint_names) {
       s << "<position name=\"" << joint << "\" joint=\"" << joint << "\" kp=\""
-        << Num(config.servo_stiffness_nm_per_rad) << "\" forcerange=\"" << Num(-config.servo_torque_limit_nm)
-        << ' ' << Num(config.servo_torque_limit_nm) << "\"/>";
+        << Num(config.servo_stiffness_nm_per_rad) << "\" forcerange=\""
+        << Num(-config.servo_torque_limit_nm) << ' ' << Num(config.servo_torque_limit_nm) << "\"/>";
     }
   }
   s << "</actuator></mujoco>";
@@ -260,7 +270,7 @@ struct GripPhysics::Impl {
       for (const kinematics::ChainJoint& c : leg.chain) {
         if (c.fixed) continue;
         const int adr = model->jnt_qposadr[Id(mjOBJ_JOINT, c.name)];
-        data->qpos[adr] = c.actuated >= 0 ? q[c.actuated] : c.multiplier * q[c.mimic] + c.offset;
+        data->qpos[adr] = kinematics::JointAngle(c, q);
       }
       for (int j = 0; j < 4; ++j) data->ctrl[hands[side].actuator[j]] = q[j];
     }
@@ -322,7 +332,8 @@ struct GripPhysics::Impl {
                             data->xipos[3 * object_body + 2]);
     const Eigen::Vector3d a = BodyPosition(hands[0].tip_body), b = BodyPosition(hands[1].tip_body);
     const Eigen::Vector3d ab = b - a;
-    const double t = ab.squaredNorm() > 0.0 ? std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    const double t =
+        ab.squaredNorm() > 0.0 ? std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     return (c - (a + t * ab)).norm();
   }
 
@@ -372,7 +383,8 @@ GripPhysics::GripPhysics(const ObjectSpec& object, const kinematics::RobotModel&
                          const Pose2& X_WB, const PhysicsConfig& config)
     : impl_(std::make_unique<Impl>()) {
   ValidateConfig(config);
-  if (robot.left_hand < 0 || robot.right_hand < 0) throw InputError("physics: the robot has no hands");
+  if (robot.left_hand < 0 || robot.right_hand < 0)
+    throw InputError("physics: the robot has no hands");
   mjcf_ = BuildGripMjcf(object, robot, config);
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -403,7 +415,9 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
   sim.SetBase(sim.X_WB, Eigen::Vector2d::Zero());
   sim.SetPosture(motion.stowed);
   double next_sample = 0.0;
-  const auto mm = [](double m) { return std::to_string(static_cast<int>(std::lround(m * 1000.0))) + " mm"; };
+  const auto mm = [](double m) {
+    return std::to_string(static_cast<int>(std::lround(m * 1000.0))) + " mm";
+  };
   planning::ArmPosture commanded = motion.stowed;
   Pose2 base = sim.X_WB;
 
@@ -426,8 +440,9 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
   };
   // Moves the arms from the commanded posture to `to` (and the base by `carry_m` along its
   // heading) over `duration`; `check` may stop it early with a failure.
-  const auto segment = [&](const std::string& phase, const planning::ArmPosture& to, double duration,
-                           double carry_m, const std::function<std::string()>& check) -> bool {
+  const auto segment = [&](const std::string& phase, const planning::ArmPosture& to,
+                           double duration, double carry_m,
+                           const std::function<std::string()>& check) -> bool {
     const planning::ArmPosture from = commanded;
     const Pose2 base_from = base;
     const int steps = std::max(1, static_cast<int>(std::lround(duration / config.timestep_s)));
@@ -480,7 +495,8 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
     for (int side = 0; side < 2; ++side) {
       untouched_s[side] = force[side] > 0.0 ? 0.0 : untouched_s[side] + config.timestep_s;
       if (untouched_s[side] > config.contact_loss_s) {
-        return std::string("the object slipped: it lost touch with the ") + (side == 0 ? "left" : "right") + " hand";
+        return std::string("the object slipped: it lost touch with the ") +
+               (side == 0 ? "left" : "right") + " hand";
       }
     }
     if (slip > config.slip_m) {
@@ -504,7 +520,8 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
     std::array<double, 2> travelled{0.0, 0.0};
     std::array<Eigen::Vector3d, 2> open_tip;
     for (int side = 0; side < 2; ++side) {
-      open_tip[side] = (side == 0 ? motion.tip_left_B : motion.tip_right_B) - motion.open_clearance_m * push(side);
+      open_tip[side] = (side == 0 ? motion.tip_left_B : motion.tip_right_B) -
+                       motion.open_clearance_m * push(side);
       contact_tip[side] = open_tip[side];
     }
     const double limit = motion.open_clearance_m + motion.reach_past_m;
@@ -515,8 +532,9 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
         if (touched[side]) continue;
         if (travelled[side] + step > limit) {
           result.failed_phase = "close";
-          result.failure = std::string("the ") + (side == 0 ? "left" : "right") + " hand found no face within " +
-                           mm(motion.reach_past_m) + " past where the map has it";
+          result.failure = std::string("the ") + (side == 0 ? "left" : "right") +
+                           " hand found no face within " + mm(motion.reach_past_m) +
+                           " past where the map has it";
           commanded = target;
           return false;
         }
@@ -541,10 +559,12 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
       }
       sample("close");
       const auto force = sim.HandForces();
-      for (int side = 0; side < 2; ++side) touched[side] = touched[side] || force[side] > motion.contact_force_n;
+      for (int side = 0; side < 2; ++side)
+        touched[side] = touched[side] || force[side] > motion.contact_force_n;
     }
     commanded = target;
-    result.contact_travel_m = {travelled[0] - motion.open_clearance_m, travelled[1] - motion.open_clearance_m};
+    result.contact_travel_m = {travelled[0] - motion.open_clearance_m,
+                               travelled[1] - motion.open_clearance_m};
     squeeze.left = planning::SqueezeTargets(leg(0), target.left, push(0), motion.squeeze_force_n,
                                             motion.servo_stiffness_nm_per_rad);
     squeeze.right = planning::SqueezeTargets(leg(1), target.right, push(1), motion.squeeze_force_n,
@@ -555,8 +575,7 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
   bool ok = segment("settle", motion.stowed, config.hold_time_s, 0.0, nullptr) &&
             segment("turn", motion.turned, config.posture_time_s, 0.0, nullptr) &&
             segment("above", motion.above, config.posture_time_s, 0.0, nullptr) &&
-            segment("open", motion.open, config.posture_time_s, 0.0, nullptr) &&
-            close() &&
+            segment("open", motion.open, config.posture_time_s, 0.0, nullptr) && close() &&
             segment("squeeze", squeeze, config.posture_time_s, 0.0, nullptr) &&
             segment("hold", squeeze, config.hold_time_s, 0.0, nullptr);
   if (ok) {
@@ -570,8 +589,8 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
       if (!planning::NearestLegIk(leg(side), up, yaw(side), q, &q)) {
         ok = false;
         result.failed_phase = "lift";
-        result.failure = std::string("the ") + (side == 0 ? "left" : "right") + " hand cannot rise " +
-                         mm(motion.lift_m) + " from where it met its face";
+        result.failure = std::string("the ") + (side == 0 ? "left" : "right") +
+                         " hand cannot rise " + mm(motion.lift_m) + " from where it met its face";
         break;
       }
       (side == 0 ? lifted.left : lifted.right) = planning::SqueezeTargets(
@@ -589,7 +608,8 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
     if (result.clearance_after_lift_m < config.clearance_m) {
       ok = false;
       result.failed_phase = "lift";
-      result.failure = "the object was not lifted: its lowest point is " + mm(result.clearance_after_lift_m) +
+      result.failure = "the object was not lifted: its lowest point is " +
+                       mm(result.clearance_after_lift_m) +
                        " above the floor (held means at least " + mm(config.clearance_m) + ")";
     } else if (const std::string why = held(); !why.empty()) {
       ok = false;
@@ -604,8 +624,10 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
          segment("hold carried", lifted, config.hold_time_s, 0.0, held);
     result.carried = ok;
   }
-  result.carried_m = (Eigen::Vector2d(sim.data->qpos[sim.base_qpos[0]], sim.data->qpos[sim.base_qpos[1]]) -
-                      sim.X_WB.position_m).norm();
+  result.carried_m =
+      (Eigen::Vector2d(sim.data->qpos[sim.base_qpos[0]], sim.data->qpos[sim.base_qpos[1]]) -
+       sim.X_WB.position_m)
+          .norm();
   if (!ok && result.failure != "the physics became unstable") {
     // Let go and stow the arms: open, up, fold.
     segment("release", motion.open, config.posture_time_s, 0.0, nullptr) &&

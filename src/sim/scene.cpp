@@ -36,8 +36,8 @@ std::vector<Eigen::Vector3d> ObjectVerticesInWorld(const ObjectSpec& object) {
     case ObjectShape::kPrism:
       for (int i = 0; i < object.sides; ++i) {
         const double angle = 2.0 * M_PI * i / object.sides;
-        const Eigen::Vector2d xy = object.circumradius_m * Eigen::Vector2d(std::cos(angle),
-                                                                           std::sin(angle));
+        const Eigen::Vector2d xy =
+            object.circumradius_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
         p_O.emplace_back(xy.x(), xy.y(), 0.0);
         p_O.emplace_back(xy.x(), xy.y(), object.height_m);
       }
@@ -108,8 +108,8 @@ std::vector<SceneFace> ObjectFaces(const ObjectSpec& object, const Pose2& X_WB) 
     SceneFace face;
     face.normal_W = Eigen::Vector3d(outward.x(), outward.y(), 0.0);
     face.centre_W = Eigen::Vector3d(0.5 * (a + b).x(), 0.5 * (a + b).y(), 0.5 * height);
-    face.outline_W = {{a.x(), a.y(), 0.0}, {b.x(), b.y(), 0.0}, {b.x(), b.y(), height},
-                      {a.x(), a.y(), height}};
+    face.outline_W = {
+        {a.x(), a.y(), 0.0}, {b.x(), b.y(), 0.0}, {b.x(), b.y(), height}, {a.x(), a.y(), height}};
     face.area_m2 = (b - a).norm() * height;
     faces.push_back(face);
   }
@@ -121,8 +121,10 @@ std::vector<SceneFace> ObjectFaces(const ObjectSpec& object, const Pose2& X_WB) 
   };
   const size_t front = most([&](const SceneFace& f) { return -f.normal_W.head<2>().dot(towards); });
   const size_t back = most([&](const SceneFace& f) { return f.normal_W.head<2>().dot(towards); });
-  const size_t left = most([&](const SceneFace& f) { return f.normal_W.head<2>().dot(robot_left); });
-  const size_t right = most([&](const SceneFace& f) { return -f.normal_W.head<2>().dot(robot_left); });
+  const size_t left =
+      most([&](const SceneFace& f) { return f.normal_W.head<2>().dot(robot_left); });
+  const size_t right =
+      most([&](const SceneFace& f) { return -f.normal_W.head<2>().dot(robot_left); });
   for (size_t k = 0; k < n; ++k) {
     const size_t i = (front + k) % n;
     faces[i].name = "side" + std::to_string(k);

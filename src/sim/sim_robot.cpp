@@ -15,13 +15,11 @@ std::vector<ConvexSolid> RobotSolids(const kinematics::RobotModel& model, const 
     Eigen::Isometry3d X = X_W;
     for (const kinematics::ChainJoint& joint : leg.chain) {
       X = X * joint.origin;
-      if (!joint.fixed) {
-        const double angle = joint.actuated >= 0 ? q[joint.actuated]
-                                                 : joint.multiplier * q[joint.mimic] + joint.offset;
-        X = X * Eigen::AngleAxisd(angle, joint.axis.normalized());
-      }
+      if (!joint.fixed)
+        X = X * Eigen::AngleAxisd(kinematics::JointAngle(joint, q), joint.axis.normalized());
       for (const kinematics::LinkBox& box : joint.child_boxes) {
-        solids.push_back(BoxSolid(X * box.origin, box.size_m, first_id + static_cast<int>(solids.size())));
+        solids.push_back(
+            BoxSolid(X * box.origin, box.size_m, first_id + static_cast<int>(solids.size())));
       }
     }
   }
@@ -44,7 +42,8 @@ sensor::DepthImage SimRobot::Observe() {
   observed_from_.push_back(base_.truth());
   // The object and the robot's own legs, which the camera sees where they come into its view.
   std::vector<ConvexSolid> solids = solids_;
-  for (ConvexSolid& part : RobotSolids(model_, base_.truth(), arms_)) solids.push_back(std::move(part));
+  for (ConvexSolid& part : RobotSolids(model_, base_.truth(), arms_))
+    solids.push_back(std::move(part));
   return sensor_.Render(solids, kinematics::CameraPoseInWorld(model_, base_.truth()), &rng_);
 }
 

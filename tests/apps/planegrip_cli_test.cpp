@@ -11,8 +11,8 @@
 #include "planegrip/io/png_io.hpp"
 #include "planegrip/io/robot_loader.hpp"
 #include "planegrip/io/trial_io.hpp"
-#include "planegrip/sim/scene.hpp"
 #include "planegrip/io/yaml_config.hpp"
+#include "planegrip/sim/scene.hpp"
 #include "support/synthetic_scene.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
@@ -65,8 +65,8 @@ TEST(PlanegripDetect, WritesAllOutputsForAPngWithIntrinsics) {
   intrinsics.precision(17);
   intrinsics << camera.fx_px << "," << camera.fy_px << "," << camera.cx_px << "," << camera.cy_px;
   const Outcome run = RunPlanegrip("detect " + frame + " --intrinsics " + intrinsics.str() +
-                              " --repeat 3 --out " + dir.File("out"),
-                          dir);
+                                       " --repeat 3 --out " + dir.File("out"),
+                                   dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json planes = ReadJson(dir.File("out/planes.json"));
   EXPECT_EQ(planes["status"], "ok");
@@ -74,8 +74,8 @@ TEST(PlanegripDetect, WritesAllOutputsForAPngWithIntrinsics) {
   EXPECT_EQ(planes["runs"], 3);
   EXPECT_GT(planes["runtime_ms"].get<double>(), 0.0);
   const auto& first = planes["planes"][0];
-  for (const char* key : {"normal", "offset_m", "centroid_m", "pixels", "area_m2", "rms_m",
-                          "hull_m"}) {
+  for (const char* key :
+       {"normal", "offset_m", "centroid_m", "pixels", "area_m2", "rms_m", "hull_m"}) {
     EXPECT_TRUE(first.contains(key)) << key;
   }
   const sensor::DepthImage labels = io::ReadDepthPng(dir.File("out/labels.png"));
@@ -92,11 +92,11 @@ TEST(PlanegripDetect, WritesAllOutputsForAPngWithIntrinsics) {
 TEST(PlanegripDetect, ReadsTheRealKinectFrameWithItsCameraFile) {
   PLANEGRIP_REQUIRE_DATA("kinect-box/box_142255.814212_depth_mm.png");
   testing::TempDir dir;
-  const Outcome run = RunPlanegrip("detect " + testing::DataFile("kinect-box/box_142255.814212_depth_mm.png") +
-                              " --camera " + PLANEGRIP_SOURCE_DIR +
-                              "/config/sensors/kinect_box.yaml --preset kinect --out " +
-                              dir.File("out"),
-                          dir);
+  const Outcome run =
+      RunPlanegrip("detect " + testing::DataFile("kinect-box/box_142255.814212_depth_mm.png") +
+                       " --camera " + PLANEGRIP_SOURCE_DIR +
+                       "/config/sensors/kinect_box.yaml --preset kinect --out " + dir.File("out"),
+                   dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_GE(ReadJson(dir.File("out/planes.json"))["planes"].size(), 4u);
 }
@@ -134,12 +134,11 @@ TEST(PlanegripDetect, BadInputExitsNonZeroWithAMessageNamingIt) {
 TEST(PlanegripEvalSegComp, PrintsTheHooverTableAndWritesJson) {
   PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
   testing::TempDir dir;
-  const Outcome run = RunPlanegrip("eval-segcomp " + testing::DataFile("segcomp-abw") + " --json " +
-                              dir.File("abw.json"),
-                          dir);
+  const Outcome run = RunPlanegrip(
+      "eval-segcomp " + testing::DataFile("segcomp-abw") + " --json " + dir.File("abw.json"), dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  for (const char* column : {"GT", "correct", "orient_deg", "over", "under", "missed", "noise",
-                             "mean", "abw.test.9"}) {
+  for (const char* column :
+       {"GT", "correct", "orient_deg", "over", "under", "missed", "noise", "mean", "abw.test.9"}) {
     EXPECT_NE(run.output.find(column), std::string::npos) << column;
   }
   const nlohmann::json json = ReadJson(dir.File("abw.json"));
@@ -157,10 +156,10 @@ TEST(PlanegripEvalSegComp, ADirectoryWithoutImagesIsAnError) {
 
 TEST(PlanegripPlanViews, ReproducesThePapersObservationPositions) {
   testing::TempDir dir;
-  const Outcome run = RunPlanegrip("plan-views --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
-                                       "/config/scenes/paper_box.yaml --json " +
-                                       dir.File("views.json"),
-                                   dir);
+  const Outcome run =
+      RunPlanegrip("plan-views --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
+                       "/config/scenes/paper_box.yaml --json " + dir.File("views.json"),
+                   dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("P = (154.7, -450.3) mm at 45.0 deg"), std::string::npos) << run.output;
   const nlohmann::json json = ReadJson(dir.File("views.json"));
@@ -175,11 +174,11 @@ TEST(PlanegripPlanViews, ReproducesThePapersObservationPositions) {
 
 TEST(PlanegripPlanViews, TakesTheFieldOfViewFromASensorFile) {
   testing::TempDir dir;
-  const Outcome run = RunPlanegrip("plan-views --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
-                                       "/config/scenes/paper_box.yaml --camera " +
-                                       PLANEGRIP_SOURCE_DIR + "/config/sensors/pico_flex.yaml --json " +
-                                       dir.File("v.json"),
-                                   dir);
+  const Outcome run =
+      RunPlanegrip("plan-views --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
+                       "/config/scenes/paper_box.yaml --camera " + PLANEGRIP_SOURCE_DIR +
+                       "/config/sensors/pico_flex.yaml --json " + dir.File("v.json"),
+                   dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   // 60 deg instead of the paper's 62: D_h = 270 sin(165) / sin(30) mm; D is still D_b.
   const nlohmann::json json = ReadJson(dir.File("v.json"));
@@ -203,7 +202,8 @@ TEST(PlanegripPlanGrip, ReproducesSection61FromTheScenesFaces) {
   testing::TempDir dir;
   const Outcome run = RunPlanegrip("plan-grip --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
                                        "/config/scenes/paper_box.yaml --faces front,left,right "
-                                       "--from 0.1547,0.4503,-45 --json " + dir.File("grip.json"),
+                                       "--from 0.1547,0.4503,-45 --json " +
+                                       dir.File("grip.json"),
                                    dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json json = ReadJson(dir.File("grip.json"));
@@ -226,8 +226,8 @@ TEST(PlanegripPlanGrip, PlansFromDetectedPlanesInTheCameraFrame) {
   // The paper box's left and right faces as planes.json records, seen from Q: written in the
   // camera frame through the URDF's X_BC, the way `planegrip detect` writes them.
   testing::TempDir dir;
-  const kinematics::RobotModel robot = io::LoadRobotModel(
-      std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  const kinematics::RobotModel robot = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
   const Pose2 q{{0.1547, 0.4503}, -45 * M_PI / 180};
   const Eigen::Isometry3d X_CW = kinematics::CameraPoseInWorld(robot, q).inverse();
   nlohmann::json planes = nlohmann::json::array();
@@ -239,8 +239,10 @@ TEST(PlanegripPlanGrip, PlansFromDetectedPlanesInTheCameraFrame) {
       const Eigen::Vector3d h = X_CW * p;
       hull.push_back({h.x(), h.y(), h.z()});
     }
-    planes.push_back({{"normal", {n.x(), n.y(), n.z()}}, {"offset_m", -n.dot(c)},
-                      {"centroid_m", {c.x(), c.y(), c.z()}}, {"area_m2", face.area_m2},
+    planes.push_back({{"normal", {n.x(), n.y(), n.z()}},
+                      {"offset_m", -n.dot(c)},
+                      {"centroid_m", {c.x(), c.y(), c.z()}},
+                      {"area_m2", face.area_m2},
                       {"hull_m", hull}});
   }
   std::ofstream(dir.File("planes.json")) << nlohmann::json{{"planes", planes}}.dump();
@@ -257,13 +259,14 @@ TEST(PlanegripPlanGrip, PlansFromDetectedPlanesInTheCameraFrame) {
 TEST(PlanegripPlanGrip, FailuresAreStatusesAndBadInputIsAnError) {
   testing::TempDir dir;
   const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
-  const Outcome no_pair = RunPlanegrip(
-      "plan-grip --scene " + scene + " --faces front,left --from 0,0,0 --json " +
-          dir.File("g.json"), dir);
+  const Outcome no_pair =
+      RunPlanegrip("plan-grip --scene " + scene + " --faces front,left --from 0,0,0 --json " +
+                       dir.File("g.json"),
+                   dir);
   EXPECT_EQ(no_pair.exit_code, 1);  // a plan, with a status saying why not
   EXPECT_EQ(ReadJson(dir.File("g.json"))["status"], "no_parallel_pair");
-  const Outcome unknown = RunPlanegrip("plan-grip --scene " + scene +
-                                           " --faces front,bottom --from 0,0,0", dir);
+  const Outcome unknown =
+      RunPlanegrip("plan-grip --scene " + scene + " --faces front,bottom --from 0,0,0", dir);
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.output.find("no face 'bottom'"), std::string::npos) << unknown.output;
   const Outcome pose = RunPlanegrip("plan-grip --scene " + scene + " --faces all --from 0,0", dir);
@@ -271,21 +274,24 @@ TEST(PlanegripPlanGrip, FailuresAreStatusesAndBadInputIsAnError) {
   EXPECT_NE(pose.output.find("--from"), std::string::npos);
   const Outcome planes = RunPlanegrip(
       "plan-grip --planes " + dir.Write("p.json", "{\"planes\": [{\"normal\": [1, 0]}]}") +
-          " --pose 0,0,0", dir);
+          " --pose 0,0,0",
+      dir);
   EXPECT_EQ(planes.exit_code, 2);
   EXPECT_NE(planes.output.find("planes[0]"), std::string::npos) << planes.output;
-  const Outcome robot = RunPlanegrip("plan-grip --scene " + scene +
-                                         " --faces all --from 0,0,0 --robot " +
-                                         dir.Write("r.urdf", "<robot name='x'/>"), dir);
+  const Outcome robot =
+      RunPlanegrip("plan-grip --scene " + scene + " --faces all --from 0,0,0 --robot " +
+                       dir.Write("r.urdf", "<robot name='x'/>"),
+                   dir);
   EXPECT_EQ(robot.exit_code, 2);
   EXPECT_NE(robot.output.find("r.urdf"), std::string::npos);
 }
 
 TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
   testing::TempDir dir;
-  const Outcome run = RunPlanegrip("mission --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
-                                       "/config/scenes/paper_box.yaml --seed 3 --out " + dir.File("m"),
-                                   dir);
+  const Outcome run =
+      RunPlanegrip("mission --scene " + std::string(PLANEGRIP_SOURCE_DIR) +
+                       "/config/scenes/paper_box.yaml --seed 3 --out " + dir.File("m"),
+                   dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   for (const char* phase : {"observe O", "plan views", "observe P", "observe Q", "fuse views",
                             "plan grip", "plan arm motion", "grip, lift, carry", "physics:"}) {
@@ -304,8 +310,9 @@ TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
   EXPECT_NEAR(report["object_estimate"]["grip_faces_apart_m"].get<double>(), 0.270, 0.030);
   EXPECT_DOUBLE_EQ(report["object_truth"]["width_m"].get<double>(), 0.270);
   EXPECT_EQ(report["grip"]["status"], "ok");
-  for (const char* file : {"m/view_O_depth.png", "m/view_P_overlay.png", "m/views.png", "m/grip.svg",
-                           "m/fused_planes.ply", "m/physics.csv", "m/run.png", "m/run.svg"}) {
+  for (const char* file :
+       {"m/view_O_depth.png", "m/view_P_overlay.png", "m/views.png", "m/grip.svg",
+        "m/fused_planes.ply", "m/physics.csv", "m/run.png", "m/run.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.File(file))) << file;
   }
   const sensor::DepthImage depth = io::ReadDepthPng(dir.File("m/view_O_depth.png"));
@@ -315,11 +322,11 @@ TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
 TEST(PlanegripMission, TakesTheRunSettingsFromTheScene) {
   testing::TempDir dir;
   const std::string config = std::string(PLANEGRIP_SOURCE_DIR) + "/config";
-  const std::string scene = dir.Write(
-      "s.yaml", "object: {shape: box}\nrobot: {description: " + config +
-                    "/robot/planegrip_quadruped.urdf}\nsensor: " + config +
-                    "/sensors/pico_flex.yaml\nmission: {order: OQP, carry_m: 0.5}\n"
-                    "noise: {enabled: false}\n");
+  const std::string scene =
+      dir.Write("s.yaml", "object: {shape: box}\nrobot: {description: " + config +
+                              "/robot/planegrip_quadruped.urdf}\nsensor: " + config +
+                              "/sensors/pico_flex.yaml\nmission: {order: OQP, carry_m: 0.5}\n"
+                              "noise: {enabled: false}\n");
   const Outcome run = RunPlanegrip("mission --scene " + scene + " --out " + dir.File("m"), dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json report = ReadJson(dir.File("m/report.json"));

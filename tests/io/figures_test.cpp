@@ -6,9 +6,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "planegrip/core/error.hpp"
 #include "planegrip/io/robot_loader.hpp"
 #include "planegrip/sim/scene.hpp"
-#include "planegrip/core/error.hpp"
 #include "support/temp_dir.hpp"
 
 namespace planegrip::io {
@@ -29,8 +29,8 @@ Eigen::Vector3i PixelAt(const std::string& png, const Eigen::Vector2d& p) {
 
 TEST(DrawObservationFigure, DrawsTheObjectAndTheRobotWhereTheyAre) {
   testing::TempDir dir;
-  const kinematics::RobotModel robot = LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
-                                                      "/config/robot/planegrip_quadruped.urdf");
+  const kinematics::RobotModel robot =
+      LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
   const sim::ObjectSpec box;
   const sim::FrontExtent front = sim::TrueFrontExtent(box, Pose2{});
   const planning::ObservationPlannerConfig config;
@@ -42,7 +42,8 @@ TEST(DrawObservationFigure, DrawsTheObjectAndTheRobotWhereTheyAre) {
   for (const Pose2& pose : {Pose2{}, plan.right, plan.left}) {
     for (double sx : {-0.5, 0.5}) {
       for (double sy : {-0.5, 0.5}) {
-        extent.push_back(pose * Eigen::Vector2d(sx * robot.body_size_m.x(), sy * robot.body_size_m.y()));
+        extent.push_back(pose *
+                         Eigen::Vector2d(sx * robot.body_size_m.x(), sy * robot.body_size_m.y()));
       }
     }
   }
@@ -52,8 +53,8 @@ TEST(DrawObservationFigure, DrawsTheObjectAndTheRobotWhereTheyAre) {
   EXPECT_GT(object.z(), 200);
   EXPECT_LT(object.y(), 200);
   // Inside P's body, off its heading line: the planned colour, green over white.
-  const Eigen::Vector3i p = PixelAt(dir.File("fig5.png"),
-                                    frame.ToPixel(plan.right * Eigen::Vector2d(-0.1, 0.1)));
+  const Eigen::Vector3i p =
+      PixelAt(dir.File("fig5.png"), frame.ToPixel(plan.right * Eigen::Vector2d(-0.1, 0.1)));
   EXPECT_GT(p.y(), p.x());
   EXPECT_GT(p.y(), p.z());
   // An empty corner stays white.
@@ -66,12 +67,13 @@ TEST(DrawObservationFigure, DrawsTheObjectAndTheRobotWhereTheyAre) {
 
 TEST(DrawGripFigure, WritesBothFormatsAndRejectsAnUnwritablePath) {
   testing::TempDir dir;
-  const kinematics::RobotModel robot = LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
-                                                      "/config/robot/planegrip_quadruped.urdf");
+  const kinematics::RobotModel robot =
+      LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
   const sim::ObjectSpec box;
   std::vector<planning::GripFace> faces;
   for (const auto& f : sim::ObjectFaces(box, Pose2{})) {
-    if (f.name == "left" || f.name == "right") faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
+    if (f.name == "left" || f.name == "right")
+      faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
   }
   const planning::GripPlan plan =
       planning::PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, robot, {});
@@ -86,8 +88,8 @@ TEST(DrawGripFigure, WritesBothFormatsAndRejectsAnUnwritablePath) {
 
 TEST(DrawMissionFigure, FillsTheTrueBodyAndDrawsTheObjectAndItsPath) {
   testing::TempDir dir;
-  const kinematics::RobotModel robot = LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
-                                                      "/config/robot/planegrip_quadruped.urdf");
+  const kinematics::RobotModel robot =
+      LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
   MissionFigure figure;
   figure.true_footprint_W = sim::ObjectFootprint(sim::ObjectSpec{});
   const Pose2 believed{{0.0, 0.0}, 0.0}, truth{{0.01, 0.0}, 0.0};
@@ -111,7 +113,8 @@ TEST(DrawMissionFigure, FillsTheTrueBodyAndDrawsTheObjectAndItsPath) {
 
 TEST(DrawBarChart, DrawsBarsProportionalToTheMeans) {
   testing::TempDir dir;
-  DrawBarChart(dir.File("bars"), "errors", "mm", {{"a", 10.0, 1.0, 5}, {"b", 20.0, 2.0, 5}, {"c", 0.0, 0.0, 0}});
+  DrawBarChart(dir.File("bars"), "errors", "mm",
+               {{"a", 10.0, 1.0, 5}, {"b", 20.0, 2.0, 5}, {"c", 0.0, 0.0, 0}});
   // Width 400 for three bars: slots of 103.3 px from x = 70; bars from 50 to 410 px high.
   // Just above the axis both bars are drawn; half-way up only the taller one.
   const double slot = (400 - 70 - 20) / 3.0, bottom = 480 - 70, top = 1.15 * 22.0;
@@ -120,10 +123,11 @@ TEST(DrawBarChart, DrawsBarsProportionalToTheMeans) {
   const Eigen::Vector3i a_low = PixelAt(dir.File("bars.png"), {centre(0) - 10, y_of(5.0)});
   const Eigen::Vector3i a_high = PixelAt(dir.File("bars.png"), {centre(0) - 10, y_of(15.0)});
   const Eigen::Vector3i b_high = PixelAt(dir.File("bars.png"), {centre(1) - 10, y_of(15.0)});
-  EXPECT_LT(a_low.x(), 200);                              // filled
-  EXPECT_EQ(a_high, Eigen::Vector3i(255, 255, 255));      // above bar a
-  EXPECT_LT(b_high.x(), 200);                             // inside bar b
-  EXPECT_EQ(PixelAt(dir.File("bars.png"), {centre(2) - 10, y_of(5.0)}), Eigen::Vector3i(255, 255, 255));
+  EXPECT_LT(a_low.x(), 200);                          // filled
+  EXPECT_EQ(a_high, Eigen::Vector3i(255, 255, 255));  // above bar a
+  EXPECT_LT(b_high.x(), 200);                         // inside bar b
+  EXPECT_EQ(PixelAt(dir.File("bars.png"), {centre(2) - 10, y_of(5.0)}),
+            Eigen::Vector3i(255, 255, 255));
 }
 
 }  // namespace

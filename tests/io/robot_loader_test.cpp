@@ -13,7 +13,8 @@
 namespace planegrip::io {
 namespace {
 
-const std::string kUrdf = std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf";
+const std::string kUrdf =
+    std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf";
 
 std::string Text() {
   std::ifstream in(kUrdf);
@@ -48,28 +49,30 @@ TEST(LoadRobotModel, RejectsRobotsItCannotModelByName) {
     return testing::InputErrorOf([&] { LoadRobotModel(dir.Write("r.urdf", text)); });
   };
   // A hand leg whose wrist yaw is fixed: three actuated joints.
-  std::string three = std::regex_replace(Text(), std::regex("(name=\"fl_wrist_yaw\" type=)\"revolute\""),
-                                         "$1\"fixed\"");
+  std::string three = std::regex_replace(
+      Text(), std::regex("(name=\"fl_wrist_yaw\" type=)\"revolute\""), "$1\"fixed\"");
   EXPECT_NE(error(three).find("leg 'fl'"), std::string::npos);
   EXPECT_NE(error(three).find("3 actuated joints"), std::string::npos);
   std::string tilted = std::regex_replace(
       Text(), std::regex("(<joint name=\"fr_hip_yaw\"[^]*?<axis xyz=)\"0 0 1\""), "$1\"1 0 0\"");
   EXPECT_NE(error(tilted).find("leg 'fr'"), std::string::npos);
-  EXPECT_NE(error(std::regex_replace(Text(), std::regex("depth_camera_optical"), "cam")).find(
-                "depth_camera_optical"),
+  EXPECT_NE(error(std::regex_replace(Text(), std::regex("depth_camera_optical"), "cam"))
+                .find("depth_camera_optical"),
             std::string::npos);
-  EXPECT_NE(error(std::regex_replace(Text(), std::regex("fr_hand_tip"), "fr_tip")).find(
-                "exactly two"),
-            std::string::npos);
+  EXPECT_NE(
+      error(std::regex_replace(Text(), std::regex("fr_hand_tip"), "fr_tip")).find("exactly two"),
+      std::string::npos);
   EXPECT_NE(error("<robot name='x'><link name='a'/></robot>").find("base_link"), std::string::npos);
   EXPECT_NE(error("this is not xml").find("not a valid URDF"), std::string::npos);
   // Without its mimic the levelling joint is a fifth actuated joint.
-  EXPECT_NE(error(std::regex_replace(Text(), std::regex("<mimic joint=\"fl_elbow_pitch\"[^>]*/>"), ""))
-                .find("more than four actuated joints"),
-            std::string::npos);
+  EXPECT_NE(
+      error(std::regex_replace(Text(), std::regex("<mimic joint=\"fl_elbow_pitch\"[^>]*/>"), ""))
+          .find("more than four actuated joints"),
+      std::string::npos);
   // A mimic that does not undo the elbow leaves the wrist tilted.
-  EXPECT_NE(error(std::regex_replace(Text(), std::regex("(<mimic joint=\"fr_elbow_pitch\" multiplier=)\"-1\""),
-                                     "$1\"-0.5\""))
+  EXPECT_NE(error(std::regex_replace(
+                      Text(), std::regex("(<mimic joint=\"fr_elbow_pitch\" multiplier=)\"-1\""),
+                      "$1\"-0.5\""))
                 .find("not kept level"),
             std::string::npos);
 }

@@ -12,7 +12,8 @@ namespace planegrip::io {
 namespace {
 
 TEST(LoadScene, ReadsThePaperScene) {
-  const sim::Scene dut = LoadScene(std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml");
+  const sim::Scene dut =
+      LoadScene(std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml");
   EXPECT_EQ(dut.name, "paper_box");
   EXPECT_EQ(dut.object.shape, sim::ObjectShape::kBox);
   EXPECT_TRUE(dut.object.size_m.isApprox(Eigen::Vector3d(0.205, 0.270, 0.150)));
@@ -35,8 +36,9 @@ TEST(LoadScene, EveryShippedSceneLoads) {
 
 TEST(LoadScene, ReadsPrismsAndPolyhedra) {
   testing::TempDir dir;
-  const sim::Scene prism = LoadScene(dir.Write(
-      "p.yaml", "object: {shape: prism, prism: {sides: 6, circumradius_m: 0.13, height_m: 0.15},"
+  const sim::Scene prism = LoadScene(
+      dir.Write("p.yaml",
+                "object: {shape: prism, prism: {sides: 6, circumradius_m: 0.13, height_m: 0.15},"
                 " position_m: [0.6, 0.1], yaw_deg: 30}\nrobot: {start: {x_m: 0.1, yaw_deg: 5}}\n"));
   EXPECT_EQ(prism.object.shape, sim::ObjectShape::kPrism);
   EXPECT_EQ(prism.object.sides, 6);
@@ -44,7 +46,8 @@ TEST(LoadScene, ReadsPrismsAndPolyhedra) {
   EXPECT_NEAR(prism.robot_start.yaw_rad, 5 * M_PI / 180, 1e-12);
   EXPECT_DOUBLE_EQ(prism.robot_start.position_m.x(), 0.1);
   const sim::Scene poly = LoadScene(dir.Write(
-      "q.yaml", "object: {shape: polyhedron, vertices_m: [[0,0,0],[0.2,0,0],[0,0.2,0],[0,0,0.2]]}\n"));
+      "q.yaml",
+      "object: {shape: polyhedron, vertices_m: [[0,0,0],[0.2,0,0],[0,0.2,0],[0,0,0.2]]}\n"));
   EXPECT_EQ(poly.object.vertices_m.size(), 4u);
 }
 
@@ -57,8 +60,7 @@ TEST(LoadScene, NamesTheKeyOfEveryMistake) {
   EXPECT_NE(error("object: {shape: sphere}").find("object.shape"), std::string::npos);
   EXPECT_NE(error("object: {shape: box, size_m: [0.2, -0.1, 0.1]}").find("object.size_m"),
             std::string::npos);
-  EXPECT_NE(error("object: {shape: box, size_m: [0.2, 0.1]}").find("3 numbers"),
-            std::string::npos);
+  EXPECT_NE(error("object: {shape: box, size_m: [0.2, 0.1]}").find("3 numbers"), std::string::npos);
   EXPECT_NE(error("object: {shape: box, colour: red}").find("object.colour"), std::string::npos);
   EXPECT_NE(error("object: {shape: box, size_mm: [1, 1, 1]}").find("object.size_mm"),
             std::string::npos);
@@ -80,16 +82,16 @@ TEST(LoadSceneSettings, ReadsTheRunSettingsAndKeepsDefaultsForTheRest) {
   dir.Write("cam.yaml", "");  // only needs to exist here
   std::filesystem::create_directories(dir.File("robots"));
   dir.Write("robots/r.urdf", "");
-  const SceneSettings dut = LoadSceneSettings(dir.Write(
-      "s.yaml",
-      "object: {shape: box}\n"
-      "robot: {description: robots/r.urdf}\n"
-      "sensor: cam.yaml\n"
-      "noise: {enabled: false, relative_sigma: 0.02, grazing_limit_deg: 70}\n"
-      "slip: {distance_scale_sigma: 0.0, drift_sigma_deg_per_m: 0.5}\n"
-      "mission: {order: OQP, pose_correction: false, squeeze_force_n: 20, carry_m: 0.5,"
-      " reach_past_m: 0.03}\n"
-      "physics: {timestep_s: 0.002, servo_stiffness_nm_per_rad: 60}\n"));
+  const SceneSettings dut = LoadSceneSettings(
+      dir.Write("s.yaml",
+                "object: {shape: box}\n"
+                "robot: {description: robots/r.urdf}\n"
+                "sensor: cam.yaml\n"
+                "noise: {enabled: false, relative_sigma: 0.02, grazing_limit_deg: 70}\n"
+                "slip: {distance_scale_sigma: 0.0, drift_sigma_deg_per_m: 0.5}\n"
+                "mission: {order: OQP, pose_correction: false, squeeze_force_n: 20, carry_m: 0.5,"
+                " reach_past_m: 0.03}\n"
+                "physics: {timestep_s: 0.002, servo_stiffness_nm_per_rad: 60}\n"));
   EXPECT_EQ(dut.robot_file, dir.File("robots/r.urdf"));
   EXPECT_EQ(dut.sensor_file, dir.File("cam.yaml"));
   EXPECT_FALSE(dut.noise.enabled);
@@ -127,7 +129,8 @@ TEST(LoadSceneSettings, NamesTheKeyOfEveryMistake) {
   EXPECT_NE(error("mission: {back_offs: 9}").find("mission.back_offs"), std::string::npos);
   EXPECT_NE(error("physics: {timestep_s: 1}").find("timestep_s"), std::string::npos);
   EXPECT_NE(error("sensor: nowhere.yaml").find("no such file"), std::string::npos);
-  EXPECT_NE(error("robot: {description: nowhere.urdf}").find("robot.description"), std::string::npos);
+  EXPECT_NE(error("robot: {description: nowhere.urdf}").find("robot.description"),
+            std::string::npos);
   EXPECT_NE(error("gravity: 9.8").find("unknown key 'gravity'"), std::string::npos);
 }
 

@@ -52,8 +52,8 @@ struct Outcome {
 };
 
 Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {}) {
-  const kinematics::RobotModel model = io::LoadRobotModel(
-      std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  const kinematics::RobotModel model = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
   const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
   sim::SimRobot robot(scene, model, camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
   RecordingRobot recording(&robot);
@@ -112,7 +112,8 @@ TEST(RunMission, RegisteringPlanesToTheMapReducesThePoseError) {
     const Outcome corrected = RunScene(scene), raw = RunScene(scene, odometry_only);
     ASSERT_EQ(corrected.report.state, MissionState::kCarried);
     ASSERT_EQ(raw.report.state, MissionState::kCarried);
-    with += (corrected.report.final_pose_believed.position_m - corrected.final_truth.position_m).norm();
+    with +=
+        (corrected.report.final_pose_believed.position_m - corrected.final_truth.position_m).norm();
     without += (raw.report.final_pose_believed.position_m - raw.final_truth.position_m).norm();
     EXPECT_TRUE(corrected.report.views[1].correction.valid);
   }
@@ -173,7 +174,8 @@ TEST(RunMission, AnObjectWhoseTopTheSensorNeverSeesIsNotPlannedFor) {
   MissionConfig config;
   config.observation.vertical_fov_rad = 0.3;
   const Outcome run = RunScene(scene, config);
-  EXPECT_EQ(run.report.state, MissionState::kViewsNotPlanned) << to_string(run.report.state) << ": " << run.report.message;
+  EXPECT_EQ(run.report.state, MissionState::kViewsNotPlanned)
+      << to_string(run.report.state) << ": " << run.report.message;
   EXPECT_EQ(run.calls, (Calls{"observe", "stow"}));
   EXPECT_TRUE(run.report.arms_stowed);
 }
@@ -182,7 +184,8 @@ TEST(RunMission, ANarrowBoxTheHandsCannotReachIsUnreachable) {
   sim::Scene scene;
   scene.object.size_m = {0.30, 0.12, 0.15};  // the hands cannot swing in to 120 mm
   const Outcome run = RunScene(scene);
-  EXPECT_EQ(run.report.state, MissionState::kGripUnreachable) << to_string(run.report.state) << ": " << run.report.message;
+  EXPECT_EQ(run.report.state, MissionState::kGripUnreachable)
+      << to_string(run.report.state) << ": " << run.report.message;
   EXPECT_EQ(run.calls, kFusedButNoGrip);
   EXPECT_TRUE(run.report.arms_stowed);
 }

@@ -86,9 +86,10 @@ TEST(RunsCsv, RoundTripsAndRejectsOtherFiles) {
   EXPECT_DOUBLE_EQ(back[0].plane_centre_error_mm[0][0], 3.5);
   EXPECT_TRUE(std::isnan(back[0].plane_centre_error_mm[2][2]));  // not detected stays so
   EXPECT_THROW(io::ReadRunsCsv(dir.Write("other.csv", "a,b\n1,2\n")), InputError);
-  std::string text = "run,seed,terminal_state,success,reached_grip_pose,width_error_mm,"
-                     "height_error_mm,observation_p_error_mm,observation_q_error_mm,"
-                     "grip_position_error_mm,compute_ms\n1,2,x,0,1,a,b,c,d,e,f\n";
+  std::string text =
+      "run,seed,terminal_state,success,reached_grip_pose,width_error_mm,"
+      "height_error_mm,observation_p_error_mm,observation_q_error_mm,"
+      "grip_position_error_mm,compute_ms\n1,2,x,0,1,a,b,c,d,e,f\n";
   EXPECT_THROW(io::ReadRunsCsv(dir.Write("bad.csv", text)), InputError);
 }
 

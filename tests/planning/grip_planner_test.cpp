@@ -42,10 +42,10 @@ TEST(PlanGrip, ReproducesSection61) {
     EXPECT_TRUE((faces[c.face_left].id == "left" && faces[c.face_right].id == "right") ||
                 (faces[c.face_left].id == "right" && faces[c.face_right].id == "left"));
   }
-  EXPECT_NEAR(dut.X_WR.position_m.y(), 0.0, 1e-9);      // on the X axis
-  EXPECT_NEAR(dut.X_WR.yaw_rad, 0.0, 1e-9);             // facing +X
-  EXPECT_NEAR(dut.movement_m, 0.457, 0.010);            // paper: 457.2 mm from Q
-  EXPECT_LT(dut.X_WR.position_m.x() + 0.195, 0.470);    // the body clears the box
+  EXPECT_NEAR(dut.X_WR.position_m.y(), 0.0, 1e-9);    // on the X axis
+  EXPECT_NEAR(dut.X_WR.yaw_rad, 0.0, 1e-9);           // facing +X
+  EXPECT_NEAR(dut.movement_m, 0.457, 0.010);          // paper: 457.2 mm from Q
+  EXPECT_LT(dut.X_WR.position_m.x() + 0.195, 0.470);  // the body clears the box
   int feasible = 0;
   for (const GripCandidate& c : dut.candidates) feasible += c.feasible;
   EXPECT_GE(feasible, 2);  // paper: R1..R4
@@ -64,7 +64,9 @@ TEST(PlanGrip, ResultsRotateAndMoveWithTheBox) {
     std::vector<GripFace> moved = faces;
     const Eigen::Matrix2d R = Rotation2(X.yaw_rad);
     for (GripFace& f : moved) {
-      const auto move = [&](Eigen::Vector3d* p) { p->head<2>() = X * Eigen::Vector2d(p->head<2>()); };
+      const auto move = [&](Eigen::Vector3d* p) {
+        p->head<2>() = X * Eigen::Vector2d(p->head<2>());
+      };
       move(&f.centre_W);
       for (auto& h : f.hull_W) move(&h);
       f.normal_W.head<2>() = R * f.normal_W.head<2>();
@@ -84,8 +86,8 @@ TEST(PlanGrip, GripsBoxesFrom60To520mmWide) {
   for (double width : {0.06, 0.18, 0.27, 0.50, 0.52}) {
     sim::ObjectSpec box;
     box.size_m.y() = width;
-    const GripPlan dut = PlanGrip(Faces(box, {"front", "left", "right"}),
-                                  sim::ObjectFootprint(box), Pose2{}, Robot(), {});
+    const GripPlan dut = PlanGrip(Faces(box, {"front", "left", "right"}), sim::ObjectFootprint(box),
+                                  Pose2{}, Robot(), {});
     EXPECT_EQ(dut.status, GripStatus::kOk) << width << " m: " << dut.message;
   }
 }
@@ -114,8 +116,8 @@ TEST(PlanGrip, ATooWideBoxIsAStatusNamingTheSpan) {
 
 TEST(PlanGrip, NoParallelPairAndHorizontalFacesLeftOut) {
   const sim::ObjectSpec box;
-  const GripPlan front_left =
-      PlanGrip(Faces(box, {"front", "left", "top"}), sim::ObjectFootprint(box), Pose2{}, Robot(), {});
+  const GripPlan front_left = PlanGrip(Faces(box, {"front", "left", "top"}),
+                                       sim::ObjectFootprint(box), Pose2{}, Robot(), {});
   EXPECT_EQ(front_left.status, GripStatus::kNoParallelPair);
   bool top_left_out = false;
   for (const auto& why : front_left.pairs_rejected) {

@@ -106,10 +106,9 @@ TEST(SimulatedDepthSensor, FlyingPixelsOnlyAtDepthEdges) {
       const bool off = (s == 7 && std::abs(z - 2.0) > 0.01) || (s == 9 && std::abs(z - 0.9) > 0.01);
       if (!off || z == 0.0) continue;
       ++flying;
-      const bool at_edge = surfaces[v * image.width + u + 1] != s ||
-                           surfaces[v * image.width + u - 1] != s ||
-                           surfaces[(v + 1) * image.width + u] != s ||
-                           surfaces[(v - 1) * image.width + u] != s;
+      const bool at_edge =
+          surfaces[v * image.width + u + 1] != s || surfaces[v * image.width + u - 1] != s ||
+          surfaces[(v + 1) * image.width + u] != s || surfaces[(v - 1) * image.width + u] != s;
       EXPECT_TRUE(at_edge) << u << ", " << v;
     }
   }
@@ -161,9 +160,10 @@ namespace planegrip::sim {
 namespace {
 
 TEST(RobotSolids, TheCameraSeesAnArmOnlyWhenItSwingsIntoTheView) {
-  const kinematics::RobotModel model = io::LoadRobotModel(
-      std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
-  const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * M_PI / 180, 45 * M_PI / 180);
+  const kinematics::RobotModel model = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
+  const sensor::PinholeCamera camera =
+      sensor::CameraFromFov(224, 171, 60 * M_PI / 180, 45 * M_PI / 180);
   TofNoiseConfig exact;
   exact.enabled = false;
   const SimulatedDepthSensor sensor(camera, exact);

@@ -90,7 +90,7 @@ TEST(GripPhysics, APrismIsAMeshStandingOnTheFloorAndIsCarried) {
 TEST(GripPhysics, AHeavierBoxThanTheSqueezeHoldsSlipsDuringTheLift) {
   const kinematics::RobotModel robot = Robot();
   ObjectSpec box;
-  box.mass_kg = 3.0;   // 29 N of weight against 2 x 0.6 x 15 N = 18 N of friction
+  box.mass_kg = 3.0;  // 29 N of weight against 2 x 0.6 x 15 N = 18 N of friction
   const Planned p = PlanFromTruth(box, robot, Pose2{}, {});
   GripPhysics physics(box, robot, p.plan.X_WR, {});
   const PhysicsResult r = physics.Run(p.motion);

@@ -29,6 +29,7 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report, const M
 void WritePhysicsTraceCsv(const std::string& path, const sim::PhysicsResult& physics);
 
 /// The fused planes as a PLY mesh: each plane's outline a polygon, coloured by plane.
-void WriteWorldPlanesPly(const std::string& path, const std::vector<perception::WorldPlane>& planes);
+void WriteWorldPlanesPly(const std::string& path,
+                         const std::vector<perception::WorldPlane>& planes);
 
 }  // namespace planegrip::io

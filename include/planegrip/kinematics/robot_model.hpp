@@ -39,13 +39,13 @@ struct JointLimits {
 /// pitch angles lift the link above horizontal, wrist yaw turns the hand left of the leg's
 /// heading.
 struct LegModel {
-  std::string name;    ///< "fl", "fr", "hl", "hr"
+  std::string name;  ///< "fl", "fr", "hl", "hr"
   bool has_hand = false;
   std::string tip_link;
   Eigen::Vector3d p_BH = Eigen::Vector3d::Zero();  ///< the hip (yaw axis at shoulder height)
-  double upper_arm_m = 0.0;  ///< L1, shoulder to elbow
-  double forearm_m = 0.0;    ///< L2, elbow to wrist
-  double hand_m = 0.0;       ///< L3, wrist to the tip, level
+  double upper_arm_m = 0.0;                        ///< L1, shoulder to elbow
+  double forearm_m = 0.0;                          ///< L2, elbow to wrist
+  double hand_m = 0.0;                             ///< L3, wrist to the tip, level
   std::array<JointLimits, 4> limits;
   std::array<std::string, 4> joint_names;
   std::vector<ChainJoint> chain;  ///< base_link to the tip, for the forward kinematics
@@ -54,7 +54,7 @@ struct LegModel {
 /// The robot: its body, legs, and the depth sensor's frame.
 struct RobotModel {
   std::string name;
-  Eigen::Vector3d body_size_m = Eigen::Vector3d::Zero();  ///< length (x), width (y), height
+  Eigen::Vector3d body_size_m = Eigen::Vector3d::Zero();    ///< length (x), width (y), height
   Eigen::Vector3d body_centre_B = Eigen::Vector3d::Zero();  ///< the body box's centre in B
   std::vector<LegModel> legs;
   int left_hand = -1;   ///< index in legs of the hand on the +Y side
@@ -62,6 +62,14 @@ struct RobotModel {
   /// X_BC: the camera frame C (X right, Y down, Z along the optical axis) in B.
   Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
 };
+
+/// The angle of one joint of a chain for actuated joint angles q: its own, a mimic's source
+/// times the multiplier plus the offset, or 0 for a fixed joint.
+inline double JointAngle(const ChainJoint& joint, const std::array<double, 4>& q) {
+  if (joint.actuated >= 0) return q[joint.actuated];
+  if (joint.mimic >= 0) return joint.multiplier * q[joint.mimic] + joint.offset;
+  return 0.0;
+}
 
 /// X_BT: the tip frame of `leg` in B for actuated joint angles q, through every joint of its
 /// chain (mimic joints follow their source). Independent of the closed-form model.

@@ -49,20 +49,19 @@ struct MissionConfig {
 /// Where a mission ended. Every failure is a named state, in which the arms are stowed;
 /// the default is a failure.
 enum class MissionState {
-  kNoObjectInView,     ///< the first view shows no object on a floor
-  kViewsNotPlanned,    ///< no observation poses for this object
-  kNoGrippablePair,    ///< the fused faces offer no pair to grip
-  kGripUnreachable,    ///< pairs exist, but no pose lets both hands reach (or open, or lift)
-  kNoContact,          ///< a hand, closing, found no face where the map had it
-  kObjectSlipped,      ///< gripped, but the object was not lifted or not held in the carry
-  kCarried,            ///< gripped, lifted and carried: the mission's success
+  kNoObjectInView,   ///< the first view shows no object on a floor
+  kViewsNotPlanned,  ///< no observation poses for this object
+  kNoGrippablePair,  ///< the fused faces offer no pair to grip
+  kGripUnreachable,  ///< pairs exist, but no pose lets both hands reach (or open, or lift)
+  kNoContact,        ///< a hand, closing, found no face where the map had it
+  kObjectSlipped,    ///< gripped, but the object was not lifted or not held in the carry
+  kCarried,          ///< gripped, lifted and carried: the mission's success
 };
 std::string to_string(MissionState state);
 
-
 struct ViewRecord {
-  std::string name;                 ///< "O", "P", "Q"
-  Pose2 pose_believed;              ///< odometry when it was taken, in W (after corrections)
+  std::string name;                    ///< "O", "P", "Q"
+  Pose2 pose_believed;                 ///< odometry when it was taken, in W (after corrections)
   mapping::PoseCorrection correction;  ///< what registration to the map changed
   sensor::DepthImage depth;
   perception::PlaneDetection detection;
@@ -74,8 +73,8 @@ struct MissionReport {
   std::string message;
   std::vector<PhaseRecord> phases;
   std::vector<ViewRecord> views;
-  perception::ObjectEstimate first_estimate;   ///< from O alone (drives the view planning)
-  perception::ObjectEstimate fused_estimate;   ///< from the fused planes
+  perception::ObjectEstimate first_estimate;  ///< from O alone (drives the view planning)
+  perception::ObjectEstimate fused_estimate;  ///< from the fused planes
   planning::ObservationPlan observation;
   std::vector<perception::WorldPlane> fused_planes;
   std::vector<planning::GripFace> grip_faces;

@@ -27,9 +27,9 @@ struct TrialRecord {
   int run = 0;
   unsigned seed = 0;
   std::string terminal_state;
-  bool success = false;             ///< gripped, lifted and carried
-  bool reached_grip_pose = false;   ///< drove to R and tried to grip
-  double width_error_mm = 0.0;      ///< estimated (first view) minus true
+  bool success = false;            ///< gripped, lifted and carried
+  bool reached_grip_pose = false;  ///< drove to R and tried to grip
+  double width_error_mm = 0.0;     ///< estimated (first view) minus true
   double height_error_mm = 0.0;
   double observation_p_error_mm = 0.0;  ///< believed vs true robot position at P
   double observation_q_error_mm = 0.0;  ///< and at Q
@@ -69,7 +69,7 @@ struct TrialSummary {
   MeanStd width_error_mm, height_error_mm, observation_p_error_mm, observation_q_error_mm,
       grip_position_error_mm, lift_clearance_mm, squeeze_force_n, compute_ms;
   std::array<std::array<MeanStd, 3>, 3> plane_centre_error_mm;  ///< [face][view]
-  std::vector<std::pair<std::string, int>> terminal_states;  ///< each state and its count
+  std::vector<std::pair<std::string, int>> terminal_states;     ///< each state and its count
 };
 /// Over the runs that measured the object (width and height) or reached the poses.
 TrialSummary Summarize(const std::vector<TrialRecord>& records);

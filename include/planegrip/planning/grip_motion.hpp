@@ -19,13 +19,13 @@ struct ArmPosture {
 /// How far the tips wait outside their faces and how high they lift are the grip planner's
 /// (GripPlannerConfig::approach_clearance_m, lift_m): R is chosen so that both are reachable.
 struct GripMotionConfig {
-  double above_top_m = 0.03;        ///< the tips come down outside the faces from this far
-                                    ///< above the object's top
-  double squeeze_force_n = 15.0;    ///< each hand's push on its face
+  double above_top_m = 0.03;      ///< the tips come down outside the faces from this far
+                                  ///< above the object's top
+  double squeeze_force_n = 15.0;  ///< each hand's push on its face
   /// The joint servos' stiffness (N m/rad) the squeeze is computed for: a position servo
   /// pushes with this torque per radian of target beyond where the face stops the hand.
   double servo_stiffness_nm_per_rad = 40.0;
-  double carry_m = 1.0;             ///< then the robot drives this far forward
+  double carry_m = 1.0;  ///< then the robot drives this far forward
   /// The hands close from the open posture along their push direction until each feels its
   /// face (this normal force), up to GripPlannerConfig::reach_past_m past where the face is
   /// expected: the faces of the fused map can be off by the odometry's error at the view
@@ -49,17 +49,17 @@ enum class GripMotionStatus {
 std::string to_string(GripMotionStatus status);
 
 /// The postures of a grip from the robot standing at the grip pose, in order: stowed;
-/// turned (stowed, swung about the hip to the side it will reach); above the open posture; open (tips outside their faces); contact (tips on the face
-/// centres, from the grip plan); squeeze (contact plus the servo targets that press each face
-/// with the squeeze force); lifted (the squeeze raised by the lift height). Then a forward
-/// carry of `carry_m`.
+/// turned (stowed, swung about the hip to the side it will reach); above the open posture; open
+/// (tips outside their faces); contact (tips on the face centres, from the grip plan); squeeze
+/// (contact plus the servo targets that press each face with the squeeze force); lifted (the
+/// squeeze raised by the lift height). Then a forward carry of `carry_m`.
 struct GripMotion {
   GripMotionStatus status = GripMotionStatus::kOk;
   std::string message;
   ArmPosture stowed, turned, above, open, contact, squeeze, lifted;
-  Eigen::Vector3d tip_left_B = Eigen::Vector3d::Zero();   ///< the contact points, in B
+  Eigen::Vector3d tip_left_B = Eigen::Vector3d::Zero();  ///< the contact points, in B
   Eigen::Vector3d tip_right_B = Eigen::Vector3d::Zero();
-  Eigen::Vector3d push_left_B = Eigen::Vector3d::UnitY(); ///< unit, the way each hand pushes
+  Eigen::Vector3d push_left_B = Eigen::Vector3d::UnitY();  ///< unit, the way each hand pushes
   Eigen::Vector3d push_right_B = Eigen::Vector3d::UnitY();
   double squeeze_force_n = 0.0;
   double servo_stiffness_nm_per_rad = 0.0;
@@ -79,9 +79,9 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
 
 /// Servo targets that press a tip blocked at joint angles q with `force_n` along the unit
 /// vector `push` (in B): q + K^-1 J^T F.
-std::array<double, 4> SqueezeTargets(const kinematics::LegModel& leg, const std::array<double, 4>& q,
-                                     const Eigen::Vector3d& push, double force_n,
-                                     double stiffness_nm_per_rad);
+std::array<double, 4> SqueezeTargets(const kinematics::LegModel& leg,
+                                     const std::array<double, 4>& q, const Eigen::Vector3d& push,
+                                     double force_n, double stiffness_nm_per_rad);
 
 /// The branch within limits that puts the tip at p_BT with the hand at azimuth `yaw`,
 /// nearest in joint space to `near`; false when none reaches.

@@ -12,29 +12,29 @@ namespace planegrip::planning {
 
 /// A plane of the object that could be gripped, in the world frame W.
 struct GripFace {
-  std::string id;                                      ///< a name or index, for reports
-  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitX(); ///< unit, pointing out of the object
+  std::string id;                                       ///< a name or index, for reports
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitX();  ///< unit, pointing out of the object
   Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> hull_W;                 ///< its outline, in the plane
+  std::vector<Eigen::Vector3d> hull_W;  ///< its outline, in the plane
   double area_m2 = 0.0;
 };
 
 /// Settings of the grip planner (paper, Section 3.3). Lengths in metres, angles in radians.
 struct GripPlannerConfig {
-  double parallel_tolerance_rad = 10.0 * M_PI / 180.0;  ///< normals same or opposite within
+  double parallel_tolerance_rad = 10.0 * M_PI / 180.0;    ///< normals same or opposite within
   double horizontal_tolerance_rad = 30.0 * M_PI / 180.0;  ///< a face this close to level is
                                                           ///< horizontal: left out
-  double min_area_m2 = 0.004;     ///< smaller faces cannot be gripped
-  double max_span_m = 0.55;       ///< the hands' span (paper: 550 mm)
-  double min_separation_m = 0.03; ///< parallel planes closer than this (along their normal)
-                                  ///< are one surface in pieces: nothing to squeeze
+  double min_area_m2 = 0.004;                             ///< smaller faces cannot be gripped
+  double max_span_m = 0.55;                               ///< the hands' span (paper: 550 mm)
+  double min_separation_m = 0.03;  ///< parallel planes closer than this (along their normal)
+                                   ///< are one surface in pieces: nothing to squeeze
   double across_tolerance_rad = 20.0 * M_PI / 180.0;  ///< the line between the centres must
                                                       ///< run along the normals within this
-  double sample_step_m = 0.01;    ///< spacing of the poses R along f
-  double max_distance_m = 1.0;    ///< R sampled up to this far from C, on both sides
-  double hand_margin_m = 0.01;    ///< a tip must land this far inside its face's outline
-  double body_clearance_m = 0.0;  ///< kept between the body and the object's footprint
-  double tie_tolerance_m = 0.001; ///< movements this close are tied; the smaller turn wins
+  double sample_step_m = 0.01;                        ///< spacing of the poses R along f
+  double max_distance_m = 1.0;     ///< R sampled up to this far from C, on both sides
+  double hand_margin_m = 0.01;     ///< a tip must land this far inside its face's outline
+  double body_clearance_m = 0.0;   ///< kept between the body and the object's footprint
+  double tie_tolerance_m = 0.001;  ///< movements this close are tied; the smaller turn wins
   /// Each hand must also reach these, from R: its tip this far outside its face centre, along
   /// the hand (where it waits before closing; 0 leaves the check out), and this far above it
   /// (the lift).
@@ -75,9 +75,9 @@ std::string to_string(GripStatus status);
 
 /// One pose R considered.
 struct GripCandidate {
-  int face_left = -1;   ///< index into the faces: the one the left hand takes
+  int face_left = -1;  ///< index into the faces: the one the left hand takes
   int face_right = -1;
-  Pose2 X_WR;           ///< the robot's pose on the line f, facing along it
+  Pose2 X_WR;  ///< the robot's pose on the line f, facing along it
   double movement_m = 0.0;
   bool feasible = false;
   std::string rejected_because;  ///< empty when feasible
@@ -89,10 +89,10 @@ struct GripPlan {
   std::string message;
   int face_left = -1, face_right = -1;
   Pose2 X_WR;
-  double movement_m = 0.0;        ///< straight-line travel of the robot centre
-  double turn_rad = 0.0;          ///< heading change, the tie-break
+  double movement_m = 0.0;  ///< straight-line travel of the robot centre
+  double turn_rad = 0.0;    ///< heading change, the tie-break
   std::array<double, 4> q_left{}, q_right{};
-  std::vector<GripCandidate> candidates;  ///< every pose considered, in order
+  std::vector<GripCandidate> candidates;    ///< every pose considered, in order
   std::vector<std::string> pairs_rejected;  ///< pairs left out before sampling, and why
 };
 
@@ -103,8 +103,9 @@ struct GripPlan {
 /// hands pointing along AB. R is feasible when both arms have a solution within limits (at
 /// the face centres, and at the approach and lift points), the body clears `footprint_W`
 /// (the object's outline on the floor), the arms clear the object's volume, and each tip
-/// lands inside its face with the margin. The nearest feasible R to `X_WB` wins (movement = translation;
-/// the smaller turn breaks ties), refined by bisection to the edge of the feasible stretch.
+/// lands inside its face with the margin. The nearest feasible R to `X_WB` wins (movement =
+/// translation; the smaller turn breaks ties), refined by bisection to the edge of the feasible
+/// stretch.
 GripPlan PlanGrip(const std::vector<GripFace>& faces,
                   const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& X_WB,
                   const kinematics::RobotModel& robot, const GripPlannerConfig& config);

@@ -29,8 +29,8 @@ struct PhysicsConfig {
   /// tips), and moves less than slip_m in them (from where it sat after the lift).
   double clearance_m = 0.03;
   double slip_m = 0.03;
-  double contact_loss_s = 0.05;  ///< a hand off the object longer than this has let go
-  double trace_interval_s = 0.02;       ///< how often the trace samples the run
+  double contact_loss_s = 0.05;    ///< a hand off the object longer than this has let go
+  double trace_interval_s = 0.02;  ///< how often the trace samples the run
 };
 
 /// Throws InputError naming the setting when one is out of range.
@@ -43,16 +43,16 @@ struct PhysicsSample {
   Eigen::Vector3d object_W = Eigen::Vector3d::Zero();  ///< the object's centre of mass
   Eigen::Vector3d tip_left_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d tip_right_W = Eigen::Vector3d::Zero();
-  double clearance_m = 0.0;      ///< the object's lowest point above the floor
-  double off_hands_m = 0.0;      ///< its centre's distance from the line between the tips
+  double clearance_m = 0.0;  ///< the object's lowest point above the floor
+  double off_hands_m = 0.0;  ///< its centre's distance from the line between the tips
   double force_left_n = 0.0, force_right_n = 0.0;  ///< normal force on each hand's face
 };
 
 /// What the physics decided.
 struct PhysicsResult {
-  bool lifted = false;    ///< after the lift, the object clear of the floor by `clearance_m`
-  bool carried = false;   ///< and it stayed lifted and between the hands over the carry
-  std::string failure;    ///< why not, empty on success
+  bool lifted = false;   ///< after the lift, the object clear of the floor by `clearance_m`
+  bool carried = false;  ///< and it stayed lifted and between the hands over the carry
+  std::string failure;   ///< why not, empty on success
   std::string failed_phase;
   bool arms_stowed = false;  ///< the arms ended in the stowed posture (after a failure)
   double clearance_after_lift_m = 0.0;
@@ -84,8 +84,8 @@ class GripPhysics {
   GripPhysics(const GripPhysics&) = delete;
   GripPhysics& operator=(const GripPhysics&) = delete;
 
-  /// Runs the motion: stowed, turned, above, open, squeeze, lift, carry. On a failure the hands open
-  /// and the arms go back to the stowed posture.
+  /// Runs the motion: stowed, turned, above, open, squeeze, lift, carry. On a failure the hands
+  /// open and the arms go back to the stowed posture.
   PhysicsResult Run(const planning::GripMotion& motion);
 
   /// The MJCF the model was built from.

@@ -24,8 +24,8 @@ std::vector<ConvexSolid> RobotSolids(const kinematics::RobotModel& model, const 
 class SimRobot : public mission::Robot {
  public:
   SimRobot(const Scene& scene, const kinematics::RobotModel& model,
-           const sensor::PinholeCamera& camera, const TofNoiseConfig& noise,
-           const SlipConfig& slip, const PhysicsConfig& physics = {});
+           const sensor::PinholeCamera& camera, const TofNoiseConfig& noise, const SlipConfig& slip,
+           const PhysicsConfig& physics = {});
 
   sensor::DepthImage Observe() override;
   Pose2 MoveTo(const Pose2& target) override;
@@ -47,11 +47,11 @@ class SimRobot : public mission::Robot {
   PhysicsConfig physics_;
   PhysicsResult physics_result_;
   bool arms_stowed_ = true;  // the robot arrives with its arms stowed
-  planning::ArmPosture arms_;  // where the arms are (stowed while observing)
   SimulatedDepthSensor sensor_;
   TrackedBase base_;
   std::vector<ConvexSolid> solids_;
   std::mt19937 rng_;
+  planning::ArmPosture arms_;  // where the arms are (stowed while observing)
   std::vector<Pose2> observed_from_;
 };
 
