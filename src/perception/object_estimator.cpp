@@ -145,20 +145,22 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
   if (std::isfinite(level_top)) estimate.top_z_m = level_top;
   // l and r: the object's extremes across the line of sight from the observer, l on its
   // left (for a box seen square on, the front face's ends). Of points within 5 mm of an
-  // extreme, the nearest to the observer (the front, not the top's far corner).
+  // extreme, the nearest to the observer (the front, not the top's far corner). From all
+  // the faces' outline points, not the trimmed footprint's few corners: over 100 paper runs
+  // the footprint's gave a width error of +1.6 +- 12.1 mm, the outline's +3.6 +- 5.8.
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (const auto& p : estimate.footprint_W) centre += p;
   centre /= std::max<double>(1.0, static_cast<double>(estimate.footprint_W.size()));
   const Eigen::Vector2d sight = (centre - X_WB.position_m).normalized();
   const Eigen::Vector2d across(-sight.y(), sight.x());  // to the observer's left
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& p : estimate.footprint_W) {
+  for (const auto& p : outline) {
     const double s = (p - X_WB.position_m).dot(across);
     lo = std::min(lo, s), hi = std::max(hi, s);
   }
   constexpr double kTie = 0.005;
   double l_near = std::numeric_limits<double>::infinity(), r_near = l_near;
-  for (const auto& p : estimate.footprint_W) {
+  for (const auto& p : outline) {
     const Eigen::Vector2d d = p - X_WB.position_m;
     const double s = d.dot(across), ahead = d.dot(sight);
     if (s >= hi - kTie && ahead < l_near) l_near = ahead, estimate.l_W = p;
