@@ -3,7 +3,7 @@
 # plane detection on a real Kinect frame of a cardboard box when ../shared/data is there.
 set -euo pipefail
 bin=$1 data=$2 out=$3
-"$bin" mission --scene config/scenes/paper_box.yaml --out "$out/mission"
+"$bin" mission --scene config/scenes/paper_box.yaml --out "$out"
 frame="$data/kinect-box/box_142255.814212_depth_mm.png"
 if [[ -f $frame ]]; then
   echo
