@@ -107,8 +107,8 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   };
 
   // The first view. When the object's front runs out of the view at a side, its width is
-  // unknown (only a lower bound): back off along the heading, as far again as the front is
-  // from the sensor, and look again (at most `max_back_offs` times).
+  // unknown (only a lower bound): with `max_back_offs`, back off along the heading and look
+  // again, the earlier view discarded.
   observe("O");
   auto start = Clock::now();
   report.first_estimate = perception::EstimateObject(report.views[0].planes,
