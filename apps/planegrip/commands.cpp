@@ -560,10 +560,12 @@ int RunMissionCommand(const MissionOptions& options) {
     io::WritePhysicsTraceCsv((out / "physics.csv").string(), physics);
   }
   std::printf("arms: %s\n", report.arms_stowed ? "stowed" : "holding the object");
-  std::printf(
-      "wrote %s/{report.json, view_*_depth.png, view_*_overlay.png, views.png/svg, "
-      "grip.png/svg, run.png/svg, fused_planes.ply, physics.csv}\n",
-      options.out_dir.c_str());
+  // Only what this run wrote: no grip figure without a grip plan, no trace without physics.
+  std::string written = "report.json, view_*_depth.png, view_*_overlay.png, views.png/svg, ";
+  if (report.grip.status == planning::GripStatus::kOk) written += "grip.png/svg, ";
+  written += "run.png/svg, fused_planes.ply";
+  if (!robot.physics().trace.empty()) written += ", physics.csv";
+  std::printf("wrote %s/{%s}\n", options.out_dir.c_str(), written.c_str());
   return report.state == mission::MissionState::kCarried ? 0 : 1;
 }
 
