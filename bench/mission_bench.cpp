@@ -38,7 +38,7 @@ void BM_GripPhysics_PaperBox(benchmark::State& state) {
   const sim::ObjectSpec box;
   std::vector<planning::GripFace> faces;
   for (const sim::SceneFace& f : sim::ObjectFaces(box, Pose2{})) {
-    if (f.name != "top") faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
+    if (f.name != "top") faces.push_back(sim::ToGripFace(f));
   }
   const mission::MissionConfig config;
   const planning::GripPlan plan =

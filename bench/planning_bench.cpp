@@ -20,13 +20,13 @@ void BM_PlanObservations_PaperBox(benchmark::State& state) {
 BENCHMARK(BM_PlanObservations_PaperBox)->Unit(benchmark::kMicrosecond);
 
 void BM_PlanGrip_Section61(benchmark::State& state) {
-  const kinematics::RobotModel robot = io::LoadRobotModel(
-      std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  const kinematics::RobotModel robot = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
   const sim::ObjectSpec box;
   std::vector<planning::GripFace> faces;
   for (const auto& f : sim::ObjectFaces(box, Pose2{})) {
     if (f.name == "front" || f.name == "left" || f.name == "right") {
-      faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
+      faces.push_back(sim::ToGripFace(f));
     }
   }
   const std::vector<Eigen::Vector2d> footprint = sim::ObjectFootprint(box);

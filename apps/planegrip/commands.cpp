@@ -379,7 +379,7 @@ int RunPlanGrip(const PlanGripOptions& options) {
       bool found = false;
       for (const sim::SceneFace& f : all) {
         if (!every && f.name != name) continue;
-        faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
+        faces.push_back(sim::ToGripFace(f));
         found = true;
       }
       if (!found) {

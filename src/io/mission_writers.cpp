@@ -70,8 +70,8 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
               {"contact", Posture(m.contact)},
               {"squeeze", Posture(m.squeeze)},
               {"lifted", Posture(m.lifted)},
-              {"squeeze_force_n", m.squeeze_force_n},
-              {"carry_m", m.carry_m}};
+              {"squeeze_force_n", m.config.squeeze_force_n},
+              {"carry_m", m.config.carry_m}};
   }
   const auto& man = report.manipulation;
   nlohmann::json physics = nullptr;

@@ -12,24 +12,6 @@ double Ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
 }
 
-// Which side of the image plane `front` (an index into the detection's planes) reaches, if
-// any: then the object may go on beyond the view there.
-struct Cut {
-  bool left = false, right = false;  // the image's left (u = 0) and right borders
-  bool any() const { return left || right; }
-};
-Cut FrontCutByView(const perception::PlaneDetection& detection, int front) {
-  Cut cut;
-  if (front < 0 || detection.width < 3 || detection.labels.empty()) return cut;
-  const uint16_t label = static_cast<uint16_t>(front + 1);
-  for (int v = 0; v < detection.height; ++v) {
-    const uint16_t* row = detection.labels.data() + static_cast<size_t>(v) * detection.width;
-    cut.left = cut.left || row[0] == label || row[1] == label;
-    cut.right = cut.right || row[detection.width - 1] == label || row[detection.width - 2] == label;
-  }
-  return cut;
-}
-
 }  // namespace
 
 std::string to_string(MissionState state) {
@@ -116,7 +98,8 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   for (int tries = 0; tries < config.max_back_offs &&
                       report.first_estimate.status == perception::ObjectStatus::kOk;
        ++tries) {
-    const Cut cut = FrontCutByView(report.views[0].detection, report.first_estimate.front);
+    const perception::ImageSides cut =
+        perception::PlaneReachesImageSides(report.views[0].detection, report.first_estimate.front);
     if (!cut.any()) break;
     // Far enough back that the front seen so far, stretched by a quarter of its width (at
     // least 50 mm) on each cut side, fits the view with 20 mm to spare.
@@ -222,9 +205,9 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
                 report.manipulation.failed_phase + ": " + report.manipulation.failure);
   }
   report.state = MissionState::kCarried;
-  report.message = "gripped, lifted and carried " +
-                   std::to_string(static_cast<int>(std::lround(report.motion.carry_m * 100))) +
-                   " cm";
+  report.message =
+      "gripped, lifted and carried " +
+      std::to_string(static_cast<int>(std::lround(report.motion.config.carry_m * 100))) + " cm";
   return report;
 }
 

@@ -785,4 +785,20 @@ void PlaneDetector::Detect(const sensor::OrganizedCloud& cloud, PlaneDetection* 
   if (!result->planes.empty()) result->status = DetectionStatus::kOk;
 }
 
+ImageSides PlaneReachesImageSides(const PlaneDetection& detection, int plane) {
+  ImageSides sides;
+  if (plane < 0 || plane >= static_cast<int>(detection.planes.size()) || detection.width < 3 ||
+      detection.labels.size() != static_cast<size_t>(detection.width) * detection.height) {
+    return sides;
+  }
+  const uint16_t label = static_cast<uint16_t>(plane + 1);
+  for (int v = 0; v < detection.height; ++v) {
+    const uint16_t* row = detection.labels.data() + static_cast<size_t>(v) * detection.width;
+    sides.left = sides.left || row[0] == label || row[1] == label;
+    sides.right =
+        sides.right || row[detection.width - 1] == label || row[detection.width - 2] == label;
+  }
+  return sides;
+}
+
 }  // namespace planegrip::perception

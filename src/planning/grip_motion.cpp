@@ -110,14 +110,10 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
   GripMotion motion;
   motion.stowed = StowedPosture();
   motion.contact = {plan.q_left, plan.q_right};
-  motion.squeeze_force_n = config.squeeze_force_n;
-  motion.servo_stiffness_nm_per_rad = config.servo_stiffness_nm_per_rad;
+  motion.config = config;
   motion.open_clearance_m = grip.approach_clearance_m;
-  motion.lift_m = grip.lift_m;
-  motion.carry_m = config.carry_m;
-  motion.contact_force_n = config.contact_force_n;
   motion.reach_past_m = grip.reach_past_m;
-  motion.close_speed_m_s = config.close_speed_m_s;
+  motion.lift_m = grip.lift_m;
   motion.turned = motion.above = motion.open = motion.squeeze = motion.lifted = motion.contact;
 
   for (const bool left : {true, false}) {

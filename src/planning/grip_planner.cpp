@@ -48,27 +48,43 @@ double InsideDistance(const GripFace& face, const Eigen::Vector3d& p) {
 }
 
 // Distance from p to a convex polygon (0 inside).
-double PolygonDistance(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
-  if (polygon.size() < 3) return std::numeric_limits<double>::infinity();
-  double area = 0.0;
-  for (size_t i = 0, n = polygon.size(); i < n; ++i) {
-    const Eigen::Vector2d& a = polygon[i];
-    const Eigen::Vector2d& b = polygon[(i + 1) % n];
-    area += a.x() * b.y() - b.x() * a.y();
+// A convex polygon with what its distance queries need, computed once: its orientation and
+// a circle around it.
+struct ConvexRegion {
+  explicit ConvexRegion(const std::vector<Eigen::Vector2d>& polygon) : points(polygon) {
+    double area = 0.0;
+    for (size_t i = 0, n = points.size(); i < n; ++i) {
+      const Eigen::Vector2d& a = points[i];
+      const Eigen::Vector2d& b = points[(i + 1) % n];
+      area += a.x() * b.y() - b.x() * a.y();
+      centre += a;
+    }
+    orientation = area >= 0.0 ? 1.0 : -1.0;
+    if (!points.empty()) centre /= static_cast<double>(points.size());
+    for (const auto& p : points) radius = std::max(radius, (p - centre).norm());
   }
-  const double orientation = area >= 0.0 ? 1.0 : -1.0;
-  bool inside = true;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (size_t i = 0, n = polygon.size(); i < n; ++i) {
-    const Eigen::Vector2d& a = polygon[i];
-    const Eigen::Vector2d& b = polygon[(i + 1) % n];
-    const Eigen::Vector2d e = b - a;
-    if (orientation * (e.x() * (p - a).y() - e.y() * (p - a).x()) < 0.0) inside = false;
-    const double t = std::clamp((p - a).dot(e) / std::max(e.squaredNorm(), 1e-18), 0.0, 1.0);
-    nearest = std::min(nearest, (p - (a + t * e)).norm());
+
+  // Distance from p (0 inside); infinite for fewer than 3 points.
+  double Distance(const Eigen::Vector2d& p) const {
+    if (points.size() < 3) return std::numeric_limits<double>::infinity();
+    bool inside = true;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (size_t i = 0, n = points.size(); i < n; ++i) {
+      const Eigen::Vector2d& a = points[i];
+      const Eigen::Vector2d& b = points[(i + 1) % n];
+      const Eigen::Vector2d e = b - a;
+      if (orientation * (e.x() * (p - a).y() - e.y() * (p - a).x()) < 0.0) inside = false;
+      const double t = std::clamp((p - a).dot(e) / std::max(e.squaredNorm(), 1e-18), 0.0, 1.0);
+      nearest = std::min(nearest, (p - (a + t * e)).norm());
+    }
+    return inside ? 0.0 : nearest;
   }
-  return inside ? 0.0 : nearest;
-}
+
+  const std::vector<Eigen::Vector2d>& points;
+  double orientation = 1.0;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+};
 
 struct PairGeometry {
   int left = -1, right = -1;  // face indices as the robot at R sees them
@@ -129,16 +145,25 @@ void ValidateConfig(const GripPlannerConfig& c) {
 bool ArmHitsObject(const kinematics::LegModel& leg, const std::array<double, 4>& q,
                    const Pose2& X_WB, const std::vector<Eigen::Vector2d>& footprint_W,
                    double top_z_m, double clearance_m) {
+  if (footprint_W.size() < 3) return false;
+  const ConvexRegion region(footprint_W);
   const std::vector<Eigen::Vector3d> points = kinematics::LegPoints(leg, q);
   const Eigen::Isometry3d X = ToIsometry3(X_WB);
   // The links from the hip to the wrist: every segment but the hand's, sampled every 5 mm.
   for (size_t i = 0; i + 2 < points.size(); ++i) {
     const Eigen::Vector3d a = X * points[i], b = X * points[i + 1];
+    // A link whose floor projection stays clearance_m outside the circle around the
+    // footprint cannot come near the object: no need to sample it.
+    const Eigen::Vector2d a2 = a.head<2>(), ab2 = b.head<2>() - a2;
+    const double t =
+        std::clamp((region.centre - a2).dot(ab2) / std::max(ab2.squaredNorm(), 1e-18), 0.0, 1.0);
+    if ((a2 + t * ab2 - region.centre).norm() - region.radius >= clearance_m) continue;
     const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.005)));
     for (int k = 0; k <= samples; ++k) {
       const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(k) / samples);
       const double below_top = top_z_m - p.z();  // > 0: at the object's height
-      const double d = PolygonDistance(footprint_W, p.head<2>());
+      if (below_top <= -clearance_m) continue;   // high enough above the top
+      const double d = region.Distance(p.head<2>());
       const double distance = below_top >= 0.0 ? d : std::hypot(d, below_top);
       if (distance < clearance_m) return true;
     }
@@ -260,71 +285,71 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     const Eigen::Vector2d across = right_R - left_R;
     const double left_yaw = std::atan2(across.y(), across.x());
     const double right_yaw = std::atan2(-across.y(), -across.x());
-    const kinematics::LegIkResult left =
-        kinematics::SolveLegIk(left_leg, Eigen::Vector3d(left_R.x(), left_R.y(), left_z), left_yaw);
-    const kinematics::LegIkResult right = kinematics::SolveLegIk(
-        right_leg, Eigen::Vector3d(right_R.x(), right_R.y(), right_z), right_yaw);
-    // The approach (outside the face, along the hand) and the lift (above the centre).
-    const auto reaches = [&](const kinematics::LegModel& leg, const Eigen::Vector2d& at, double z,
-                             double yaw) {
+    // Each arm's IK at its face centre; where the face is reached, also outside it along the
+    // hand (the approach), past it, and above it (the lift), each solved once.
+    struct ArmIk {
+      kinematics::LegIkResult face, approach;
+      bool reaches_all = false;
+    };
+    const auto solve = [&](const kinematics::LegModel& leg, const Eigen::Vector2d& at, double z,
+                           double yaw) {
+      ArmIk arm;
+      arm.face = kinematics::SolveLegIk(leg, {at.x(), at.y(), z}, yaw);
+      if (arm.face.status != kinematics::IkStatus::kOk) return arm;
       const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw));
       const Eigen::Vector2d out = at - config.approach_clearance_m * along;
       const Eigen::Vector2d past = at + config.reach_past_m * along;
-      return kinematics::SolveLegIk(leg, {out.x(), out.y(), z}, yaw).status ==
-                 kinematics::IkStatus::kOk &&
-             kinematics::SolveLegIk(leg, {past.x(), past.y(), z}, yaw).status ==
-                 kinematics::IkStatus::kOk &&
-             kinematics::SolveLegIk(leg, {at.x(), at.y(), z + config.lift_m}, yaw).status ==
-                 kinematics::IkStatus::kOk;
+      arm.approach = kinematics::SolveLegIk(leg, {out.x(), out.y(), z}, yaw);
+      arm.reaches_all =
+          arm.approach.status == kinematics::IkStatus::kOk &&
+          kinematics::SolveLegIk(leg, {past.x(), past.y(), z}, yaw).status ==
+              kinematics::IkStatus::kOk &&
+          kinematics::SolveLegIk(leg, {at.x(), at.y(), z + config.lift_m}, yaw).status ==
+              kinematics::IkStatus::kOk;
+      return arm;
     };
-    if (left.status != kinematics::IkStatus::kOk) {
-      candidate.rejected_because = "left arm: " + left.reason;
-    } else if (right.status != kinematics::IkStatus::kOk) {
-      candidate.rejected_because = "right arm: " + right.reason;
-    } else if (!reaches(left_leg, left_R, left_z, left_yaw)) {
+    // The first branch (elbow up before down) whose links clear the object at the face and,
+    // on the same branch, waiting outside it; -1 if none.
+    const auto clear_branch = [&](const kinematics::LegModel& leg, const ArmIk& arm) -> int {
+      for (size_t b = 0; b < arm.face.solutions.size(); ++b) {
+        const auto& s = arm.face.solutions[b];
+        if (!s.within_limits ||
+            ArmHitsObject(leg, s.q, candidate.X_WR, footprint_W, top_z, config.arm_clearance_m)) {
+          continue;
+        }
+        for (const auto& a : arm.approach.solutions) {
+          if (a.within_limits && a.elbow_up == s.elbow_up && a.reaching_back == s.reaching_back &&
+              !ArmHitsObject(leg, a.q, candidate.X_WR, footprint_W, top_z,
+                             config.arm_clearance_m)) {
+            return static_cast<int>(b);
+          }
+        }
+      }
+      return -1;
+    };
+    const ArmIk left = solve(left_leg, left_R, left_z, left_yaw);
+    const ArmIk right = solve(right_leg, right_R, right_z, right_yaw);
+    int l = -1, r = -1;
+    if (left.face.status != kinematics::IkStatus::kOk) {
+      candidate.rejected_because = "left arm: " + left.face.reason;
+    } else if (right.face.status != kinematics::IkStatus::kOk) {
+      candidate.rejected_because = "right arm: " + right.face.reason;
+    } else if (!left.reaches_all) {
       candidate.rejected_because = "left arm: cannot reach the approach, past the face or the lift";
-    } else if (!reaches(right_leg, right_R, right_z, right_yaw)) {
+    } else if (!right.reaches_all) {
       candidate.rejected_because =
           "right arm: cannot reach the approach, past the face or the lift";
     } else if (ConvexOverlap(kinematics::BodyOutline(robot, candidate.X_WR), footprint_W,
                              config.body_clearance_m)) {
       candidate.rejected_because = "the body would overlap the object";
+    } else if ((l = clear_branch(left_leg, left)) < 0) {
+      candidate.rejected_because = "left arm: would pass through the object";
+    } else if ((r = clear_branch(right_leg, right)) < 0) {
+      candidate.rejected_because = "right arm: would pass through the object";
     } else {
-      // The first branch (elbow up before down) of each arm whose links clear the object,
-      // at the face and waiting outside it.
-      const auto clear_branch = [&](const kinematics::LegModel& leg,
-                                    const kinematics::LegIkResult& ik, const Eigen::Vector2d& at,
-                                    double z, double yaw) -> int {
-        const Eigen::Vector2d out =
-            at - config.approach_clearance_m * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
-        const kinematics::LegIkResult approach =
-            kinematics::SolveLegIk(leg, {out.x(), out.y(), z}, yaw);
-        for (size_t b = 0; b < ik.solutions.size(); ++b) {
-          const auto& s = ik.solutions[b];
-          if (!s.within_limits) continue;
-          if (ArmHitsObject(leg, s.q, candidate.X_WR, footprint_W, top_z, config.arm_clearance_m))
-            continue;
-          for (const auto& a : approach.solutions) {
-            if (a.within_limits && a.elbow_up == s.elbow_up && a.reaching_back == s.reaching_back &&
-                !ArmHitsObject(leg, a.q, candidate.X_WR, footprint_W, top_z,
-                               config.arm_clearance_m)) {
-              return static_cast<int>(b);
-            }
-          }
-        }
-        return -1;
-      };
-      const int l = clear_branch(left_leg, left, left_R, left_z, left_yaw);
-      const int r = l < 0 ? -1 : clear_branch(right_leg, right, right_R, right_z, right_yaw);
-      if (l < 0) {
-        candidate.rejected_because = "left arm: would pass through the object";
-      } else if (r < 0) {
-        candidate.rejected_because = "right arm: would pass through the object";
-      } else {
-        candidate.feasible = true;
-        candidate.q_left = left.solutions[l].q;
-        candidate.q_right = right.solutions[r].q;
-      }
+      candidate.feasible = true;
+      candidate.q_left = left.face.solutions[l].q;
+      candidate.q_right = right.face.solutions[r].q;
     }
     return candidate;
   };

@@ -525,7 +525,7 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
       contact_tip[side] = open_tip[side];
     }
     const double limit = motion.open_clearance_m + motion.reach_past_m;
-    const double step = motion.close_speed_m_s * config.timestep_s;
+    const double step = motion.config.close_speed_m_s * config.timestep_s;
     planning::ArmPosture target = commanded;
     while (!(touched[0] && touched[1])) {
       for (int side = 0; side < 2; ++side) {
@@ -560,15 +560,17 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
       sample("close");
       const auto force = sim.HandForces();
       for (int side = 0; side < 2; ++side)
-        touched[side] = touched[side] || force[side] > motion.contact_force_n;
+        touched[side] = touched[side] || force[side] > motion.config.contact_force_n;
     }
     commanded = target;
     result.contact_travel_m = {travelled[0] - motion.open_clearance_m,
                                travelled[1] - motion.open_clearance_m};
-    squeeze.left = planning::SqueezeTargets(leg(0), target.left, push(0), motion.squeeze_force_n,
-                                            motion.servo_stiffness_nm_per_rad);
-    squeeze.right = planning::SqueezeTargets(leg(1), target.right, push(1), motion.squeeze_force_n,
-                                             motion.servo_stiffness_nm_per_rad);
+    squeeze.left =
+        planning::SqueezeTargets(leg(0), target.left, push(0), motion.config.squeeze_force_n,
+                                 motion.config.servo_stiffness_nm_per_rad);
+    squeeze.right =
+        planning::SqueezeTargets(leg(1), target.right, push(1), motion.config.squeeze_force_n,
+                                 motion.config.servo_stiffness_nm_per_rad);
     return true;
   };
 
@@ -593,8 +595,9 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
                          " hand cannot rise " + mm(motion.lift_m) + " from where it met its face";
         break;
       }
-      (side == 0 ? lifted.left : lifted.right) = planning::SqueezeTargets(
-          leg(side), q, push(side), motion.squeeze_force_n, motion.servo_stiffness_nm_per_rad);
+      (side == 0 ? lifted.left : lifted.right) =
+          planning::SqueezeTargets(leg(side), q, push(side), motion.config.squeeze_force_n,
+                                   motion.config.servo_stiffness_nm_per_rad);
     }
     ok = ok && segment("lift", lifted, config.posture_time_s, 0.0, nullptr) &&
          segment("hold lifted", lifted, config.hold_time_s, 0.0, nullptr);
@@ -619,8 +622,9 @@ PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
     result.lifted = ok;
   }
   if (ok) {
-    const double carry_time = 1.875 * std::abs(motion.carry_m) / config.carry_speed_m_s;
-    ok = segment("carry", lifted, std::max(carry_time, config.timestep_s), motion.carry_m, held) &&
+    const double carry_time = 1.875 * std::abs(motion.config.carry_m) / config.carry_speed_m_s;
+    ok = segment("carry", lifted, std::max(carry_time, config.timestep_s), motion.config.carry_m,
+                 held) &&
          segment("hold carried", lifted, config.hold_time_s, 0.0, held);
     result.carried = ok;
   }

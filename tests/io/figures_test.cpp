@@ -72,8 +72,7 @@ TEST(DrawGripFigure, WritesBothFormatsAndRejectsAnUnwritablePath) {
   const sim::ObjectSpec box;
   std::vector<planning::GripFace> faces;
   for (const auto& f : sim::ObjectFaces(box, Pose2{})) {
-    if (f.name == "left" || f.name == "right")
-      faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
+    if (f.name == "left" || f.name == "right") faces.push_back(sim::ToGripFace(f));
   }
   const planning::GripPlan plan =
       planning::PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, robot, {});

@@ -46,9 +46,7 @@ using testing::Scene;
 
 constexpr double kDeg = M_PI / 180.0;
 
-sensor::PinholeCamera PicoFlex() {
-  return sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
-}
+sensor::PinholeCamera PicoFlex() { return sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg); }
 
 sensor::OrganizedCloud Cloud(const sensor::DepthImage& depth, const sensor::PinholeCamera& cam) {
   sensor::OrganizedCloud cloud;
@@ -128,8 +126,7 @@ TEST(PlaneDetector, OnePlaneFillingTheViewIsOnePlaneWithItsAreaAndExtent) {
   EXPECT_NEAR(p.plane.offset_m, 1.2, 1e-6);
   EXPECT_EQ(p.pixels, 224 * 171);
   const double width = 223 * 1.2 / camera.fx_px, height = 170 * 1.2 / camera.fy_px;
-  EXPECT_NEAR(p.area_m2, (224 * 1.2 / camera.fx_px) * (171 * 1.2 / camera.fy_px),
-              0.02 * p.area_m2);
+  EXPECT_NEAR(p.area_m2, (224 * 1.2 / camera.fx_px) * (171 * 1.2 / camera.fy_px), 0.02 * p.area_m2);
   EXPECT_NEAR(p.extent.size.x(), width, 1e-3);
   EXPECT_NEAR(p.extent.size.y(), height, 1e-3);
   EXPECT_EQ(p.hull_size, 4);
@@ -344,7 +341,8 @@ TEST(PlaneDetector, AllocatesNothingOnceItsBuffersExist) {
 TEST(PlaneDetector, SameInputGivesTheSameResult) {
   const Scene scene = BoxScene();
   const sensor::PinholeCamera camera = PicoFlex();
-  const sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera, 0.003, 11), camera);
+  const sensor::OrganizedCloud cloud =
+      Cloud(testing::RenderDepth(scene, camera, 0.003, 11), camera);
   PlaneDetector a(DetectorPreset("paper")), b(DetectorPreset("paper"));
   PlaneDetection ra, rb;
   a.Detect(cloud, &ra);
@@ -355,6 +353,31 @@ TEST(PlaneDetector, SameInputGivesTheSameResult) {
   for (size_t k = 0; k < ra.planes.size(); ++k) {
     EXPECT_EQ(ra.planes[k].plane.normal, rb.planes[k].plane.normal);
   }
+}
+
+}  // namespace
+}  // namespace planegrip::perception
+
+namespace planegrip::perception {
+namespace {
+
+TEST(PlaneReachesImageSides, SaysWhichBorderColumnsAPlaneHolds) {
+  PlaneDetection detection;
+  detection.width = 6;
+  detection.height = 2;
+  detection.planes.resize(2);
+  detection.labels = {1, 1, 0, 0, 2, 0,   // plane 1 at the left; plane 2 one column short
+                      0, 0, 0, 0, 0, 0};  // of the right border, which counts (2 px)
+  const ImageSides first = PlaneReachesImageSides(detection, 0);
+  EXPECT_TRUE(first.left);
+  EXPECT_FALSE(first.right);
+  const ImageSides second = PlaneReachesImageSides(detection, 1);
+  EXPECT_FALSE(second.left);
+  EXPECT_TRUE(second.right);
+  detection.labels[4] = 0;
+  detection.labels[9] = 2;  // column 3: inside
+  EXPECT_FALSE(PlaneReachesImageSides(detection, 1).any());
+  EXPECT_FALSE(PlaneReachesImageSides(detection, 5).any());  // no such plane
 }
 
 }  // namespace

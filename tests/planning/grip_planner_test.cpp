@@ -21,7 +21,7 @@ std::vector<GripFace> Faces(const sim::ObjectSpec& object, const std::vector<std
   std::vector<GripFace> faces;
   for (const sim::SceneFace& f : sim::ObjectFaces(object, Pose2{})) {
     for (const std::string& name : names) {
-      if (f.name == name) faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
+      if (f.name == name) faces.push_back(sim::ToGripFace(f));
     }
   }
   return faces;

@@ -23,7 +23,7 @@ Planned PlanFromTruth(const ObjectSpec& object, const kinematics::RobotModel& ro
                       const Pose2& X_WB, const planning::GripMotionConfig& motion_config) {
   std::vector<planning::GripFace> faces;
   for (const SceneFace& f : ObjectFaces(object, X_WB)) {
-    if (f.name != "top") faces.push_back({f.name, f.normal_W, f.centre_W, f.outline_W, f.area_m2});
+    if (f.name != "top") faces.push_back(ToGripFace(f));
   }
   Planned p;
   planning::GripPlannerConfig grip;

@@ -57,19 +57,19 @@ std::string to_string(DetectionStatus status);
 
 /// One detected plane, in the frame of the input cloud.
 struct DetectedPlane {
-  Plane plane;                      ///< unit normal towards the viewpoint, offset in metres
+  Plane plane;  ///< unit normal towards the viewpoint, offset in metres
   Eigen::Vector3d centroid_m = Eigen::Vector3d::Zero();
-  int pixels = 0;                   ///< pixels labelled with this plane
-  int cells = 0;                    ///< cells that seeded it
-  double area_m2 = 0.0;             ///< surface area of its pixels
-  double rms_m = 0.0;               ///< RMS point-to-plane residual of its pixels
+  int pixels = 0;        ///< pixels labelled with this plane
+  int cells = 0;         ///< cells that seeded it
+  double area_m2 = 0.0;  ///< surface area of its pixels
+  double rms_m = 0.0;    ///< RMS point-to-plane residual of its pixels
   Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();  ///< of (n_x, n_y, n_z, d)
   /// In-plane basis: p = centroid_m + a * axis_u + b * axis_v (axis_u along the larger spread).
   Eigen::Vector3d axis_u = Eigen::Vector3d::UnitX();
   Eigen::Vector3d axis_v = Eigen::Vector3d::UnitY();
-  Rectangle2 extent;                ///< minimum-area rectangle, in (a, b) plane coordinates
-  int hull_begin = 0;               ///< first vertex in PlaneDetection::hull_points_m
-  int hull_size = 0;                ///< number of hull vertices (counter-clockwise about n)
+  Rectangle2 extent;   ///< minimum-area rectangle, in (a, b) plane coordinates
+  int hull_begin = 0;  ///< first vertex in PlaneDetection::hull_points_m
+  int hull_size = 0;   ///< number of hull vertices (counter-clockwise about n)
 };
 
 /// Result of one frame. Reused across frames without reallocating.
@@ -80,12 +80,21 @@ struct PlaneDetection {
   /// Largest first, by the pixels of the cells that formed them (before boundary pixels
   /// are assigned one by one, which moves a plane's final count by a few per cent).
   std::vector<DetectedPlane> planes;
-  std::vector<Eigen::Vector3d> hull_points_m;   ///< the planes' convex hulls, concatenated
-  std::vector<uint16_t> labels;                 ///< per pixel: 0 none, k = planes[k - 1]
+  std::vector<Eigen::Vector3d> hull_points_m;  ///< the planes' convex hulls, concatenated
+  std::vector<uint16_t> labels;                ///< per pixel: 0 none, k = planes[k - 1]
   int valid_pixels = 0;
   int cells = 0;
   int planar_cells = 0;
 };
+
+/// Which sides of the image a plane reaches (within 2 px): where it does, the surface may go
+/// on beyond the view.
+struct ImageSides {
+  bool left = false, right = false;  ///< the image's first and last columns
+  bool any() const { return left || right; }
+};
+/// For `plane`, an index into detection.planes; neither side for an index out of range.
+ImageSides PlaneReachesImageSides(const PlaneDetection& detection, int plane);
 
 /// The hull vertices of `plane`, a view into `detection.hull_points_m`.
 inline const Eigen::Vector3d* HullBegin(const PlaneDetection& detection,
@@ -118,12 +127,12 @@ class PlaneDetector {
 
  private:
   struct Cell {
-    PointMoments moments;          // valid only when planar
+    PointMoments moments;  // valid only when planar
     Eigen::Vector3f normal = Eigen::Vector3f::Zero();
-    float depth = 0.0f;            // mean depth, for the noise model
-    float footprint_m2 = 0.0f;     // surface area per pixel
-    float cos_tolerance = 1.0f;    // cosine of the normal tolerance for joining this cell
-    uint8_t seed_bucket = 0;       // seed order: residual relative to its limit, 0 best
+    float depth = 0.0f;          // mean depth, for the noise model
+    float footprint_m2 = 0.0f;   // surface area per pixel
+    float cos_tolerance = 1.0f;  // cosine of the normal tolerance for joining this cell
+    uint8_t seed_bucket = 0;     // seed order: residual relative to its limit, 0 best
     Eigen::Vector3f ref_m = Eigen::Vector3f::Zero();  // a valid point of the cell
     int valid = 0;
     bool planar = false;
@@ -135,8 +144,8 @@ class PlaneDetector {
     double offset = 0.0;
     double fitted_count = 0.0;  // moments.count at the last refit
     int cells = 0;
-    int parent = 0;             // union-find for merging
-    double footprint_sum = 0.0; // sum over planar cells of valid * footprint
+    int parent = 0;              // union-find for merging
+    double footprint_sum = 0.0;  // sum over planar cells of valid * footprint
     double footprint_pixels = 0.0;
   };
 
@@ -161,9 +170,9 @@ class PlaneDetector {
   int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0;
 
   std::vector<Cell> cells_;
-  std::vector<float> strip_;       ///< per-column sums and references of one strip of cells
-  std::vector<int> cell_region_;   ///< region index per cell, -1 none
-  std::vector<int> cell_plane_;    ///< kept plane index + 1 per cell, 0 none
+  std::vector<float> strip_;      ///< per-column sums and references of one strip of cells
+  std::vector<int> cell_region_;  ///< region index per cell, -1 none
+  std::vector<int> cell_plane_;   ///< kept plane index + 1 per cell, 0 none
   std::vector<int> seed_order_;
   std::vector<int> bucket_start_;
   std::vector<int> queue_;
@@ -174,7 +183,7 @@ class PlaneDetector {
   // and rightmost pixel for the hull.
   std::vector<PointMoments> boundary_moments_;
   std::vector<std::pair<int, int>> near_pairs_;  ///< planes meeting in a 3 x 3 neighbourhood
-  std::vector<int> plane_parent_;                 ///< union-find of the final merge
+  std::vector<int> plane_parent_;                ///< union-find of the final merge
   std::vector<int> row_min_, row_max_;
   std::vector<int> order_;
   std::vector<DetectedPlane> sorted_;

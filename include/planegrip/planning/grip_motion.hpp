@@ -61,12 +61,10 @@ struct GripMotion {
   Eigen::Vector3d tip_right_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d push_left_B = Eigen::Vector3d::UnitY();  ///< unit, the way each hand pushes
   Eigen::Vector3d push_right_B = Eigen::Vector3d::UnitY();
-  double squeeze_force_n = 0.0;
-  double servo_stiffness_nm_per_rad = 0.0;
-  double open_clearance_m = 0.0;  ///< the open tips are this far back along the push
-  double lift_m = 0.0;
-  double carry_m = 0.0;
-  double contact_force_n = 0.0, reach_past_m = 0.0, close_speed_m_s = 0.0;
+  GripMotionConfig config;        ///< the squeeze, servos, carry and closing it was made with
+  double open_clearance_m = 0.0;  ///< from the grip planner: the open tips are this far back
+  double reach_past_m = 0.0;      ///< along the push, may close this far past the face,
+  double lift_m = 0.0;            ///< and lift this high
 };
 
 /// Plans the motion for a grip plan of status kOk; `object_top_z_m` is the estimated height of
