@@ -37,14 +37,15 @@ sensor::DepthSensorConfig LoadDepthSensorConfig(const std::string& path) {
   const bool has_fov = cam.Has("horizontal_fov_deg") || cam.Has("vertical_fov_deg");
   const bool has_f = cam.Has("fx_px") || cam.Has("fy_px") || cam.Has("cx_px") || cam.Has("cy_px");
   if (has_fov == has_f) {
-    throw InputError(path + ": camera needs either fx_px, fy_px, cx_px, cy_px or "
-                            "horizontal_fov_deg, vertical_fov_deg (exactly one of the two)");
+    throw InputError(path +
+                     ": camera needs either fx_px, fy_px, cx_px, cy_px or "
+                     "horizontal_fov_deg, vertical_fov_deg (exactly one of the two)");
   }
   if (has_fov) {
     try {
-      config.camera = sensor::CameraFromFov(width, height,
-                                            cam.Get<double>("horizontal_fov_deg") * kDeg,
-                                            cam.Get<double>("vertical_fov_deg") * kDeg);
+      config.camera =
+          sensor::CameraFromFov(width, height, cam.Get<double>("horizontal_fov_deg") * kDeg,
+                                cam.Get<double>("vertical_fov_deg") * kDeg);
     } catch (const InputError& e) {
       throw InputError(path + ": " + e.what());
     }
@@ -59,8 +60,8 @@ sensor::DepthSensorConfig LoadDepthSensorConfig(const std::string& path) {
   sensor::ValidateCamera(config.camera, path.c_str());
   if (top.Has("depth_scale_m")) config.depth_scale_m = top.Positive("depth_scale_m");
   if (top.Has("noise")) {
-    config.noise = ReadNoise(Section(path, "noise", top.Child("noise"),
-                                     {"constant_m", "linear", "quadratic_per_m"}));
+    config.noise = ReadNoise(
+        Section(path, "noise", top.Child("noise"), {"constant_m", "linear", "quadratic_per_m"}));
     config.has_noise = true;
   }
   return config;
@@ -71,11 +72,11 @@ perception::PlaneDetectorConfig LoadDetectorConfig(const std::string& path,
   const YAML::Node root = LoadYamlFile(path);
   const Section top(path, "", root, {"detector"});
   if (!top.Has("detector")) throw InputError(path + ": missing key 'detector'");
-  const Section d(path, "detector", top.Child("detector"),
-                  {"cell_size_px", "normal_tolerance_deg", "max_noise_cells",
-                   "min_valid_fraction", "planarity_sigmas", "depth_jump_ratio",
-                   "merge_distance_sigmas", "pixel_distance_sigmas", "refine_boundaries",
-                   "noise"});
+  const Section d(
+      path, "detector", top.Child("detector"),
+      {"cell_size_px", "normal_tolerance_deg", "max_noise_cells", "min_valid_fraction",
+       "planarity_sigmas", "depth_jump_ratio", "merge_distance_sigmas", "pixel_distance_sigmas",
+       "refine_boundaries", "grow_pixels", "leftover_min_pixels", "noise"});
   perception::PlaneDetectorConfig config = base;
   d.Read("cell_size_px", &config.cell_size_px);
   if (d.Has("normal_tolerance_deg")) {
@@ -88,6 +89,8 @@ perception::PlaneDetectorConfig LoadDetectorConfig(const std::string& path,
   d.Read("merge_distance_sigmas", &config.merge_distance_sigmas);
   d.Read("pixel_distance_sigmas", &config.pixel_distance_sigmas);
   d.Read("refine_boundaries", &config.refine_boundaries);
+  d.Read("grow_pixels", &config.grow_pixels);
+  d.Read("leftover_min_pixels", &config.leftover_min_pixels);
   if (d.Has("noise")) {
     config.noise = ReadNoise(Section(path, "detector.noise", d.Child("noise"),
                                      {"constant_m", "linear", "quadratic_per_m"}));
@@ -112,6 +115,8 @@ std::string DetectorConfigToYaml(const perception::PlaneDetectorConfig& c) {
   out << YAML::Key << "merge_distance_sigmas" << YAML::Value << c.merge_distance_sigmas;
   out << YAML::Key << "pixel_distance_sigmas" << YAML::Value << c.pixel_distance_sigmas;
   out << YAML::Key << "refine_boundaries" << YAML::Value << c.refine_boundaries;
+  out << YAML::Key << "grow_pixels" << YAML::Value << c.grow_pixels;
+  out << YAML::Key << "leftover_min_pixels" << YAML::Value << c.leftover_min_pixels;
   out << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "constant_m" << YAML::Value << c.noise.constant_m;
   out << YAML::Key << "linear" << YAML::Value << c.noise.linear;

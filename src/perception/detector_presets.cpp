@@ -23,6 +23,9 @@ PlaneDetectorConfig DetectorPreset(const std::string& name) {
     config.noise.constant_m = 0.0006;
     config.noise.linear = 0.0;
     config.noise.quadratic_per_m = 0.0;
+    // Thin faces and creases, which the cells miss, pixel by pixel.
+    config.grow_pixels = true;
+    config.leftover_min_pixels = 75;
   } else {
     throw InputError("unknown detector preset '" + name + "' (paper, kinect, segcomp-abw)");
   }

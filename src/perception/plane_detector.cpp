@@ -51,6 +51,10 @@ inline bool SameEight(const uint16_t* p, uint16_t label) {
 
 constexpr double kHullTolerance_m = 2e-4;     // hull vertices closer to a chord are dropped
 constexpr double kRayProjectionMinCos = 0.3;  // hull points move along rays steeper than this
+// A leftover plane is kept only when its normal is within about 81 deg of the ray to its
+// centroid (|cos| at least this): one seen more nearly edge-on passes close to the viewpoint,
+// which is what any line of pixels fits, and is no surface (docs/BENCHMARK.md).
+constexpr double kLeftoverMinViewCos = 0.15;
 }  // namespace
 
 std::string to_string(DetectionStatus status) {
@@ -74,6 +78,9 @@ void ValidateConfig(const PlaneDetectorConfig& c) {
     fail("normal_tolerance_deg", "in (0, 90)");
   }
   if (c.max_noise_cells < 0) fail("max_noise_cells", ">= 0");
+  if (c.leftover_min_pixels != 0 && c.leftover_min_pixels < 25) {
+    fail("leftover_min_pixels", "0 (off) or at least 25");
+  }
   if (!(c.min_valid_fraction > 0.0 && c.min_valid_fraction <= 1.0)) {
     fail("min_valid_fraction", "in (0, 1]");
   }
@@ -118,6 +125,13 @@ void PlaneDetector::Prepare(int width, int height) {
   near_pairs_.reserve(4 * n);
   plane_parent_.reserve(n);
   relabel_.reserve(n + 1);
+  const size_t pixels = static_cast<size_t>(width) * height;
+  if (config_.grow_pixels || config_.leftover_min_pixels > 0) pixel_queue_.assign(pixels, 0);
+  if (config_.leftover_min_pixels > 0) {
+    pixel_tried_.assign(pixels, 0);
+    leftover_seeds_.reserve(pixels / 9 + 1);
+    regions_.reserve(n + pixels / config_.leftover_min_pixels + 1);
+  }
 }
 
 // Stage 1: a plane per cell (paper: "small planes"), judged against the sensor noise.
@@ -423,6 +437,7 @@ void PlaneDetector::SelectPlanes() {
     return pa > pb || (pa == pb && a < b);
   });
   if (plane_regions_.size() > static_cast<size_t>(kMaxPlanes)) plane_regions_.resize(kMaxPlanes);
+  selected_planes_ = plane_regions_.size();
   relabel_.assign(regions_.size(), 0);  // region root -> plane index + 1
   for (size_t p = 0; p < plane_regions_.size(); ++p) {
     relabel_[plane_regions_[p]] = static_cast<uint16_t>(p + 1);
@@ -556,6 +571,301 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
   }
 }
 
+// Stage 5a: planes grow pixel by pixel into the unlabelled valid pixels beside them, breadth
+// first (so a pixel between two planes goes to the nearer in the image), each pixel joining
+// the plane of the labelled neighbour it was reached from when it lies on that plane within
+// the noise and no depth jump lies between the two.
+void PlaneDetector::GrowPixels(const sensor::OrganizedCloud& cloud, PlaneDetection* result) {
+  uint16_t* labels = result->labels.data();
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  const int w = width_, h = height_;
+  const float vz = static_cast<float>(viewpoint_m_.z());
+  const float jump_ratio = static_cast<float>(config_.depth_jump_ratio);
+  const sensor::DepthNoiseModel& noise = config_.noise;
+  const float a = static_cast<float>(noise.constant_m), b = static_cast<float>(noise.linear);
+  const float q = static_cast<float>(noise.quadratic_per_m);
+  const float factor = static_cast<float>(config_.pixel_distance_sigmas);
+  const auto unlabelled = [&](int i) { return labels[i] == 0 && zs[i] == zs[i]; };
+  int tail = 0;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const int i = v * w + u;
+      if (labels[i] == 0) continue;
+      if ((u > 0 && unlabelled(i - 1)) || (u + 1 < w && unlabelled(i + 1)) ||
+          (v > 0 && unlabelled(i - w)) || (v + 1 < h && unlabelled(i + w))) {
+        pixel_queue_[tail++] = i;
+      }
+    }
+  }
+  for (int head = 0; head < tail; ++head) {
+    const int i = pixel_queue_[head];
+    const uint16_t label = labels[i];
+    const Region& region = regions_[plane_regions_[label - 1]];
+    const float nx = static_cast<float>(region.normal.x());
+    const float ny = static_cast<float>(region.normal.y());
+    const float nz = static_cast<float>(region.normal.z());
+    const float d = static_cast<float>(region.offset);
+    const int u = i % w, v = i / w;
+    const int neighbours[4] = {u > 0 ? i - 1 : -1, u + 1 < w ? i + 1 : -1, v > 0 ? i - w : -1,
+                               v + 1 < h ? i + w : -1};
+    for (const int j : neighbours) {
+      if (j < 0 || zs[j] != zs[j]) continue;
+      if (labels[j] != 0) {  // where grown planes meet, they may be one plane
+        const std::pair<int, int> pair(std::min(labels[j], label) - 1,
+                                       std::max(labels[j], label) - 1);
+        if (labels[j] != label && (near_pairs_.empty() || near_pairs_.back() != pair)) {
+          near_pairs_.push_back(pair);
+        }
+        continue;
+      }
+      const float z = zs[j];
+      const float depth = std::abs(z - vz);
+      if (std::abs(z - zs[i]) > jump_ratio * depth) continue;
+      const float distance = std::abs(nx * xs[j] + ny * ys[j] + nz * z + d);
+      if (distance > factor * (a + depth * (b + q * depth))) continue;
+      labels[j] = label;
+      pixel_queue_[tail++] = j;
+    }
+  }
+}
+
+// Stage 5b: planes in what the cells left unlabelled. Seeds are 5 x 5 windows of unlabelled
+// pixels (every third pixel each way) that are planar within the noise, best first; a seed's
+// plane grows breadth first through unlabelled pixels within pixel_distance_sigmas of it,
+// across no depth jump, refitted each time it doubles. A plane that reaches
+// leftover_min_pixels is kept; the pixels of one that does not are freed again and seed no
+// other.
+void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
+                                       PlaneDetection* result) {
+  constexpr int kHalfWindow = 2, kSeedStep = 3, kMinWindowPixels = 20;
+  uint16_t* labels = result->labels.data();
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  const int w = width_, h = height_;
+  const double vz = viewpoint_m_.z();
+  const double jump_ratio = config_.depth_jump_ratio;
+  const auto point = [&](int i) { return Eigen::Vector3d(xs[i], ys[i], zs[i]); };
+  const auto free_pixel = [&](int i) { return labels[i] == 0 && zs[i] == zs[i]; };
+  const auto no_jump = [&](int i, int j) {
+    return std::abs(zs[j] - zs[i]) <= jump_ratio * std::abs(zs[i] - vz);
+  };
+  // The moments of a seed window's free pixels that no depth jump separates from its centre.
+  const auto window_moments = [&](int i) {
+    PointMoments m;
+    const int u = i % w, v = i / w;
+    for (int dv = -kHalfWindow; dv <= kHalfWindow; ++dv) {
+      for (int du = -kHalfWindow; du <= kHalfWindow; ++du) {
+        const int j = (v + dv) * w + u + du;
+        if (free_pixel(j) && no_jump(i, j)) m.Add(point(j));
+      }
+    }
+    return m;
+  };
+  leftover_seeds_.clear();
+  for (int v = kHalfWindow; v + kHalfWindow < h; v += kSeedStep) {
+    for (int u = kHalfWindow; u + kHalfWindow < w; u += kSeedStep) {
+      const int i = v * w + u;
+      if (!free_pixel(i)) continue;
+      const PointMoments m = window_moments(i);
+      if (m.count < kMinWindowPixels) continue;
+      const double limit = config_.planarity_sigmas * Sigma(std::abs(m.mean.z() - vz));
+      const SmallestEigenpair eigen =
+          ComputeSmallestEigenpair(m.scatter / m.count, limit * limit, 16);
+      if (!eigen.valid || eigen.smallest > limit * limit) continue;
+      leftover_seeds_.emplace_back(static_cast<float>(eigen.smallest / (limit * limit)), i);
+    }
+  }
+  std::sort(leftover_seeds_.begin(), leftover_seeds_.end());
+  std::fill(pixel_tried_.begin(), pixel_tried_.end(), 0);
+  const double factor = config_.pixel_distance_sigmas;
+  for (const auto& [score, seed] : leftover_seeds_) {
+    if (!free_pixel(seed) || pixel_tried_[seed]) continue;
+    if (plane_regions_.size() >= static_cast<size_t>(kMaxPlanes)) break;
+    const uint16_t label = static_cast<uint16_t>(plane_regions_.size() + 1);
+    const size_t pairs_before = near_pairs_.size();
+    PointMoments moments = window_moments(seed);
+    PlaneFit fit = FitPlane(moments, viewpoint_m_);
+    if (!fit.valid) continue;
+    moments = PointMoments{};
+    double fitted_count = 0.0;
+    int tail = 0;
+    const auto try_join = [&](int j) {
+      const Eigen::Vector3d p = point(j);
+      if (std::abs(fit.plane.SignedDistance(p)) > factor * Sigma(std::abs(p.z() - vz))) return;
+      labels[j] = label;
+      moments.Add(p);
+      pixel_queue_[tail++] = j;
+    };
+    try_join(seed);
+    for (int head = 0; head < tail; ++head) {
+      const int i = pixel_queue_[head];
+      const int u = i % w, v = i / w;
+      const int neighbours[4] = {u > 0 ? i - 1 : -1, u + 1 < w ? i + 1 : -1, v > 0 ? i - w : -1,
+                                 v + 1 < h ? i + w : -1};
+      for (const int j : neighbours) {
+        if (j < 0 || zs[j] != zs[j]) continue;
+        if (labels[j] != 0 && labels[j] != label) {
+          const std::pair<int, int> pair(labels[j] - 1, label - 1);
+          if (near_pairs_.size() == pairs_before || near_pairs_.back() != pair) {
+            near_pairs_.push_back(pair);
+          }
+        }
+        if (labels[j] != 0 || !no_jump(i, j)) continue;
+        try_join(j);
+      }
+      if (moments.count >= 2.0 * fitted_count && moments.count >= kMinWindowPixels) {
+        const PlaneFit refit = FitPlane(moments, viewpoint_m_);
+        if (refit.valid) fit = refit;
+        fitted_count = moments.count;
+      }
+    }
+    // A plane seen edge-on (through the viewpoint, nearly) is what any line of pixels fits,
+    // not a surface: dropped like a small one.
+    const Eigen::Vector3d ray = (viewpoint_m_ - moments.mean).normalized();
+    const PlaneFit grown = FitPlane(moments, viewpoint_m_);
+    if (tail < config_.leftover_min_pixels || !grown.valid ||
+        std::abs(grown.plane.normal.dot(ray)) < kLeftoverMinViewCos) {
+      for (int k = 0; k < tail; ++k) labels[pixel_queue_[k]] = 0, pixel_tried_[pixel_queue_[k]] = 1;
+      pixel_tried_[seed] = 1;
+      near_pairs_.resize(pairs_before);
+      continue;
+    }
+    // Kept: a plane of its own, with the mean surface area of its pixels.
+    double area = 0.0;
+    int area_pixels = 0;
+    for (int k = 0; k < tail; ++k) {
+      const int i = pixel_queue_[k];
+      if (i % w + 1 >= w || i / w + 1 >= h || labels[i + 1] != label || labels[i + w] != label) {
+        continue;
+      }
+      area += (point(i + 1) - point(i)).cross(point(i + w) - point(i)).norm();
+      ++area_pixels;
+    }
+    const PlaneFit& final_fit = grown;
+    Region region;
+    region.moments = moments;
+    region.normal = final_fit.valid ? final_fit.plane.normal : fit.plane.normal;
+    region.offset = final_fit.valid ? final_fit.plane.offset_m : fit.plane.offset_m;
+    region.fitted_count = moments.count;
+    region.cells = 0;
+    region.parent = static_cast<int>(regions_.size());
+    region.footprint_pixels = tail;
+    region.footprint_sum = area_pixels > 0 ? tail * area / area_pixels : 0.0;
+    plane_regions_.push_back(static_cast<int>(regions_.size()));
+    regions_.push_back(region);
+    boundary_moments_.push_back(moments);
+  }
+}
+
+// Stage 5c: where two planes' pixels meet, a pixel nearer the other plane moves to it, and
+// its neighbours are looked at again; so a boundary settles on the crease, wherever growing
+// first put it. Each move brings a pixel strictly nearer its plane, so this ends.
+void PlaneDetector::ContestBoundaries(const sensor::OrganizedCloud& cloud, PlaneDetection* result) {
+  uint16_t* labels = result->labels.data();
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  const int w = width_, h = height_;
+  const size_t planes = plane_regions_.size();
+  contest_planes_.resize(4 * planes);
+  for (size_t p = 0; p < planes; ++p) {
+    const Region& region = regions_[plane_regions_[p]];
+    float* plane = &contest_planes_[4 * p];
+    plane[0] = static_cast<float>(region.normal.x());
+    plane[1] = static_cast<float>(region.normal.y());
+    plane[2] = static_cast<float>(region.normal.z());
+    plane[3] = static_cast<float>(region.offset);
+  }
+  const auto distance = [&](int i, int label) {
+    const float* plane = &contest_planes_[4 * (label - 1)];
+    return std::abs(plane[0] * xs[i] + plane[1] * ys[i] + plane[2] * zs[i] + plane[3]);
+  };
+  const auto on_boundary = [&](int i) {
+    const uint16_t l = labels[i];
+    const int u = i % w, v = i / w;
+    return (u > 0 && labels[i - 1] != l && labels[i - 1] != 0) ||
+           (u + 1 < w && labels[i + 1] != l && labels[i + 1] != 0) ||
+           (v > 0 && labels[i - w] != l && labels[i - w] != 0) ||
+           (v + 1 < h && labels[i + w] != l && labels[i + w] != 0);
+  };
+  int tail = 0;
+  const int n = w * h;
+  for (int i = 0; i < n; ++i) {
+    if (labels[i] != 0 && on_boundary(i)) pixel_queue_[tail++] = i;
+  }
+  // A ring buffer: a pixel may come back once its neighbour moved.
+  int head = 0, queued = tail;
+  tail %= n;
+  while (queued > 0) {
+    const int i = pixel_queue_[head];
+    head = (head + 1) % n;
+    --queued;
+    const uint16_t own = labels[i];
+    const int u = i % w, v = i / w;
+    const int neighbours[4] = {u > 0 ? i - 1 : -1, u + 1 < w ? i + 1 : -1, v > 0 ? i - w : -1,
+                               v + 1 < h ? i + w : -1};
+    float best = distance(i, own);
+    uint16_t chosen = own;
+    for (const int j : neighbours) {
+      if (j < 0 || labels[j] == 0 || labels[j] == chosen) continue;
+      const float d = distance(i, labels[j]);
+      if (d < best) best = d, chosen = labels[j];
+    }
+    if (chosen == own) continue;
+    labels[i] = chosen;
+    for (const int j : neighbours) {
+      if (j < 0 || labels[j] != own || queued >= n) continue;
+      pixel_queue_[tail] = j;
+      tail = (tail + 1) % n;
+      ++queued;
+    }
+  }
+}
+
+// Each plane's moments from the pixels labelled with it, into boundary_moments_: per plane
+// sums about a point of the plane (in double precision), then the moments once.
+void PlaneDetector::SumLabelledPixels(const sensor::OrganizedCloud& cloud,
+                                      const PlaneDetection& result) {
+  const size_t planes = plane_regions_.size();
+  constexpr int kSums = 10;
+  label_sums_.assign(kSums * planes, 0.0);
+  contest_planes_.resize(3 * planes);
+  for (size_t p = 0; p < planes; ++p) {
+    const Eigen::Vector3d& ref = regions_[plane_regions_[p]].moments.mean;
+    for (int a = 0; a < 3; ++a) contest_planes_[3 * p + a] = static_cast<float>(ref[a]);
+  }
+  const uint16_t* labels = result.labels.data();
+  const size_t n = cloud.size();
+  for (size_t i = 0; i < n; ++i) {
+    if (labels[i] == 0) continue;
+    const size_t p = labels[i] - 1;
+    const double dx = cloud.x[i] - contest_planes_[3 * p];
+    const double dy = cloud.y[i] - contest_planes_[3 * p + 1];
+    const double dz = cloud.z[i] - contest_planes_[3 * p + 2];
+    double* s = &label_sums_[kSums * p];
+    s[0] += 1, s[1] += dx, s[2] += dy, s[3] += dz;
+    s[4] += dx * dx, s[5] += dx * dy, s[6] += dx * dz, s[7] += dy * dy, s[8] += dy * dz;
+    s[9] += dz * dz;
+  }
+  boundary_moments_.resize(planes);
+  for (size_t p = 0; p < planes; ++p) {
+    const double* s = &label_sums_[kSums * p];
+    PointMoments& m = boundary_moments_[p];
+    m = PointMoments{};
+    if (s[0] == 0) continue;
+    const Eigen::Vector3d ref(contest_planes_[3 * p], contest_planes_[3 * p + 1],
+                              contest_planes_[3 * p + 2]);
+    const Eigen::Vector3d shift(s[1] / s[0], s[2] / s[0], s[3] / s[0]);
+    m.count = s[0];
+    m.mean = ref + shift;
+    m.scatter << s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9];
+    m.scatter -= s[0] * shift * shift.transpose();
+  }
+}
+
 // Stage 6: each plane refitted by least squares to its pixels; its extent, area and order.
 void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result) {
   const size_t planes = plane_regions_.size();
@@ -567,24 +877,38 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     out[p] = DetectedPlane{};
     out[p].cells = region.cells;
   }
-  for (size_t p = 0; p < planes; ++p) {
-    regions_[plane_regions_[p]].moments = boundary_moments_[p];  // interior cells added below
-    out[p].pixels = static_cast<int>(boundary_moments_[p].count);
-  }
-  // Area: pixels of interior cells take their cell's footprint, boundary pixels the plane's
-  // mean footprint.
-  for (size_t c = 0; c < cells_.size(); ++c) {
-    const int p = cell_plane_[c];
-    if (p == 0 || cell_boundary_[c]) continue;
-    regions_[plane_regions_[p - 1]].moments.Merge(cells_[c].moments);
-    out[p - 1].pixels += cells_[c].valid;
-    out[p - 1].area_m2 += cells_[c].valid * static_cast<double>(cells_[c].footprint_m2);
-  }
-  for (size_t p = 0; p < planes; ++p) {
-    const Region& region = regions_[plane_regions_[p]];
-    const double mean_footprint =
-        region.footprint_pixels > 0 ? region.footprint_sum / region.footprint_pixels : 0.0;
-    out[p].area_m2 += boundary_moments_[p].count * mean_footprint;
+  if (config_.grow_pixels || config_.leftover_min_pixels > 0) {
+    // The pixel stages moved pixels in and out of cells: the moments from the labels, and
+    // each pixel the plane's mean footprint.
+    SumLabelledPixels(cloud, *result);
+    for (size_t p = 0; p < planes; ++p) {
+      Region& region = regions_[plane_regions_[p]];
+      region.moments = boundary_moments_[p];
+      out[p].pixels = static_cast<int>(region.moments.count);
+      const double mean_footprint =
+          region.footprint_pixels > 0 ? region.footprint_sum / region.footprint_pixels : 0.0;
+      out[p].area_m2 = region.moments.count * mean_footprint;
+    }
+  } else {
+    for (size_t p = 0; p < planes; ++p) {
+      regions_[plane_regions_[p]].moments = boundary_moments_[p];  // interior cells added below
+      out[p].pixels = static_cast<int>(boundary_moments_[p].count);
+    }
+    // Area: pixels of interior cells take their cell's footprint, boundary pixels the plane's
+    // mean footprint.
+    for (size_t c = 0; c < cells_.size(); ++c) {
+      const int p = cell_plane_[c];
+      if (p == 0 || cell_boundary_[c]) continue;
+      regions_[plane_regions_[p - 1]].moments.Merge(cells_[c].moments);
+      out[p - 1].pixels += cells_[c].valid;
+      out[p - 1].area_m2 += cells_[c].valid * static_cast<double>(cells_[c].footprint_m2);
+    }
+    for (size_t p = 0; p < planes; ++p) {
+      const Region& region = regions_[plane_regions_[p]];
+      const double mean_footprint =
+          region.footprint_pixels > 0 ? region.footprint_sum / region.footprint_pixels : 0.0;
+      out[p].area_m2 += boundary_moments_[p].count * mean_footprint;
+    }
   }
   const bool merged = MergeCoplanarPlanes(&out);
   for (size_t p = 0; p < planes; ++p) {
@@ -612,14 +936,18 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
   for (size_t p = 0; p < planes; ++p) {
     if (out[p].pixels > 0) order_.push_back(static_cast<int>(p));
   }
-  if (merged) {  // a merged plane may now outrank others
-    std::stable_sort(order_.begin(), order_.end(), [this](int a, int b) {
-      return regions_[plane_regions_[a]].footprint_pixels >
-             regions_[plane_regions_[b]].footprint_pixels;
+  // A merged plane may now outrank others, and the leftover planes come last: largest first.
+  bool reordered = false;
+  if (merged || planes > selected_planes_) {
+    std::sort(order_.begin(), order_.end(), [this](int a, int b) {  // stable: sort allocates
+      const double pa = regions_[plane_regions_[a]].footprint_pixels;
+      const double pb = regions_[plane_regions_[b]].footprint_pixels;
+      return pa > pb || (pa == pb && a < b);
     });
+    reordered = true;
   }
   const size_t kept = order_.size();
-  const bool renumber = kept != planes || merged;
+  const bool renumber = kept != planes || reordered;
   relabel_.assign(planes + 1, 0);
   for (size_t rank = 0; rank < kept; ++rank) {
     relabel_[order_[rank] + 1] = static_cast<uint16_t>(rank + 1);
@@ -781,6 +1109,9 @@ void PlaneDetector::Detect(const sensor::OrganizedCloud& cloud, PlaneDetection* 
   SelectPlanes();
   if (plane_regions_.empty()) return;
   AssignPixels(cloud, result);
+  if (config_.grow_pixels) GrowPixels(cloud, result);
+  if (config_.leftover_min_pixels > 0) FindLeftoverPlanes(cloud, result);
+  if (config_.grow_pixels) ContestBoundaries(cloud, result);
   FinishPlanes(cloud, result);
   if (!result->planes.empty()) result->status = DetectionStatus::kOk;
 }

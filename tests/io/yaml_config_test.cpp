@@ -54,10 +54,15 @@ TEST(LoadDetectorConfig, OverridesOnlyTheGivenKeysAndRoundTrips) {
   testing::TempDir dir;
   perception::PlaneDetectorConfig base;
   base.cell_size_px = 7;
+  base.grow_pixels = true;
   const perception::PlaneDetectorConfig dut = LoadDetectorConfig(
-      dir.Write("d.yaml", "detector:\n  normal_tolerance_deg: 20\n  noise: {linear: 0.02}\n"),
+      dir.Write("d.yaml",
+                "detector:\n  normal_tolerance_deg: 20\n  leftover_min_pixels: 40\n"
+                "  noise: {linear: 0.02}\n"),
       base);
   EXPECT_EQ(dut.cell_size_px, 7);
+  EXPECT_TRUE(dut.grow_pixels);
+  EXPECT_EQ(dut.leftover_min_pixels, 40);
   EXPECT_NEAR(dut.normal_tolerance_rad, 20 * M_PI / 180, 1e-12);
   EXPECT_DOUBLE_EQ(dut.noise.linear, 0.02);
   EXPECT_DOUBLE_EQ(dut.noise.constant_m, base.noise.constant_m);
@@ -68,6 +73,8 @@ TEST(LoadDetectorConfig, OverridesOnlyTheGivenKeysAndRoundTrips) {
   EXPECT_NEAR(again.normal_tolerance_rad, dut.normal_tolerance_rad, 1e-9);
   EXPECT_DOUBLE_EQ(again.noise.linear, 0.02);
   EXPECT_EQ(again.refine_boundaries, dut.refine_boundaries);
+  EXPECT_TRUE(again.grow_pixels);
+  EXPECT_EQ(again.leftover_min_pixels, 40);
 }
 
 TEST(LoadDetectorConfig, RejectsUnknownKeysAndOutOfRangeValues) {

@@ -14,8 +14,8 @@ constexpr double kDeg = M_PI / 180.0;
 // simulated sensor (faults off, or the default time-of-flight faults).
 std::vector<WorldPlane> View(const sim::ObjectSpec& object, const Pose2& X_WB, bool faults,
                              unsigned seed = 1) {
-  const kinematics::RobotModel robot = io::LoadRobotModel(
-      std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  const kinematics::RobotModel robot = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
   const Eigen::Isometry3d X_WC = kinematics::CameraPoseInWorld(robot, X_WB);
   sim::TofNoiseConfig noise;
   noise.enabled = faults;

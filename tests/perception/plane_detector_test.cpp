@@ -107,6 +107,14 @@ TEST(PlaneDetectorConfig, InvalidFieldsAreRejectedByName) {
   config = {};
   config.normal_tolerance_rad = 2.0;
   EXPECT_THROW(PlaneDetector{config}, InputError);
+  config = {};
+  config.leftover_min_pixels = 10;  // below the 5 x 5 seed window
+  try {
+    PlaneDetector dut(config);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("leftover_min_pixels"), std::string::npos);
+  }
   EXPECT_THROW(DetectorPreset("nonsense"), InputError);
 }
 
@@ -258,6 +266,119 @@ TEST(PlaneDetector, BoundaryPixelsFollowTheObjectNotTheCellGrid) {
   const double cells_only = agreement(false), refined = agreement(true);
   EXPECT_GT(refined, 0.985);
   EXPECT_GT(refined, cells_only + 0.005);
+}
+
+// A low-noise structured-light sensor (like SegComp ABW's) with the paper's cells.
+PlaneDetectorConfig LowNoise(bool pixel_stages) {
+  PlaneDetectorConfig config = DetectorPreset("paper");
+  config.noise = {0.0005, 0.0, 0.0};
+  config.grow_pixels = pixel_stages;
+  config.leftover_min_pixels = pixel_stages ? 40 : 0;
+  return config;
+}
+
+// For each true surface of at most max_pixels pixels, the largest share of it that one
+// plane holds, counted only for planes that lie mostly (90 %) on that surface.
+std::vector<double> SmallSurfacesFound(const std::vector<int>& truth, const PlaneDetection& result,
+                                       int max_pixels) {
+  std::map<int, int> surface_pixels, plane_pixels;
+  std::map<std::pair<int, int>, int> overlap;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    ++surface_pixels[truth[i]];
+    ++plane_pixels[result.labels[i]];
+    ++overlap[{truth[i], result.labels[i]}];
+  }
+  std::vector<double> found;
+  for (const auto& [surface, pixels] : surface_pixels) {
+    if (surface <= 0 || pixels > max_pixels) continue;
+    double best = 0.0;
+    for (const auto& [key, count] : overlap) {
+      if (key.first != surface || key.second == 0) continue;
+      if (count >= 0.9 * plane_pixels[key.second]) {
+        best = std::max(best, static_cast<double>(count) / pixels);
+      }
+    }
+    found.push_back(best);
+  }
+  return found;
+}
+
+TEST(PlaneDetector, PixelStagesFindFacesTooSmallForTheCells) {
+  // A 5 cm cube beside the box: its three visible faces hold 110 to 230 pixels, fewer than
+  // the paper's eleven 5-px cells each.
+  Scene scene;
+  scene.boxes.push_back(Box{{0.5725, 0.0, 0.075}, {0.205, 0.270, 0.150}, 0.0});
+  scene.boxes.push_back(Box{{0.40, -0.2, 0.025}, {0.05, 0.05, 0.05}, 0.6});
+  scene.X_WC = testing::LookingForward({0.0, 0.0, 0.45}, 35 * kDeg, 0.0);
+  const sensor::PinholeCamera camera = PicoFlex();
+  const sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera), camera);
+  const std::vector<int> truth = testing::RenderSurfaces(scene, camera);
+  PlaneDetection result;
+  PlaneDetector(LowNoise(false)).Detect(cloud, &result);
+  const std::vector<double> by_cells = SmallSurfacesFound(truth, result, 1000);
+  ASSERT_EQ(by_cells.size(), 3u);
+  for (double share : by_cells) EXPECT_LT(share, 0.5);
+  PlaneDetector(LowNoise(true)).Detect(cloud, &result);
+  for (double share : SmallSurfacesFound(truth, result, 1000)) EXPECT_GT(share, 0.9);
+  // 230 pixels of 3.5 mm at 0.7 m: within 2 deg and 4 mm.
+  ExpectPlane(result, scene.X_WC, {0, 0, 1}, -0.05, 2.0, 0.004, "cube top");
+  // Labels and plane list still agree, largest first.
+  std::vector<int> counts(result.planes.size() + 1, 0);
+  for (uint16_t label : result.labels) ++counts[label];
+  for (size_t k = 0; k < result.planes.size(); ++k) {
+    EXPECT_EQ(counts[k + 1], result.planes[k].pixels);
+    if (k > 0) {
+      EXPECT_GE(result.planes[k - 1].pixels, 0.9 * result.planes[k].pixels);
+    }
+  }
+}
+
+TEST(PlaneDetector, PixelStagesKeepTheCreasesBetweenFaces) {
+  // Growing and the boundary contest move pixels between faces: each crease must stay where
+  // the faces meet.
+  Scene scene = BoxScene();
+  scene.boxes[0].yaw_rad = 0.3;
+  const sensor::PinholeCamera camera = PicoFlex();
+  const sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera), camera);
+  const std::vector<int> truth = testing::RenderSurfaces(scene, camera);
+  const auto agreement = [&](bool pixel_stages) {
+    PlaneDetection result;
+    PlaneDetector(LowNoise(pixel_stages)).Detect(cloud, &result);
+    std::map<std::pair<int, int>, int> overlap;
+    for (size_t i = 0; i < truth.size(); ++i) {
+      if (truth[i] > 0) ++overlap[{truth[i], result.labels[i]}];
+    }
+    std::map<int, int> best;
+    for (const auto& [key, count] : overlap) {
+      if (key.second > 0) best[key.first] = std::max(best[key.first], count);
+    }
+    long total = 0, matched = 0;
+    for (int t : truth) total += t > 0;
+    for (const auto& [surface, count] : best) matched += count;
+    return static_cast<double>(matched) / total;
+  };
+  const double cells = agreement(false), grown = agreement(true);
+  EXPECT_GT(grown, 0.998);
+  EXPECT_GT(grown, cells - 0.0005);
+}
+
+TEST(PlaneDetector, AllocatesNothingWithThePixelStagesEither) {
+  if (!PLANEGRIP_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocations are not counted under ASan";
+  Scene scene = BoxScene();
+  scene.boxes.push_back(Box{{0.40, -0.2, 0.025}, {0.05, 0.05, 0.05}, 0.6});
+  const sensor::PinholeCamera camera = PicoFlex();
+  const sensor::OrganizedCloud cloud =
+      Cloud(testing::RenderDepth(scene, camera, 0.0005, 3), camera);
+  PlaneDetector dut(LowNoise(true));
+  PlaneDetection result;
+  dut.Detect(cloud, &result);
+  dut.Detect(cloud, &result);
+  g_allocations = 0;
+  g_counting = true;
+  dut.Detect(cloud, &result);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(result.planes.size(), 4u);
 }
 
 TEST(PlaneDetector, InvalidHolesAndNanPointsAreIgnored) {

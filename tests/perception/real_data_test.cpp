@@ -22,8 +22,8 @@ const char* kBoxFrames[] = {"kinect-box/box_142255.814212_depth_mm.png",
                             "kinect-box/box_142256.332395_depth_mm.png"};
 
 PlaneDetection DetectKinectFrame(const std::string& relative) {
-  const sensor::DepthSensorConfig sensor =
-      io::LoadDepthSensorConfig(std::string(PLANEGRIP_SOURCE_DIR) + "/config/sensors/kinect_box.yaml");
+  const sensor::DepthSensorConfig sensor = io::LoadDepthSensorConfig(
+      std::string(PLANEGRIP_SOURCE_DIR) + "/config/sensors/kinect_box.yaml");
   sensor::OrganizedCloud cloud;
   sensor::BackProject(io::ReadDepthPng(testing::DataFile(relative)), sensor.camera,
                       sensor.depth_scale_m, &cloud);
@@ -49,8 +49,8 @@ BoxPlanes FindBox(const PlaneDetection& detection, double angle_tol_rad) {
   const Eigen::Vector3d up = box.floor->plane.normal;
   for (const DetectedPlane& p : detection.planes) {
     const double height = box.floor->plane.offset_m - p.plane.offset_m;
-    if (&p != box.floor && UnorientedAngle(p.plane.normal, up) < angle_tol_rad &&
-        height > 0.05 && height < 0.30 && p.area_m2 < 0.1 && box.top == nullptr) {
+    if (&p != box.floor && UnorientedAngle(p.plane.normal, up) < angle_tol_rad && height > 0.05 &&
+        height < 0.30 && p.area_m2 < 0.1 && box.top == nullptr) {
       box.top = &p;
     }
   }
@@ -118,14 +118,17 @@ TEST(KinectBox, ThreeConsecutiveFramesAgreeOnTheScenesGeometry) {
     std::vector<const DetectedPlane*> matched;
     for (const DetectedPlane* p : large) {
       matched.push_back(match(*p, frames[f]));
-      ASSERT_NE(matched.back(), nullptr) << "frame " << f << ": no plane like one of "
-                                         << p->pixels << " px";
+      ASSERT_NE(matched.back(), nullptr)
+          << "frame " << f << ": no plane like one of " << p->pixels << " px";
     }
     for (size_t a = 0; a < large.size(); ++a) {
       for (size_t b = a + 1; b < large.size(); ++b) {
-        const double first = std::acos(std::clamp(large[a]->plane.normal.dot(large[b]->plane.normal), -1.0, 1.0));
-        const double other = std::acos(std::clamp(matched[a]->plane.normal.dot(matched[b]->plane.normal), -1.0, 1.0));
-        EXPECT_NEAR(first / kDeg, other / kDeg, 1.0) << "frame " << f << ", planes " << a << ", " << b;
+        const double first =
+            std::acos(std::clamp(large[a]->plane.normal.dot(large[b]->plane.normal), -1.0, 1.0));
+        const double other = std::acos(
+            std::clamp(matched[a]->plane.normal.dot(matched[b]->plane.normal), -1.0, 1.0));
+        EXPECT_NEAR(first / kDeg, other / kDeg, 1.0)
+            << "frame " << f << ", planes " << a << ", " << b;
       }
     }
     const BoxPlanes box0 = FindBox(frames[0], 3 * kDeg), box = FindBox(frames[f], 3 * kDeg);
@@ -160,21 +163,23 @@ TEST(MilkCarton, FloorIsFoundInThePcd) {
   PLANEGRIP_REQUIRE_DATA("kinect-box/milk_cartoon_all_small_clorox.pcd");
   PlaneDetection result;
   PlaneDetector(DetectorPreset("kinect"))
-      .Detect(io::ReadOrganizedPcd(testing::DataFile("kinect-box/milk_cartoon_all_small_clorox.pcd")),
-              &result);
+      .Detect(
+          io::ReadOrganizedPcd(testing::DataFile("kinect-box/milk_cartoon_all_small_clorox.pcd")),
+          &result);
   ASSERT_EQ(result.status, DetectionStatus::kOk);
   EXPECT_GT(result.planes[0].pixels, 100000);
   EXPECT_LT(result.planes[0].rms_m, 0.01);
 }
 
-// Regression floor on the ten tuning images (measured: docs/BENCHMARK.md); the issue's
-// target is measured with `planegrip eval-segcomp`.
-TEST(SegCompAbw, ScoresOnTheTuningImages) {
-  PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
-  PlaneDetector dut(DetectorPreset("segcomp-abw"));
-  PlaneDetection detection;
-  double truth = 0, correct = 0, orientation = 0, over_under = 0, noise = 0;
+struct AbwTotals {
   int images = 0;
+  double truth = 0, correct = 0, orientation_rad = 0, over_under = 0, noise = 0;
+};
+
+AbwTotals ScoreTuningImages(const PlaneDetectorConfig& config) {
+  PlaneDetector dut(config);
+  PlaneDetection detection;
+  AbwTotals t;
   for (int n = 0; n < 10; ++n) {
     const std::string base = testing::DataFile("segcomp-abw/abw.test." + std::to_string(n));
     if (!std::filesystem::exists(base + ".range")) continue;
@@ -182,15 +187,37 @@ TEST(SegCompAbw, ScoresOnTheTuningImages) {
     const io::SunRaster gt = io::ReadSunRaster(base + ".gt-seg");
     dut.Detect(cloud, &detection);
     const SegmentationScore s = ScoreDetection(detection, cloud, gt.pixels, 0.8);
-    truth += s.truth_regions, correct += s.correct, orientation += s.orientation_error_rad;
-    over_under += s.over + s.under, noise += s.noise;
-    ++images;
+    t.truth += s.truth_regions, t.correct += s.correct,
+        t.orientation_rad += s.orientation_error_rad;
+    t.over_under += s.over + s.under, t.noise += s.noise;
+    ++t.images;
   }
-  ASSERT_EQ(images, 10);
-  EXPECT_GE(correct / truth, 0.72);
-  EXPECT_LT(orientation / images, 1.5 * kDeg);
-  EXPECT_LT(noise / images, 1.6);
-  EXPECT_LT(over_under / images, 0.8);
+  return t;
+}
+
+// Regression floor on the ten tuning images (measured: docs/BENCHMARK.md); the issue's
+// target is measured with `planegrip eval-segcomp`.
+TEST(SegCompAbw, ScoresOnTheTuningImages) {
+  PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
+  const AbwTotals t = ScoreTuningImages(DetectorPreset("segcomp-abw"));
+  ASSERT_EQ(t.images, 10);
+  EXPECT_GE(t.correct / t.truth, 0.82);
+  EXPECT_LT(t.orientation_rad / t.images, 1.6 * kDeg);
+  EXPECT_LE(t.noise / t.images, 1.4);
+  EXPECT_LE(t.over_under / t.images, 0.9);
+}
+
+// ABW's thin chamfers and faces seen at grazing angles hold few whole cells: the pixel
+// stages (growing, leftover planes) find what the cells alone miss.
+TEST(SegCompAbw, PixelStagesFindFacesTheCellsMiss) {
+  PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
+  PlaneDetectorConfig cells_only = DetectorPreset("segcomp-abw");
+  cells_only.grow_pixels = false;
+  cells_only.leftover_min_pixels = 0;
+  const AbwTotals with = ScoreTuningImages(DetectorPreset("segcomp-abw"));
+  const AbwTotals without = ScoreTuningImages(cells_only);
+  ASSERT_EQ(with.images, 10);
+  EXPECT_GE(with.correct, without.correct + 15);
 }
 
 }  // namespace

@@ -12,10 +12,12 @@ struct Images {
   std::vector<uint16_t> machine = std::vector<uint16_t>(100, 0);
   std::vector<uint8_t> truth = std::vector<uint8_t>(100, 0);
   void Truth(int label, int x0, int y0, int x1, int y1) {
-    for (int y = y0; y < y1; ++y) for (int x = x0; x < x1; ++x) truth[y * 10 + x] = label;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) truth[y * 10 + x] = label;
   }
   void Machine(int label, int x0, int y0, int x1, int y1) {
-    for (int y = y0; y < y1; ++y) for (int x = x0; x < x1; ++x) machine[y * 10 + x] = label;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) machine[y * 10 + x] = label;
   }
 };
 

@@ -40,6 +40,20 @@ struct PlaneDetectorConfig {
   double pixel_distance_sigmas = 3.0;
   /// Assign the pixels of boundary cells one by one (false: region edges follow the cells).
   bool refine_boundaries = true;
+  /// After the cells, grow each plane pixel by pixel into the unlabelled pixels next to it
+  /// (through bands of non-planar cells along creases, into thin faces' edges): a pixel
+  /// joins the plane of a labelled 4-neighbour when it lies within pixel_distance_sigmas of
+  /// that plane and no depth jump separates the two. Last, where two planes' pixels meet,
+  /// each pixel moves to the nearer plane, so boundaries settle on the creases. Costs a pass
+  /// over the image; off for the depth cameras, whose boundary cells already do this.
+  bool grow_pixels = false;
+  /// Planes the cells cannot see (faces too thin or too small to hold whole planar cells),
+  /// found pixel by pixel among the pixels still unlabelled after the cells (and growing):
+  /// seeded where a 5 x 5 window is planar within the noise, best first, and grown through
+  /// unlabelled pixels within pixel_distance_sigmas of the plane, refitted as it doubles.
+  /// One is kept when it reaches this many pixels; 0 turns the search off. >= 0 (and >= 25
+  /// when on).
+  int leftover_min_pixels = 0;
   /// The sensor's depth noise, which sets every distance threshold above.
   sensor::DepthNoiseModel noise;
 };
@@ -157,6 +171,10 @@ class PlaneDetector {
   void MergeRegions();
   void SelectPlanes();
   void AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
+  void GrowPixels(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
+  void FindLeftoverPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
+  void ContestBoundaries(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
+  void SumLabelledPixels(const sensor::OrganizedCloud& cloud, const PlaneDetection& result);
   void FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
   bool MergeCoplanarPlanes(std::vector<DetectedPlane>* out);
 
@@ -178,12 +196,18 @@ class PlaneDetector {
   std::vector<int> queue_;
   std::vector<Region> regions_;
   std::vector<int> plane_regions_;  ///< region index of each kept plane
+  size_t selected_planes_ = 0;      ///< how many of them came from the cells
   std::vector<uint8_t> cell_boundary_;
   // Per kept plane: the moments of its pixels in boundary cells, and per row its leftmost
   // and rightmost pixel for the hull.
   std::vector<PointMoments> boundary_moments_;
   std::vector<std::pair<int, int>> near_pairs_;  ///< planes meeting in a 3 x 3 neighbourhood
   std::vector<int> plane_parent_;                ///< union-find of the final merge
+  std::vector<int> pixel_queue_;       ///< pixels whose neighbours GrowPixels looks at next
+  std::vector<float> contest_planes_;  ///< per plane (n, d) or a reference point, as floats
+  std::vector<double> label_sums_;     ///< per plane moment sums of its labelled pixels
+  std::vector<uint8_t> pixel_tried_;   ///< leftover pixels a failed plane held
+  std::vector<std::pair<float, int>> leftover_seeds_;  ///< (fit score, pixel), best first
   std::vector<int> row_min_, row_max_;
   std::vector<int> order_;
   std::vector<DetectedPlane> sorted_;
