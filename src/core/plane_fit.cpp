@@ -65,7 +65,7 @@ PlaneFit FitPlane(const PointMoments& moments, const Eigen::Vector3d& viewpoint_
 }
 
 SmallestEigenpair ComputeSmallestEigenpair(const Eigen::Matrix3d& m, double stop_above,
-                                           int max_iterations) {
+                                           int max_iterations, double relative_tolerance) {
   SmallestEigenpair result;
   const double a = m(0, 0), b = m(1, 1), c = m(2, 2);
   const double d = m(0, 1), e = m(1, 2), f = m(0, 2);
@@ -92,6 +92,7 @@ SmallestEigenpair ComputeSmallestEigenpair(const Eigen::Matrix3d& m, double stop
       result.above_limit = true;
       return result;
     }
+    if (step <= relative_tolerance * t) break;
   }
   result.smallest = std::max(0.0, t);
   // lambda_1 + lambda_2 = trace - lambda_0; lambda_1 lambda_2 = minors - lambda_0 (sum).
@@ -108,7 +109,7 @@ SmallestEigenpair ComputeSmallestEigenpair(const Eigen::Matrix3d& m, double stop
   const Eigen::Vector3d& best = n01 >= n02 ? (n01 >= n12 ? c01 : c12) : (n02 >= n12 ? c02 : c12);
   const double norm = best.norm();
   if (!(norm > 0.0)) return result;
-  result.vector = best / norm;
+  result.vector = best * (1.0 / norm);
   result.valid = true;
   return result;
 }

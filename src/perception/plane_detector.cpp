@@ -18,6 +18,16 @@ constexpr int kMaxPlanes = 65535;  // labels are 16-bit
 constexpr int kColumnSums = 11;
 constexpr int kRefX = 11, kRefY = 12, kRefZ = 13, kJump = 14, kFirstColumn = 15;
 constexpr int kStripArrays = 16;
+// A cell's sums: each of the kColumnSums arrays (stride w) added over its K columns.
+template <int K>
+inline void SumCellColumns(const float* columns, size_t w, float* sums) {
+  for (int a = 0; a < kColumnSums; ++a) {
+    const float* column = columns + a * w;
+    float sum = 0.0f;
+    for (int u = 0; u < K; ++u) sum += column[u];
+    sums[a] = sum;
+  }
+}
 // Four floats in a register (SSE on x86, NEON on ARM), through GCC's and Clang's vector
 // extensions; comparisons give all-ones lanes, and Keep4 masks lanes to +0 (a NaN lane is
 // masked away, not multiplied by zero).
@@ -49,6 +59,9 @@ inline bool SameEight(const uint16_t* p, uint16_t label) {
   return (halves[0] & halves[1]) == ~uint64_t{0};
 }
 
+// A cell's lambda_0 to 1e-8 of itself: far below what its noise decides (and its normal
+// within 1e-8 rad), two Newton steps fewer than full precision.
+constexpr double kCellEigenTolerance = 1e-4;
 constexpr double kHullTolerance_m = 2e-4;     // hull vertices closer to a chord are dropped
 constexpr double kRayProjectionMinCos = 0.3;  // hull points move along rays steeper than this
 // A leftover plane is kept only when its normal is within about 81 deg of the ray to its
@@ -114,6 +127,7 @@ void PlaneDetector::Prepare(int width, int height) {
   strip_.assign(static_cast<size_t>(kStripArrays) * width, 0.0f);
   cell_region_.assign(n, -1);
   cell_plane_.assign(n, 0);
+  padded_plane_.assign(static_cast<size_t>(cells_x_ + 2) * (cells_y_ + 2), 0);
   cell_boundary_.assign(n, 0);
   seed_order_.assign(n, 0);
   queue_.assign(n, 0);
@@ -226,10 +240,24 @@ void PlaneDetector::FitCells(const sensor::OrganizedCloud& cloud) {
     }
     for (int cx = 0; cx < cells_x_; ++cx) {
       const int u0 = cx * k, u1 = std::min(u0 + k, width_);
-      float sums[kColumnSums] = {0};
-      for (int a = 0; a < kColumnSums; ++a) {
-        const float* column = &strip_[a * w];
-        for (int u = u0; u < u1; ++u) sums[a] += column[u];
+      float sums[kColumnSums];
+      const float* columns_u0 = strip_.data() + u0;
+      switch (u1 - u0) {  // the presets' cell sizes, unrolled
+        case 5:
+          SumCellColumns<5>(columns_u0, w, sums);
+          break;
+        case 8:
+          SumCellColumns<8>(columns_u0, w, sums);
+          break;
+        case 10:
+          SumCellColumns<10>(columns_u0, w, sums);
+          break;
+        default:
+          for (int a = 0; a < kColumnSums; ++a) {
+            const float* column = columns_u0 + a * w;
+            sums[a] = 0.0f;
+            for (int u = 0; u < u1 - u0; ++u) sums[a] += column[u];
+          }
       }
       FitCell(sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), u1 - u0, v1 - v0,
               &cells_[static_cast<size_t>(cy) * cells_x_ + cx]);
@@ -247,8 +275,8 @@ void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int c
   cell->planar = false;
   const int pixels = cell_width * cell_height;
   if (sums[10] > 0.0f || count < 3 || count < config_.min_valid_fraction * pixels) return;
-  const double n = count;
-  const Eigen::Vector3d mean_shift(sums[1] / n, sums[2] / n, sums[3] / n);
+  const double n = count, inv_n = 1.0 / n;  // multiplications: divisions are slow
+  const Eigen::Vector3d mean_shift(sums[1] * inv_n, sums[2] * inv_n, sums[3] * inv_n);
   Eigen::Matrix3d scatter;
   scatter << sums[4], sums[5], sums[6], sums[5], sums[7], sums[8], sums[6], sums[8], sums[9];
   scatter -= n * mean_shift * mean_shift.transpose();
@@ -257,7 +285,8 @@ void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int c
   const double limit = config_.planarity_sigmas * Sigma(depth);
   // Stops as soon as the cell is known not to be planar; 16 iterations settle any cell
   // whose normal is determined at all (lambda_0 well below lambda_1).
-  const SmallestEigenpair eigen = ComputeSmallestEigenpair(scatter / n, limit * limit, 16);
+  const SmallestEigenpair eigen =
+      ComputeSmallestEigenpair(scatter * inv_n, limit * limit, 16, kCellEigenTolerance);
   if (!eigen.valid || eigen.smallest > limit * limit) return;
   Eigen::Vector3d normal = eigen.vector;
   if (normal.dot(viewpoint_m_ - mean) < 0.0) normal = -normal;
@@ -271,12 +300,18 @@ void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int c
   // noise alone does to the normal of a cell this small (sigma / sqrt(N lambda_1)).
   const double normal_sigma = Sigma(depth) / std::sqrt(n * std::max(eigen.middle, 1e-18));
   const double widening = std::min(3.0 * normal_sigma, 0.5 * M_PI - config_.normal_tolerance_rad);
-  // cos(tolerance + widening) by the angle sum; a short series for the usual small widening.
+  // cos(tolerance + widening) by the angle sum; the series (error < 2e-10 below 0.8 rad, far
+  // below the float it is stored in) for the usual widening: small cells far away reach
+  // 0.4 rad on a time-of-flight sensor.
   double cos_w, sin_w;
-  if (widening < 0.25) {
+  if (widening >= 0.5 * M_PI - config_.normal_tolerance_rad) {
+    // At the cap (a noise-dominated normal): tolerance + widening = pi / 2, any normal joins.
+    cos_w = sin_tolerance_, sin_w = cos_tolerance_;
+  } else if (widening < 0.8) {
     const double w2 = widening * widening;
-    cos_w = 1.0 - w2 / 2 * (1.0 - w2 / 12 * (1.0 - w2 / 30));  // error < 1e-9
-    sin_w = widening * (1.0 - w2 / 6 * (1.0 - w2 / 20 * (1.0 - w2 / 42)));
+    cos_w = 1.0 - w2 / 2 * (1.0 - w2 / 12 * (1.0 - w2 / 30 * (1.0 - w2 / 56 * (1.0 - w2 / 90))));
+    sin_w = widening *
+            (1.0 - w2 / 6 * (1.0 - w2 / 20 * (1.0 - w2 / 42 * (1.0 - w2 / 72 * (1.0 - w2 / 110)))));
   } else {
     cos_w = std::cos(widening), sin_w = std::sin(widening);
   }
@@ -287,8 +322,9 @@ void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int c
   // A regular grid of a x b spacing has in-plane variances a^2 (w^2 - 1) / 12 and
   // b^2 (h^2 - 1) / 12, so the area per pixel follows from the two larger eigenvalues.
   const double cw = cell_width, ch = cell_height;
-  cell->footprint_m2 = static_cast<float>(12.0 * std::sqrt(eigen.middle * eigen.largest) /
-                                          std::sqrt(std::max(1.0, (cw * cw - 1) * (ch * ch - 1))));
+  cell->footprint_m2 =
+      static_cast<float>(12.0 * std::sqrt(eigen.middle * eigen.largest /
+                                          std::max(1.0, (cw * cw - 1) * (ch * ch - 1))));
 }
 
 // Stage 2: planar cells grow into planes (paper: adjacent small planes with the same normal
@@ -464,25 +500,41 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
   const float a = static_cast<float>(noise.constant_m), b = static_cast<float>(noise.linear);
   const float q = static_cast<float>(noise.quadratic_per_m);
   const float factor = static_cast<float>(config_.pixel_distance_sigmas);
+  const bool pixel_stages = config_.grow_pixels || config_.leftover_min_pixels > 0;
 
+  // The cells' planes with a border of no plane, so neighbourhoods need no bounds checks.
+  const int pw = cells_x_ + 2;
+  padded_plane_.assign(static_cast<size_t>(pw) * (cells_y_ + 2), 0);
+  for (int cy = 0; cy < cells_y_; ++cy) {
+    std::copy_n(&cell_plane_[static_cast<size_t>(cy) * cells_x_], cells_x_,
+                &padded_plane_[static_cast<size_t>(cy + 1) * pw + 1]);
+  }
   for (int cy = 0; cy < cells_y_; ++cy) {
     const int v0 = cy * k, v1 = std::min(v0 + k, height_);
     for (int cx = 0; cx < cells_x_; ++cx) {
       const int u0 = cx * k, u1 = std::min(u0 + k, width_);
       const int c = cy * cells_x_ + cx;
-      const int own = cell_plane_[c];
-      // Candidate planes from the 3 x 3 neighbourhood.
+      // Candidate planes from the 3 x 3 neighbourhood; most cells have one plane (or none)
+      // all around.
+      const int* above = &padded_plane_[static_cast<size_t>(cy) * pw + cx];
+      const int* here = above + pw;
+      const int* below = here + pw;
+      const int own = here[1];
       int candidates[9];
       int count = 0;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = cx + dx, ny = cy + dy;
-          if (nx < 0 || ny < 0 || nx >= cells_x_ || ny >= cells_y_) continue;
-          const int p = cell_plane_[ny * cells_x_ + nx];
-          if (p == 0) continue;
-          bool seen = false;
-          for (int i = 0; i < count; ++i) seen = seen || candidates[i] == p;
-          if (!seen) candidates[count++] = p;
+      if (above[0] == own && above[1] == own && above[2] == own && here[0] == own &&
+          here[2] == own && below[0] == own && below[1] == own && below[2] == own) {
+        candidates[0] = own;
+        count = own > 0;
+      } else {
+        for (const int* row : {above, here, below}) {
+          for (int dx = 0; dx < 3; ++dx) {
+            const int p = row[dx];
+            if (p == 0) continue;
+            bool seen = false;
+            for (int i = 0; i < count; ++i) seen = seen || candidates[i] == p;
+            if (!seen) candidates[count++] = p;
+          }
         }
       }
       // Planes that meet here are candidates for the final coplanarity merge.
@@ -523,28 +575,34 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
         nz_[i] = static_cast<float>(region.normal.z());
         d_[i] = static_cast<float>(region.offset);
       }
+      unsigned used = 0;  // bit j: candidate j took a pixel
       for (int v = v0; v < v1; ++v) {
         const size_t row = static_cast<size_t>(v) * width_;
         for (int u = u0; u < u1; ++u) {
           const size_t i = row + u;
           labels[i] = 0;
           const float z = zs[i];
-          if (!(z == z) || count == 0) continue;
+          if (!(z == z)) continue;
           const float x = xs[i], y = ys[i];
           const float depth = std::abs(z - vz);
           float best = factor * (a + depth * (b + q * depth));
-          int chosen = 0;
+          int chosen = -1;
           for (int j = 0; j < count; ++j) {
             const float distance = std::abs(nx_[j] * x + ny_[j] * y + nz_[j] * z + d_[j]);
-            if (distance < best) best = distance, chosen = candidates[j];
+            if (distance < best) best = distance, chosen = j;
           }
-          labels[i] = static_cast<uint16_t>(chosen);
+          if (chosen < 0) continue;
+          labels[i] = static_cast<uint16_t>(candidates[chosen]);
+          used |= 1u << chosen;
         }
       }
-      // Pass 2: per candidate, the moments of its pixels here, in registers, relative to
-      // the cell's reference point; then merged once into the plane's boundary moments.
+      // Pass 2: per candidate that took pixels, the moments of its pixels here, in registers,
+      // relative to the cell's reference point; then merged once into the plane's boundary
+      // moments. (After the pixel stages the moments come from the labels instead.)
+      if (pixel_stages) continue;
       const Eigen::Vector3f& ref = cells_[c].ref_m;
       for (int j = 0; j < count; ++j) {
+        if (!(used & (1u << j))) continue;
         const uint16_t label = static_cast<uint16_t>(candidates[j]);
         float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
         for (int v = v0; v < v1; ++v) {

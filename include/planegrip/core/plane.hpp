@@ -47,12 +47,12 @@ PlaneFit FitPlane(const PointMoments& moments, const Eigen::Vector3d& viewpoint_
 
 /// The eigen-structure a plane fit needs of a symmetric positive semi-definite 3 x 3 matrix.
 struct SmallestEigenpair {
-  bool valid = false;         ///< false when the matrix has rank below 2 (no unique normal)
-  double smallest = 0.0;      ///< lambda_0
-  double middle = 0.0;        ///< lambda_1
-  double largest = 0.0;       ///< lambda_2
+  bool valid = false;     ///< false when the matrix has rank below 2 (no unique normal)
+  double smallest = 0.0;  ///< lambda_0
+  double middle = 0.0;    ///< lambda_1
+  double largest = 0.0;   ///< lambda_2
   Eigen::Vector3d vector = Eigen::Vector3d::UnitZ();  ///< unit eigenvector of lambda_0
-  bool above_limit = false;   ///< lambda_0 exceeds the caller's limit (search stopped)
+  bool above_limit = false;  ///< lambda_0 exceeds the caller's limit (search stopped)
 };
 
 /// lambda_0 by Newton's method on det(M - t I) from t = 0 (monotone: the polynomial is
@@ -63,10 +63,13 @@ struct SmallestEigenpair {
 /// fits) and to about 1e-10 when they nearly coincide, where Newton converges only linearly.
 /// Every iterate is a lower bound of lambda_0, so the search stops early, with
 /// `above_limit` set and `valid` false, once lambda_0 is known to exceed `stop_above`.
-/// After `max_iterations`, `smallest` is the last (lower-bound) iterate.
+/// After `max_iterations`, `smallest` is the last (lower-bound) iterate. With
+/// `relative_tolerance` > 0 the search also stops once a step is below that fraction of the
+/// iterate: Newton's convergence is quadratic, so 1e-4 leaves lambda_0 within about 1e-8 of
+/// itself and the vector within about 1e-8 lambda_0 / lambda_1 rad, two steps fewer.
 SmallestEigenpair ComputeSmallestEigenpair(
     const Eigen::Matrix3d& m, double stop_above = std::numeric_limits<double>::infinity(),
-    int max_iterations = 64);
+    int max_iterations = 64, double relative_tolerance = 0.0);
 
 /// Angle in radians between two planes' normals, ignoring their orientation (0..pi/2).
 double UnorientedAngle(const Eigen::Vector3d& a, const Eigen::Vector3d& b);

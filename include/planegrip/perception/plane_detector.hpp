@@ -188,9 +188,10 @@ class PlaneDetector {
   int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0;
 
   std::vector<Cell> cells_;
-  std::vector<float> strip_;      ///< per-column sums and references of one strip of cells
-  std::vector<int> cell_region_;  ///< region index per cell, -1 none
-  std::vector<int> cell_plane_;   ///< kept plane index + 1 per cell, 0 none
+  std::vector<float> strip_;       ///< per-column sums and references of one strip of cells
+  std::vector<int> cell_region_;   ///< region index per cell, -1 none
+  std::vector<int> cell_plane_;    ///< kept plane index + 1 per cell, 0 none
+  std::vector<int> padded_plane_;  ///< cell_plane_ with a border of 0, for neighbourhoods
   std::vector<int> seed_order_;
   std::vector<int> bucket_start_;
   std::vector<int> queue_;
