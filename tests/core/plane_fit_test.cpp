@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <limits>
 #include <random>
 
 #include "planegrip/core/plane.hpp"
@@ -118,6 +119,28 @@ TEST(ComputeSmallestEigenpair, MatchesEigensSolverOnRandomPlaneLikeMatrices) {
       EXPECT_LT((m * dut.vector - dut.smallest * dut.vector).norm(), 1e-9 * expected(2)) << trial;
       EXPECT_NEAR(std::abs(dut.vector.dot(reference.eigenvectors().col(0))), 1.0, 1e-6) << trial;
     }
+  }
+}
+
+TEST(ComputeSmallestEigenpair, ARelativeToleranceKeepsPlaneFitsAccurate) {
+  // Plane-like matrices (lambda_0 at most a tenth of lambda_1), as the detector's cells
+  // give: lambda_0 within 1e-7 of itself and the normal within 1e-7 rad at 1e-4.
+  std::mt19937 rng(22);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::uniform_real_distribution<double> log_scale(-9.0, -1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond(uniform(rng), uniform(rng), uniform(rng), uniform(rng))
+            .normalized()
+            .toRotationMatrix();
+    const Eigen::Vector3d lambda(0.2 * std::pow(10.0, log_scale(rng)), 0.2 + uniform(rng) * 0.1,
+                                 0.5 + uniform(rng) * 0.4);
+    const Eigen::Matrix3d m = R * lambda.asDiagonal() * R.transpose();
+    const SmallestEigenpair dut =
+        ComputeSmallestEigenpair(m, std::numeric_limits<double>::infinity(), 16, 1e-4);
+    ASSERT_TRUE(dut.valid) << trial;
+    EXPECT_NEAR(dut.smallest, lambda(0), 1e-7 * lambda(0) + 1e-15) << trial;
+    EXPECT_GT(std::abs(dut.vector.dot(R.col(0))), std::cos(1e-7)) << trial;
   }
 }
 
