@@ -156,6 +156,36 @@ void PlaneDetector::Prepare(int width, int height) {
 // the compiler vectorises; each cell then adds up its k columns.
 void PlaneDetector::FitCells(const sensor::OrganizedCloud& cloud) {
   const int k = config_.cell_size_px;
+  const size_t w = static_cast<size_t>(width_);
+  float* first = &strip_[kFirstColumn * w];
+  for (int cx = 0; cx < cells_x_; ++cx) {
+    for (int u = cx * k; u < std::min((cx + 1) * k, width_); ++u) first[u] = u == cx * k;
+  }
+  for (int cy = 0; cy < cells_y_; ++cy) {
+    // Full strips of the presets' cell sizes with every loop length known to the compiler.
+    const int rows = std::min(k, height_ - cy * k);
+    switch (rows == k ? k : 0) {
+      case 5:
+        FitStrip<5>(cloud, cy);
+        break;
+      case 8:
+        FitStrip<8>(cloud, cy);
+        break;
+      case 10:
+        FitStrip<10>(cloud, cy);
+        break;
+      default:
+        FitStrip<0>(cloud, cy);
+    }
+  }
+}
+
+// One strip of cells: K rows and cells of K columns, or any size for K = 0.
+template <int K>
+void PlaneDetector::FitStrip(const sensor::OrganizedCloud& cloud, int cy) {
+  const int k = K > 0 ? K : config_.cell_size_px;
+  const int v0 = cy * k, v1 = std::min(v0 + k, height_);
+  const int rows = K > 0 ? K : v1 - v0;
   const float vz = static_cast<float>(viewpoint_m_.z());
   const float jump_ratio = static_cast<float>(config_.depth_jump_ratio);
   const float* xs = cloud.x.data();
@@ -166,102 +196,97 @@ void PlaneDetector::FitCells(const sensor::OrganizedCloud& cloud) {
   float* ref_y = &strip_[kRefY * w];
   float* ref_z = &strip_[kRefZ * w];
   float* jump = &strip_[kJump * w];
-  float* first = &strip_[kFirstColumn * w];
+  const float* first = &strip_[kFirstColumn * w];
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // Reference point of each cell of the strip, spread over its columns: the centre pixel,
+  // or the first valid one of the centre row or column. A cell with none of those (a cross
+  // of invalid pixels through it, so at most (k - 1)^2 of k^2 valid) is not fitted: its NaN
+  // reference makes its sums NaN. Empty cells are so found in 2k checks, not k^2.
   for (int cx = 0; cx < cells_x_; ++cx) {
-    for (int u = cx * k; u < std::min((cx + 1) * k, width_); ++u) first[u] = u == cx * k;
-  }
-  for (int cy = 0; cy < cells_y_; ++cy) {
-    const int v0 = cy * k, v1 = std::min(v0 + k, height_);
-    // Reference point of each cell of the strip, spread over its columns.
-    for (int cx = 0; cx < cells_x_; ++cx) {
-      const int u0 = cx * k, u1 = std::min(u0 + k, width_);
-      size_t ref = static_cast<size_t>((v0 + v1) / 2) * w + (u0 + u1) / 2;
-      if (!(zs[ref] == zs[ref])) {
-        for (int v = v0; v < v1; ++v) {
-          for (int u = u0; u < u1; ++u) {
-            const size_t i = static_cast<size_t>(v) * w + u;
-            if (zs[i] == zs[i]) ref = i, v = v1, u = u1;
-          }
-        }
+    const int u0 = cx * k, u1 = std::min(u0 + k, width_);
+    const size_t centre_row = static_cast<size_t>(v0 + rows / 2) * w;
+    size_t ref = centre_row + (u0 + u1) / 2;
+    if (!(zs[ref] == zs[ref])) {
+      for (int u = u0; u < u1 && !(zs[ref] == zs[ref]); ++u) ref = centre_row + u;
+      for (int v = v0; v < v1 && !(zs[ref] == zs[ref]); ++v) {
+        ref = static_cast<size_t>(v) * w + (u0 + u1) / 2;
       }
-      const bool valid = zs[ref] == zs[ref];
-      const float rx = valid ? xs[ref] : 0.0f, ry = valid ? ys[ref] : 0.0f;
-      const float rz = valid ? zs[ref] : 0.0f;
-      const float threshold = jump_ratio * std::abs(rz - vz);
+    }
+    const bool valid = zs[ref] == zs[ref];
+    const float rx = valid ? xs[ref] : nan, ry = valid ? ys[ref] : nan;
+    const float rz = valid ? zs[ref] : nan;
+    const float threshold = jump_ratio * std::abs(rz - vz);
+    if (K > 0 && u1 - u0 == K) {
+      for (int j = 0; j < K; ++j) {
+        ref_x[u0 + j] = rx, ref_y[u0 + j] = ry, ref_z[u0 + j] = rz, jump[u0 + j] = threshold;
+      }
+    } else {
       for (int u = u0; u < u1; ++u)
         ref_x[u] = rx, ref_y[u] = ry, ref_z[u] = rz, jump[u] = threshold;
     }
-    float* __restrict columns = strip_.data();  // kColumnSums arrays of w
-    // Four columns at a time (the compiler's vector types: SSE, NEON) down the strip's rows,
-    // the eleven sums in registers, stored once. Invalid (NaN) pixels add zero; any
-    // comparison with NaN is false, so they add no jump either.
-    const V4f one{1, 1, 1, 1};
-    size_t u = 0;
-    for (; u + 4 <= w; u += 4) {
-      const V4f rx = Load4(ref_x + u), ry = Load4(ref_y + u), rz = Load4(ref_z + u);
-      const V4f limit = Load4(jump + u);
-      const V4f inside = one - Load4(first + u);  // 0 where a cell starts: no left neighbour
-      V4f n{}, sx{}, sy{}, sz{}, sxx{}, sxy{}, sxz{}, syy{}, syz{}, szz{}, jumps{};
-      V4f above{};
-      for (int v = v0; v < v1; ++v) {
-        const size_t row = static_cast<size_t>(v) * w + u;
-        const V4f z = Load4(zs + row);
-        const V4i valid = z == z;
-        const V4f dx = Keep4(Load4(xs + row) - rx, valid);
-        const V4f dy = Keep4(Load4(ys + row) - ry, valid);
-        const V4f dz = Keep4(z - rz, valid);
-        n += Keep4(one, valid);
-        sx += dx, sy += dy, sz += dz;
-        sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
-        syy += dy * dy, syz += dy * dz, szz += dz * dz;
-        // The pixel to the left (for the first block, lane 0 has none: `inside` is 0 there).
-        const V4f left = u > 0 ? Load4(zs + row - 1) : __builtin_shuffle(z, V4i{0, 0, 1, 2});
-        jumps += Keep4(inside, Abs4(z - left) > limit);
-        if (v > v0) jumps += Keep4(one, Abs4(z - above) > limit);
-        above = z;
-      }
-      const V4f sums[kColumnSums] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz, jumps};
-      for (int a = 0; a < kColumnSums; ++a) std::memcpy(columns + a * w + u, &sums[a], 16);
+  }
+  float* __restrict columns = strip_.data();  // kColumnSums arrays of w
+  // Four columns at a time (the compiler's vector types: SSE, NEON) down the strip's rows,
+  // the eleven sums in registers, stored once. Invalid (NaN) pixels add zero; any
+  // comparison with NaN is false, so they add no jump either.
+  const V4f one{1, 1, 1, 1};
+  size_t u = 0;
+  for (; u + 4 <= w; u += 4) {
+    const V4f rx = Load4(ref_x + u), ry = Load4(ref_y + u), rz = Load4(ref_z + u);
+    const V4f limit = Load4(jump + u);
+    const V4f inside = one - Load4(first + u);  // 0 where a cell starts: no left neighbour
+    V4f n{}, sx{}, sy{}, sz{}, sxx{}, sxy{}, sxz{}, syy{}, syz{}, szz{}, jumps{};
+    V4f above{};
+    for (int r = 0; r < rows; ++r) {
+      const size_t row = static_cast<size_t>(v0 + r) * w + u;
+      const V4f z = Load4(zs + row);
+      const V4i valid = z == z;
+      const V4f dx = Keep4(Load4(xs + row) - rx, valid);
+      const V4f dy = Keep4(Load4(ys + row) - ry, valid);
+      const V4f dz = Keep4(z - rz, valid);
+      n += Keep4(one, valid);
+      sx += dx, sy += dy, sz += dz;
+      sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
+      syy += dy * dy, syz += dy * dz, szz += dz * dz;
+      // The pixel to the left (for the first block, lane 0 has none: `inside` is 0 there).
+      const V4f left = u > 0 ? Load4(zs + row - 1) : __builtin_shuffle(z, V4i{0, 0, 1, 2});
+      jumps += Keep4(inside, Abs4(z - left) > limit);
+      if (r > 0) jumps += Keep4(one, Abs4(z - above) > limit);
+      above = z;
     }
-    for (; u < w; ++u) {  // the last columns, one by one
-      float sums[kColumnSums] = {0};
-      for (int v = v0; v < v1; ++v) {
-        const size_t i = static_cast<size_t>(v) * w + u;
-        const float z = zs[i];
-        if (!(z == z)) continue;
-        const float dx = xs[i] - ref_x[u], dy = ys[i] - ref_y[u], dz = z - ref_z[u];
-        sums[0] += 1.0f, sums[1] += dx, sums[2] += dy, sums[3] += dz;
-        sums[4] += dx * dx, sums[5] += dx * dy, sums[6] += dx * dz;
-        sums[7] += dy * dy, sums[8] += dy * dz, sums[9] += dz * dz;
-        if (first[u] == 0.0f && std::abs(z - zs[i - 1]) > jump[u]) sums[10] += 1.0f;
-        if (v > v0 && std::abs(z - zs[i - w]) > jump[u]) sums[10] += 1.0f;
-      }
-      for (int a = 0; a < kColumnSums; ++a) columns[a * w + u] = sums[a];
+    const V4f sums[kColumnSums] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz, jumps};
+    for (int a = 0; a < kColumnSums; ++a) std::memcpy(columns + a * w + u, &sums[a], 16);
+  }
+  for (; u < w; ++u) {  // the last columns, one by one
+    float sums[kColumnSums] = {0};
+    for (int v = v0; v < v1; ++v) {
+      const size_t i = static_cast<size_t>(v) * w + u;
+      const float z = zs[i];
+      if (!(z == z)) continue;
+      const float dx = xs[i] - ref_x[u], dy = ys[i] - ref_y[u], dz = z - ref_z[u];
+      sums[0] += 1.0f, sums[1] += dx, sums[2] += dy, sums[3] += dz;
+      sums[4] += dx * dx, sums[5] += dx * dy, sums[6] += dx * dz;
+      sums[7] += dy * dy, sums[8] += dy * dz, sums[9] += dz * dz;
+      if (first[u] == 0.0f && std::abs(z - zs[i - 1]) > jump[u]) sums[10] += 1.0f;
+      if (v > v0 && std::abs(z - zs[i - w]) > jump[u]) sums[10] += 1.0f;
     }
-    for (int cx = 0; cx < cells_x_; ++cx) {
-      const int u0 = cx * k, u1 = std::min(u0 + k, width_);
-      float sums[kColumnSums];
-      const float* columns_u0 = strip_.data() + u0;
-      switch (u1 - u0) {  // the presets' cell sizes, unrolled
-        case 5:
-          SumCellColumns<5>(columns_u0, w, sums);
-          break;
-        case 8:
-          SumCellColumns<8>(columns_u0, w, sums);
-          break;
-        case 10:
-          SumCellColumns<10>(columns_u0, w, sums);
-          break;
-        default:
-          for (int a = 0; a < kColumnSums; ++a) {
-            const float* column = columns_u0 + a * w;
-            sums[a] = 0.0f;
-            for (int u = 0; u < u1 - u0; ++u) sums[a] += column[u];
-          }
+    for (int a = 0; a < kColumnSums; ++a) columns[a * w + u] = sums[a];
+  }
+  for (int cx = 0; cx < cells_x_; ++cx) {
+    const int u0 = cx * k, u1 = std::min(u0 + k, width_);
+    float sums[kColumnSums];
+    const float* columns_u0 = strip_.data() + u0;
+    if (K > 0 && u1 - u0 == K) {
+      SumCellColumns<K>(columns_u0, w, sums);
+    } else {
+      for (int a = 0; a < kColumnSums; ++a) {
+        const float* column = columns_u0 + a * w;
+        sums[a] = 0.0f;
+        for (int j = 0; j < u1 - u0; ++j) sums[a] += column[j];
       }
-      FitCell(sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), u1 - u0, v1 - v0,
-              &cells_[static_cast<size_t>(cy) * cells_x_ + cx]);
     }
+    FitCell(sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), u1 - u0, rows,
+            &cells_[static_cast<size_t>(cy) * cells_x_ + cx]);
   }
 }
 
@@ -549,9 +574,10 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
       // only to cells without a plane keeps its pixels: they lie on its plane within the
       // noise, and the neighbours are decided pixel by pixel themselves.
       cell_boundary_[c] = config_.refine_boundaries && count > 0 && (own == 0 || count > 1);
-      if (!cell_boundary_[c]) {
+      if (!cell_boundary_[c]) {  // the labels arrive all 0 (Detect clears them)
+        if (own == 0) continue;
         const uint16_t label = static_cast<uint16_t>(own);
-        if (own > 0 && cells_[c].valid == (v1 - v0) * (u1 - u0)) {  // all valid: plain fill
+        if (cells_[c].valid == (v1 - v0) * (u1 - u0)) {  // all valid: plain fill
           for (int v = v0; v < v1; ++v) {
             std::fill_n(labels + static_cast<size_t>(v) * width_ + u0, u1 - u0, label);
           }
@@ -560,8 +586,7 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
         for (int v = v0; v < v1; ++v) {
           const size_t row = static_cast<size_t>(v) * width_;
           for (int u = u0; u < u1; ++u) {
-            const size_t i = row + u;
-            labels[i] = (own > 0 && zs[i] == zs[i]) ? label : 0;
+            if (zs[row + u] == zs[row + u]) labels[row + u] = label;
           }
         }
         continue;
@@ -580,7 +605,6 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
         const size_t row = static_cast<size_t>(v) * width_;
         for (int u = u0; u < u1; ++u) {
           const size_t i = row + u;
-          labels[i] = 0;
           const float z = zs[i];
           if (!(z == z)) continue;
           const float x = xs[i], y = ys[i];
@@ -600,10 +624,20 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
       // relative to the cell's reference point; then merged once into the plane's boundary
       // moments. (After the pixel stages the moments come from the labels instead.)
       if (pixel_stages) continue;
-      const Eigen::Vector3f& ref = cells_[c].ref_m;
       for (int j = 0; j < count; ++j) {
         if (!(used & (1u << j))) continue;
         const uint16_t label = static_cast<uint16_t>(candidates[j]);
+        // The cell's reference point, or (a cell without one) the first pixel taken here.
+        Eigen::Vector3f ref = cells_[c].ref_m;
+        for (int v = v0; v < v1 && !(ref.x() == ref.x()); ++v) {
+          for (int u = u0; u < u1; ++u) {
+            const size_t i = static_cast<size_t>(v) * width_ + u;
+            if (labels[i] == label) {
+              ref = Eigen::Vector3f(xs[i], ys[i], zs[i]);
+              break;
+            }
+          }
+        }
         float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
         for (int v = v0; v < v1; ++v) {
           const size_t row = static_cast<size_t>(v) * width_;

@@ -165,6 +165,8 @@ class PlaneDetector {
 
   void Prepare(int width, int height);
   void FitCells(const sensor::OrganizedCloud& cloud);
+  template <int K>
+  void FitStrip(const sensor::OrganizedCloud& cloud, int cy);
   void FitCell(const float* sums, const Eigen::Vector3d& ref, int cell_width, int cell_height,
                Cell* cell) const;
   void GrowRegions();
