@@ -18,15 +18,12 @@ constexpr int kMaxPlanes = 65535;  // labels are 16-bit
 constexpr int kColumnSums = 11;
 constexpr int kRefX = 11, kRefY = 12, kRefZ = 13, kJump = 14, kFirstColumn = 15;
 constexpr int kStripArrays = 16;
-// A cell's sums: each of the kColumnSums arrays (stride w) added over its K columns.
+// A cell's sum of one array over its columns: K of them, or `columns` for K = 0.
 template <int K>
-inline void SumCellColumns(const float* columns, size_t w, float* sums) {
-  for (int a = 0; a < kColumnSums; ++a) {
-    const float* column = columns + a * w;
-    float sum = 0.0f;
-    for (int u = 0; u < K; ++u) sum += column[u];
-    sums[a] = sum;
-  }
+inline float SumColumns(const float* column, int columns) {
+  float sum = 0.0f;
+  for (int u = 0; u < (K > 0 ? K : columns); ++u) sum += column[u];
+  return sum;
 }
 // Four floats in a register (SSE on x86, NEON on ARM), through GCC's and Clang's vector
 // extensions; comparisons give all-ones lanes, and Keep4 masks lanes to +0 (a NaN lane is
@@ -198,6 +195,7 @@ void PlaneDetector::FitStrip(const sensor::OrganizedCloud& cloud, int cy) {
   float* jump = &strip_[kJump * w];
   const float* first = &strip_[kFirstColumn * w];
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float min_valid = static_cast<float>(config_.min_valid_fraction);
   // Reference point of each cell of the strip, spread over its columns: the centre pixel,
   // or the first valid one of the centre row or column. A cell with none of those (a cross
   // of invalid pixels through it, so at most (k - 1)^2 of k^2 valid) is not fitted: its NaN
@@ -232,6 +230,18 @@ void PlaneDetector::FitStrip(const sensor::OrganizedCloud& cloud, int cy) {
   const V4f one{1, 1, 1, 1};
   size_t u = 0;
   for (; u + 4 <= w; u += 4) {
+    // Four columns without a valid pixel (beyond the sensor's range, say) add nothing.
+    V4i any_valid{};
+    for (int r = 0; r < rows; ++r) {
+      const V4f z = Load4(zs + static_cast<size_t>(v0 + r) * w + u);
+      any_valid |= z == z;
+    }
+    uint64_t halves[2];
+    std::memcpy(halves, &any_valid, sizeof halves);
+    if ((halves[0] | halves[1]) == 0) {
+      for (int a = 0; a < kColumnSums; ++a) std::memset(columns + a * w + u, 0, 16);
+      continue;
+    }
     const V4f rx = Load4(ref_x + u), ry = Load4(ref_y + u), rz = Load4(ref_z + u);
     const V4f limit = Load4(jump + u);
     const V4f inside = one - Load4(first + u);  // 0 where a cell starts: no left neighbour
@@ -274,18 +284,20 @@ void PlaneDetector::FitStrip(const sensor::OrganizedCloud& cloud, int cy) {
   }
   for (int cx = 0; cx < cells_x_; ++cx) {
     const int u0 = cx * k, u1 = std::min(u0 + k, width_);
-    float sums[kColumnSums];
     const float* columns_u0 = strip_.data() + u0;
-    if (K > 0 && u1 - u0 == K) {
-      SumCellColumns<K>(columns_u0, w, sums);
-    } else {
-      for (int a = 0; a < kColumnSums; ++a) {
-        const float* column = columns_u0 + a * w;
-        sums[a] = 0.0f;
-        for (int j = 0; j < u1 - u0; ++j) sums[a] += column[j];
+    const int cols = u1 - u0;
+    // The count and the jumps first: a cell that cannot be planar needs no more.
+    float sums[kColumnSums] = {0};
+    if (K > 0 && cols == K) {
+      sums[0] = SumColumns<K>(columns_u0, K);
+      sums[10] = SumColumns<K>(columns_u0 + 10 * w, K);
+      if (sums[10] == 0.0f && sums[0] >= 3.0f && sums[0] >= min_valid * cols * rows) {
+        for (int a = 1; a < 10; ++a) sums[a] = SumColumns<K>(columns_u0 + a * w, K);
       }
+    } else {
+      for (int a = 0; a < kColumnSums; ++a) sums[a] = SumColumns<0>(columns_u0 + a * w, cols);
     }
-    FitCell(sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), u1 - u0, rows,
+    FitCell(sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), cols, rows,
             &cells_[static_cast<size_t>(cy) * cells_x_ + cx]);
   }
 }
