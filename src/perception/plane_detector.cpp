@@ -422,17 +422,24 @@ void PlaneDetector::GrowRegions() {
         queue_[tail++] = j;
         // Refit as the region doubles, so a long plane does not drift with its seed's normal.
         if (region.moments.count >= 2.0 * region.fitted_count) {
-          const PlaneFit fit = FitPlane(region.moments, viewpoint_m_);
-          if (fit.valid) {
-            region.normal = fit.plane.normal;
-            region.offset = fit.plane.offset_m;
-          }
+          Refit(&region);
           region.fitted_count = region.moments.count;
         }
       }
     }
     region.cells = tail;
   }
+}
+
+// A region's plane from its moments: the normal alone (no covariance, unlike FitPlane),
+// towards the viewpoint. Left as it was when the points span no plane.
+void PlaneDetector::Refit(Region* region) const {
+  const PointMoments& m = region->moments;
+  if (m.count < 3.0) return;
+  const SmallestEigenpair eigen = ComputeSmallestEigenpair(m.scatter * (1.0 / m.count));
+  if (!eigen.valid) return;
+  region->normal = eigen.vector.dot(viewpoint_m_ - m.mean) < 0.0 ? -eigen.vector : eigen.vector;
+  region->offset = -region->normal.dot(m.mean);
 }
 
 int PlaneDetector::FindRoot(int region) {
@@ -446,11 +453,7 @@ int PlaneDetector::FindRoot(int region) {
 // Stage 3: adjacent regions that describe the same plane (split by the growing order) merge.
 void PlaneDetector::MergeRegions() {
   for (Region& region : regions_) {
-    const PlaneFit fit = FitPlane(region.moments, viewpoint_m_);
-    if (fit.valid) {
-      region.normal = fit.plane.normal;
-      region.offset = fit.plane.offset_m;
-    }
+    Refit(&region);
   }
   // Two regions are one surface when their normals agree and, where they touch, each
   // boundary cell lies on the other's plane within the noise: a step between parallel
@@ -477,11 +480,7 @@ void PlaneDetector::MergeRegions() {
         regions_[gone].parent = keep;
         regions_[keep].moments.Merge(regions_[gone].moments);
         regions_[keep].cells += regions_[gone].cells;
-        const PlaneFit fit = FitPlane(regions_[keep].moments, viewpoint_m_);
-        if (fit.valid) {
-          regions_[keep].normal = fit.plane.normal;
-          regions_[keep].offset = fit.plane.offset_m;
-        }
+        Refit(&regions_[keep]);
       }
     }
   }
@@ -603,6 +602,51 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
         }
         continue;
       }
+      // The moments of one candidate's pixels here, summed about `ref`, into its plane's.
+      const auto merge_sums = [this](int label, const Eigen::Vector3f& ref, const float* m) {
+        const double n = m[0];
+        PointMoments local;
+        local.count = n;
+        const Eigen::Vector3d mean_shift(m[1] / n, m[2] / n, m[3] / n);
+        local.mean = ref.cast<double>() + mean_shift;
+        local.scatter << m[4], m[5], m[6], m[5], m[7], m[8], m[6], m[8], m[9];
+        local.scatter -= n * mean_shift * mean_shift.transpose();
+        boundary_moments_[label - 1].Merge(local);
+      };
+      if (count == 1) {  // one candidate (most boundary cells): labels and sums in one pass
+        const Region& region = regions_[plane_regions_[candidates[0] - 1]];
+        const float nx = static_cast<float>(region.normal.x());
+        const float ny = static_cast<float>(region.normal.y());
+        const float nz = static_cast<float>(region.normal.z());
+        const float d = static_cast<float>(region.offset);
+        const uint16_t label = static_cast<uint16_t>(candidates[0]);
+        Eigen::Vector3f ref = cells_[c].ref_m;  // or, a cell without one, its first pixel
+        bool have_ref = ref.x() == ref.x();
+        float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+        for (int v = v0; v < v1; ++v) {
+          const size_t row = static_cast<size_t>(v) * width_;
+          for (int u = u0; u < u1; ++u) {
+            const size_t i = row + u;
+            const float z = zs[i];
+            if (!(z == z)) continue;
+            const float x = xs[i], y = ys[i];
+            const float depth = std::abs(z - vz);
+            if (!(std::abs(nx * x + ny * y + nz * z + d) <
+                  factor * (a + depth * (b + q * depth)))) {
+              continue;
+            }
+            labels[i] = label;
+            if (!have_ref) ref = Eigen::Vector3f(x, y, z), have_ref = true;
+            const float dx = x - ref.x(), dy = y - ref.y(), dz = z - ref.z();
+            n += 1, sx += dx, sy += dy, sz += dz;
+            sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
+            syy += dy * dy, syz += dy * dz, szz += dz * dz;
+          }
+        }
+        const float sums[10] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz};
+        if (n > 0 && !pixel_stages) merge_sums(label, ref, sums);
+        continue;
+      }
       // Pass 1: each pixel to the nearest candidate within the noise.
       float nx_[9], ny_[9], nz_[9], d_[9];
       for (int i = 0; i < count; ++i) {
@@ -662,14 +706,8 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
             syy += dy * dy, syz += dy * dz, szz += dz * dz;
           }
         }
-        if (n == 0) continue;
-        PointMoments local;
-        local.count = n;
-        const Eigen::Vector3d mean_shift(sx / n, sy / n, sz / n);
-        local.mean = ref.cast<double>() + mean_shift;
-        local.scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
-        local.scatter -= n * mean_shift * mean_shift.transpose();
-        boundary_moments_[label - 1].Merge(local);
+        const float sums[10] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz};
+        if (n > 0) merge_sums(label, ref, sums);
       }
     }
   }

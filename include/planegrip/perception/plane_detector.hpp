@@ -181,6 +181,7 @@ class PlaneDetector {
   bool MergeCoplanarPlanes(std::vector<DetectedPlane>* out);
 
   int FindRoot(int region);
+  void Refit(Region* region) const;
   double Sigma(double depth_m) const { return config_.noise.Sigma(depth_m); }
 
   PlaneDetectorConfig config_;
