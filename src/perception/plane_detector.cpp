@@ -647,7 +647,9 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
         if (n > 0 && !pixel_stages) merge_sums(label, ref, sums);
         continue;
       }
-      // Pass 1: each pixel to the nearest candidate within the noise.
+      // Several candidates: each pixel to the nearest within the noise, its moments (about
+      // the cell's reference point, or the first pixel taken) added to that candidate's in
+      // three vectors: (n, x, y, z), (xx, xy, xz, yy), (yz, zz, 0, 0).
       float nx_[9], ny_[9], nz_[9], d_[9];
       for (int i = 0; i < count; ++i) {
         const Region& region = regions_[plane_regions_[candidates[i] - 1]];
@@ -656,7 +658,9 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
         nz_[i] = static_cast<float>(region.normal.z());
         d_[i] = static_cast<float>(region.offset);
       }
-      unsigned used = 0;  // bit j: candidate j took a pixel
+      V4f acc[9][3] = {};
+      Eigen::Vector3f ref = cells_[c].ref_m;
+      bool have_ref = ref.x() == ref.x();
       for (int v = v0; v < v1; ++v) {
         const size_t row = static_cast<size_t>(v) * width_;
         for (int u = u0; u < u1; ++u) {
@@ -673,41 +677,20 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
           }
           if (chosen < 0) continue;
           labels[i] = static_cast<uint16_t>(candidates[chosen]);
-          used |= 1u << chosen;
+          if (pixel_stages) continue;
+          if (!have_ref) ref = Eigen::Vector3f(x, y, z), have_ref = true;
+          const float dx = x - ref.x(), dy = y - ref.y(), dz = z - ref.z();
+          V4f* sums = acc[chosen];
+          sums[0] += V4f{1.0f, dx, dy, dz};
+          sums[1] += V4f{dx, dx, dx, dy} * V4f{dx, dy, dz, dy};
+          sums[2] += V4f{dy, dz, 0.0f, 0.0f} * V4f{dz, dz, 0.0f, 0.0f};
         }
       }
-      // Pass 2: per candidate that took pixels, the moments of its pixels here, in registers,
-      // relative to the cell's reference point; then merged once into the plane's boundary
-      // moments. (After the pixel stages the moments come from the labels instead.)
       if (pixel_stages) continue;
       for (int j = 0; j < count; ++j) {
-        if (!(used & (1u << j))) continue;
-        const uint16_t label = static_cast<uint16_t>(candidates[j]);
-        // The cell's reference point, or (a cell without one) the first pixel taken here.
-        Eigen::Vector3f ref = cells_[c].ref_m;
-        for (int v = v0; v < v1 && !(ref.x() == ref.x()); ++v) {
-          for (int u = u0; u < u1; ++u) {
-            const size_t i = static_cast<size_t>(v) * width_ + u;
-            if (labels[i] == label) {
-              ref = Eigen::Vector3f(xs[i], ys[i], zs[i]);
-              break;
-            }
-          }
-        }
-        float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
-        for (int v = v0; v < v1; ++v) {
-          const size_t row = static_cast<size_t>(v) * width_;
-          for (int u = u0; u < u1; ++u) {
-            const size_t i = row + u;
-            if (labels[i] != label) continue;
-            const float dx = xs[i] - ref.x(), dy = ys[i] - ref.y(), dz = zs[i] - ref.z();
-            n += 1, sx += dx, sy += dy, sz += dz;
-            sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
-            syy += dy * dy, syz += dy * dz, szz += dz * dz;
-          }
-        }
-        const float sums[10] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz};
-        if (n > 0) merge_sums(label, ref, sums);
+        float sums[12];
+        std::memcpy(sums, acc[j], sizeof sums);
+        if (sums[0] > 0) merge_sums(candidates[j], ref, sums);
       }
     }
   }
@@ -1099,23 +1082,25 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     if (root != static_cast<int>(p)) relabel_[p + 1] = relabel_[root + 1];
   }
 
-  // Each kept plane's leftmost and rightmost pixel in every row (renumbering on the way).
+  // Each kept plane's leftmost and rightmost pixel in every row, run by run of one label,
+  // renumbering each run on the way.
   row_min_.assign(kept * height_, std::numeric_limits<int>::max());
   row_max_.assign(kept * height_, -1);
   uint16_t* labels = result->labels.data();
   for (int v = 0; v < height_; ++v) {
     uint16_t* row = labels + static_cast<size_t>(v) * width_;
-    if (renumber) {
-      for (int u = 0; u < width_; ++u) row[u] = relabel_[row[u]];
-    }
     int run_label = 0, run_start = 0;
     for (int u = 0; u <= width_; ++u) {
       // Skip eight at a time while the run goes on (most pixels are inside a run).
       while (u + 8 <= width_ && SameEight(row + u, static_cast<uint16_t>(run_label))) u += 8;
       const int label = u < width_ ? row[u] : 0;
       if (label == run_label) continue;
-      if (run_label > 0) {
-        const size_t slot = static_cast<size_t>(run_label - 1) * height_ + v;
+      const int final_label = renumber ? relabel_[run_label] : run_label;
+      if (final_label != run_label) {
+        std::fill(row + run_start, row + u, static_cast<uint16_t>(final_label));
+      }
+      if (final_label > 0) {
+        const size_t slot = static_cast<size_t>(final_label - 1) * height_ + v;
         row_min_[slot] = std::min(row_min_[slot], run_start);
         row_max_[slot] = std::max(row_max_[slot], u - 1);
       }
