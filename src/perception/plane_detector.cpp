@@ -547,6 +547,16 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
   }
   for (int cy = 0; cy < cells_y_; ++cy) {
     const int v0 = cy * k, v1 = std::min(v0 + k, height_);
+    // Whole valid cells inside one plane, side by side along the strip, are filled as one run.
+    int run_label = 0, run_u0 = 0, run_u1 = 0;
+    const auto fill_run = [&] {
+      if (run_label == 0) return;
+      for (int v = v0; v < v1; ++v) {
+        std::fill_n(labels + static_cast<size_t>(v) * width_ + run_u0, run_u1 - run_u0,
+                    static_cast<uint16_t>(run_label));
+      }
+      run_label = 0;
+    };
     for (int cx = 0; cx < cells_x_; ++cx) {
       const int u0 = cx * k, u1 = std::min(u0 + k, width_);
       const int c = cy * cells_x_ + cx;
@@ -588,9 +598,12 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
       if (!cell_boundary_[c]) {  // the labels arrive all 0 (Detect clears them)
         if (own == 0) continue;
         const uint16_t label = static_cast<uint16_t>(own);
-        if (cells_[c].valid == (v1 - v0) * (u1 - u0)) {  // all valid: plain fill
-          for (int v = v0; v < v1; ++v) {
-            std::fill_n(labels + static_cast<size_t>(v) * width_ + u0, u1 - u0, label);
+        if (cells_[c].valid == (v1 - v0) * (u1 - u0)) {  // all valid: one fill per run
+          if (run_label == own && run_u1 == u0) {
+            run_u1 = u1;
+          } else {
+            fill_run();
+            run_label = own, run_u0 = u0, run_u1 = u1;
           }
           continue;
         }
@@ -693,6 +706,7 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
         if (sums[0] > 0) merge_sums(candidates[j], ref, sums);
       }
     }
+    fill_run();
   }
 }
 
