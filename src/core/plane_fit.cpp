@@ -21,9 +21,10 @@ void PointMoments::Merge(const PointMoments& other) {
     return;
   }
   const double total = count + other.count;
+  const double share = other.count / total;  // one division
   const Eigen::Vector3d delta = other.mean - mean;
-  scatter += other.scatter + (count * other.count / total) * delta * delta.transpose();
-  mean += delta * (other.count / total);
+  scatter += other.scatter + (count * share) * delta * delta.transpose();
+  mean += delta * share;
   count = total;
 }
 

@@ -109,6 +109,8 @@ void ValidateConfig(const PlaneDetectorConfig& c) {
 PlaneDetector::PlaneDetector(const PlaneDetectorConfig& config) : config_(config) {
   ValidateConfig(config_);
   cos_tolerance_ = std::cos(config_.normal_tolerance_rad);
+  const double k2 = static_cast<double>(config_.cell_size_px) * config_.cell_size_px;
+  full_cell_grid_ = 12.0 / std::max(1.0, k2 - 1.0);  // FitCell's area of a full cell's grid
   sin_tolerance_ = std::sin(config_.normal_tolerance_rad);
 }
 
@@ -359,9 +361,10 @@ void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int c
   // A regular grid of a x b spacing has in-plane variances a^2 (w^2 - 1) / 12 and
   // b^2 (h^2 - 1) / 12, so the area per pixel follows from the two larger eigenvalues.
   const double cw = cell_width, ch = cell_height;
-  cell->footprint_m2 =
-      static_cast<float>(12.0 * std::sqrt(eigen.middle * eigen.largest /
-                                          std::max(1.0, (cw * cw - 1) * (ch * ch - 1))));
+  const double grid = cell_width == config_.cell_size_px && cell_height == config_.cell_size_px
+                          ? full_cell_grid_
+                          : 12.0 / std::sqrt(std::max(1.0, (cw * cw - 1) * (ch * ch - 1)));
+  cell->footprint_m2 = static_cast<float>(grid * std::sqrt(eigen.middle * eigen.largest));
 }
 
 // Stage 2: planar cells grow into planes (paper: adjacent small planes with the same normal
@@ -411,12 +414,13 @@ void PlaneDetector::GrowRegions() {
         const Eigen::Vector3d normal = cell.normal.cast<double>();
         if (normal.dot(region.normal) < cell.cos_tolerance) continue;
         // Distance agreement: the RMS distance of the cell's points from the plane.
+        // (Times the count: no division.)
         const double offset = region.normal.dot(cell.moments.mean) + region.offset;
-        const double mean_square =
-            offset * offset +
-            region.normal.dot(cell.moments.scatter * region.normal) / cell.moments.count;
+        const double count = cell.moments.count;
+        const double square_sum =
+            offset * offset * count + region.normal.dot(cell.moments.scatter * region.normal);
         const double limit = config_.merge_distance_sigmas * Sigma(cell.depth);
-        if (mean_square > limit * limit) continue;
+        if (square_sum > limit * limit * count) continue;
         cell_region_[j] = id;
         region.moments.Merge(cell.moments);
         queue_[tail++] = j;

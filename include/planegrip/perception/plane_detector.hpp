@@ -187,6 +187,7 @@ class PlaneDetector {
   PlaneDetectorConfig config_;
   double cos_tolerance_ = 0.0;
   double sin_tolerance_ = 0.0;
+  double full_cell_grid_ = 0.0;
   Eigen::Vector3d viewpoint_m_ = Eigen::Vector3d::Zero();
   int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0;
 
