@@ -5,7 +5,9 @@
 // OrganizedMultiPlaneSegmentation are timed on the same Kinect frame.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <vector>
 
 #include "planegrip/io/png_io.hpp"
 #include "planegrip/io/segcomp_reader.hpp"
@@ -47,8 +49,8 @@ DepthFrame PicoFlexFrame() {
 
 DepthFrame KinectFrame() {
   DepthFrame frame;
-  const sensor::DepthSensorConfig sensor =
-      io::LoadDepthSensorConfig(std::string(PLANEGRIP_SOURCE_DIR) + "/config/sensors/kinect_box.yaml");
+  const sensor::DepthSensorConfig sensor = io::LoadDepthSensorConfig(
+      std::string(PLANEGRIP_SOURCE_DIR) + "/config/sensors/kinect_box.yaml");
   frame.depth = io::ReadDepthPng(kKinectFrame);
   frame.camera = sensor.camera;
   frame.scale_m = sensor.depth_scale_m;
@@ -70,8 +72,17 @@ void RunDetection(benchmark::State& state, const DepthFrame& frame) {
   state.counters["pixels"] = static_cast<double>(cloud.size());
 }
 
+// The fastest repetition: on a machine shared with other work, the least-disturbed estimate
+// (make bench runs many short repetitions and reports it beside the median).
+double Fastest(const std::vector<double>& times) {
+  return times.empty() ? 0.0 : *std::min_element(times.begin(), times.end());
+}
+
 void BM_Detect_PicoFlex_224x171(benchmark::State& state) { RunDetection(state, PicoFlexFrame()); }
-BENCHMARK(BM_Detect_PicoFlex_224x171)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(BM_Detect_PicoFlex_224x171)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(0.2)
+    ->ComputeStatistics("min", Fastest);
 
 void BM_Detect_Kinect_640x480(benchmark::State& state) {
   if (!std::filesystem::exists(kKinectFrame)) {
@@ -80,7 +91,10 @@ void BM_Detect_Kinect_640x480(benchmark::State& state) {
   }
   RunDetection(state, KinectFrame());
 }
-BENCHMARK(BM_Detect_Kinect_640x480)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(BM_Detect_Kinect_640x480)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(0.2)
+    ->ComputeStatistics("min", Fastest);
 
 void BM_Detect_SegCompAbw_512x512(benchmark::State& state) {
   const std::string path = kData + "/segcomp-abw/abw.test.0.range";
@@ -97,7 +111,10 @@ void BM_Detect_SegCompAbw_512x512(benchmark::State& state) {
   }
   state.counters["planes"] = static_cast<double>(result.planes.size());
 }
-BENCHMARK(BM_Detect_SegCompAbw_512x512)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(BM_Detect_SegCompAbw_512x512)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(0.2)
+    ->ComputeStatistics("min", Fastest);
 
 #ifdef PLANEGRIP_WITH_PCL
 void BM_Pcl_OrganizedMultiPlane_Kinect_640x480(benchmark::State& state) {
@@ -124,12 +141,15 @@ void BM_Pcl_OrganizedMultiPlane_Kinect_640x480(benchmark::State& state) {
     sensor::OrganizedCloud ours;
     sensor::BackProject(frame.depth, frame.camera, frame.scale_m, &ours);
     for (size_t i = 0; i < ours.size(); ++i) {
-      cloud->points[i].x = ours.x[i], cloud->points[i].y = ours.y[i], cloud->points[i].z = ours.z[i];
+      cloud->points[i].x = ours.x[i], cloud->points[i].y = ours.y[i],
+      cloud->points[i].z = ours.z[i];
     }
     pcl::PointCloud<pcl::Normal>::Ptr normal_cloud(new pcl::PointCloud<pcl::Normal>);
     normals.setInputCloud(cloud);
     normals.compute(*normal_cloud);
-    std::vector<pcl::PlanarRegion<pcl::PointXYZ>, Eigen::aligned_allocator<pcl::PlanarRegion<pcl::PointXYZ>>> regions;
+    std::vector<pcl::PlanarRegion<pcl::PointXYZ>,
+                Eigen::aligned_allocator<pcl::PlanarRegion<pcl::PointXYZ>>>
+        regions;
     segmentation.setInputNormals(normal_cloud);
     segmentation.setInputCloud(cloud);
     segmentation.segment(regions);
@@ -137,7 +157,10 @@ void BM_Pcl_OrganizedMultiPlane_Kinect_640x480(benchmark::State& state) {
   }
   state.counters["planes"] = static_cast<double>(planes);
 }
-BENCHMARK(BM_Pcl_OrganizedMultiPlane_Kinect_640x480)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(BM_Pcl_OrganizedMultiPlane_Kinect_640x480)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(0.2)
+    ->ComputeStatistics("min", Fastest);
 #endif
 
 }  // namespace

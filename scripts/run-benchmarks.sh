@@ -8,6 +8,8 @@ for bench in plane_detection_bench planning_bench mission_bench; do
   # One core when taskset is there, else as the scheduler likes.
   runner=()
   command -v taskset >/dev/null && runner=(taskset -c 0)
-  "${runner[@]}" "$build/bench/$bench" --benchmark_repetitions=5 \
+  # Many short repetitions: the detection benchmarks also report the fastest ("_min"), the
+  # least-disturbed figure on a shared machine; docs/BENCHMARK.md quotes it and the median.
+  "${runner[@]}" "$build/bench/$bench" --benchmark_repetitions=20 \
     --benchmark_report_aggregates_only=true "${@:2}"
 done
