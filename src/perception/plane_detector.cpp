@@ -59,6 +59,15 @@ inline bool SameEight(const uint16_t* p, uint16_t label) {
 // A cell's lambda_0 to 1e-8 of itself: far below what its noise decides (and its normal
 // within 1e-8 rad), two Newton steps fewer than full precision.
 constexpr double kCellEigenTolerance = 1e-4;
+// The 4-neighbours of pixel i of a w x h image, -1 where the image ends.
+inline void FourNeighbours(int i, int w, int h, int* out) {
+  const int u = i % w, v = i / w;
+  out[0] = u > 0 ? i - 1 : -1;
+  out[1] = u + 1 < w ? i + 1 : -1;
+  out[2] = v > 0 ? i - w : -1;
+  out[3] = v + 1 < h ? i + w : -1;
+}
+
 constexpr double kHullTolerance_m = 2e-4;     // hull vertices closer to a chord are dropped
 constexpr double kRayProjectionMinCos = 0.3;  // hull points move along rays steeper than this
 // A leftover plane is kept only when its normal is within about 81 deg of the ray to its
@@ -750,9 +759,8 @@ void PlaneDetector::GrowPixels(const sensor::OrganizedCloud& cloud, PlaneDetecti
     const float ny = static_cast<float>(region.normal.y());
     const float nz = static_cast<float>(region.normal.z());
     const float d = static_cast<float>(region.offset);
-    const int u = i % w, v = i / w;
-    const int neighbours[4] = {u > 0 ? i - 1 : -1, u + 1 < w ? i + 1 : -1, v > 0 ? i - w : -1,
-                               v + 1 < h ? i + w : -1};
+    int neighbours[4];
+    FourNeighbours(i, w, h, neighbours);
     for (const int j : neighbours) {
       if (j < 0 || zs[j] != zs[j]) continue;
       if (labels[j] != 0) {  // where grown planes meet, they may be one plane
@@ -845,9 +853,8 @@ void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
     try_join(seed);
     for (int head = 0; head < tail; ++head) {
       const int i = pixel_queue_[head];
-      const int u = i % w, v = i / w;
-      const int neighbours[4] = {u > 0 ? i - 1 : -1, u + 1 < w ? i + 1 : -1, v > 0 ? i - w : -1,
-                                 v + 1 < h ? i + w : -1};
+      int neighbours[4];
+      FourNeighbours(i, w, h, neighbours);
       for (const int j : neighbours) {
         if (j < 0 || zs[j] != zs[j]) continue;
         if (labels[j] != 0 && labels[j] != label) {
@@ -947,9 +954,8 @@ void PlaneDetector::ContestBoundaries(const sensor::OrganizedCloud& cloud, Plane
     head = (head + 1) % n;
     --queued;
     const uint16_t own = labels[i];
-    const int u = i % w, v = i / w;
-    const int neighbours[4] = {u > 0 ? i - 1 : -1, u + 1 < w ? i + 1 : -1, v > 0 ? i - w : -1,
-                               v + 1 < h ? i + w : -1};
+    int neighbours[4];
+    FourNeighbours(i, w, h, neighbours);
     float best = distance(i, own);
     uint16_t chosen = own;
     for (const int j : neighbours) {

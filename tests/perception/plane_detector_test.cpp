@@ -236,6 +236,22 @@ TEST(PlaneDetector, AFaceSplitByAScanGapIsStillOnePlane) {
   }
 }
 
+// Fraction of the pixels of the true surfaces labelled with their best-matching plane.
+double LabelAgreement(const std::vector<int>& truth, const std::vector<uint16_t>& labels) {
+  std::map<std::pair<int, int>, int> overlap;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    if (truth[i] > 0) ++overlap[{truth[i], labels[i]}];
+  }
+  std::map<int, int> best;
+  for (const auto& [key, count] : overlap) {
+    if (key.second > 0) best[key.first] = std::max(best[key.first], count);
+  }
+  long total = 0, matched = 0;
+  for (int t : truth) total += t > 0;
+  for (const auto& [surface, count] : best) matched += count;
+  return static_cast<double>(matched) / total;
+}
+
 TEST(PlaneDetector, BoundaryPixelsFollowTheObjectNotTheCellGrid) {
   Scene scene = BoxScene();
   scene.boxes[0].yaw_rad = 0.3;  // edges not aligned with anything
@@ -243,25 +259,13 @@ TEST(PlaneDetector, BoundaryPixelsFollowTheObjectNotTheCellGrid) {
   const sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera), camera);
   const std::vector<int> truth = testing::RenderSurfaces(scene, camera);
 
-  // Fraction of the pixels of the true surfaces labelled with their best-matching plane.
   const auto agreement = [&](bool refine) {
     PlaneDetectorConfig config = DetectorPreset("paper");
     config.refine_boundaries = refine;
     PlaneDetector dut(config);
     PlaneDetection result;
     dut.Detect(cloud, &result);
-    std::map<std::pair<int, int>, int> overlap;
-    for (size_t i = 0; i < truth.size(); ++i) {
-      if (truth[i] > 0) ++overlap[{truth[i], result.labels[i]}];
-    }
-    std::map<int, int> best;
-    for (const auto& [key, count] : overlap) {
-      if (key.second > 0) best[key.first] = std::max(best[key.first], count);
-    }
-    long total = 0, matched = 0;
-    for (int t : truth) total += t > 0;
-    for (const auto& [surface, count] : best) matched += count;
-    return static_cast<double>(matched) / total;
+    return LabelAgreement(truth, result.labels);
   };
   const double cells_only = agreement(false), refined = agreement(true);
   EXPECT_GT(refined, 0.985);
@@ -344,18 +348,7 @@ TEST(PlaneDetector, PixelStagesKeepTheCreasesBetweenFaces) {
   const auto agreement = [&](bool pixel_stages) {
     PlaneDetection result;
     PlaneDetector(LowNoise(pixel_stages)).Detect(cloud, &result);
-    std::map<std::pair<int, int>, int> overlap;
-    for (size_t i = 0; i < truth.size(); ++i) {
-      if (truth[i] > 0) ++overlap[{truth[i], result.labels[i]}];
-    }
-    std::map<int, int> best;
-    for (const auto& [key, count] : overlap) {
-      if (key.second > 0) best[key.first] = std::max(best[key.first], count);
-    }
-    long total = 0, matched = 0;
-    for (int t : truth) total += t > 0;
-    for (const auto& [surface, count] : best) matched += count;
-    return static_cast<double>(matched) / total;
+    return LabelAgreement(truth, result.labels);
   };
   const double cells = agreement(false), grown = agreement(true);
   EXPECT_GT(grown, 0.998);
