@@ -148,7 +148,7 @@ void PlaneDetector::Prepare(int width, int height) {
   plane_parent_.reserve(n);
   relabel_.reserve(n + 1);
   const size_t pixels = static_cast<size_t>(width) * height;
-  if (config_.grow_pixels || config_.leftover_min_pixels > 0) pixel_queue_.assign(pixels, 0);
+  if (PixelStages()) pixel_queue_.assign(pixels, 0);
   if (config_.leftover_min_pixels > 0) {
     pixel_tried_.assign(pixels, 0);
     leftover_seeds_.reserve(pixels / 9 + 1);
@@ -445,14 +445,15 @@ void PlaneDetector::GrowRegions() {
 }
 
 // A region's plane from its moments: the normal alone (no covariance, unlike FitPlane),
-// towards the viewpoint. Left as it was when the points span no plane.
-void PlaneDetector::Refit(Region* region) const {
+// towards the viewpoint. Left as it was, and false, when the points span no plane.
+bool PlaneDetector::Refit(Region* region) const {
   const PointMoments& m = region->moments;
-  if (m.count < 3.0) return;
+  if (m.count < 3.0) return false;
   const SmallestEigenpair eigen = ComputeSmallestEigenpair(m.scatter * (1.0 / m.count));
-  if (!eigen.valid) return;
+  if (!eigen.valid) return false;
   region->normal = eigen.vector.dot(viewpoint_m_ - m.mean) < 0.0 ? -eigen.vector : eigen.vector;
   region->offset = -region->normal.dot(m.mean);
+  return true;
 }
 
 int PlaneDetector::FindRoot(int region) {
@@ -549,11 +550,22 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
   const float a = static_cast<float>(noise.constant_m), b = static_cast<float>(noise.linear);
   const float q = static_cast<float>(noise.quadratic_per_m);
   const float factor = static_cast<float>(config_.pixel_distance_sigmas);
-  const bool pixel_stages = config_.grow_pixels || config_.leftover_min_pixels > 0;
+  const bool pixel_stages = PixelStages();
 
-  // The cells' planes with a border of no plane, so neighbourhoods need no bounds checks.
+  // The moments of one candidate's pixels in a cell, summed about `ref`, into its plane's.
+  const auto merge_sums = [this](int label, const Eigen::Vector3f& ref, const float* m) {
+    const double n = m[0];
+    PointMoments local;
+    local.count = n;
+    const Eigen::Vector3d mean_shift(m[1] / n, m[2] / n, m[3] / n);
+    local.mean = ref.cast<double>() + mean_shift;
+    local.scatter << m[4], m[5], m[6], m[5], m[7], m[8], m[6], m[8], m[9];
+    local.scatter -= n * mean_shift * mean_shift.transpose();
+    boundary_moments_[label - 1].Merge(local);
+  };
+  // The cells' planes with a border of no plane (set in Prepare, never written), so
+  // neighbourhoods need no bounds checks.
   const int pw = cells_x_ + 2;
-  padded_plane_.assign(static_cast<size_t>(pw) * (cells_y_ + 2), 0);
   for (int cy = 0; cy < cells_y_; ++cy) {
     std::copy_n(&cell_plane_[static_cast<size_t>(cy) * cells_x_], cells_x_,
                 &padded_plane_[static_cast<size_t>(cy + 1) * pw + 1]);
@@ -628,17 +640,6 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
         }
         continue;
       }
-      // The moments of one candidate's pixels here, summed about `ref`, into its plane's.
-      const auto merge_sums = [this](int label, const Eigen::Vector3f& ref, const float* m) {
-        const double n = m[0];
-        PointMoments local;
-        local.count = n;
-        const Eigen::Vector3d mean_shift(m[1] / n, m[2] / n, m[3] / n);
-        local.mean = ref.cast<double>() + mean_shift;
-        local.scatter << m[4], m[5], m[6], m[5], m[7], m[8], m[6], m[8], m[9];
-        local.scatter -= n * mean_shift * mean_shift.transpose();
-        boundary_moments_[label - 1].Merge(local);
-      };
       if (count == 1) {  // one candidate (most boundary cells): labels and sums in one pass
         const Region& region = regions_[plane_regions_[candidates[0] - 1]];
         const float nx = static_cast<float>(region.normal.x());
@@ -837,17 +838,18 @@ void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
     if (plane_regions_.size() >= static_cast<size_t>(kMaxPlanes)) break;
     const uint16_t label = static_cast<uint16_t>(plane_regions_.size() + 1);
     const size_t pairs_before = near_pairs_.size();
-    PointMoments moments = window_moments(seed);
-    PlaneFit fit = FitPlane(moments, viewpoint_m_);
-    if (!fit.valid) continue;
-    moments = PointMoments{};
-    double fitted_count = 0.0;
+    Region region;  // the seed window's plane, then the grown plane's
+    region.moments = window_moments(seed);
+    if (!Refit(&region)) continue;
+    region.moments = PointMoments{};
     int tail = 0;
     const auto try_join = [&](int j) {
       const Eigen::Vector3d p = point(j);
-      if (std::abs(fit.plane.SignedDistance(p)) > factor * Sigma(std::abs(p.z() - vz))) return;
+      if (std::abs(region.normal.dot(p) + region.offset) > factor * Sigma(std::abs(p.z() - vz))) {
+        return;
+      }
       labels[j] = label;
-      moments.Add(p);
+      region.moments.Add(p);
       pixel_queue_[tail++] = j;
     };
     try_join(seed);
@@ -866,18 +868,17 @@ void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
         if (labels[j] != 0 || !no_jump(i, j)) continue;
         try_join(j);
       }
-      if (moments.count >= 2.0 * fitted_count && moments.count >= kMinWindowPixels) {
-        const PlaneFit refit = FitPlane(moments, viewpoint_m_);
-        if (refit.valid) fit = refit;
-        fitted_count = moments.count;
+      const double count = region.moments.count;
+      if (count >= 2.0 * region.fitted_count && count >= kMinWindowPixels) {
+        Refit(&region);
+        region.fitted_count = count;
       }
     }
     // A plane seen edge-on (through the viewpoint, nearly) is what any line of pixels fits,
     // not a surface: dropped like a small one.
-    const Eigen::Vector3d ray = (viewpoint_m_ - moments.mean).normalized();
-    const PlaneFit grown = FitPlane(moments, viewpoint_m_);
-    if (tail < config_.leftover_min_pixels || !grown.valid ||
-        std::abs(grown.plane.normal.dot(ray)) < kLeftoverMinViewCos) {
+    const Eigen::Vector3d ray = (viewpoint_m_ - region.moments.mean).normalized();
+    if (tail < config_.leftover_min_pixels || !Refit(&region) ||
+        std::abs(region.normal.dot(ray)) < kLeftoverMinViewCos) {
       for (int k = 0; k < tail; ++k) labels[pixel_queue_[k]] = 0, pixel_tried_[pixel_queue_[k]] = 1;
       pixel_tried_[seed] = 1;
       near_pairs_.resize(pairs_before);
@@ -894,19 +895,14 @@ void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
       area += (point(i + 1) - point(i)).cross(point(i + w) - point(i)).norm();
       ++area_pixels;
     }
-    const PlaneFit& final_fit = grown;
-    Region region;
-    region.moments = moments;
-    region.normal = final_fit.valid ? final_fit.plane.normal : fit.plane.normal;
-    region.offset = final_fit.valid ? final_fit.plane.offset_m : fit.plane.offset_m;
-    region.fitted_count = moments.count;
+    // (Its moments are summed again from the labels, with every plane's, in FinishPlanes.)
+    region.fitted_count = region.moments.count;
     region.cells = 0;
     region.parent = static_cast<int>(regions_.size());
     region.footprint_pixels = tail;
     region.footprint_sum = area_pixels > 0 ? tail * area / area_pixels : 0.0;
     plane_regions_.push_back(static_cast<int>(regions_.size()));
     regions_.push_back(region);
-    boundary_moments_.push_back(moments);
   }
 }
 
@@ -981,19 +977,15 @@ void PlaneDetector::SumLabelledPixels(const sensor::OrganizedCloud& cloud,
   const size_t planes = plane_regions_.size();
   constexpr int kSums = 10;
   label_sums_.assign(kSums * planes, 0.0);
-  contest_planes_.resize(3 * planes);
-  for (size_t p = 0; p < planes; ++p) {
-    const Eigen::Vector3d& ref = regions_[plane_regions_[p]].moments.mean;
-    for (int a = 0; a < 3; ++a) contest_planes_[3 * p + a] = static_cast<float>(ref[a]);
-  }
+  label_refs_.resize(planes);
+  for (size_t p = 0; p < planes; ++p) label_refs_[p] = regions_[plane_regions_[p]].moments.mean;
   const uint16_t* labels = result.labels.data();
   const size_t n = cloud.size();
   for (size_t i = 0; i < n; ++i) {
     if (labels[i] == 0) continue;
     const size_t p = labels[i] - 1;
-    const double dx = cloud.x[i] - contest_planes_[3 * p];
-    const double dy = cloud.y[i] - contest_planes_[3 * p + 1];
-    const double dz = cloud.z[i] - contest_planes_[3 * p + 2];
+    const Eigen::Vector3d& ref = label_refs_[p];
+    const double dx = cloud.x[i] - ref.x(), dy = cloud.y[i] - ref.y(), dz = cloud.z[i] - ref.z();
     double* s = &label_sums_[kSums * p];
     s[0] += 1, s[1] += dx, s[2] += dy, s[3] += dz;
     s[4] += dx * dx, s[5] += dx * dy, s[6] += dx * dz, s[7] += dy * dy, s[8] += dy * dz;
@@ -1005,8 +997,7 @@ void PlaneDetector::SumLabelledPixels(const sensor::OrganizedCloud& cloud,
     PointMoments& m = boundary_moments_[p];
     m = PointMoments{};
     if (s[0] == 0) continue;
-    const Eigen::Vector3d ref(contest_planes_[3 * p], contest_planes_[3 * p + 1],
-                              contest_planes_[3 * p + 2]);
+    const Eigen::Vector3d& ref = label_refs_[p];
     const Eigen::Vector3d shift(s[1] / s[0], s[2] / s[0], s[3] / s[0]);
     m.count = s[0];
     m.mean = ref + shift;
@@ -1026,7 +1017,7 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     out[p] = DetectedPlane{};
     out[p].cells = region.cells;
   }
-  if (config_.grow_pixels || config_.leftover_min_pixels > 0) {
+  if (PixelStages()) {
     // The pixel stages moved pixels in and out of cells: the moments from the labels, and
     // each pixel the plane's mean footprint.
     SumLabelledPixels(cloud, *result);

@@ -181,7 +181,9 @@ class PlaneDetector {
   bool MergeCoplanarPlanes(std::vector<DetectedPlane>* out);
 
   int FindRoot(int region);
-  void Refit(Region* region) const;
+  bool Refit(Region* region) const;
+  /// Whether any stage after the cells labels pixels one by one (grow_pixels, leftover).
+  bool PixelStages() const { return config_.grow_pixels || config_.leftover_min_pixels > 0; }
   double Sigma(double depth_m) const { return config_.noise.Sigma(depth_m); }
 
   PlaneDetectorConfig config_;
@@ -206,12 +208,14 @@ class PlaneDetector {
   // Per kept plane: the moments of its pixels in boundary cells, and per row its leftmost
   // and rightmost pixel for the hull.
   std::vector<PointMoments> boundary_moments_;
-  std::vector<std::pair<int, int>> near_pairs_;  ///< planes meeting in a 3 x 3 neighbourhood
-  std::vector<int> plane_parent_;                ///< union-find of the final merge
-  std::vector<int> pixel_queue_;       ///< pixels whose neighbours GrowPixels looks at next
-  std::vector<float> contest_planes_;  ///< per plane (n, d) or a reference point, as floats
-  std::vector<double> label_sums_;     ///< per plane moment sums of its labelled pixels
-  std::vector<uint8_t> pixel_tried_;   ///< leftover pixels a failed plane held
+  /// Planes that meet (in a 3 x 3 cell neighbourhood, or pixel to pixel in the pixel stages)
+  std::vector<std::pair<int, int>> near_pairs_;
+  std::vector<int> plane_parent_;            ///< union-find of the final merge
+  std::vector<int> pixel_queue_;             ///< pixels whose neighbours GrowPixels looks at next
+  std::vector<float> contest_planes_;        ///< per plane (n, d) as floats, for the contest
+  std::vector<double> label_sums_;           ///< per plane moment sums of its labelled pixels
+  std::vector<Eigen::Vector3d> label_refs_;  ///< per plane the point those sums are about
+  std::vector<uint8_t> pixel_tried_;         ///< leftover pixels a failed plane held
   std::vector<std::pair<float, int>> leftover_seeds_;  ///< (fit score, pixel), best first
   std::vector<int> row_min_, row_max_;
   std::vector<int> order_;
