@@ -8,6 +8,10 @@
 
 #include "planegrip/core/error.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace planegrip::perception {
 
 namespace {
@@ -18,6 +22,18 @@ constexpr int kMaxPlanes = 65535;  // labels are 16-bit
 constexpr int kColumnSums = 11;
 constexpr int kRefX = 11, kRefY = 12, kRefZ = 13, kJump = 14, kFirstColumn = 15;
 constexpr int kStripArrays = 16;
+// The fields of the cell batch. In: a cell's matrix (scatter / count: 3 diagonal, 3
+// off-diagonal entries), count, planarity limit squared, noise sigma and grid factor. Out:
+// lambda_0 (NaN: not planar) and the last Newton step, the unit normal (unoriented), the
+// cosine of the cell's normal tolerance and its footprint.
+enum BatchField {
+  kM00, kM11, kM22, kM01, kM12, kM02, kCount, kLimit2, kSigma, kGrid,
+  kLambda, kStep, kNx, kNy, kNz, kCosTolerance, kFootprint, kBatchFields
+};
+// Newton steps from t = 0 for every cell of a batch. Five settle (to kCellEigenTolerance) all
+// but a few of the noise-dominated cells of a time-of-flight frame; those few go on in
+// ComputeSmallestEigenpair.
+constexpr int kCellNewtonSteps = 5;
 // A cell's sum of one array over its columns: K of them, or `columns` for K = 0.
 template <int K>
 inline float SumColumns(const float* column, int columns) {
@@ -30,6 +46,14 @@ inline float SumColumns(const float* column, int columns) {
 // masked away, not multiplied by zero).
 using V4f = float __attribute__((vector_size(16)));
 using V4i = int32_t __attribute__((vector_size(16)));
+using V2d = double __attribute__((vector_size(16)));
+inline V2d Sqrt2(V2d v) {
+#if defined(__SSE2__)
+  return reinterpret_cast<V2d>(_mm_sqrt_pd(reinterpret_cast<__m128d>(v)));
+#else
+  return V2d{std::sqrt(v[0]), std::sqrt(v[1])};
+#endif
+}
 inline V4f Load4(const float* p) {
   V4f v;
   std::memcpy(&v, p, sizeof v);
@@ -133,6 +157,9 @@ void PlaneDetector::Prepare(int width, int height) {
   const size_t n = static_cast<size_t>(cells_x_) * cells_y_;
   cells_.assign(n, Cell{});
   strip_.assign(static_cast<size_t>(kStripArrays) * width, 0.0f);
+  batch_stride_ = static_cast<size_t>(cells_x_) + 1;  // room for one cell of padding
+  cell_batch_.assign(kBatchFields * batch_stride_, 0.0);
+  batch_cells_.assign(cells_x_, 0);
   cell_region_.assign(n, -1);
   cell_plane_.assign(n, 0);
   padded_plane_.assign(static_cast<size_t>(cells_x_ + 2) * (cells_y_ + 2), 0);
@@ -293,6 +320,7 @@ void PlaneDetector::FitStrip(const sensor::OrganizedCloud& cloud, int cy) {
     }
     for (int a = 0; a < kColumnSums; ++a) columns[a * w + u] = sums[a];
   }
+  int batch = 0;
   for (int cx = 0; cx < cells_x_; ++cx) {
     const int u0 = cx * k, u1 = std::min(u0 + k, width_);
     const float* columns_u0 = strip_.data() + u0;
@@ -308,21 +336,27 @@ void PlaneDetector::FitStrip(const sensor::OrganizedCloud& cloud, int cy) {
     } else {
       for (int a = 0; a < kColumnSums; ++a) sums[a] = SumColumns<0>(columns_u0 + a * w, cols);
     }
-    FitCell(sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), cols, rows,
-            &cells_[static_cast<size_t>(cy) * cells_x_ + cx]);
+    const int cell = cy * cells_x_ + cx;
+    if (StartCell(sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), cols, rows,
+                  &cells_[cell], batch)) {
+      batch_cells_[batch++] = cell;
+    }
   }
+  SolveCellBatch(batch);
+  for (int i = 0; i < batch; ++i) FinishCell(i, &cells_[batch_cells_[i]]);
 }
 
-// The plane of one cell from its sums: count, 3 first and 6 second moments about `ref`,
-// and the number of depth jumps inside it.
-void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int cell_width,
-                            int cell_height, Cell* cell) const {
+// A cell from its sums: count, 3 first and 6 second moments about `ref`, and the number of
+// depth jumps inside it. Whether it can be planar (enough valid pixels, no jump); if so, its
+// moments go into the cell and its matrix into slot `slot` of the strip's batch.
+bool PlaneDetector::StartCell(const float* sums, const Eigen::Vector3d& ref, int cell_width,
+                              int cell_height, Cell* cell, int slot) {
   const int count = static_cast<int>(sums[0]);
   cell->valid = count;
   cell->ref_m = ref.cast<float>();
   cell->planar = false;
   const int pixels = cell_width * cell_height;
-  if (sums[10] > 0.0f || count < 3 || count < config_.min_valid_fraction * pixels) return;
+  if (sums[10] > 0.0f || count < 3 || count < config_.min_valid_fraction * pixels) return false;
   const double n = count, inv_n = 1.0 / n;  // multiplications: divisions are slow
   const Eigen::Vector3d mean_shift(sums[1] * inv_n, sums[2] * inv_n, sums[3] * inv_n);
   Eigen::Matrix3d scatter;
@@ -331,49 +365,150 @@ void PlaneDetector::FitCell(const float* sums, const Eigen::Vector3d& ref, int c
   const Eigen::Vector3d mean = ref + mean_shift;
   const double depth = std::abs(mean.z() - viewpoint_m_.z());
   const double limit = config_.planarity_sigmas * Sigma(depth);
-  // Stops as soon as the cell is known not to be planar; 16 iterations settle any cell
-  // whose normal is determined at all (lambda_0 well below lambda_1).
-  const SmallestEigenpair eigen =
-      ComputeSmallestEigenpair(scatter * inv_n, limit * limit, 16, kCellEigenTolerance);
-  if (!eigen.valid || eigen.smallest > limit * limit) return;
-  Eigen::Vector3d normal = eigen.vector;
-  if (normal.dot(viewpoint_m_ - mean) < 0.0) normal = -normal;
-  cell->planar = true;
   cell->moments.count = n;
   cell->moments.mean = mean;
   cell->moments.scatter = scatter;
-  cell->normal = normal.cast<float>();
   cell->depth = static_cast<float>(depth);
-  // Normal agreement for this cell: the tolerance widened by three times what the sensor
-  // noise alone does to the normal of a cell this small (sigma / sqrt(N lambda_1)).
-  const double normal_sigma = Sigma(depth) / std::sqrt(n * std::max(eigen.middle, 1e-18));
-  const double widening = std::min(3.0 * normal_sigma, 0.5 * M_PI - config_.normal_tolerance_rad);
-  // cos(tolerance + widening) by the angle sum; the series (error < 2e-10 below 0.8 rad, far
-  // below the float it is stored in) for the usual widening: small cells far away reach
-  // 0.4 rad on a time-of-flight sensor.
-  double cos_w, sin_w;
-  if (widening >= 0.5 * M_PI - config_.normal_tolerance_rad) {
-    // At the cap (a noise-dominated normal): tolerance + widening = pi / 2, any normal joins.
-    cos_w = sin_tolerance_, sin_w = cos_tolerance_;
-  } else if (widening < 0.8) {
-    const double w2 = widening * widening;
-    cos_w = 1.0 - w2 / 2 * (1.0 - w2 / 12 * (1.0 - w2 / 30 * (1.0 - w2 / 56 * (1.0 - w2 / 90))));
-    sin_w = widening *
-            (1.0 - w2 / 6 * (1.0 - w2 / 20 * (1.0 - w2 / 42 * (1.0 - w2 / 72 * (1.0 - w2 / 110)))));
-  } else {
-    cos_w = std::cos(widening), sin_w = std::sin(widening);
-  }
-  cell->cos_tolerance = static_cast<float>(cos_tolerance_ * cos_w - sin_tolerance_ * sin_w);
-  // Its seed bucket: how well it fits, relative to its limit.
-  cell->seed_bucket = static_cast<uint8_t>(std::clamp(
-      static_cast<int>(kSeedBuckets * eigen.smallest / (limit * limit)), 0, kSeedBuckets - 1));
+  double* b = cell_batch_.data() + slot;
+  const size_t s = batch_stride_;
+  b[kM00 * s] = scatter(0, 0) * inv_n, b[kM11 * s] = scatter(1, 1) * inv_n;
+  b[kM22 * s] = scatter(2, 2) * inv_n, b[kM01 * s] = scatter(0, 1) * inv_n;
+  b[kM12 * s] = scatter(1, 2) * inv_n, b[kM02 * s] = scatter(0, 2) * inv_n;
+  b[kCount * s] = n;
+  b[kLimit2 * s] = limit * limit;
+  b[kSigma * s] = Sigma(depth);
   // A regular grid of a x b spacing has in-plane variances a^2 (w^2 - 1) / 12 and
   // b^2 (h^2 - 1) / 12, so the area per pixel follows from the two larger eigenvalues.
   const double cw = cell_width, ch = cell_height;
-  const double grid = cell_width == config_.cell_size_px && cell_height == config_.cell_size_px
-                          ? full_cell_grid_
-                          : 12.0 / std::sqrt(std::max(1.0, (cw * cw - 1) * (ch * ch - 1)));
-  cell->footprint_m2 = static_cast<float>(grid * std::sqrt(eigen.middle * eigen.largest));
+  b[kGrid * s] = cell_width == config_.cell_size_px && cell_height == config_.cell_size_px
+                     ? full_cell_grid_
+                     : 12.0 / std::sqrt(std::max(1.0, (cw * cw - 1) * (ch * ch - 1)));
+  return true;
+}
+
+// The eigen-structure of every cell of the batch, two cells at a time (SSE2, NEON) and
+// without branches: one cell alone is a chain of dependent divisions and square roots, and
+// cells side by side keep the units busy. lambda_0 by kCellNewtonSteps Newton steps on
+// det(M - t I) from t = 0 (ComputeSmallestEigenpair's method), then as there lambda_1 and
+// lambda_2 from the trace and the minors and the normal as the largest cross product of two
+// rows of M - lambda_0 I. A cell whose matrix makes no sense (rank below 2, NaN from an
+// invalid reference) gets lambda_0 = NaN.
+void PlaneDetector::SolveCellBatch(int count) {
+  double* b = cell_batch_.data();
+  const size_t s = batch_stride_;
+  if (count % 2 == 1) {  // pad with the identity, a harmless matrix
+    for (int f = kM00; f <= kGrid; ++f) b[f * s + count] = f <= kM22 || f >= kCount ? 1.0 : 0.0;
+  }
+  const auto load = [&](int field, int i) {
+    V2d v;
+    std::memcpy(&v, b + field * s + i, sizeof v);
+    return v;
+  };
+  const auto store = [&](int field, int i, V2d v) { std::memcpy(b + field * s + i, &v, sizeof v); };
+  const V2d zero{0.0, 0.0}, nan = zero + std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < count; i += 2) {
+    const V2d a = load(kM00, i), bb = load(kM11, i), c = load(kM22, i);
+    const V2d d = load(kM01, i), e = load(kM12, i), f = load(kM02, i);
+    const V2d trace = a + bb + c;
+    const V2d minors = a * bb + bb * c + a * c - d * d - e * e - f * f;
+    const V2d det = a * (bb * c - e * e) - d * (d * c - e * f) + f * (d * e - bb * f);
+    V2d t = zero, step = zero;
+    for (int iteration = 0; iteration < kCellNewtonSteps; ++iteration) {
+      const V2d p = ((trace - t) * t - minors) * t + det;
+      const V2d slope = (2.0 * trace - 3.0 * t) * t - minors;
+      step = -p / slope;
+      t += step;
+    }
+    const auto rank_two = trace > zero && minors > 1e-12 * trace * trace;
+    store(kLambda, i, rank_two ? t : nan);
+    store(kStep, i, step);
+  }
+  // The few cells that could be planar but have not settled go on one by one.
+  for (int i = 0; i < count; ++i) {
+    double& lambda = b[kLambda * s + i];
+    const double limit2 = b[kLimit2 * s + i];
+    if (!(lambda <= limit2) || std::abs(b[kStep * s + i]) <= kCellEigenTolerance * lambda) continue;
+    Eigen::Matrix3d m;
+    m << b[kM00 * s + i], b[kM01 * s + i], b[kM02 * s + i], b[kM01 * s + i], b[kM11 * s + i],
+        b[kM12 * s + i], b[kM02 * s + i], b[kM12 * s + i], b[kM22 * s + i];
+    const SmallestEigenpair eigen = ComputeSmallestEigenpair(m, limit2, 16, kCellEigenTolerance);
+    lambda = eigen.valid ? eigen.smallest : std::numeric_limits<double>::quiet_NaN();
+  }
+  const double cap = 0.5 * M_PI - config_.normal_tolerance_rad;
+  const V2d cos_tolerance = zero + cos_tolerance_, sin_tolerance = zero + sin_tolerance_;
+  for (int i = 0; i < count; i += 2) {
+    const V2d a = load(kM00, i), bb = load(kM11, i), c = load(kM22, i);
+    const V2d d = load(kM01, i), e = load(kM12, i), f = load(kM02, i);
+    V2d t = load(kLambda, i);
+    t = t > zero ? t : zero;  // also NaN to 0: those cells are rejected anyway
+    const V2d trace = a + bb + c;
+    const V2d minors = a * bb + bb * c + a * c - d * d - e * e - f * f;
+    // lambda_1 + lambda_2 = trace - lambda_0; lambda_1 lambda_2 = minors - lambda_0 (sum).
+    const V2d sum = trace - t;
+    V2d product = minors - t * sum;
+    product = product > zero ? product : zero;
+    V2d discriminant = 0.25 * sum * sum - product;
+    discriminant = discriminant > zero ? discriminant : zero;
+    const V2d largest = 0.5 * sum + Sqrt2(discriminant);
+    const V2d middle = largest > zero ? product / largest : zero;
+    // The normal: the largest cross product of two rows of M - lambda_0 I.
+    const V2d r00 = a - t, r11 = bb - t, r22 = c - t;
+    const V2d c01x = d * e - f * r11, c01y = f * d - r00 * e, c01z = r00 * r11 - d * d;
+    const V2d c02x = d * r22 - f * e, c02y = f * f - r00 * r22, c02z = r00 * e - d * f;
+    const V2d c12x = r11 * r22 - e * e, c12y = e * f - d * r22, c12z = d * e - r11 * f;
+    const V2d n01 = c01x * c01x + c01y * c01y + c01z * c01z;
+    const V2d n02 = c02x * c02x + c02y * c02y + c02z * c02z;
+    const V2d n12 = c12x * c12x + c12y * c12y + c12z * c12z;
+    const auto pick01 = n01 >= n02 && n01 >= n12, pick02 = !pick01 && n02 >= n12;
+    const V2d nx = pick01 ? c01x : pick02 ? c02x : c12x;
+    const V2d ny = pick01 ? c01y : pick02 ? c02y : c12y;
+    const V2d nz = pick01 ? c01z : pick02 ? c02z : c12z;
+    const V2d norm2 = pick01 ? n01 : pick02 ? n02 : n12;
+    const V2d inv_norm = 1.0 / Sqrt2(norm2);  // inf for a zero vector: rejected as not finite
+    store(kNx, i, nx * inv_norm);
+    store(kNy, i, ny * inv_norm);
+    store(kNz, i, nz * inv_norm);
+    // Normal agreement for a cell: the tolerance widened by three times what the sensor
+    // noise alone does to the normal of a cell this small (sigma / sqrt(N lambda_1)), up to
+    // pi / 2 in all (a noise-dominated normal: any normal joins). cos(tolerance + widening)
+    // by the angle sum and the series to w^12 and w^13 (error below 1e-8 up to pi / 2, far
+    // below the float it is stored in).
+    const V2d floor = zero + 1e-18;
+    const V2d noise = load(kCount, i) * (middle > floor ? middle : floor);
+    V2d w = 3.0 * load(kSigma, i) / Sqrt2(noise);
+    const auto at_cap = w >= cap;
+    w = at_cap ? zero + cap : w;
+    const V2d w2 = w * w;
+    const V2d cos_w =
+        1.0 - w2 / 2 *
+                  (1.0 - w2 / 12 *
+                             (1.0 - w2 / 30 * (1.0 - w2 / 56 * (1.0 - w2 / 90 * (1.0 - w2 / 132)))));
+    const V2d sin_w =
+        w * (1.0 - w2 / 6 *
+                       (1.0 - w2 / 20 *
+                                  (1.0 - w2 / 42 * (1.0 - w2 / 72 * (1.0 - w2 / 110 * (1.0 - w2 / 156))))));
+    const V2d cos_total = cos_tolerance * cos_w - sin_tolerance * sin_w;
+    store(kCosTolerance, i, at_cap ? zero : cos_total);
+    store(kFootprint, i, load(kGrid, i) * Sqrt2(middle * largest));
+  }
+}
+
+// A candidate cell once the batch is solved: planar or not, and if so its oriented normal,
+// normal tolerance, seed bucket and footprint.
+void PlaneDetector::FinishCell(int slot, Cell* cell) const {
+  const double* b = cell_batch_.data() + slot;
+  const size_t s = batch_stride_;
+  const double lambda = b[kLambda * s], limit2 = b[kLimit2 * s];
+  const Eigen::Vector3d vector(b[kNx * s], b[kNy * s], b[kNz * s]);
+  if (!(lambda <= limit2) || !vector.allFinite()) return;  // NaN lambda fails too
+  const Eigen::Vector3d& mean = cell->moments.mean;
+  cell->planar = true;
+  cell->normal = (vector.dot(viewpoint_m_ - mean) < 0.0 ? -vector : vector).cast<float>();
+  cell->cos_tolerance = static_cast<float>(b[kCosTolerance * s]);
+  // Its seed bucket: how well it fits, relative to its limit.
+  cell->seed_bucket = static_cast<uint8_t>(
+      std::clamp(static_cast<int>(kSeedBuckets * lambda / limit2), 0, kSeedBuckets - 1));
+  cell->footprint_m2 = static_cast<float>(b[kFootprint * s]);
 }
 
 // Stage 2: planar cells grow into planes (paper: adjacent small planes with the same normal

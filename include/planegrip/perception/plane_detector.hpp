@@ -167,8 +167,10 @@ class PlaneDetector {
   void FitCells(const sensor::OrganizedCloud& cloud);
   template <int K>
   void FitStrip(const sensor::OrganizedCloud& cloud, int cy);
-  void FitCell(const float* sums, const Eigen::Vector3d& ref, int cell_width, int cell_height,
-               Cell* cell) const;
+  bool StartCell(const float* sums, const Eigen::Vector3d& ref, int cell_width, int cell_height,
+                 Cell* cell, int slot);
+  void SolveCellBatch(int count);
+  void FinishCell(int slot, Cell* cell) const;
   void GrowRegions();
   void MergeRegions();
   void SelectPlanes();
@@ -195,6 +197,11 @@ class PlaneDetector {
 
   std::vector<Cell> cells_;
   std::vector<float> strip_;       ///< per-column sums and references of one strip of cells
+  /// The candidate planar cells of one strip, field by field (kBatchFields arrays of
+  /// batch_stride_), so their eigenvalues are solved side by side; and their cell indices.
+  std::vector<double> cell_batch_;
+  std::vector<int> batch_cells_;
+  size_t batch_stride_ = 0;
   std::vector<int> cell_region_;   ///< region index per cell, -1 none
   std::vector<int> cell_plane_;    ///< kept plane index + 1 per cell, 0 none
   std::vector<int> padded_plane_;  ///< cell_plane_ with a border of 0, for neighbourhoods
