@@ -30,10 +30,10 @@ enum BatchField {
   kM00, kM11, kM22, kM01, kM12, kM02, kCount, kLimit2, kSigma, kGrid,
   kLambda, kStep, kNx, kNy, kNz, kCosTolerance, kFootprint, kBatchFields
 };
-// Newton steps from t = 0 for every cell of a batch. Five settle (to kCellEigenTolerance) all
-// but a few of the noise-dominated cells of a time-of-flight frame; those few go on in
-// ComputeSmallestEigenpair.
-constexpr int kCellNewtonSteps = 5;
+// Newton steps from t = 0 for every cell of a batch. Six settle (to kCellEigenTolerance) all
+// but about 5 % of the noise-dominated cells of the pico frame (five: 11 %, seven: 3 %, no
+// faster); those few go on in ComputeSmallestEigenpair.
+constexpr int kCellNewtonSteps = 6;
 // A cell's sum of one array over its columns: K of them, or `columns` for K = 0.
 template <int K>
 inline float SumColumns(const float* column, int columns) {
