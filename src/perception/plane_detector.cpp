@@ -94,10 +94,12 @@ inline void FourNeighbours(int i, int w, int h, int* out) {
 
 constexpr double kHullTolerance_m = 2e-4;     // hull vertices closer to a chord are dropped
 constexpr double kRayProjectionMinCos = 0.3;  // hull points move along rays steeper than this
-// A leftover plane is kept only when its normal is within about 81 deg of the ray to its
+// A leftover plane is kept only when its normal is within about 75 deg of the ray to its
 // centroid (|cos| at least this): one seen more nearly edge-on passes close to the viewpoint,
-// which is what any line of pixels fits, and is no surface (docs/BENCHMARK.md).
-constexpr double kLeftoverMinViewCos = 0.15;
+// which is what any line of pixels fits, and is no surface (docs/BENCHMARK.md); and when the
+// RMS of its pixels about it is at most this many sigma of the noise model.
+constexpr double kLeftoverMinViewCos = 0.25;
+constexpr double kLeftoverMaxRmsSigmas = 1.2;
 }  // namespace
 
 std::string to_string(DetectionStatus status) {
@@ -588,6 +590,7 @@ bool PlaneDetector::Refit(Region* region) const {
   if (!eigen.valid) return false;
   region->normal = eigen.vector.dot(viewpoint_m_ - m.mean) < 0.0 ? -eigen.vector : eigen.vector;
   region->offset = -region->normal.dot(m.mean);
+  region->mean_square = eigen.smallest;
   return true;
 }
 
@@ -1012,7 +1015,12 @@ void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
     // A plane seen edge-on (through the viewpoint, nearly) is what any line of pixels fits,
     // not a surface: dropped like a small one.
     const Eigen::Vector3d ray = (viewpoint_m_ - region.moments.mean).normalized();
+    // And one whose pixels scatter about it by more than the noise is a patch of something
+    // else (shadow edges, mixed pixels) that the band of +-pixel_distance_sigmas happened to
+    // hold: points spread evenly over a band of +-3 sigma have an RMS of 1.7 sigma.
+    const double sigma = Sigma(std::abs(region.moments.mean.z() - vz));
     if (tail < config_.leftover_min_pixels || !Refit(&region) ||
+        region.mean_square > kLeftoverMaxRmsSigmas * kLeftoverMaxRmsSigmas * sigma * sigma ||
         std::abs(region.normal.dot(ray)) < kLeftoverMinViewCos) {
       for (int k = 0; k < tail; ++k) labels[pixel_queue_[k]] = 0, pixel_tried_[pixel_queue_[k]] = 1;
       pixel_tried_[seed] = 1;

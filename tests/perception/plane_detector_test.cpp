@@ -355,6 +355,66 @@ TEST(PlaneDetector, PixelStagesKeepTheCreasesBetweenFaces) {
   EXPECT_GT(grown, cells - 0.0005);
 }
 
+// A wall at 1 m over the left half of a pico frame (so the cells find a plane), and a 16 x 16
+// pixel patch at 0.7 m on the right, too small for the cells (at most 9 of the paper's
+// 5-px cells): the patch's pixels lie on a plane tilted by tilt_deg about the image's
+// vertical axis, each alternately offset by +-offset_m along the ray (a checkerboard: RMS
+// offset_m about the plane, exactly). Everything else is invalid.
+sensor::OrganizedCloud WallAndPatch(double tilt_deg, double offset_m) {
+  const sensor::PinholeCamera camera = PicoFlex();
+  sensor::OrganizedCloud cloud;
+  cloud.Resize(camera.width_px, camera.height_px);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const Eigen::Vector3d normal(std::sin(tilt_deg * kDeg), 0.0, -std::cos(tilt_deg * kDeg));
+  const Eigen::Vector3d centre(0.25, 0.0, 0.7);
+  for (int v = 0; v < camera.height_px; ++v) {
+    for (int u = 0; u < camera.width_px; ++u) {
+      const size_t i = static_cast<size_t>(v) * camera.width_px + u;
+      const Eigen::Vector3d ray((u - camera.cx_px) / camera.fx_px, (v - camera.cy_px) / camera.fy_px,
+                                1.0);
+      double depth = std::numeric_limits<double>::quiet_NaN();
+      if (u < camera.width_px / 2) {
+        depth = 1.0;
+      } else if (std::abs(u - 180) < 8 && std::abs(v - 85) < 8) {
+        const double t = normal.dot(centre) / normal.dot(ray);  // on the patch's plane
+        const double sign = (u + v) % 2 == 0 ? 1.0 : -1.0;
+        depth = t * ray.z() + sign * offset_m / std::abs(normal.dot(ray.normalized()));
+      }
+      const bool valid = depth == depth;
+      cloud.x[i] = valid ? static_cast<float>(ray.x() * depth) : nan;
+      cloud.y[i] = valid ? static_cast<float>(ray.y() * depth) : nan;
+      cloud.z[i] = valid ? static_cast<float>(depth) : nan;
+    }
+  }
+  return cloud;
+}
+
+// How many planes the pixel stages find on the patch of WallAndPatch (none of the wall's).
+int PatchPlanes(double tilt_deg, double offset_m) {
+  PlaneDetectorConfig config = LowNoise(true);  // sigma 0.5 mm
+  PlaneDetection result;
+  PlaneDetector(config).Detect(WallAndPatch(tilt_deg, offset_m), &result);
+  int patch = 0;
+  for (const DetectedPlane& p : result.planes) patch += p.centroid_m.z() < 0.85;
+  EXPECT_GE(result.planes.size(), 1u);  // the wall
+  return patch;
+}
+
+TEST(PlaneDetector, LeftoverPlanesMustFitTheirPixelsWithinTheNoise) {
+  // Offsets of +-0.3 mm (0.6 sigma) are a plane; +-0.7 mm (1.4 sigma, RMS above the limit of
+  // 1.2 sigma, but inside the +-3 sigma band that grows it) are not a surface.
+  EXPECT_EQ(PatchPlanes(0.0, 0.0003), 1);
+  EXPECT_EQ(PatchPlanes(0.0, 0.0007), 0);
+}
+
+TEST(PlaneDetector, LeftoverPlanesSeenNearlyEdgeOnAreDropped) {
+  // The ray to the patch is 19.3 deg off the optical axis, towards the tilt: a tilt of 50 deg
+  // puts the patch's normal 69.3 deg from the ray (|cos| 0.35, kept), 59 deg 78.3 deg (0.20,
+  // dropped: below 0.25).
+  EXPECT_EQ(PatchPlanes(50.0, 0.0001), 1);
+  EXPECT_EQ(PatchPlanes(59.0, 0.0001), 0);
+}
+
 TEST(PlaneDetector, AllocatesNothingWithThePixelStagesEither) {
   if (!PLANEGRIP_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocations are not counted under ASan";
   Scene scene = BoxScene();

@@ -203,8 +203,8 @@ TEST(SegCompAbw, ScoresOnTheTuningImages) {
   ASSERT_EQ(t.images, 10);
   EXPECT_GE(t.correct / t.truth, 0.82);
   EXPECT_LT(t.orientation_rad / t.images, 1.6 * kDeg);
-  EXPECT_LE(t.noise / t.images, 1.4);
-  EXPECT_LE(t.over_under / t.images, 0.9);
+  EXPECT_LE(t.noise / t.images, 1.1);
+  EXPECT_LE(t.over_under / t.images, 0.8);
 }
 
 // ABW's thin chamfers and faces seen at grazing angles hold few whole cells: the pixel

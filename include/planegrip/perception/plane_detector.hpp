@@ -156,6 +156,7 @@ class PlaneDetector {
     PointMoments moments;
     Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
     double offset = 0.0;
+    double mean_square = 0.0;   // mean squared residual at the last refit (lambda_0)
     double fitted_count = 0.0;  // moments.count at the last refit
     int cells = 0;
     int parent = 0;              // union-find for merging
