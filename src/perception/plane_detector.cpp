@@ -27,8 +27,24 @@ constexpr int kStripArrays = 16;
 // lambda_0 (NaN: not planar) and the last Newton step, the unit normal (unoriented), the
 // cosine of the cell's normal tolerance and its footprint.
 enum BatchField {
-  kM00, kM11, kM22, kM01, kM12, kM02, kCount, kLimit2, kSigma, kGrid,
-  kLambda, kStep, kNx, kNy, kNz, kCosTolerance, kFootprint, kBatchFields
+  kM00,
+  kM11,
+  kM22,
+  kM01,
+  kM12,
+  kM02,
+  kCount,
+  kLimit2,
+  kSigma,
+  kGrid,
+  kLambda,
+  kStep,
+  kNx,
+  kNy,
+  kNz,
+  kCosTolerance,
+  kFootprint,
+  kBatchFields
 };
 // Newton steps from t = 0 for every cell of a batch. Six settle (to kCellEigenTolerance) all
 // but about 5 % of the noise-dominated cells of the pico frame (five: 11 %, seven: 3 %, no
@@ -339,8 +355,8 @@ void PlaneDetector::FitStrip(const sensor::OrganizedCloud& cloud, int cy) {
       for (int a = 0; a < kColumnSums; ++a) sums[a] = SumColumns<0>(columns_u0 + a * w, cols);
     }
     const int cell = cy * cells_x_ + cx;
-    if (StartCell(sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), cols, rows,
-                  &cells_[cell], batch)) {
+    if (StartCell(sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), cols, rows, &cells_[cell],
+                  batch)) {
       batch_cells_[batch++] = cell;
     }
   }
@@ -482,13 +498,16 @@ void PlaneDetector::SolveCellBatch(int count) {
     w = at_cap ? zero + cap : w;
     const V2d w2 = w * w;
     const V2d cos_w =
-        1.0 - w2 / 2 *
-                  (1.0 - w2 / 12 *
-                             (1.0 - w2 / 30 * (1.0 - w2 / 56 * (1.0 - w2 / 90 * (1.0 - w2 / 132)))));
+        1.0 -
+        w2 / 2 *
+            (1.0 -
+             w2 / 12 * (1.0 - w2 / 30 * (1.0 - w2 / 56 * (1.0 - w2 / 90 * (1.0 - w2 / 132)))));
     const V2d sin_w =
-        w * (1.0 - w2 / 6 *
-                       (1.0 - w2 / 20 *
-                                  (1.0 - w2 / 42 * (1.0 - w2 / 72 * (1.0 - w2 / 110 * (1.0 - w2 / 156))))));
+        w *
+        (1.0 -
+         w2 / 6 *
+             (1.0 -
+              w2 / 20 * (1.0 - w2 / 42 * (1.0 - w2 / 72 * (1.0 - w2 / 110 * (1.0 - w2 / 156))))));
     const V2d cos_total = cos_tolerance * cos_w - sin_tolerance * sin_w;
     store(kCosTolerance, i, at_cap ? zero : cos_total);
     store(kFootprint, i, load(kGrid, i) * Sqrt2(middle * largest));
@@ -1124,8 +1143,24 @@ void PlaneDetector::SumLabelledPixels(const sensor::OrganizedCloud& cloud,
   for (size_t p = 0; p < planes; ++p) label_refs_[p] = regions_[plane_regions_[p]].moments.mean;
   const uint16_t* labels = result.labels.data();
   const size_t n = cloud.size();
+  const size_t w = static_cast<size_t>(width_);
   for (size_t i = 0; i < n; ++i) {
     if (labels[i] == 0) continue;
+    // Planes whose final pixels meet (the contest and later planes make meetings the
+    // growing never saw) are candidates for the final merge.
+    const uint16_t right = i % w + 1 < w ? labels[i + 1] : 0;
+    const uint16_t below = i + w < n ? labels[i + w] : 0;
+    for (const uint16_t other : {right, below}) {
+      if (other == 0 || other == labels[i]) continue;
+      const std::pair<int, int> pair(std::min(other, labels[i]) - 1,
+                                     std::max(other, labels[i]) - 1);
+      if (!near_pairs_.empty() && near_pairs_.back() == pair) continue;
+      if (near_pairs_.size() == near_pairs_.capacity()) {  // make room without allocating
+        std::sort(near_pairs_.begin(), near_pairs_.end());
+        near_pairs_.erase(std::unique(near_pairs_.begin(), near_pairs_.end()), near_pairs_.end());
+      }
+      near_pairs_.push_back(pair);
+    }
     const size_t p = labels[i] - 1;
     const Eigen::Vector3d& ref = label_refs_[p];
     const double dx = cloud.x[i] - ref.x(), dy = cloud.y[i] - ref.y(), dz = cloud.z[i] - ref.z();

@@ -370,8 +370,8 @@ sensor::OrganizedCloud WallAndPatch(double tilt_deg, double offset_m) {
   for (int v = 0; v < camera.height_px; ++v) {
     for (int u = 0; u < camera.width_px; ++u) {
       const size_t i = static_cast<size_t>(v) * camera.width_px + u;
-      const Eigen::Vector3d ray((u - camera.cx_px) / camera.fx_px, (v - camera.cy_px) / camera.fy_px,
-                                1.0);
+      const Eigen::Vector3d ray((u - camera.cx_px) / camera.fx_px,
+                                (v - camera.cy_px) / camera.fy_px, 1.0);
       double depth = std::numeric_limits<double>::quiet_NaN();
       if (u < camera.width_px / 2) {
         depth = 1.0;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
 
 #include "planegrip/io/pcd_reader.hpp"
 #include "planegrip/io/png_io.hpp"
@@ -203,8 +204,8 @@ TEST(SegCompAbw, ScoresOnTheTuningImages) {
   ASSERT_EQ(t.images, 10);
   EXPECT_GE(t.correct / t.truth, 0.82);
   EXPECT_LT(t.orientation_rad / t.images, 1.6 * kDeg);
-  EXPECT_LE(t.noise / t.images, 1.1);
-  EXPECT_LE(t.over_under / t.images, 0.8);
+  EXPECT_LE(t.noise / t.images, 1.0);
+  EXPECT_LE(t.over_under / t.images, 0.7);
 }
 
 // ABW's thin chamfers and faces seen at grazing angles hold few whole cells: the pixel
@@ -218,6 +219,51 @@ TEST(SegCompAbw, PixelStagesFindFacesTheCellsMiss) {
   const AbwTotals without = ScoreTuningImages(cells_only);
   ASSERT_EQ(with.images, 10);
   EXPECT_GE(with.correct, without.correct + 15);
+}
+
+// Planes whose pixels meet and that are plainly one plane (normals within half the
+// tolerance, each centroid within half the merge distance of the other's plane) are merged,
+// wherever they met: in the cells, in growing, in the leftover planes or in the boundary
+// contest.
+TEST(SegCompAbw, NoTwoMeetingPlanesArePlainlyOne) {
+  PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
+  const PlaneDetectorConfig config = DetectorPreset("segcomp-abw");
+  PlaneDetector dut(config);
+  PlaneDetection d;
+  for (int n = 0; n < 10; ++n) {
+    const std::string base = testing::DataFile("segcomp-abw/abw.test." + std::to_string(n));
+    const sensor::OrganizedCloud cloud = io::ReadSegCompRange(base + ".range");
+    dut.Detect(cloud, &d);
+    std::set<std::pair<int, int>> meeting;
+    for (int v = 0; v < d.height; ++v) {
+      for (int u = 0; u < d.width; ++u) {
+        const size_t i = static_cast<size_t>(v) * d.width + u;
+        const int here = d.labels[i];
+        const int right = u + 1 < d.width ? d.labels[i + 1] : 0;
+        const int below = v + 1 < d.height ? d.labels[i + d.width] : 0;
+        for (const int other : {right, below}) {
+          if (here > 0 && other > 0 && other != here) {
+            meeting.insert({std::min(here, other), std::max(here, other)});
+          }
+        }
+      }
+    }
+    ASSERT_FALSE(meeting.empty());
+    for (const auto& [a, b] : meeting) {
+      const DetectedPlane& pa = d.planes[a - 1];
+      const DetectedPlane& pb = d.planes[b - 1];
+      const double sigma =
+          config.noise.Sigma(std::max(std::abs(pa.centroid_m.z() - cloud.viewpoint_m.z()),
+                                      std::abs(pb.centroid_m.z() - cloud.viewpoint_m.z())));
+      const double limit =
+          config.merge_distance_sigmas * std::min(sigma, std::max(pa.rms_m, pb.rms_m));
+      const bool parallel =
+          pa.plane.normal.dot(pb.plane.normal) > std::cos(0.5 * config.normal_tolerance_rad);
+      const bool close = std::abs(pa.plane.SignedDistance(pb.centroid_m)) < 0.5 * limit &&
+                         std::abs(pb.plane.SignedDistance(pa.centroid_m)) < 0.5 * limit;
+      EXPECT_FALSE(parallel && close) << "image " << n << ": planes " << a << " and " << b;
+    }
+  }
 }
 
 }  // namespace
