@@ -156,6 +156,28 @@ TEST(PlaneDetector, AllInvalidImageGivesNoPlanesAndNoCrash) {
   EXPECT_EQ(result.status, DetectionStatus::kNoValidPoints);
 }
 
+TEST(PlaneDetector, DegenerateCellsGiveNoPlanesAndNoNans) {
+  // An organized cloud from a file may hold anything: every point the same (every cell's
+  // scatter zero), or every row of points on one line (rank one). No cell has a normal.
+  sensor::OrganizedCloud cloud;
+  cloud.Resize(64, 48);
+  for (const bool collinear : {false, true}) {
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      cloud.x[i] = collinear ? 0.001f * static_cast<float>(i % 64) : 0.1f;
+      cloud.y[i] = 0.0f;
+      cloud.z[i] = 1.0f;
+    }
+    for (const char* preset : {"paper", "kinect", "segcomp-abw"}) {
+      PlaneDetector dut(DetectorPreset(preset));
+      PlaneDetection result;
+      dut.Detect(cloud, &result);
+      EXPECT_EQ(result.planar_cells, 0) << preset << (collinear ? ", collinear" : ", one point");
+      EXPECT_TRUE(result.planes.empty()) << preset;
+      EXPECT_EQ(result.status, DetectionStatus::kNoPlanes) << preset;
+    }
+  }
+}
+
 TEST(PlaneDetector, MismatchedCloudArraysAreRejected) {
   sensor::OrganizedCloud cloud;
   cloud.Resize(10, 10);
