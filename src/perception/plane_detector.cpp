@@ -26,26 +26,13 @@ constexpr int kStripArrays = 16;
 // off-diagonal entries), count, planarity limit squared, noise sigma and grid factor. Out:
 // lambda_0 (NaN: not planar) and the last Newton step, the unit normal (unoriented), the
 // cosine of the cell's normal tolerance and its footprint.
+// clang-format off
 enum BatchField {
-  kM00,
-  kM11,
-  kM22,
-  kM01,
-  kM12,
-  kM02,
-  kCount,
-  kLimit2,
-  kSigma,
-  kGrid,
-  kLambda,
-  kStep,
-  kNx,
-  kNy,
-  kNz,
-  kCosTolerance,
-  kFootprint,
+  kM00, kM11, kM22, kM01, kM12, kM02, kCount, kLimit2, kSigma, kGrid,  // in
+  kLambda, kStep, kNx, kNy, kNz, kCosTolerance, kFootprint,             // out
   kBatchFields
 };
+// clang-format on
 // Newton steps from t = 0 for every cell of a batch. Six settle (to kCellEigenTolerance) all
 // but about 5 % of the noise-dominated cells of the pico frame (five: 11 %, seven: 3 %, no
 // faster); those few go on in ComputeSmallestEigenpair.
