@@ -28,7 +28,13 @@ void BM_MissionCompute_PaperScene(benchmark::State& state) {
   }
   state.counters["last_ms"] = last;
 }
-BENCHMARK(BM_MissionCompute_PaperScene)->UseManualTime()->Unit(benchmark::kMillisecond);
+// A fixed ten missions (seeds 1-10) per repetition: with manual time, the library would
+// otherwise run missions until their 3 ms of computation add up to its minimum time, some
+// 170 missions of about a second of simulation each.
+BENCHMARK(BM_MissionCompute_PaperScene)
+    ->UseManualTime()
+    ->Iterations(10)
+    ->Unit(benchmark::kMillisecond);
 
 // The simulator's cost, not the mission's: one grip, lift and 1 m carry in MuJoCo (about 12 s
 // of simulated time at 1 ms steps), from the grip planned on the paper box's true faces.
