@@ -907,15 +907,8 @@ void PlaneDetector::GrowPixels(const sensor::OrganizedCloud& cloud, PlaneDetecti
     int neighbours[4];
     FourNeighbours(i, w, h, neighbours);
     for (const int j : neighbours) {
-      if (j < 0 || zs[j] != zs[j]) continue;
-      if (labels[j] != 0) {  // where grown planes meet, they may be one plane
-        const std::pair<int, int> pair(std::min(labels[j], label) - 1,
-                                       std::max(labels[j], label) - 1);
-        if (labels[j] != label && (near_pairs_.empty() || near_pairs_.back() != pair)) {
-          near_pairs_.push_back(pair);
-        }
-        continue;
-      }
+      // (Where planes meet is found from the final labels, in SumLabelledPixels.)
+      if (j < 0 || zs[j] != zs[j] || labels[j] != 0) continue;
       const float z = zs[j];
       const float depth = std::abs(z - vz);
       if (std::abs(z - zs[i]) > jump_ratio * depth) continue;
@@ -981,7 +974,6 @@ void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
     if (!free_pixel(seed) || pixel_tried_[seed]) continue;
     if (plane_regions_.size() >= static_cast<size_t>(kMaxPlanes)) break;
     const uint16_t label = static_cast<uint16_t>(plane_regions_.size() + 1);
-    const size_t pairs_before = near_pairs_.size();
     Region region;  // the seed window's plane, then the grown plane's
     region.moments = window_moments(seed);
     if (!Refit(&region)) continue;
@@ -1002,14 +994,7 @@ void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
       int neighbours[4];
       FourNeighbours(i, w, h, neighbours);
       for (const int j : neighbours) {
-        if (j < 0 || zs[j] != zs[j]) continue;
-        if (labels[j] != 0 && labels[j] != label) {
-          const std::pair<int, int> pair(labels[j] - 1, label - 1);
-          if (near_pairs_.size() == pairs_before || near_pairs_.back() != pair) {
-            near_pairs_.push_back(pair);
-          }
-        }
-        if (labels[j] != 0 || !no_jump(i, j)) continue;
+        if (j < 0 || zs[j] != zs[j] || labels[j] != 0 || !no_jump(i, j)) continue;
         try_join(j);
       }
       const double count = region.moments.count;
@@ -1030,7 +1015,6 @@ void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
         std::abs(region.normal.dot(ray)) < kLeftoverMinViewCos) {
       for (int k = 0; k < tail; ++k) labels[pixel_queue_[k]] = 0, pixel_tried_[pixel_queue_[k]] = 1;
       pixel_tried_[seed] = 1;
-      near_pairs_.resize(pairs_before);
       continue;
     }
     // Kept: a plane of its own, with the mean surface area of its pixels.
@@ -1133,8 +1117,8 @@ void PlaneDetector::SumLabelledPixels(const sensor::OrganizedCloud& cloud,
   const size_t w = static_cast<size_t>(width_);
   for (size_t i = 0; i < n; ++i) {
     if (labels[i] == 0) continue;
-    // Planes whose final pixels meet (the contest and later planes make meetings the
-    // growing never saw) are candidates for the final merge.
+    // Planes whose final pixels meet are candidates for the final merge: every meeting the
+    // pixel stages made (growing, leftover planes, the contest) is found here, once.
     const uint16_t right = i % w + 1 < w ? labels[i + 1] : 0;
     const uint16_t below = i + w < n ? labels[i + w] : 0;
     for (const uint16_t other : {right, below}) {
