@@ -15,11 +15,15 @@ PlaneDetectorConfig DetectorPreset(const std::string& name) {
     config.noise.linear = 0.0;
     config.noise.quadratic_per_m = 0.0015;
   } else if (name == "segcomp-abw") {
-    // Tuned on the ten ABW images in ../shared/data (docs/BENCHMARK.md): 8-px cells are
-    // about 5 x 3.5 mm there, against a depth quantisation of 1.26 mm.
-    config.cell_size_px = 8;
-    config.normal_tolerance_rad = 15.0 * M_PI / 180.0;
-    config.max_noise_cells = 5;
+    // Tuned on the ten ABW images in ../shared/data (docs/BENCHMARK.md): 7-px cells are
+    // about 4 x 3 mm there, against a depth quantisation of 1.26 mm. Cells that agree within
+    // 25 deg merge only when their planes also meet within the noise; pixels join a plane
+    // within 2.5 sigma of it.
+    config.cell_size_px = 7;
+    config.normal_tolerance_rad = 25.0 * M_PI / 180.0;
+    config.max_noise_cells = 6;
+    config.pixel_distance_sigmas = 2.5;
+    config.min_valid_fraction = 0.6;
     config.noise.constant_m = 0.0006;
     config.noise.linear = 0.0;
     config.noise.quadratic_per_m = 0.0;

@@ -97,12 +97,20 @@ inline void FourNeighbours(int i, int w, int h, int* out) {
 
 constexpr double kHullTolerance_m = 2e-4;     // hull vertices closer to a chord are dropped
 constexpr double kRayProjectionMinCos = 0.3;  // hull points move along rays steeper than this
-// A leftover plane is kept only when its normal is within about 75 deg of the ray to its
-// centroid (|cos| at least this): one seen more nearly edge-on passes close to the viewpoint,
-// which is what any line of pixels fits, and is no surface (docs/BENCHMARK.md); and when the
-// RMS of its pixels about it is at most this many sigma of the noise model.
-constexpr double kLeftoverMinViewCos = 0.25;
+// A leftover plane is kept when the RMS of its pixels about it is at most 1.2 sigma of the
+// noise model and its normal is within about 75 deg of the ray to its centroid (|cos| at
+// least 0.25). One seen more nearly edge-on passes close to the viewpoint, which is what a
+// line of pixels or a shadow's edge fits too; it is kept only if its pixels fit it far
+// better than the noise (at most 0.6 sigma: true faces seen at 75-87 deg leave 0.4-0.5 sigma
+// on ABW, the false ones 0.8-1.1 sigma), and never beyond 87 deg (docs/BENCHMARK.md).
 constexpr double kLeftoverMaxRmsSigmas = 1.2;
+constexpr double kLeftoverMinViewCos = 0.25;
+constexpr double kLeftoverGrazingMaxRmsSigmas = 0.6;
+constexpr double kLeftoverGrazingMinViewCos = 0.05;
+// Planes whose final pixels come within this many pixels of each other (a 5 x 5 window) are
+// merge candidates: a face's pieces can be kept apart by a neck of a pixel or two that a
+// neighbouring plane or no plane took.
+constexpr int kMeetRadiusPx = 2;
 }  // namespace
 
 std::string to_string(DetectionStatus status) {
@@ -1003,16 +1011,20 @@ void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
         region.fitted_count = count;
       }
     }
-    // A plane seen edge-on (through the viewpoint, nearly) is what any line of pixels fits,
-    // not a surface: dropped like a small one.
-    const Eigen::Vector3d ray = (viewpoint_m_ - region.moments.mean).normalized();
-    // And one whose pixels scatter about it by more than the noise is a patch of something
+    // A plane whose pixels scatter about it by more than the noise is a patch of something
     // else (shadow edges, mixed pixels) that the band of +-pixel_distance_sigmas happened to
-    // hold: points spread evenly over a band of +-3 sigma have an RMS of 1.7 sigma.
-    const double sigma = Sigma(std::abs(region.moments.mean.z() - vz));
-    if (tail < config_.leftover_min_pixels || !Refit(&region) ||
-        region.mean_square > kLeftoverMaxRmsSigmas * kLeftoverMaxRmsSigmas * sigma * sigma ||
-        std::abs(region.normal.dot(ray)) < kLeftoverMinViewCos) {
+    // hold: points spread evenly over a band of +-3 sigma have an RMS of 1.7 sigma. One seen
+    // nearly edge-on must fit far better than that (kLeftoverGrazingMaxRmsSigmas).
+    const auto fits = [&]() {
+      if (tail < config_.leftover_min_pixels || !Refit(&region)) return false;
+      const double sigma = Sigma(std::abs(region.moments.mean.z() - vz));
+      const double rms_sigmas = std::sqrt(region.mean_square) / sigma;
+      const double view_cos =
+          std::abs(region.normal.dot((viewpoint_m_ - region.moments.mean).normalized()));
+      if (view_cos >= kLeftoverMinViewCos) return rms_sigmas <= kLeftoverMaxRmsSigmas;
+      return view_cos >= kLeftoverGrazingMinViewCos && rms_sigmas <= kLeftoverGrazingMaxRmsSigmas;
+    };
+    if (!fits()) {
       for (int k = 0; k < tail; ++k) labels[pixel_queue_[k]] = 0, pixel_tried_[pixel_queue_[k]] = 1;
       pixel_tried_[seed] = 1;
       continue;
@@ -1103,6 +1115,33 @@ void PlaneDetector::ContestBoundaries(const sensor::OrganizedCloud& cloud, Plane
   }
 }
 
+// Records, as merge candidates, the plane of pixel (u, v) and the planes with pixels within
+// kMeetRadiusPx after it in scan order (the later half of the window: scanned from every
+// boundary pixel, that finds every pair, since the path from a pixel to one near it, along
+// the row and then down, crosses its plane's boundary at a pixel that has it later too).
+// Without allocating: the list is made unique when it fills.
+void PlaneDetector::RecordPlanesNear(const uint16_t* labels, int u, int v) {
+  const size_t w = static_cast<size_t>(width_);
+  const uint16_t own = labels[static_cast<size_t>(v) * w + u];
+  const int u0 = std::max(0, u - kMeetRadiusPx), u1 = std::min(width_ - 1, u + kMeetRadiusPx);
+  const int v1 = std::min(height_ - 1, v + kMeetRadiusPx);
+  uint16_t last = own;  // most windows hold one other plane, many times
+  for (int y = v; y <= v1; ++y) {
+    for (int x = y == v ? u + 1 : u0; x <= u1; ++x) {
+      const uint16_t other = labels[static_cast<size_t>(y) * w + x];
+      if (other == 0 || other == own || other == last) continue;
+      last = other;
+      const std::pair<int, int> pair(std::min(own, other) - 1, std::max(own, other) - 1);
+      if (!near_pairs_.empty() && near_pairs_.back() == pair) continue;
+      if (near_pairs_.size() == near_pairs_.capacity()) {
+        std::sort(near_pairs_.begin(), near_pairs_.end());
+        near_pairs_.erase(std::unique(near_pairs_.begin(), near_pairs_.end()), near_pairs_.end());
+      }
+      near_pairs_.push_back(pair);
+    }
+  }
+}
+
 // Each plane's moments from the pixels labelled with it, into boundary_moments_: per plane
 // sums about a point of the plane (in double precision), then the moments once.
 void PlaneDetector::SumLabelledPixels(const sensor::OrganizedCloud& cloud,
@@ -1113,32 +1152,27 @@ void PlaneDetector::SumLabelledPixels(const sensor::OrganizedCloud& cloud,
   label_refs_.resize(planes);
   for (size_t p = 0; p < planes; ++p) label_refs_[p] = regions_[plane_regions_[p]].moments.mean;
   const uint16_t* labels = result.labels.data();
-  const size_t n = cloud.size();
   const size_t w = static_cast<size_t>(width_);
-  for (size_t i = 0; i < n; ++i) {
-    if (labels[i] == 0) continue;
-    // Planes whose final pixels meet are candidates for the final merge: every meeting the
-    // pixel stages made (growing, leftover planes, the contest) is found here, once.
-    const uint16_t right = i % w + 1 < w ? labels[i + 1] : 0;
-    const uint16_t below = i + w < n ? labels[i + w] : 0;
-    for (const uint16_t other : {right, below}) {
-      if (other == 0 || other == labels[i]) continue;
-      const std::pair<int, int> pair(std::min(other, labels[i]) - 1,
-                                     std::max(other, labels[i]) - 1);
-      if (!near_pairs_.empty() && near_pairs_.back() == pair) continue;
-      if (near_pairs_.size() == near_pairs_.capacity()) {  // make room without allocating
-        std::sort(near_pairs_.begin(), near_pairs_.end());
-        near_pairs_.erase(std::unique(near_pairs_.begin(), near_pairs_.end()), near_pairs_.end());
+  for (int v = 0; v < height_; ++v) {
+    for (int u = 0; u < width_; ++u) {
+      const size_t i = static_cast<size_t>(v) * w + u;
+      const uint16_t own = labels[i];
+      if (own == 0) continue;
+      // Planes whose final pixels come within kMeetRadiusPx of each other are candidates for
+      // the final merge: every meeting the pixel stages made (growing, leftover planes, the
+      // contest) is found here, once, from the pixels on a boundary of their plane.
+      if ((u > 0 && labels[i - 1] != own) || (u + 1 < width_ && labels[i + 1] != own) ||
+          (v > 0 && labels[i - w] != own) || (v + 1 < height_ && labels[i + w] != own)) {
+        RecordPlanesNear(labels, u, v);
       }
-      near_pairs_.push_back(pair);
+      const size_t p = own - 1;
+      const Eigen::Vector3d& ref = label_refs_[p];
+      const double dx = cloud.x[i] - ref.x(), dy = cloud.y[i] - ref.y(), dz = cloud.z[i] - ref.z();
+      double* s = &label_sums_[kSums * p];
+      s[0] += 1, s[1] += dx, s[2] += dy, s[3] += dz;
+      s[4] += dx * dx, s[5] += dx * dy, s[6] += dx * dz, s[7] += dy * dy, s[8] += dy * dz;
+      s[9] += dz * dz;
     }
-    const size_t p = labels[i] - 1;
-    const Eigen::Vector3d& ref = label_refs_[p];
-    const double dx = cloud.x[i] - ref.x(), dy = cloud.y[i] - ref.y(), dz = cloud.z[i] - ref.z();
-    double* s = &label_sums_[kSums * p];
-    s[0] += 1, s[1] += dx, s[2] += dy, s[3] += dz;
-    s[4] += dx * dx, s[5] += dx * dy, s[6] += dx * dz, s[7] += dy * dy, s[8] += dy * dz;
-    s[9] += dz * dz;
   }
   boundary_moments_.resize(planes);
   for (size_t p = 0; p < planes; ++p) {

@@ -9,10 +9,10 @@ namespace planegrip::perception {
 namespace {
 
 struct Candidate {
-  double score;            // mean overlap ratio
+  double score;  // mean overlap ratio
   std::vector<int> machine;
   std::vector<int> truth;
-  int kind;                // 0 correct, 1 over, 2 under
+  int kind;  // 0 correct, 1 over, 2 under
 };
 
 }  // namespace
@@ -117,7 +117,8 @@ SegmentationScore ScoreSegmentation(const std::vector<uint16_t>& machine,
   for (int t = 0; t < truth_count; ++t) {
     if (truth_pixels[t] <= 0) continue;
     bool correct = false;
-    for (const auto& pair : score.correct_pairs) correct = correct || pair.second == t + first_truth_label;
+    for (const auto& pair : score.correct_pairs)
+      correct = correct || pair.second == t + first_truth_label;
     score.truth.push_back({t + first_truth_label, static_cast<int>(truth_pixels[t]), correct});
   }
   return score;

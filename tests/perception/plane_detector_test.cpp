@@ -381,8 +381,9 @@ TEST(PlaneDetector, PixelStagesKeepTheCreasesBetweenFaces) {
 // pixel patch at 0.7 m on the right, too small for the cells (at most 9 of the paper's
 // 5-px cells): the patch's pixels lie on a plane tilted by tilt_deg about the image's
 // vertical axis, each alternately offset by +-offset_m along the ray (a checkerboard: RMS
-// offset_m about the plane, exactly). Everything else is invalid.
-sensor::OrganizedCloud WallAndPatch(double tilt_deg, double offset_m) {
+// offset_m about the plane, exactly). Everything else is invalid, and so are gap_px columns
+// through the patch's middle (from u = 180), which split it in two.
+sensor::OrganizedCloud WallAndPatch(double tilt_deg, double offset_m, int gap_px = 0) {
   const sensor::PinholeCamera camera = PicoFlex();
   sensor::OrganizedCloud cloud;
   cloud.Resize(camera.width_px, camera.height_px);
@@ -397,7 +398,7 @@ sensor::OrganizedCloud WallAndPatch(double tilt_deg, double offset_m) {
       double depth = std::numeric_limits<double>::quiet_NaN();
       if (u < camera.width_px / 2) {
         depth = 1.0;
-      } else if (std::abs(u - 180) < 8 && std::abs(v - 85) < 8) {
+      } else if (std::abs(u - 180) < 8 && std::abs(v - 85) < 8 && (u < 180 || u >= 180 + gap_px)) {
         const double t = normal.dot(centre) / normal.dot(ray);  // on the patch's plane
         const double sign = (u + v) % 2 == 0 ? 1.0 : -1.0;
         depth = t * ray.z() + sign * offset_m / std::abs(normal.dot(ray.normalized()));
@@ -412,10 +413,13 @@ sensor::OrganizedCloud WallAndPatch(double tilt_deg, double offset_m) {
 }
 
 // How many planes the pixel stages find on the patch of WallAndPatch (none of the wall's).
-int PatchPlanes(double tilt_deg, double offset_m) {
+// A patch seen at more than 80 deg is cut at every pixel by the depth-jump test unless
+// depth_jump_ratio is raised.
+int PatchPlanes(double tilt_deg, double offset_m, double depth_jump_ratio = 0.05, int gap_px = 0) {
   PlaneDetectorConfig config = LowNoise(true);  // sigma 0.5 mm
+  config.depth_jump_ratio = depth_jump_ratio;
   PlaneDetection result;
-  PlaneDetector(config).Detect(WallAndPatch(tilt_deg, offset_m), &result);
+  PlaneDetector(config).Detect(WallAndPatch(tilt_deg, offset_m, gap_px), &result);
   int patch = 0;
   for (const DetectedPlane& p : result.planes) patch += p.centroid_m.z() < 0.85;
   EXPECT_GE(result.planes.size(), 1u);  // the wall
@@ -429,12 +433,29 @@ TEST(PlaneDetector, LeftoverPlanesMustFitTheirPixelsWithinTheNoise) {
   EXPECT_EQ(PatchPlanes(0.0, 0.0007), 0);
 }
 
-TEST(PlaneDetector, LeftoverPlanesSeenNearlyEdgeOnAreDropped) {
+TEST(PlaneDetector, LeftoverPlanesSeenNearlyEdgeOnMustFitFarBetterThanTheNoise) {
   // The ray to the patch is 19.3 deg off the optical axis, towards the tilt: a tilt of 50 deg
-  // puts the patch's normal 69.3 deg from the ray (|cos| 0.35, kept), 59 deg 78.3 deg (0.20,
-  // dropped: below 0.25).
+  // puts the patch's normal 69.3 deg from the ray (|cos| 0.35), 59 deg 78.3 deg (0.20, below
+  // 0.25: nearly edge-on). Offsets of 0.2 sigma and 0.8 sigma.
   EXPECT_EQ(PatchPlanes(50.0, 0.0001), 1);
-  EXPECT_EQ(PatchPlanes(59.0, 0.0001), 0);
+  EXPECT_EQ(PatchPlanes(50.0, 0.0004), 1);  // within 1.2 sigma
+  EXPECT_EQ(PatchPlanes(59.0, 0.0001), 1);  // within 0.6 sigma
+  EXPECT_EQ(PatchPlanes(59.0, 0.0004), 0);  // not
+}
+
+TEST(PlaneDetector, LeftoverPlanesSeenEdgeOnAreDropped) {
+  // 84 deg from the ray (|cos| 0.10) is kept, 89 deg (0.017, below 0.05) is not, however well
+  // the pixels fit: a line of pixels fits such a plane too.
+  EXPECT_EQ(PatchPlanes(64.7, 0.0001, 1.0), 1);
+  EXPECT_EQ(PatchPlanes(69.7, 0.0001, 1.0), 0);
+}
+
+TEST(PlaneDetector, PiecesOfAPlaneWithinTwoPixelsAreOnePlane) {
+  // The patch's halves, each too small for the cells, grow into two leftover planes that an
+  // invalid column keeps apart. Pixels two apart (a gap of one) are near enough to be
+  // merged, three apart are not.
+  EXPECT_EQ(PatchPlanes(20.0, 0.0001, 0.05, 1), 1);
+  EXPECT_EQ(PatchPlanes(20.0, 0.0001, 0.05, 2), 2);
 }
 
 TEST(PlaneDetector, AllocatesNothingWithThePixelStagesEither) {

@@ -202,10 +202,10 @@ TEST(SegCompAbw, ScoresOnTheTuningImages) {
   PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
   const AbwTotals t = ScoreTuningImages(DetectorPreset("segcomp-abw"));
   ASSERT_EQ(t.images, 10);
-  EXPECT_GE(t.correct / t.truth, 0.82);
-  EXPECT_LT(t.orientation_rad / t.images, 1.6 * kDeg);
+  EXPECT_GE(t.correct / t.truth, 0.86);
+  EXPECT_LT(t.orientation_rad / t.images, 1.5 * kDeg);
   EXPECT_LE(t.noise / t.images, 1.0);
-  EXPECT_LE(t.over_under / t.images, 0.7);
+  EXPECT_LE(t.over_under / t.images, 0.4);
 }
 
 // ABW's thin chamfers and faces seen at grazing angles hold few whole cells: the pixel
@@ -225,7 +225,9 @@ TEST(SegCompAbw, PixelStagesFindFacesTheCellsMiss) {
 // tolerance, each centroid within half the merge distance of the other's plane) are merged,
 // wherever they met: in the cells, in growing, in the leftover planes or in the boundary
 // contest.
-TEST(SegCompAbw, NoTwoMeetingPlanesArePlainlyOne) {
+// Planes whose pixels come within two pixels of each other (where a neck of a third plane's
+// pixels, or of none, can split a face) are never plainly one plane.
+TEST(SegCompAbw, NoTwoNearPlanesArePlainlyOne) {
   PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
   const PlaneDetectorConfig config = DetectorPreset("segcomp-abw");
   PlaneDetector dut(config);
@@ -239,11 +241,13 @@ TEST(SegCompAbw, NoTwoMeetingPlanesArePlainlyOne) {
       for (int u = 0; u < d.width; ++u) {
         const size_t i = static_cast<size_t>(v) * d.width + u;
         const int here = d.labels[i];
-        const int right = u + 1 < d.width ? d.labels[i + 1] : 0;
-        const int below = v + 1 < d.height ? d.labels[i + d.width] : 0;
-        for (const int other : {right, below}) {
-          if (here > 0 && other > 0 && other != here) {
-            meeting.insert({std::min(here, other), std::max(here, other)});
+        if (here == 0) continue;
+        for (int y = v; y <= std::min(d.height - 1, v + 2); ++y) {
+          for (int x = std::max(0, u - 2); x <= std::min(d.width - 1, u + 2); ++x) {
+            const int other = d.labels[static_cast<size_t>(y) * d.width + x];
+            if (other > 0 && other != here) {
+              meeting.insert({std::min(here, other), std::max(here, other)});
+            }
           }
         }
       }

@@ -179,6 +179,7 @@ class PlaneDetector {
   void GrowPixels(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
   void FindLeftoverPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
   void ContestBoundaries(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
+  void RecordPlanesNear(const uint16_t* labels, int u, int v);
   void SumLabelledPixels(const sensor::OrganizedCloud& cloud, const PlaneDetection& result);
   void FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
   bool MergeCoplanarPlanes(std::vector<DetectedPlane>* out);
@@ -197,7 +198,7 @@ class PlaneDetector {
   int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0;
 
   std::vector<Cell> cells_;
-  std::vector<float> strip_;       ///< per-column sums and references of one strip of cells
+  std::vector<float> strip_;  ///< per-column sums and references of one strip of cells
   /// The candidate planar cells of one strip, field by field (kBatchFields arrays of
   /// batch_stride_), so their eigenvalues are solved side by side; and their cell indices.
   std::vector<double> cell_batch_;
