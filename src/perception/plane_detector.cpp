@@ -107,6 +107,11 @@ constexpr double kLeftoverMaxRmsSigmas = 1.2;
 constexpr double kLeftoverMinViewCos = 0.25;
 constexpr double kLeftoverGrazingMaxRmsSigmas = 0.6;
 constexpr double kLeftoverGrazingMinViewCos = 0.05;
+// A plane of cells seen nearly edge-on (normal more than about 83 deg from the ray to its
+// centroid) whose cells scatter about it by more than the noise is the veil of mixed pixels
+// along a depth step, not a surface, and is dropped (docs/BENCHMARK.md).
+constexpr double kEdgeOnViewCos = 0.12;
+constexpr double kEdgeOnMaxRmsSigmas = 1.0;
 // Planes whose final pixels come within this many pixels of each other (a 5 x 5 window) are
 // merge candidates: a face's pieces can be kept apart by a neck of a pixel or two that a
 // neighbouring plane or no plane took.
@@ -608,6 +613,15 @@ bool PlaneDetector::Refit(Region* region) const {
   return true;
 }
 
+bool PlaneDetector::IsVeil(const Region& region) const {
+  Region fitted = region;
+  if (!Refit(&fitted)) return false;
+  const Eigen::Vector3d ray = (viewpoint_m_ - fitted.moments.mean).normalized();
+  if (std::abs(fitted.normal.dot(ray)) >= kEdgeOnViewCos) return false;
+  const double sigma = Sigma(std::abs(fitted.moments.mean.z() - viewpoint_m_.z()));
+  return fitted.mean_square > kEdgeOnMaxRmsSigmas * kEdgeOnMaxRmsSigmas * sigma * sigma;
+}
+
 int PlaneDetector::FindRoot(int region) {
   while (regions_[region].parent != region) {
     regions_[region].parent = regions_[regions_[region].parent].parent;
@@ -666,7 +680,8 @@ void PlaneDetector::SelectPlanes() {
   plane_regions_.clear();
   for (size_t r = 0; r < regions_.size(); ++r) {
     const Region& region = regions_[r];
-    if (region.parent == static_cast<int>(r) && region.cells > config_.max_noise_cells) {
+    if (region.parent == static_cast<int>(r) && region.cells > config_.max_noise_cells &&
+        !IsVeil(region)) {
       plane_regions_.push_back(static_cast<int>(r));
     }
   }

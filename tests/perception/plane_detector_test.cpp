@@ -382,8 +382,10 @@ TEST(PlaneDetector, PixelStagesKeepTheCreasesBetweenFaces) {
 // 5-px cells): the patch's pixels lie on a plane tilted by tilt_deg about the image's
 // vertical axis, each alternately offset by +-offset_m along the ray (a checkerboard: RMS
 // offset_m about the plane, exactly). Everything else is invalid, and so are gap_px columns
-// through the patch's middle (from u = 180), which split it in two.
-sensor::OrganizedCloud WallAndPatch(double tilt_deg, double offset_m, int gap_px = 0) {
+// through the patch's middle (from u = 180), which split it in two. A half_px of 15 makes the
+// patch 29 x 29 pixels, large enough for the cells.
+sensor::OrganizedCloud WallAndPatch(double tilt_deg, double offset_m, int gap_px = 0,
+                                    int half_px = 8) {
   const sensor::PinholeCamera camera = PicoFlex();
   sensor::OrganizedCloud cloud;
   cloud.Resize(camera.width_px, camera.height_px);
@@ -398,7 +400,8 @@ sensor::OrganizedCloud WallAndPatch(double tilt_deg, double offset_m, int gap_px
       double depth = std::numeric_limits<double>::quiet_NaN();
       if (u < camera.width_px / 2) {
         depth = 1.0;
-      } else if (std::abs(u - 180) < 8 && std::abs(v - 85) < 8 && (u < 180 || u >= 180 + gap_px)) {
+      } else if (std::abs(u - 180) < half_px && std::abs(v - 85) < half_px &&
+                 (u < 180 || u >= 180 + gap_px)) {
         const double t = normal.dot(centre) / normal.dot(ray);  // on the patch's plane
         const double sign = (u + v) % 2 == 0 ? 1.0 : -1.0;
         depth = t * ray.z() + sign * offset_m / std::abs(normal.dot(ray.normalized()));
@@ -448,6 +451,28 @@ TEST(PlaneDetector, LeftoverPlanesSeenEdgeOnAreDropped) {
   // the pixels fit: a line of pixels fits such a plane too.
   EXPECT_EQ(PatchPlanes(64.7, 0.0001, 1.0), 1);
   EXPECT_EQ(PatchPlanes(69.7, 0.0001, 1.0), 0);
+}
+
+// How many planes the cells alone find on a 29 x 29 pixel patch of WallAndPatch (depth
+// jumps allowed, so that a patch seen at 85 deg is not cut at every pixel).
+int CellPatchPlanes(double tilt_deg, double offset_m) {
+  PlaneDetectorConfig config = LowNoise(false);  // sigma 0.5 mm, no pixel stages
+  config.depth_jump_ratio = 1.0;
+  PlaneDetection result;
+  PlaneDetector(config).Detect(WallAndPatch(tilt_deg, offset_m, 0, 15), &result);
+  int patch = 0;  // the wall is on the image's left half, the patch on its right
+  for (const DetectedPlane& p : result.planes) patch += p.centroid_m.x() > 0.0;
+  return patch;
+}
+
+TEST(PlaneDetector, CellPlanesSeenEdgeOnMustFitWithinTheNoise) {
+  // The veil of mixed pixels along a depth step is what this stands for: cells planar within
+  // the noise (offsets of 1.4 sigma), on a plane whose normal is 85 deg from the ray (|cos|
+  // 0.09, below 0.12). At 75 deg the same cells are a plane, and so they are at 85 deg when
+  // they fit within the noise (0.6 sigma).
+  EXPECT_EQ(CellPatchPlanes(65.7, 0.0007), 0);
+  EXPECT_EQ(CellPatchPlanes(55.7, 0.0007), 1);
+  EXPECT_EQ(CellPatchPlanes(65.7, 0.0003), 1);
 }
 
 TEST(PlaneDetector, PiecesOfAPlaneWithinTwoPixelsAreOnePlane) {

@@ -202,10 +202,10 @@ TEST(SegCompAbw, ScoresOnTheTuningImages) {
   PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
   const AbwTotals t = ScoreTuningImages(DetectorPreset("segcomp-abw"));
   ASSERT_EQ(t.images, 10);
-  EXPECT_GE(t.correct / t.truth, 0.86);
+  EXPECT_GE(t.correct / t.truth, 0.87);
   EXPECT_LT(t.orientation_rad / t.images, 1.5 * kDeg);
-  EXPECT_LE(t.noise / t.images, 1.0);
-  EXPECT_LE(t.over_under / t.images, 0.4);
+  EXPECT_LE(t.noise / t.images, 0.8);
+  EXPECT_LE(t.over_under / t.images, 0.3);
 }
 
 // ABW's thin chamfers and faces seen at grazing angles hold few whole cells: the pixel

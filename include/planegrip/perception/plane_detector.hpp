@@ -184,6 +184,8 @@ class PlaneDetector {
   void FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
   bool MergeCoplanarPlanes(std::vector<DetectedPlane>* out);
 
+  /// A region of cells seen nearly edge-on that fits them worse than the noise.
+  bool IsVeil(const Region& region) const;
   int FindRoot(int region);
   bool Refit(Region* region) const;
   /// Whether any stage after the cells labels pixels one by one (grow_pixels, leftover).
