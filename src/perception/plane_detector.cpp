@@ -613,13 +613,18 @@ bool PlaneDetector::Refit(Region* region) const {
   return true;
 }
 
+PlaneDetector::FitQuality PlaneDetector::Quality(const Region& region) const {
+  const Eigen::Vector3d& mean = region.moments.mean;
+  const double sigma = Sigma(std::abs(mean.z() - viewpoint_m_.z()));
+  return {std::abs(region.normal.dot((viewpoint_m_ - mean).normalized())),
+          std::sqrt(region.mean_square) / sigma};
+}
+
 bool PlaneDetector::IsVeil(const Region& region) const {
   Region fitted = region;
   if (!Refit(&fitted)) return false;
-  const Eigen::Vector3d ray = (viewpoint_m_ - fitted.moments.mean).normalized();
-  if (std::abs(fitted.normal.dot(ray)) >= kEdgeOnViewCos) return false;
-  const double sigma = Sigma(std::abs(fitted.moments.mean.z() - viewpoint_m_.z()));
-  return fitted.mean_square > kEdgeOnMaxRmsSigmas * kEdgeOnMaxRmsSigmas * sigma * sigma;
+  const FitQuality quality = Quality(fitted);
+  return quality.view_cos < kEdgeOnViewCos && quality.rms_sigmas > kEdgeOnMaxRmsSigmas;
 }
 
 int PlaneDetector::FindRoot(int region) {
@@ -1032,12 +1037,12 @@ void PlaneDetector::FindLeftoverPlanes(const sensor::OrganizedCloud& cloud,
     // nearly edge-on must fit far better than that (kLeftoverGrazingMaxRmsSigmas).
     const auto fits = [&]() {
       if (tail < config_.leftover_min_pixels || !Refit(&region)) return false;
-      const double sigma = Sigma(std::abs(region.moments.mean.z() - vz));
-      const double rms_sigmas = std::sqrt(region.mean_square) / sigma;
-      const double view_cos =
-          std::abs(region.normal.dot((viewpoint_m_ - region.moments.mean).normalized()));
-      if (view_cos >= kLeftoverMinViewCos) return rms_sigmas <= kLeftoverMaxRmsSigmas;
-      return view_cos >= kLeftoverGrazingMinViewCos && rms_sigmas <= kLeftoverGrazingMaxRmsSigmas;
+      const FitQuality quality = Quality(region);
+      if (quality.view_cos >= kLeftoverMinViewCos) {
+        return quality.rms_sigmas <= kLeftoverMaxRmsSigmas;
+      }
+      return quality.view_cos >= kLeftoverGrazingMinViewCos &&
+             quality.rms_sigmas <= kLeftoverGrazingMaxRmsSigmas;
     };
     if (!fits()) {
       for (int k = 0; k < tail; ++k) labels[pixel_queue_[k]] = 0, pixel_tried_[pixel_queue_[k]] = 1;

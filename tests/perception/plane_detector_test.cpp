@@ -415,18 +415,24 @@ sensor::OrganizedCloud WallAndPatch(double tilt_deg, double offset_m, int gap_px
   return cloud;
 }
 
-// How many planes the pixel stages find on the patch of WallAndPatch (none of the wall's).
-// A patch seen at more than 80 deg is cut at every pixel by the depth-jump test unless
+// How many planes `config` finds on the patch of `cloud` (a WallAndPatch): the wall is on
+// the image's left half, the patch on its right.
+int PlanesOnPatch(const PlaneDetectorConfig& config, const sensor::OrganizedCloud& cloud) {
+  PlaneDetection result;
+  PlaneDetector(config).Detect(cloud, &result);
+  EXPECT_GE(result.planes.size(), 1u);  // the wall
+  int patch = 0;
+  for (const DetectedPlane& p : result.planes) patch += p.centroid_m.x() > 0.0;
+  return patch;
+}
+
+// How many planes the pixel stages find on the patch of WallAndPatch (sigma 0.5 mm). A patch
+// seen at more than 80 deg is cut at every pixel by the depth-jump test unless
 // depth_jump_ratio is raised.
 int PatchPlanes(double tilt_deg, double offset_m, double depth_jump_ratio = 0.05, int gap_px = 0) {
-  PlaneDetectorConfig config = LowNoise(true);  // sigma 0.5 mm
+  PlaneDetectorConfig config = LowNoise(true);
   config.depth_jump_ratio = depth_jump_ratio;
-  PlaneDetection result;
-  PlaneDetector(config).Detect(WallAndPatch(tilt_deg, offset_m, gap_px), &result);
-  int patch = 0;
-  for (const DetectedPlane& p : result.planes) patch += p.centroid_m.z() < 0.85;
-  EXPECT_GE(result.planes.size(), 1u);  // the wall
-  return patch;
+  return PlanesOnPatch(config, WallAndPatch(tilt_deg, offset_m, gap_px));
 }
 
 TEST(PlaneDetector, LeftoverPlanesMustFitTheirPixelsWithinTheNoise) {
@@ -458,11 +464,7 @@ TEST(PlaneDetector, LeftoverPlanesSeenEdgeOnAreDropped) {
 int CellPatchPlanes(double tilt_deg, double offset_m) {
   PlaneDetectorConfig config = LowNoise(false);  // sigma 0.5 mm, no pixel stages
   config.depth_jump_ratio = 1.0;
-  PlaneDetection result;
-  PlaneDetector(config).Detect(WallAndPatch(tilt_deg, offset_m, 0, 15), &result);
-  int patch = 0;  // the wall is on the image's left half, the patch on its right
-  for (const DetectedPlane& p : result.planes) patch += p.centroid_m.x() > 0.0;
-  return patch;
+  return PlanesOnPatch(config, WallAndPatch(tilt_deg, offset_m, 0, 15));
 }
 
 TEST(PlaneDetector, CellPlanesSeenEdgeOnMustFitWithinTheNoise) {

@@ -184,6 +184,13 @@ class PlaneDetector {
   void FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
   bool MergeCoplanarPlanes(std::vector<DetectedPlane>* out);
 
+  /// How a refitted region is seen and how well it fits: |cos| between its normal and the
+  /// ray to its centroid, and its RMS residual in sigmas of the noise model there.
+  struct FitQuality {
+    double view_cos;
+    double rms_sigmas;
+  };
+  FitQuality Quality(const Region& region) const;
   /// A region of cells seen nearly edge-on that fits them worse than the noise.
   bool IsVeil(const Region& region) const;
   int FindRoot(int region);
@@ -219,7 +226,8 @@ class PlaneDetector {
   // Per kept plane: the moments of its pixels in boundary cells, and per row its leftmost
   // and rightmost pixel for the hull.
   std::vector<PointMoments> boundary_moments_;
-  /// Planes that meet (in a 3 x 3 cell neighbourhood, or pixel to pixel in the pixel stages)
+  /// Planes that meet (in a 3 x 3 cell neighbourhood, or within kMeetRadiusPx pixels of each
+  /// other in the pixel stages): the candidates of the final merge
   std::vector<std::pair<int, int>> near_pairs_;
   std::vector<int> plane_parent_;            ///< union-find of the final merge
   std::vector<int> pixel_queue_;             ///< pixels whose neighbours GrowPixels looks at next
