@@ -28,6 +28,26 @@ void PointMoments::Merge(const PointMoments& other) {
   count = total;
 }
 
+void PointMoments::Remove(const PointMoments& part) {
+  if (part.count <= 0.0) return;
+  const double rest = count - part.count;
+  if (rest <= 0.0) {
+    *this = PointMoments{};
+    return;
+  }
+  const Eigen::Vector3d rest_mean = (count * mean - part.count * part.mean) / rest;
+  const Eigen::Vector3d delta = part.mean - rest_mean;
+  scatter -= part.scatter + (rest * part.count / count) * delta * delta.transpose();
+  mean = rest_mean;
+  count = rest;
+}
+
+double PointMoments::MeanSquaredDistance(const Plane& plane) const {
+  if (count <= 0.0) return 0.0;
+  const double at_mean = plane.SignedDistance(mean);
+  return plane.normal.dot(scatter * plane.normal) / count + at_mean * at_mean;
+}
+
 PlaneFit FitPlane(const PointMoments& moments, const Eigen::Vector3d& viewpoint_m) {
   PlaneFit fit;
   if (moments.count < 3.0) return fit;

@@ -76,7 +76,7 @@ perception::PlaneDetectorConfig LoadDetectorConfig(const std::string& path,
       path, "detector", top.Child("detector"),
       {"cell_size_px", "normal_tolerance_deg", "max_noise_cells", "min_valid_fraction",
        "planarity_sigmas", "depth_jump_ratio", "merge_distance_sigmas", "pixel_distance_sigmas",
-       "refine_boundaries", "grow_pixels", "leftover_min_pixels", "noise"});
+       "refine_boundaries", "grow_pixels", "leftover_min_pixels", "fit_interior_pixels", "noise"});
   perception::PlaneDetectorConfig config = base;
   d.Read("cell_size_px", &config.cell_size_px);
   if (d.Has("normal_tolerance_deg")) {
@@ -91,6 +91,7 @@ perception::PlaneDetectorConfig LoadDetectorConfig(const std::string& path,
   d.Read("refine_boundaries", &config.refine_boundaries);
   d.Read("grow_pixels", &config.grow_pixels);
   d.Read("leftover_min_pixels", &config.leftover_min_pixels);
+  d.Read("fit_interior_pixels", &config.fit_interior_pixels);
   if (d.Has("noise")) {
     config.noise = ReadNoise(Section(path, "detector.noise", d.Child("noise"),
                                      {"constant_m", "linear", "quadratic_per_m"}));
@@ -117,6 +118,7 @@ std::string DetectorConfigToYaml(const perception::PlaneDetectorConfig& c) {
   out << YAML::Key << "refine_boundaries" << YAML::Value << c.refine_boundaries;
   out << YAML::Key << "grow_pixels" << YAML::Value << c.grow_pixels;
   out << YAML::Key << "leftover_min_pixels" << YAML::Value << c.leftover_min_pixels;
+  out << YAML::Key << "fit_interior_pixels" << YAML::Value << c.fit_interior_pixels;
   out << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "constant_m" << YAML::Value << c.noise.constant_m;
   out << YAML::Key << "linear" << YAML::Value << c.noise.linear;

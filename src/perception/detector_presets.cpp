@@ -30,6 +30,8 @@ PlaneDetectorConfig DetectorPreset(const std::string& name) {
     // Thin faces and creases, which the cells miss, pixel by pixel.
     config.grow_pixels = true;
     config.leftover_min_pixels = 75;
+    // Plane parameters from the pixels off each plane's edge.
+    config.fit_interior_pixels = true;
   } else {
     throw InputError("unknown detector preset '" + name + "' (paper, kinect, segcomp-abw)");
   }

@@ -116,6 +116,39 @@ constexpr double kEdgeOnMaxRmsSigmas = 1.0;
 // merge candidates: a face's pieces can be kept apart by a neck of a pixel or two that a
 // neighbouring plane or no plane took.
 constexpr int kMeetRadiusPx = 2;
+// With fit_interior_pixels, a plane's final fit leaves out its edge pixels when at least this
+// share of its pixels are inside it; a thinner plane is fitted to all its pixels.
+constexpr double kInteriorFitMinShare = 0.5;
+
+// edge[u] = 1 where pixel u of `row` is in a plane (label not 0) and one of its neighbours
+// in `row`, `above` or `below` is not, for 0 < u < width - 1; branch free, for the
+// vectorizer (restrict: the flags alias no labels).
+void MarkEdges(const uint16_t* __restrict row, const uint16_t* __restrict above,
+               const uint16_t* __restrict below, uint8_t* __restrict edge, int width) {
+  for (int u = 1; u + 1 < width; ++u) {
+    const uint16_t own = row[u];
+    edge[u] = (own != 0) &
+              ((own != row[u - 1]) | (own != row[u + 1]) | (own != above[u]) | (own != below[u]));
+  }
+}
+
+// Moment sums of points about a reference point: count, 3 first, 6 second moments.
+constexpr int kMomentSums = 10;
+inline void AddToSums(double* s, double dx, double dy, double dz) {
+  s[0] += 1, s[1] += dx, s[2] += dy, s[3] += dz;
+  s[4] += dx * dx, s[5] += dx * dy, s[6] += dx * dz, s[7] += dy * dy, s[8] += dy * dz;
+  s[9] += dz * dz;
+}
+PointMoments MomentsFromSums(const double* s, const Eigen::Vector3d& ref) {
+  PointMoments m;
+  if (!(s[0] > 0.5)) return m;
+  const Eigen::Vector3d shift(s[1] / s[0], s[2] / s[0], s[3] / s[0]);
+  m.count = s[0];
+  m.mean = ref + shift;
+  m.scatter << s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9];
+  m.scatter -= s[0] * shift * shift.transpose();
+  return m;
+}
 }  // namespace
 
 std::string to_string(DetectionStatus status) {
@@ -189,9 +222,11 @@ void PlaneDetector::Prepare(int width, int height) {
   plane_regions_.reserve(n);
   order_.reserve(n);
   boundary_moments_.reserve(n);
+  interior_moments_.reserve(n);
   near_pairs_.reserve(4 * n);
   plane_parent_.reserve(n);
   relabel_.reserve(n + 1);
+  edge_row_.assign(static_cast<size_t>(width) + 8, 0);
   const size_t pixels = static_cast<size_t>(width) * height;
   if (PixelStages()) pixel_queue_.assign(pixels, 0);
   if (config_.leftover_min_pixels > 0) {
@@ -1167,45 +1202,72 @@ void PlaneDetector::RecordPlanesNear(const uint16_t* labels, int u, int v) {
 void PlaneDetector::SumLabelledPixels(const sensor::OrganizedCloud& cloud,
                                       const PlaneDetection& result) {
   const size_t planes = plane_regions_.size();
-  constexpr int kSums = 10;
-  label_sums_.assign(kSums * planes, 0.0);
+  label_sums_.assign(kMomentSums * planes, 0.0);
   label_refs_.resize(planes);
   for (size_t p = 0; p < planes; ++p) label_refs_[p] = regions_[plane_regions_[p]].moments.mean;
   const uint16_t* labels = result.labels.data();
-  const size_t w = static_cast<size_t>(width_);
-  for (int v = 0; v < height_; ++v) {
-    for (int u = 0; u < width_; ++u) {
-      const size_t i = static_cast<size_t>(v) * w + u;
-      const uint16_t own = labels[i];
-      if (own == 0) continue;
-      // Planes whose final pixels come within kMeetRadiusPx of each other are candidates for
-      // the final merge: every meeting the pixel stages made (growing, leftover planes, the
-      // contest) is found here, once, from the pixels on a boundary of their plane.
-      if ((u > 0 && labels[i - 1] != own) || (u + 1 < width_ && labels[i + 1] != own) ||
-          (v > 0 && labels[i - w] != own) || (v + 1 < height_ && labels[i + w] != own)) {
-        RecordPlanesNear(labels, u, v);
-      }
-      const size_t p = own - 1;
-      const Eigen::Vector3d& ref = label_refs_[p];
-      const double dx = cloud.x[i] - ref.x(), dy = cloud.y[i] - ref.y(), dz = cloud.z[i] - ref.z();
-      double* s = &label_sums_[kSums * p];
-      s[0] += 1, s[1] += dx, s[2] += dy, s[3] += dz;
-      s[4] += dx * dx, s[5] += dx * dy, s[6] += dx * dz, s[7] += dy * dy, s[8] += dy * dz;
-      s[9] += dz * dz;
-    }
+  for (size_t i = 0; i < result.labels.size(); ++i) {
+    if (labels[i] == 0) continue;
+    const size_t p = labels[i] - 1;
+    const Eigen::Vector3d& ref = label_refs_[p];
+    AddToSums(&label_sums_[kMomentSums * p], cloud.x[i] - ref.x(), cloud.y[i] - ref.y(),
+              cloud.z[i] - ref.z());
   }
   boundary_moments_.resize(planes);
   for (size_t p = 0; p < planes; ++p) {
-    const double* s = &label_sums_[kSums * p];
-    PointMoments& m = boundary_moments_[p];
-    m = PointMoments{};
-    if (s[0] == 0) continue;
+    boundary_moments_[p] = MomentsFromSums(&label_sums_[kMomentSums * p], label_refs_[p]);
+  }
+}
+
+// A pixel is on the edge of its plane when one of its 4-neighbours is not in it (another
+// plane, no plane, or invalid); the image border is no edge. For the pixel stages, the planes
+// near each edge pixel are recorded (RecordPlanesNear); for fit_interior_pixels, each plane's
+// moments less those of its edge pixels go into interior_moments_. Rows are compared whole,
+// branch free, and most stretches of a row have no edge.
+void PlaneDetector::ScanPlaneEdges(const sensor::OrganizedCloud& cloud, const uint16_t* labels) {
+  const size_t planes = plane_regions_.size();
+  const bool record_near = PixelStages(), sum_edges = config_.fit_interior_pixels;
+  if (!record_near && !sum_edges) return;
+  label_sums_.assign(kMomentSums * planes, 0.0);
+  label_refs_.resize(planes);
+  for (size_t p = 0; p < planes; ++p) label_refs_[p] = regions_[plane_regions_[p]].moments.mean;
+  const size_t w = static_cast<size_t>(width_);
+  const auto on_edge = [&](int u, int v) {
+    // Planes whose final pixels come within kMeetRadiusPx of each other are candidates for
+    // the final merge: every meeting the pixel stages made (growing, leftover planes, the
+    // contest) is found here, once, from the pixels on an edge of their plane.
+    if (record_near) RecordPlanesNear(labels, u, v);
+    if (!sum_edges) return;
+    const size_t i = static_cast<size_t>(v) * w + u, p = labels[i] - 1;
     const Eigen::Vector3d& ref = label_refs_[p];
-    const Eigen::Vector3d shift(s[1] / s[0], s[2] / s[0], s[3] / s[0]);
-    m.count = s[0];
-    m.mean = ref + shift;
-    m.scatter << s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9];
-    m.scatter -= s[0] * shift * shift.transpose();
+    AddToSums(&label_sums_[kMomentSums * p], cloud.x[i] - ref.x(), cloud.y[i] - ref.y(),
+              cloud.z[i] - ref.z());
+  };
+  uint8_t* edge = edge_row_.data();  // width_ + 8 flags, the last 8 always 0
+  for (int v = 0; v < height_; ++v) {
+    const uint16_t* row = labels + static_cast<size_t>(v) * w;
+    // A missing row above or below is the row itself: no edge. The loop is branch free, for
+    // the vectorizer; most rows have few edges, found eight flags at a time.
+    const uint16_t* above = v > 0 ? row - w : row;
+    const uint16_t* below = v + 1 < height_ ? row + w : row;
+    MarkEdges(row, above, below, edge, width_);
+    for (const int u : {0, width_ - 1}) {
+      const uint16_t own = row[u];
+      edge[u] =
+          own != 0 && ((u > 0 && row[u - 1] != own) || (u + 1 < width_ && row[u + 1] != own) ||
+                       own != above[u] || own != below[u]);
+    }
+    for (int u0 = 0; u0 < width_; u0 += 8) {
+      uint64_t flags;
+      std::memcpy(&flags, edge + u0, sizeof flags);
+      for (; flags != 0; flags &= flags - 1) on_edge(u0 + __builtin_ctzll(flags) / 8, v);
+    }
+  }
+  if (!sum_edges) return;
+  interior_moments_.resize(planes);
+  for (size_t p = 0; p < planes; ++p) {
+    interior_moments_[p] = regions_[plane_regions_[p]].moments;
+    interior_moments_[p].Remove(MomentsFromSums(&label_sums_[kMomentSums * p], label_refs_[p]));
   }
 }
 
@@ -1253,14 +1315,21 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
       out[p].area_m2 += boundary_moments_[p].count * mean_footprint;
     }
   }
+  ScanPlaneEdges(cloud, result->labels.data());
   const bool merged = MergeCoplanarPlanes(&out);
   for (size_t p = 0; p < planes; ++p) {
     if (plane_parent_[p] != static_cast<int>(p)) {
       out[p].pixels = 0;  // merged into another
       continue;
     }
-    const Region& region = regions_[plane_regions_[p]];
-    const PlaneFit fit = FitPlane(region.moments, viewpoint_m_);
+    const PointMoments& all = regions_[plane_regions_[p]].moments;
+    PlaneFit fit;
+    if (config_.fit_interior_pixels &&
+        interior_moments_[p].count >= kInteriorFitMinShare * all.count) {
+      fit = FitPlane(interior_moments_[p], viewpoint_m_);
+    }
+    const bool from_interior = fit.valid;
+    if (!from_interior) fit = FitPlane(all, viewpoint_m_);
     if (!fit.valid) {
       out[p].pixels = 0;
       continue;
@@ -1268,6 +1337,10 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
     out[p].plane = fit.plane;
     out[p].centroid_m = fit.centroid_m;
     out[p].rms_m = fit.rms_m;
+    if (from_interior) {  // the centroid and RMS of all its pixels, about that plane
+      out[p].centroid_m = all.mean - fit.plane.SignedDistance(all.mean) * fit.plane.normal;
+      out[p].rms_m = std::sqrt(all.MeanSquaredDistance(fit.plane));
+    }
     out[p].covariance = fit.covariance;
     out[p].axis_u = fit.eigenvectors.col(2);
     out[p].axis_v = fit.plane.normal.cross(out[p].axis_u);
@@ -1408,6 +1481,7 @@ bool PlaneDetector::MergeCoplanarPlanes(std::vector<DetectedPlane>* out) {
     Region& kept = regions_[plane_regions_[keep]];
     const Region& lost = regions_[plane_regions_[gone]];
     kept.moments.Merge(lost.moments);
+    if (config_.fit_interior_pixels) interior_moments_[keep].Merge(interior_moments_[gone]);
     kept.cells += lost.cells;
     kept.footprint_pixels += lost.footprint_pixels;
     kept.footprint_sum += lost.footprint_sum;

@@ -80,6 +80,43 @@ TEST(PointMoments, MergeEqualsAddingAllPoints) {
   EXPECT_TRUE(empty.mean.isApprox(a.mean));
 }
 
+TEST(PointMoments, RemoveUndoesMerge) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  PointMoments all, a, b;
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d p(gauss(rng) + 5.0, gauss(rng), 3.0 * gauss(rng));
+    all.Add(p);
+    (i % 3 == 0 ? a : b).Add(p);
+  }
+  PointMoments rest = all;
+  rest.Remove(b);
+  EXPECT_DOUBLE_EQ(rest.count, a.count);
+  EXPECT_TRUE(rest.mean.isApprox(a.mean, 1e-12));
+  EXPECT_TRUE(rest.scatter.isApprox(a.scatter, 1e-10));
+  rest.Remove(a);  // nothing left
+  EXPECT_EQ(rest.count, 0.0);
+  EXPECT_TRUE(rest.scatter.isZero());
+  PointMoments same = all;
+  same.Remove(PointMoments{});
+  EXPECT_TRUE(same.scatter.isApprox(all.scatter));
+}
+
+TEST(PointMoments, MeanSquaredDistanceIsThatOfThePoints) {
+  const Plane plane{Eigen::Vector3d(0.0, 0.6, 0.8), -1.0};
+  PointMoments moments;
+  double sum = 0.0;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector3d p(gauss(rng), gauss(rng), gauss(rng) + 1.0);
+    moments.Add(p);
+    sum += plane.SignedDistance(p) * plane.SignedDistance(p);
+  }
+  EXPECT_NEAR(moments.MeanSquaredDistance(plane), sum / 50, 1e-12);
+  EXPECT_EQ(PointMoments{}.MeanSquaredDistance(plane), 0.0);
+}
+
 TEST(UnorientedAngle, IgnoresTheNormalsSign) {
   EXPECT_NEAR(UnorientedAngle({0, 0, 1}, {0, 0, -1}), 0.0, 1e-12);
   EXPECT_NEAR(UnorientedAngle({1, 0, 0}, {0, 1, 0}), M_PI / 2, 1e-12);

@@ -58,11 +58,12 @@ TEST(LoadDetectorConfig, OverridesOnlyTheGivenKeysAndRoundTrips) {
   const perception::PlaneDetectorConfig dut = LoadDetectorConfig(
       dir.Write("d.yaml",
                 "detector:\n  normal_tolerance_deg: 20\n  leftover_min_pixels: 40\n"
-                "  noise: {linear: 0.02}\n"),
+                "  fit_interior_pixels: true\n  noise: {linear: 0.02}\n"),
       base);
   EXPECT_EQ(dut.cell_size_px, 7);
   EXPECT_TRUE(dut.grow_pixels);
   EXPECT_EQ(dut.leftover_min_pixels, 40);
+  EXPECT_TRUE(dut.fit_interior_pixels);
   EXPECT_NEAR(dut.normal_tolerance_rad, 20 * M_PI / 180, 1e-12);
   EXPECT_DOUBLE_EQ(dut.noise.linear, 0.02);
   EXPECT_DOUBLE_EQ(dut.noise.constant_m, base.noise.constant_m);
@@ -75,6 +76,7 @@ TEST(LoadDetectorConfig, OverridesOnlyTheGivenKeysAndRoundTrips) {
   EXPECT_EQ(again.refine_boundaries, dut.refine_boundaries);
   EXPECT_TRUE(again.grow_pixels);
   EXPECT_EQ(again.leftover_min_pixels, 40);
+  EXPECT_TRUE(again.fit_interior_pixels);
 }
 
 TEST(LoadDetectorConfig, RejectsUnknownKeysAndOutOfRangeValues) {

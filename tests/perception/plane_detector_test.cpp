@@ -485,6 +485,49 @@ TEST(PlaneDetector, PiecesOfAPlaneWithinTwoPixelsAreOnePlane) {
   EXPECT_EQ(PatchPlanes(20.0, 0.0001, 0.05, 2), 2);
 }
 
+// The 29 x 29 patch of WallAndPatch facing the camera, with its right-hand column 1 sigma
+// (0.5 mm) deeper, as a mixed pixel along an edge is: the angle between the patch plane's
+// normal and the true one, and that plane's RMS, with its edge pixels in the fit or not.
+struct PatchFit {
+  double error_deg = 90.0;
+  double rms_m = 0.0;
+};
+PatchFit FitPatchWithADeepEdge(bool pixel_stages, bool interior) {
+  sensor::OrganizedCloud cloud = WallAndPatch(0.0, 0.0, 0, 15);
+  const int u = 180 + 14;
+  for (int v = 85 - 14; v <= 85 + 14; ++v) {
+    const size_t i = static_cast<size_t>(v) * cloud.width + u;
+    const float scale = (cloud.z[i] + 0.0005f) / cloud.z[i];  // along the ray
+    cloud.x[i] *= scale, cloud.y[i] *= scale, cloud.z[i] *= scale;
+  }
+  PlaneDetectorConfig config = LowNoise(pixel_stages);
+  config.fit_interior_pixels = interior;
+  PlaneDetection result;
+  PlaneDetector(config).Detect(cloud, &result);
+  PatchFit fit;
+  for (const DetectedPlane& p : result.planes) {
+    if (p.centroid_m.x() <= 0.0) continue;  // the wall
+    fit.error_deg = UnorientedAngle(p.plane.normal, Eigen::Vector3d::UnitZ()) / kDeg;
+    fit.rms_m = p.rms_m;
+  }
+  return fit;
+}
+
+TEST(PlaneDetector, FittingAPlaneOffItsEdgeLeavesOutItsMixedEdgePixels) {
+  for (const bool pixel_stages : {false, true}) {
+    SCOPED_TRACE(pixel_stages ? "pixel stages" : "cells");
+    const PatchFit all = FitPatchWithADeepEdge(pixel_stages, false);
+    const PatchFit interior = FitPatchWithADeepEdge(pixel_stages, true);
+    // The deep column tilts the fit to all pixels by about 0.06 deg; off the edge, the fit is
+    // exact to float rounding.
+    EXPECT_GT(all.error_deg, 0.03);
+    EXPECT_LT(interior.error_deg, 0.003);
+    // The RMS is still of all the plane's pixels: the deep column's 29 of 841 give 0.09 mm.
+    EXPECT_GT(interior.rms_m, 0.00007);
+    EXPECT_LT(interior.rms_m, 0.00012);
+  }
+}
+
 TEST(PlaneDetector, AllocatesNothingWithThePixelStagesEither) {
   if (!PLANEGRIP_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocations are not counted under ASan";
   Scene scene = BoxScene();
@@ -492,7 +535,9 @@ TEST(PlaneDetector, AllocatesNothingWithThePixelStagesEither) {
   const sensor::PinholeCamera camera = PicoFlex();
   const sensor::OrganizedCloud cloud =
       Cloud(testing::RenderDepth(scene, camera, 0.0005, 3), camera);
-  PlaneDetector dut(LowNoise(true));
+  PlaneDetectorConfig config = LowNoise(true);
+  config.fit_interior_pixels = true;
+  PlaneDetector dut(config);
   PlaneDetection result;
   dut.Detect(cloud, &result);
   dut.Detect(cloud, &result);

@@ -203,9 +203,24 @@ TEST(SegCompAbw, ScoresOnTheTuningImages) {
   const AbwTotals t = ScoreTuningImages(DetectorPreset("segcomp-abw"));
   ASSERT_EQ(t.images, 10);
   EXPECT_GE(t.correct / t.truth, 0.87);
-  EXPECT_LT(t.orientation_rad / t.images, 1.5 * kDeg);
+  EXPECT_LT(t.orientation_rad / t.images, 1.35 * kDeg);
   EXPECT_LE(t.noise / t.images, 0.8);
   EXPECT_LE(t.over_under / t.images, 0.3);
+}
+
+// The edge pixels of ABW's planes (mixed where two surfaces meet, and taken by growing within
+// the noise) tilt the planes fitted to them: leaving them out of the fit lowers the mean
+// orientation error (1.40 deg with them, 1.26 without: docs/BENCHMARK.md).
+TEST(SegCompAbw, FittingPlanesOffTheirEdgesLowersTheOrientationError) {
+  PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
+  PlaneDetectorConfig all_pixels = DetectorPreset("segcomp-abw");
+  all_pixels.fit_interior_pixels = false;
+  const AbwTotals interior = ScoreTuningImages(DetectorPreset("segcomp-abw"));
+  const AbwTotals all = ScoreTuningImages(all_pixels);
+  ASSERT_EQ(interior.images, 10);
+  EXPECT_EQ(interior.correct, all.correct);  // the labels are the same
+  EXPECT_LT(interior.orientation_rad / interior.images,
+            all.orientation_rad / all.images - 0.1 * kDeg);
 }
 
 // ABW's thin chamfers and faces seen at grazing angles hold few whole cells: the pixel

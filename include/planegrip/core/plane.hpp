@@ -24,6 +24,10 @@ struct PointMoments {
 
   void Add(const Eigen::Vector3d& p);
   void Merge(const PointMoments& other);
+  /// The inverse of Merge: takes away `part`, the moments of a subset of these points.
+  void Remove(const PointMoments& part);
+  /// The mean squared distance of the points from `plane` (0 for no points).
+  double MeanSquaredDistance(const Plane& plane) const;
 };
 
 /// A least-squares plane through a point set and what it says about its own quality.

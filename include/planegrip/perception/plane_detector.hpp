@@ -54,6 +54,13 @@ struct PlaneDetectorConfig {
   /// One is kept when it reaches this many pixels; 0 turns the search off. >= 0 (and >= 25
   /// when on).
   int leftover_min_pixels = 0;
+  /// Fit each plane's final parameters to its pixels off its edge (those whose 4-neighbours
+  /// are all in the plane), leaving out the edge pixels, where a range sensor mixes two
+  /// surfaces and which growing takes within the noise; a plane with fewer than half its
+  /// pixels off its edge is fitted to all of them. Its centroid and RMS are still of all its
+  /// pixels. Costs a pass over the labels (on ABW it lowers the orientation error from 1.40
+  /// to 1.26 deg; on the 640 x 480 Kinect frame it costs about 0.15 ms).
+  bool fit_interior_pixels = false;
   /// The sensor's depth noise, which sets every distance threshold above.
   sensor::DepthNoiseModel noise;
 };
@@ -181,6 +188,7 @@ class PlaneDetector {
   void ContestBoundaries(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
   void RecordPlanesNear(const uint16_t* labels, int u, int v);
   void SumLabelledPixels(const sensor::OrganizedCloud& cloud, const PlaneDetection& result);
+  void ScanPlaneEdges(const sensor::OrganizedCloud& cloud, const uint16_t* labels);
   void FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
   bool MergeCoplanarPlanes(std::vector<DetectedPlane>* out);
 
@@ -226,14 +234,16 @@ class PlaneDetector {
   // Per kept plane: the moments of its pixels in boundary cells, and per row its leftmost
   // and rightmost pixel for the hull.
   std::vector<PointMoments> boundary_moments_;
+  std::vector<PointMoments> interior_moments_;  ///< per kept plane, its pixels off its edge
   /// Planes that meet (in a 3 x 3 cell neighbourhood, or within kMeetRadiusPx pixels of each
   /// other in the pixel stages): the candidates of the final merge
   std::vector<std::pair<int, int>> near_pairs_;
   std::vector<int> plane_parent_;            ///< union-find of the final merge
   std::vector<int> pixel_queue_;             ///< pixels whose neighbours GrowPixels looks at next
   std::vector<float> contest_planes_;        ///< per plane (n, d) as floats, for the contest
-  std::vector<double> label_sums_;           ///< per plane moment sums of its labelled pixels
+  std::vector<double> label_sums_;           ///< per plane moment sums of some of its pixels
   std::vector<Eigen::Vector3d> label_refs_;  ///< per plane the point those sums are about
+  std::vector<uint8_t> edge_row_;            ///< per pixel of a row, 1 on the edge of its plane
   std::vector<uint8_t> pixel_tried_;         ///< leftover pixels a failed plane held
   std::vector<std::pair<float, int>> leftover_seeds_;  ///< (fit score, pixel), best first
   std::vector<int> row_min_, row_max_;
