@@ -61,45 +61,49 @@ TEST(FitPlane, RejectsTooFewAndCollinearPoints) {
   EXPECT_FALSE(FitPlane(line, Eigen::Vector3d::Zero()).valid);
 }
 
-TEST(PointMoments, MergeEqualsAddingAllPoints) {
-  std::mt19937 rng(3);
+// 100 Gaussian points: the moments of all of them, and of the two parts that `in_first`
+// splits them into.
+struct SplitMoments {
+  PointMoments all, first, second;
+};
+template <typename InFirst>
+SplitMoments SplitSample(unsigned seed, InFirst in_first) {
+  std::mt19937 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  PointMoments all, a, b;
+  SplitMoments m;
   for (int i = 0; i < 100; ++i) {
     const Eigen::Vector3d p(gauss(rng) + 5.0, gauss(rng), 3.0 * gauss(rng));
-    all.Add(p);
-    (i < 37 ? a : b).Add(p);
+    m.all.Add(p);
+    (in_first(i) ? m.first : m.second).Add(p);
   }
-  PointMoments merged = a;
-  merged.Merge(b);
-  EXPECT_DOUBLE_EQ(merged.count, all.count);
-  EXPECT_TRUE(merged.mean.isApprox(all.mean, 1e-12));
-  EXPECT_TRUE(merged.scatter.isApprox(all.scatter, 1e-10));
+  return m;
+}
+
+TEST(PointMoments, MergeEqualsAddingAllPoints) {
+  const SplitMoments m = SplitSample(3, [](int i) { return i < 37; });
+  PointMoments merged = m.first;
+  merged.Merge(m.second);
+  EXPECT_DOUBLE_EQ(merged.count, m.all.count);
+  EXPECT_TRUE(merged.mean.isApprox(m.all.mean, 1e-12));
+  EXPECT_TRUE(merged.scatter.isApprox(m.all.scatter, 1e-10));
   PointMoments empty;
-  empty.Merge(a);
-  EXPECT_TRUE(empty.mean.isApprox(a.mean));
+  empty.Merge(m.first);
+  EXPECT_TRUE(empty.mean.isApprox(m.first.mean));
 }
 
 TEST(PointMoments, RemoveUndoesMerge) {
-  std::mt19937 rng(5);
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  PointMoments all, a, b;
-  for (int i = 0; i < 100; ++i) {
-    const Eigen::Vector3d p(gauss(rng) + 5.0, gauss(rng), 3.0 * gauss(rng));
-    all.Add(p);
-    (i % 3 == 0 ? a : b).Add(p);
-  }
-  PointMoments rest = all;
-  rest.Remove(b);
-  EXPECT_DOUBLE_EQ(rest.count, a.count);
-  EXPECT_TRUE(rest.mean.isApprox(a.mean, 1e-12));
-  EXPECT_TRUE(rest.scatter.isApprox(a.scatter, 1e-10));
-  rest.Remove(a);  // nothing left
+  const SplitMoments m = SplitSample(5, [](int i) { return i % 3 == 0; });
+  PointMoments rest = m.all;
+  rest.Remove(m.second);
+  EXPECT_DOUBLE_EQ(rest.count, m.first.count);
+  EXPECT_TRUE(rest.mean.isApprox(m.first.mean, 1e-12));
+  EXPECT_TRUE(rest.scatter.isApprox(m.first.scatter, 1e-10));
+  rest.Remove(m.first);  // nothing left
   EXPECT_EQ(rest.count, 0.0);
   EXPECT_TRUE(rest.scatter.isZero());
-  PointMoments same = all;
+  PointMoments same = m.all;
   same.Remove(PointMoments{});
-  EXPECT_TRUE(same.scatter.isApprox(all.scatter));
+  EXPECT_TRUE(same.scatter.isApprox(m.all.scatter));
 }
 
 TEST(PointMoments, MeanSquaredDistanceIsThatOfThePoints) {
