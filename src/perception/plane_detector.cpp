@@ -132,21 +132,24 @@ void MarkEdges(const uint16_t* __restrict row, const uint16_t* __restrict above,
   }
 }
 
-// Moment sums of points about a reference point: count, 3 first, 6 second moments.
+// Moment sums of points about a reference point: count, 3 first, 6 second moments (xx, xy,
+// xz, yy, yz, zz), in double, or in float for the few pixels of one cell.
 constexpr int kMomentSums = 10;
 inline void AddToSums(double* s, double dx, double dy, double dz) {
   s[0] += 1, s[1] += dx, s[2] += dy, s[3] += dz;
   s[4] += dx * dx, s[5] += dx * dy, s[6] += dx * dz, s[7] += dy * dy, s[8] += dy * dz;
   s[9] += dz * dz;
 }
-PointMoments MomentsFromSums(const double* s, const Eigen::Vector3d& ref) {
+template <typename T>
+PointMoments MomentsFromSums(const T* s, const Eigen::Vector3d& ref) {
   PointMoments m;
-  if (!(s[0] > 0.5)) return m;
-  const Eigen::Vector3d shift(s[1] / s[0], s[2] / s[0], s[3] / s[0]);
-  m.count = s[0];
+  const double n = s[0];
+  if (!(n > 0.5)) return m;
+  const Eigen::Vector3d shift(s[1] / n, s[2] / n, s[3] / n);
+  m.count = n;
   m.mean = ref + shift;
   m.scatter << s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9];
-  m.scatter -= s[0] * shift * shift.transpose();
+  m.scatter -= n * shift * shift.transpose();
   return m;
 }
 }  // namespace
@@ -761,14 +764,7 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
 
   // The moments of one candidate's pixels in a cell, summed about `ref`, into its plane's.
   const auto merge_sums = [this](int label, const Eigen::Vector3f& ref, const float* m) {
-    const double n = m[0];
-    PointMoments local;
-    local.count = n;
-    const Eigen::Vector3d mean_shift(m[1] / n, m[2] / n, m[3] / n);
-    local.mean = ref.cast<double>() + mean_shift;
-    local.scatter << m[4], m[5], m[6], m[5], m[7], m[8], m[6], m[8], m[9];
-    local.scatter -= n * mean_shift * mean_shift.transpose();
-    boundary_moments_[label - 1].Merge(local);
+    boundary_moments_[label - 1].Merge(MomentsFromSums(m, ref.cast<double>()));
   };
   // The cells' planes with a border of no plane (set in Prepare, never written), so
   // neighbourhoods need no bounds checks.
@@ -1271,7 +1267,8 @@ void PlaneDetector::ScanPlaneEdges(const sensor::OrganizedCloud& cloud, const ui
   }
 }
 
-// Stage 6: each plane refitted by least squares to its pixels; its extent, area and order.
+// Stage 6: each plane refitted by least squares to its pixels (with fit_interior_pixels, to
+// those off its edge); its extent, area and order.
 void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result) {
   const size_t planes = plane_regions_.size();
   // Interior cells contribute their moments whole; boundary pixels were summed one by one.
@@ -1441,10 +1438,11 @@ void PlaneDetector::FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetec
   out.swap(sorted_);  // both keep their storage for the next frame
 }
 
-// Stage 6a: planes that meet (within a 3 x 3 cell neighbourhood) and are the same plane
-// within the noise, judged on their refitted pixels, are merged: normals within the
-// tolerance, and each centroid within merge_distance_sigmas times the smaller of the noise
-// model and the larger of the two planes' RMS residuals of the other's plane. This joins
+// Stage 6a: planes that meet (within a 3 x 3 cell neighbourhood, or within kMeetRadiusPx
+// pixels in the pixel stages) and are the same plane within the noise, judged on their
+// refitted pixels, are merged: normals within the tolerance, and each centroid within
+// merge_distance_sigmas times the smaller of the noise model and the larger of the two
+// planes' RMS residuals of the other's plane. This joins
 // faces that growing split (a scan gap, an edge of noisy cells), which the cell-level merge
 // cannot see. Returns whether anything merged; plane_parent_ maps each plane to its root.
 bool PlaneDetector::MergeCoplanarPlanes(std::vector<DetectedPlane>* out) {
