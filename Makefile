@@ -7,7 +7,7 @@ DATA_DIR ?= ../shared/data
 CMAKE_FLAGS ?=
 MAKEFLAGS += --no-print-directory
 
-.PHONY: all deps configure build test demo bench bench-pcl debug format clean
+.PHONY: all deps configure build test demo bench bench-pcl debug fresh-check format clean
 
 all: build
 
@@ -39,6 +39,10 @@ bench-pcl:
 debug:
 	@LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=halt_on_error=1 \
 	  $(MAKE) test BUILD_DIR=build-debug BUILD_TYPE=Debug CMAKE_FLAGS=-DPLANEGRIP_SANITIZE=ON
+
+# make test and make demo on a bare Debian 12 root (mmdebstrap, chroot), as a new user runs them.
+fresh-check:
+	@scripts/fresh-check.sh
 
 format:
 	@git ls-files '*.hpp' '*.cpp' | xargs clang-format -i
