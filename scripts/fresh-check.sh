@@ -96,8 +96,8 @@ build_root() {
     echo "cached: $tarball"
     return
   fi
-  rm -f "$cache"/root-*.tar
-  mmdebstrap --variant=apt --include="$include" \
+  rm -rf "$cache"/root-*.tar "$cache"/root-*.tar.part
+  mmdebstrap --variant=apt --format=tar --include="$include" \
     --aptopt='Acquire::Check-Valid-Until "false"' "$suite" "$tarball.part" "$sources"
   mv "$tarball.part" "$tarball"
 }
