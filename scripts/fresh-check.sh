@@ -8,16 +8,22 @@
 #   no-sudo   scripts/install-deps.sh as a user without root or sudo must refuse, listing
 #             the packages to install;
 #   test      make test (installs the packages, builds, runs every test);
-#   demo      make demo, which must write out/demo/report.json.
+#   demo      make demo, which must write out/demo/report.json;
+#   debug, bench   with --all only: make debug and make bench.
 # Prints one line per step (its status, time and log) and exits non-zero when a step fails.
 #
-# Usage: scripts/fresh-check.sh [COMMIT]      (default HEAD; uncommitted changes are not checked)
+# Usage: scripts/fresh-check.sh [--all] [COMMIT]   (default HEAD; uncommitted changes are not checked)
 # Environment: PLANEGRIP_FRESH_CACHE (default ~/.cache/planegrip/fresh-check) holds the cached
 # root and the run's working copy; logs go to out/fresh-check/ of this checkout.
 set -euo pipefail
 
 top=$(git -C "$(dirname "$0")/.." rev-parse --show-toplevel)
 cd "$top"
+all=false
+if [[ ${1:-} == --all ]]; then
+  all=true
+  shift
+fi
 commit=$(git rev-parse --verify "${1:-HEAD}^{commit}")
 shared=$(cd .. && pwd)/shared
 cache=${PLANEGRIP_FRESH_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/planegrip/fresh-check}
@@ -159,6 +165,10 @@ mount_root || fail "cannot mount /proc and /dev in $root; this check needs root 
 step no-sudo no_sudo_refuses
 step test in_root -- make test
 step demo demo_writes_report
+if $all; then
+  step debug in_root -- make debug
+  step bench in_root -- make bench
+fi
 cleanup
 rm -rf "$root"
 say "passed"

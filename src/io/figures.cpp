@@ -3,9 +3,11 @@
 #include <cairo-svg.h>
 #include <cairo.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <sstream>
 
 #include "planegrip/core/error.hpp"
 
@@ -39,11 +41,97 @@ void Line(cairo_t* cr, const FigureFrame& f, const Eigen::Vector2d& a, const Eig
   cairo_stroke(cr);
 }
 
+constexpr double kFontPx = 14.0, kMinFontPx = 10.0, kTextMarginPx = 4.0;
+
+// The canvas a drawing pass writes on, attached to its cairo context: its size, and where the
+// text drawn goes (the first pass records it; the PNG and the SVG draw the same).
+struct Canvas {
+  int width_px = 0, height_px = 0;
+  std::vector<TextBox>* text = nullptr;
+};
+const cairo_user_data_key_t kCanvasKey{};
+
+// The width `text` covers at the current font: its advance or its ink, whichever is wider.
+double TextWidth(cairo_t* cr, const std::string& text) {
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, text.c_str(), &e);
+  return std::max(e.x_advance, e.x_bearing + e.width) - std::min(0.0, e.x_bearing);
+}
+
+// Splits `text` at spaces into lines no wider than `room` where a word allows.
+std::vector<std::string> WrapText(cairo_t* cr, const std::string& text, double room) {
+  std::vector<std::string> lines;
+  std::istringstream words(text);
+  std::string word, line;
+  while (words >> word) {
+    const std::string longer = line.empty() ? word : line + " " + word;
+    if (!line.empty() && TextWidth(cr, longer) > room) {
+      lines.push_back(line);
+      line = word;
+    } else {
+      line = longer;
+    }
+  }
+  if (!line.empty() || lines.empty()) lines.push_back(line);
+  return lines;
+}
+
+// Draws `text` with its baseline starting at (x, y) px, kept inside the canvas: too wide for
+// the room right of x, it is shrunk (to kMinFontPx at most), then wrapped at spaces (further
+// lines below), then moved in from the edges. Records each line's ink box.
+void Text(cairo_t* cr, double x, double y, const std::string& text) {
+  const auto* canvas = static_cast<const Canvas*>(cairo_get_user_data(cr, &kCanvasKey));
+  const double width = canvas->width_px, height = canvas->height_px;
+  const double room = width - kTextMarginPx - std::max(x, kTextMarginPx);
+  const double full_room = width - 2 * kTextMarginPx;
+  cairo_save(cr);
+  cairo_set_font_size(cr, kFontPx);
+  const double natural = TextWidth(cr, text);
+  std::vector<std::string> lines = {text};
+  if (natural > room) {
+    const double size = std::max(kMinFontPx, kFontPx * room / natural);
+    cairo_set_font_size(cr, size);
+    if (TextWidth(cr, text) > full_room) lines = WrapText(cr, text, full_room);
+    // A word wider than the whole canvas: shrink until the widest line fits (glyph hinting
+    // makes widths not quite proportional to the size, so measure again).
+    for (double fitted = size; fitted > 1.0;) {
+      double widest = 0.0;
+      for (const auto& line : lines) widest = std::max(widest, TextWidth(cr, line));
+      if (widest <= full_room) break;
+      fitted *= 0.98 * full_room / widest;
+      cairo_set_font_size(cr, fitted);
+    }
+  }
+  cairo_font_extents_t font;
+  cairo_font_extents(cr, &font);
+  const double line_px = font.height;
+  // The block's vertical room: its first ascent to its last descent.
+  const double block_top = y - font.ascent,
+               block_bottom = y + (lines.size() - 1) * line_px + font.descent;
+  double dy = 0.0;
+  if (block_bottom + dy > height - kTextMarginPx) dy = height - kTextMarginPx - block_bottom;
+  if (block_top + dy < kTextMarginPx) dy = kTextMarginPx - block_top;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, lines[i].c_str(), &e);
+    double line_x = x;
+    line_x = std::min(line_x, width - kTextMarginPx - e.x_bearing - e.width);
+    line_x = std::max(line_x, kTextMarginPx - e.x_bearing);
+    const double line_y = y + dy + i * line_px;
+    cairo_move_to(cr, line_x, line_y);
+    cairo_show_text(cr, lines[i].c_str());
+    if (canvas->text != nullptr) {
+      canvas->text->push_back({lines[i], line_x + e.x_bearing, line_y + e.y_bearing,
+                               line_x + e.x_bearing + e.width, line_y + e.y_bearing + e.height});
+    }
+  }
+  cairo_restore(cr);
+}
+
 void Label(cairo_t* cr, const FigureFrame& f, const Eigen::Vector2d& at, const std::string& text) {
   const Eigen::Vector2d p = f.ToPixel(at);
   Colour(cr, kInk);
-  cairo_move_to(cr, p.x() + 6, p.y() - 6);
-  cairo_show_text(cr, text.c_str());
+  Text(cr, p.x() + 6, p.y() - 6, text);
 }
 
 void DrawRobot(cairo_t* cr, const FigureFrame& f, const kinematics::RobotModel& robot,
@@ -68,14 +156,19 @@ void Footprint(cairo_t* cr, const FigureFrame& f, const std::vector<Eigen::Vecto
   cairo_stroke(cr);
 }
 
-// Renders `draw` into prefix.png and prefix.svg.
-void Render(const std::string& prefix, const FigureFrame& frame, const Draw& draw) {
+// Renders `draw` into prefix.png and prefix.svg; returns what it drew.
+FigureLayout Render(const std::string& prefix, const FigureFrame& frame, const Draw& draw) {
+  FigureLayout layout{frame.width_px, frame.height_px, {}};
+  bool first_pass = true;
   const auto paint = [&](cairo_surface_t* surface) {
     cairo_t* cr = cairo_create(surface);
+    Canvas canvas{frame.width_px, frame.height_px, first_pass ? &layout.text : nullptr};
+    first_pass = false;
+    cairo_set_user_data(cr, &kCanvasKey, &canvas, nullptr);
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, 14);
+    cairo_set_font_size(cr, kFontPx);
     draw(cr, frame);
     cairo_destroy(cr);
   };
@@ -100,6 +193,7 @@ void Render(const std::string& prefix, const FigureFrame& frame, const Draw& dra
   const cairo_status_t svg_status = cairo_surface_status(svg);
   cairo_surface_destroy(svg);
   if (svg_status != CAIRO_STATUS_SUCCESS) throw InputError(svg_path + ": cannot write");
+  return layout;
 }
 
 }  // namespace
@@ -124,10 +218,10 @@ FigureFrame FitFigure(const std::vector<Eigen::Vector2d>& points_W, int width_px
   return frame;
 }
 
-void DrawObservationFigure(const std::string& prefix, const planning::ObservationPlan& plan,
-                           const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& start,
-                           const kinematics::RobotModel& robot,
-                           const planning::ObservationPlannerConfig& config) {
+FigureLayout DrawObservationFigure(const std::string& prefix, const planning::ObservationPlan& plan,
+                                   const std::vector<Eigen::Vector2d>& footprint_W,
+                                   const Pose2& start, const kinematics::RobotModel& robot,
+                                   const planning::ObservationPlannerConfig& config) {
   std::vector<Eigen::Vector2d> extent = footprint_W;
   std::vector<Pose2> poses = {start};
   if (plan.status == planning::ObservationStatus::kOk ||
@@ -140,7 +234,7 @@ void DrawObservationFigure(const std::string& prefix, const planning::Observatio
   }
   const FigureFrame frame = FitFigure(extent);
   const double cone = 1.3 * std::max(plan.d_m, 0.3);
-  Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
+  return Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
     Footprint(cr, f, footprint_W);
     const char* names[] = {"O", "P", "Q"};
     for (size_t i = 0; i < poses.size(); ++i) {
@@ -160,10 +254,10 @@ void DrawObservationFigure(const std::string& prefix, const planning::Observatio
   });
 }
 
-void DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
-                    const std::vector<planning::GripFace>& faces,
-                    const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& current,
-                    const kinematics::RobotModel& robot) {
+FigureLayout DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
+                            const std::vector<planning::GripFace>& faces,
+                            const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& current,
+                            const kinematics::RobotModel& robot) {
   std::vector<Eigen::Vector2d> extent = footprint_W;
   for (const auto& p : kinematics::BodyOutline(robot, current)) extent.push_back(p);
   if (plan.status == planning::GripStatus::kOk) {
@@ -173,7 +267,7 @@ void DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
     if (c.feasible) extent.push_back(c.X_WR.position_m);
   }
   const FigureFrame frame = FitFigure(extent);
-  Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
+  return Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
     Footprint(cr, f, footprint_W);
     for (const auto& c : plan.candidates) {
       const Eigen::Vector2d p = f.ToPixel(c.X_WR.position_m);
@@ -214,8 +308,8 @@ void DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
   });
 }
 
-void DrawMissionFigure(const std::string& prefix, const MissionFigure& figure,
-                       const kinematics::RobotModel& robot) {
+FigureLayout DrawMissionFigure(const std::string& prefix, const MissionFigure& figure,
+                               const kinematics::RobotModel& robot) {
   std::vector<Eigen::Vector2d> points = figure.true_footprint_W;
   for (const auto& pose : figure.poses) {
     for (const Pose2* p : {&pose.believed, &pose.truth}) {
@@ -224,7 +318,7 @@ void DrawMissionFigure(const std::string& prefix, const MissionFigure& figure,
   }
   for (const auto& p : figure.object_path_W) points.push_back(p);
   const FigureFrame frame = FitFigure(points, 900, 900);
-  Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
+  return Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
     Footprint(cr, f, figure.true_footprint_W);
     Colour(cr, kPlanned);
     cairo_set_line_width(cr, 2.0);
@@ -257,14 +351,13 @@ void DrawMissionFigure(const std::string& prefix, const MissionFigure& figure,
       Label(cr, f, figure.object_path_W.back(), "carried");
     }
     Colour(cr, kInk);
-    cairo_move_to(cr, 12, 22);
-    cairo_show_text(
-        cr, "object (magenta), fused planes (green), robot believed (outline) and true (filled)");
+    Text(cr, 12, 22,
+         "object (magenta), fused planes (green), robot believed (outline) and true (filled)");
   });
 }
 
-void DrawBarChart(const std::string& prefix, const std::string& title, const std::string& unit,
-                  const std::vector<Bar>& bars) {
+FigureLayout DrawBarChart(const std::string& prefix, const std::string& title,
+                          const std::string& unit, const std::vector<Bar>& bars) {
   FigureFrame frame;
   frame.width_px = std::max(400, 90 * static_cast<int>(bars.size()) + 120);
   frame.height_px = 480;
@@ -273,7 +366,7 @@ void DrawBarChart(const std::string& prefix, const std::string& title, const std
     if (b.count > 0) top = std::max(top, b.mean + b.std);
   }
   top = top > 0.0 ? 1.15 * top : 1.0;
-  Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
+  return Render(prefix, frame, [&](cairo_t* cr, const FigureFrame& f) {
     const double left = 70, bottom = f.height_px - 70.0, plot_h = bottom - 50.0;
     const double slot = (f.width_px - left - 20.0) / std::max<size_t>(1, bars.size());
     const auto y_of = [&](double v) { return bottom - plot_h * v / top; };
@@ -283,24 +376,20 @@ void DrawBarChart(const std::string& prefix, const std::string& title, const std
     cairo_line_to(cr, left, bottom);
     cairo_line_to(cr, f.width_px - 10.0, bottom);
     cairo_stroke(cr);
-    cairo_move_to(cr, left, 28);
-    cairo_show_text(cr, (title + " (" + unit + ", mean and standard deviation)").c_str());
+    Text(cr, 12, 28, title + " (" + unit + ", mean and standard deviation)");
     for (int t = 0; t <= 4; ++t) {
       const double v = top * t / 4.0;
       char text[32];
       std::snprintf(text, sizeof text, "%.1f", v);
-      cairo_move_to(cr, 12, y_of(v) + 5);
-      cairo_show_text(cr, text);
+      Text(cr, 12, y_of(v) + 5, text);
     }
     for (size_t i = 0; i < bars.size(); ++i) {
       const Bar& b = bars[i];
       const double x = left + slot * (i + 0.2), w = slot * 0.6;
       Colour(cr, kInk);
-      cairo_move_to(cr, x, bottom + 20);
-      cairo_show_text(cr, b.label.c_str());
+      Text(cr, x, bottom + 20, b.label);
       if (b.count == 0) {
-        cairo_move_to(cr, x, bottom - 10);
-        cairo_show_text(cr, "n/a");
+        Text(cr, x, bottom - 10, "n/a");
         continue;
       }
       Colour(cr, kRobot, 0.6);
@@ -313,8 +402,7 @@ void DrawBarChart(const std::string& prefix, const std::string& title, const std
       cairo_stroke(cr);
       char text[48];
       std::snprintf(text, sizeof text, "%.1f (n=%d)", b.mean, b.count);
-      cairo_move_to(cr, x, y_of(b.mean + b.std) - 6);
-      cairo_show_text(cr, text);
+      Text(cr, x, y_of(b.mean + b.std) - 6, text);
     }
   });
 }

@@ -27,6 +27,25 @@ Eigen::Vector3i PixelAt(const std::string& png, const Eigen::Vector2d& p) {
           static_cast<int>(argb & 0xff)};
 }
 
+// Every line of text a figure drew lies inside its canvas, and there is some.
+void ExpectTextInside(const FigureLayout& layout) {
+  EXPECT_FALSE(layout.text.empty());
+  for (const TextBox& box : layout.text) {
+    EXPECT_GE(box.x_min_px, 0.0) << box.text;
+    EXPECT_GE(box.y_min_px, 0.0) << box.text;
+    EXPECT_LE(box.x_max_px, layout.width_px) << box.text;
+    EXPECT_LE(box.y_max_px, layout.height_px) << box.text;
+    EXPECT_GT(box.x_max_px, box.x_min_px) << box.text;
+  }
+}
+
+// The text of a figure joined, in the order drawn.
+std::string AllText(const FigureLayout& layout) {
+  std::string all;
+  for (const TextBox& box : layout.text) all += box.text + "\n";
+  return all;
+}
+
 TEST(DrawObservationFigure, DrawsTheObjectAndTheRobotWhereTheyAre) {
   testing::TempDir dir;
   const kinematics::RobotModel robot =
@@ -36,7 +55,10 @@ TEST(DrawObservationFigure, DrawsTheObjectAndTheRobotWhereTheyAre) {
   const planning::ObservationPlannerConfig config;
   const planning::ObservationPlan plan =
       planning::PlanObservations({front.l_W, front.r_W, front.top_z_m, front.bottom_z_m}, config);
-  DrawObservationFigure(dir.File("fig5"), plan, sim::ObjectFootprint(box), Pose2{}, robot, config);
+  const FigureLayout layout = DrawObservationFigure(
+      dir.File("fig5"), plan, sim::ObjectFootprint(box), Pose2{}, robot, config);
+  ExpectTextInside(layout);
+  EXPECT_EQ(AllText(layout), "O\nP\nQ\n");
   // The same fit the figure makes: footprint and the three bodies.
   std::vector<Eigen::Vector2d> extent = sim::ObjectFootprint(box);
   for (const Pose2& pose : {Pose2{}, plan.right, plan.left}) {
@@ -77,7 +99,10 @@ TEST(DrawGripFigure, WritesBothFormatsAndRejectsAnUnwritablePath) {
   const planning::GripPlan plan =
       planning::PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, robot, {});
   ASSERT_EQ(plan.status, planning::GripStatus::kOk);
-  DrawGripFigure(dir.File("fig10"), plan, faces, sim::ObjectFootprint(box), Pose2{}, robot);
+  const FigureLayout layout =
+      DrawGripFigure(dir.File("fig10"), plan, faces, sim::ObjectFootprint(box), Pose2{}, robot);
+  ExpectTextInside(layout);
+  EXPECT_EQ(AllText(layout), "now\nA\nB\nR\n");
   EXPECT_GT(std::filesystem::file_size(dir.File("fig10.png")), 1000u);
   EXPECT_GT(std::filesystem::file_size(dir.File("fig10.svg")), 1000u);
   EXPECT_THROW(DrawGripFigure(dir.File("no/such/dir/fig"), plan, faces, sim::ObjectFootprint(box),
@@ -94,7 +119,8 @@ TEST(DrawMissionFigure, FillsTheTrueBodyAndDrawsTheObjectAndItsPath) {
   const Pose2 believed{{0.0, 0.0}, 0.0}, truth{{0.01, 0.0}, 0.0};
   figure.poses.push_back({"O", believed, truth});
   figure.object_path_W = {{0.5725, 0.0}, {1.5725, 0.0}};
-  DrawMissionFigure(dir.File("run"), figure, robot);
+  const FigureLayout layout = DrawMissionFigure(dir.File("run"), figure, robot);
+  ExpectTextInside(layout);
   std::vector<Eigen::Vector2d> extent = figure.true_footprint_W;
   for (const Pose2* p : {&believed, &truth}) {
     for (const auto& c : kinematics::BodyOutline(robot, *p)) extent.push_back(c);
@@ -127,6 +153,68 @@ TEST(DrawBarChart, DrawsBarsProportionalToTheMeans) {
   EXPECT_LT(b_high.x(), 200);                         // inside bar b
   EXPECT_EQ(PixelAt(dir.File("bars.png"), {centre(2) - 10, y_of(5.0)}),
             Eigen::Vector3i(255, 255, 255));
+}
+
+}  // namespace
+}  // namespace planegrip::io
+
+namespace planegrip::io {
+namespace {
+
+// The trials' Fig. 14 as `trials` draws it: its title ran off the right edge at 14 px.
+TEST(DrawBarChart, KeepsTheTrialsTitlesInsideTheCanvas) {
+  testing::TempDir dir;
+  const std::vector<Bar> bars = {
+      {"P", 5.6, 2.0, 30}, {"Q", 10.3, 4.0, 30}, {"R (grip)", 13.2, 5.0, 30}};
+  const FigureLayout layout = DrawBarChart(dir.File("fig14"), "robot position errors", "mm", bars);
+  ExpectTextInside(layout);
+  ASSERT_FALSE(layout.text.empty());
+  EXPECT_EQ(layout.text.front().text, "robot position errors (mm, mean and standard deviation)");
+  // Shrunk, not wrapped: one line, still legible (at least 10 px of 14: caps over 6 px high).
+  EXPECT_GT(layout.text.front().y_max_px - layout.text.front().y_min_px, 6.0);
+  // The bar labels and values are all there.
+  for (const char* expected : {"P", "Q", "R (grip)", "5.6 (n=30)", "13.2 (n=30)"}) {
+    EXPECT_NE(AllText(layout).find(std::string(expected) + "\n"), std::string::npos) << expected;
+  }
+}
+
+TEST(DrawBarChart, WrapsATitleTooLongToShrinkAndFitsAnUnbreakableOne) {
+  testing::TempDir dir;
+  const std::string long_title(
+      "plane centre errors of every face seen from every observation pose of the mission");
+  const FigureLayout wrapped = DrawBarChart(dir.File("long"), long_title, "mm", {{"a", 1, 0, 1}});
+  ExpectTextInside(wrapped);
+  // Wrapped at spaces into several lines, which together hold every word in order.
+  std::string joined;
+  size_t lines = 0;
+  for (const TextBox& box : wrapped.text) {
+    if (joined.size() >= long_title.size()) break;
+    joined += (joined.empty() ? "" : " ") + box.text;
+    ++lines;
+  }
+  EXPECT_GT(lines, 1u);
+  EXPECT_EQ(joined.substr(0, long_title.size()), long_title);
+  const FigureLayout word = DrawBarChart(dir.File("word"), std::string(300, 'x'), "mm",
+                                         {{std::string(200, 'y'), 1, 0, 1}});
+  ExpectTextInside(word);
+}
+
+TEST(DrawMissionFigure, KeepsLabelsAtTheEdgeInsideTheCanvas) {
+  testing::TempDir dir;
+  const kinematics::RobotModel robot =
+      LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  MissionFigure figure;
+  figure.true_footprint_W = sim::ObjectFootprint(sim::ObjectSpec{});
+  // The right-most and top-most poses carry long names: drawn beside them, they would leave
+  // the canvas.
+  figure.poses.push_back({"O", Pose2{}, Pose2{}});
+  figure.poses.push_back(
+      {"a long name at the right edge", Pose2{{0.3, -2.0}, 0.0}, Pose2{{0.3, -2.0}, 0.0}});
+  figure.poses.push_back(
+      {"a long name at the top edge", Pose2{{2.0, 0.3}, 0.0}, Pose2{{2.0, 0.3}, 0.0}});
+  const FigureLayout layout = DrawMissionFigure(dir.File("run"), figure, robot);
+  ExpectTextInside(layout);
+  EXPECT_NE(AllText(layout).find("a long name at the right edge\n"), std::string::npos);
 }
 
 }  // namespace
