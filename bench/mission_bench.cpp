@@ -36,8 +36,9 @@ BENCHMARK(BM_MissionCompute_PaperScene)
     ->Iterations(10)
     ->Unit(benchmark::kMillisecond);
 
-// The simulator's cost, not the mission's: one grip, lift and 1 m carry in MuJoCo (about 12 s
-// of simulated time at 1 ms steps), from the grip planned on the paper box's true faces.
+// The simulator's cost, not the mission's: one grip, lift and 1 m carry by the grip controller
+// on the simulated robot (MuJoCo, about 12 s of simulated time at 1 ms steps), from the grip
+// planned on the paper box's true faces.
 void BM_GripPhysics_PaperBox(benchmark::State& state) {
   const kinematics::RobotModel model = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
                                                           "/config/robot/planegrip_quadruped.urdf");
@@ -53,8 +54,13 @@ void BM_GripPhysics_PaperBox(benchmark::State& state) {
       planning::PlanGripMotion(plan, 0.15, model, config.grip, config.motion);
   bool carried = true;
   for (auto _ : state) {
-    sim::GripPhysics physics(box, model, plan.X_WR, {});
-    carried = carried && physics.Run(motion).carried;
+    sim::Scene scene;
+    scene.object = box;
+    scene.robot_start = plan.X_WR;
+    sim::SimRobot robot(scene, model, sensor::CameraFromFov(224, 171, 1.05, 0.79),
+                        sim::TofNoiseConfig{}, sim::SlipConfig{});
+    mission::GripController controller(&robot, model, config.controller);
+    carried = carried && controller.Run(motion).carried && robot.physics().carried;
   }
   if (!carried) state.SkipWithError("the box was not carried");
 }

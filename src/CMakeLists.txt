@@ -24,7 +24,7 @@ planegrip_add_library(planning
   DEPENDS planegrip::core planegrip::kinematics)
 
 planegrip_add_library(mission
-  SOURCES mission/mission.cpp mission/trials.cpp
+  SOURCES mission/mission.cpp mission/grip_controller.cpp mission/trials.cpp
   DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::mapping
           planegrip::kinematics planegrip::planning)
 

@@ -493,7 +493,7 @@ int RunMissionCommand(const MissionOptions& options) {
   truth.width_m = (front.l_W - front.r_W).norm();
   truth.height_m = front.top_z_m - front.bottom_z_m;
   truth.view_poses = robot.observed_from();
-  truth.final_pose = robot.truth();
+  truth.final_pose = robot.truth_after_move();
   truth.physics = &robot.physics();
   const fs::path out(options.out_dir);
   io::WriteWorldPlanesPly((out / "fused_planes.ply").string(), report.fused_planes);
@@ -546,8 +546,8 @@ int RunMissionCommand(const MissionOptions& options) {
         "grip pose R planned (%.1f, %.1f) mm at %.1f deg, reached (true) (%.1f, %.1f) mm "
         "at %.1f deg\n",
         1e3 * report.grip.X_WR.position_m.x(), 1e3 * report.grip.X_WR.position_m.y(),
-        report.grip.X_WR.yaw_rad * kRadToDeg, 1e3 * robot.truth().position_m.x(),
-        1e3 * robot.truth().position_m.y(), robot.truth().yaw_rad * kRadToDeg);
+        report.grip.X_WR.yaw_rad * kRadToDeg, 1e3 * truth.final_pose.position_m.x(),
+        1e3 * truth.final_pose.position_m.y(), truth.final_pose.yaw_rad * kRadToDeg);
   }
   if (!robot.physics().trace.empty()) {
     const sim::PhysicsResult& physics = robot.physics();
@@ -653,8 +653,17 @@ int RunTrials(const TrialsOptions& options) {
                         setup.settings.physics);
     const mission::MissionReport report = mission::RunMission(
         &robot, model, sensor.camera, sensor.depth_scale_m, setup.settings.mission);
-    records.push_back(mission::MakeTrialRecord(runs[k], scene.seed, report, true_width, true_height,
-                                               robot.observed_from(), robot.truth(), true_faces));
+    mission::TrialTruth truth;
+    truth.width_m = true_width;
+    truth.height_m = true_height;
+    truth.view_poses = robot.observed_from();
+    truth.grip_pose = robot.truth_after_move();
+    truth.faces = true_faces;
+    const sim::PhysicsResult& judged = robot.physics();
+    truth.carried = judged.carried;
+    truth.lift_clearance_m = judged.clearance_after_lift_m;
+    truth.squeeze_force_n = 0.5 * (judged.squeeze_force_left_n + judged.squeeze_force_right_n);
+    records.push_back(mission::MakeTrialRecord(runs[k], scene.seed, report, truth));
     // Progress bar.
     const int width = 40, done = static_cast<int>(width * (k + 1) / runs.size());
     std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(done, '#').c_str(),

@@ -18,7 +18,7 @@ nlohmann::json Estimate(const perception::ObjectEstimate& e) {
           {"faces", e.faces.size()}};
 }
 
-nlohmann::json Posture(const planning::ArmPosture& p) {
+nlohmann::json Posture(const kinematics::ArmPosture& p) {
   return {{"left_rad", p.left}, {"right_rad", p.right}};
 }
 
@@ -74,13 +74,29 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
               {"carry_m", m.config.carry_m}};
   }
   const auto& man = report.manipulation;
+  nlohmann::json manipulation = nullptr;
+  if (report.grip.status == planning::GripStatus::kOk &&
+      report.motion.status == planning::GripMotionStatus::kOk) {
+    manipulation = {{"failure", mission::to_string(man.failure)},
+                    {"phase", man.phase},
+                    {"message", man.message},
+                    {"lifted", man.lifted},
+                    {"carried", man.carried},
+                    {"arms_stowed", man.arms_stowed},
+                    {"contact_travel_m", man.contact_travel_m},
+                    {"squeeze_force_n", man.squeeze_force_n},
+                    {"lift_load_n", man.lift_load_n},
+                    {"duration_s", man.duration_s},
+                    {"cycles", man.cycles}};
+  }
   nlohmann::json physics = nullptr;
   if (truth.physics != nullptr && !truth.physics->trace.empty()) {
     const sim::PhysicsResult& p = *truth.physics;
     physics = {{"lifted", p.lifted},
+               {"carry_started", p.carry_started},
                {"carried", p.carried},
                {"failure", p.failure},
-               {"failed_phase", p.failed_phase},
+               {"failure_time_s", p.failure_time_s},
                {"clearance_after_lift_m", p.clearance_after_lift_m},
                {"min_clearance_carry_m", p.min_clearance_carry_m},
                {"max_off_hands_m", p.max_off_hands_m},
@@ -100,11 +116,7 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
       {"observation", ObservationPlanToJson(report.observation)},
       {"grip", GripPlanToJson(report.grip, report.grip_faces)},
       {"motion", motion},
-      {"manipulation",
-       {{"lifted", man.lifted},
-        {"carried", man.carried},
-        {"failure", man.failure},
-        {"failed_phase", man.failed_phase}}},
+      {"manipulation", manipulation},
       {"physics", physics},
       {"arms_stowed", report.arms_stowed},
       {"final_pose",
@@ -117,11 +129,11 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
 void WritePhysicsTraceCsv(const std::string& path, const sim::PhysicsResult& physics) {
   std::ostringstream out;
   out.precision(6);
-  out << "t_s,phase,object_x_m,object_y_m,object_z_m,tip_left_x_m,tip_left_y_m,tip_left_z_m,"
+  out << "t_s,object_x_m,object_y_m,object_z_m,tip_left_x_m,tip_left_y_m,tip_left_z_m,"
          "tip_right_x_m,tip_right_y_m,tip_right_z_m,clearance_m,off_hands_m,force_left_n,"
          "force_right_n\n";
   for (const sim::PhysicsSample& s : physics.trace) {
-    out << s.t_s << ',' << s.phase;
+    out << s.t_s;
     for (const Eigen::Vector3d* v : {&s.object_W, &s.tip_left_W, &s.tip_right_W}) {
       out << ',' << v->x() << ',' << v->y() << ',' << v->z();
     }

@@ -117,8 +117,8 @@ Header ParseHeader(const std::string& path, const std::vector<uint8_t>& bytes) {
   }
   if (header.width < 1 || header.height < 1 || header.width > kMaxSide ||
       header.height > kMaxSide) {
-    Fail(path, "WIDTH and HEIGHT must be in 1..16384, got " + std::to_string(header.width) +
-                   " x " + std::to_string(header.height));
+    Fail(path, "WIDTH and HEIGHT must be in 1..16384, got " + std::to_string(header.width) + " x " +
+                   std::to_string(header.height));
   }
   if (header.points < 0) header.points = header.width * header.height;
   if (header.points != header.width * header.height) {
@@ -263,8 +263,8 @@ sensor::OrganizedCloud ReadOrganizedPcd(const std::string& path) {
           char* parsed_end = nullptr;
           const float value = std::strtof(token.c_str(), &parsed_end);
           if (parsed_end != token.c_str() + token.size()) {
-            Fail(path, "ascii data: '" + token.substr(0, 20) + "' at point " +
-                           std::to_string(i) + " is not a number");
+            Fail(path, "ascii data: '" + token.substr(0, 20) + "' at point " + std::to_string(i) +
+                           " is not a number");
           }
           (*out[c])[i] = value;
         }

@@ -22,7 +22,8 @@ nlohmann::json Check(const planning::ViewCheck& check) {
 }  // namespace
 
 nlohmann::json PoseToJson(const Pose2& pose) {
-  return {{"x_m", pose.position_m.x()}, {"y_m", pose.position_m.y()},
+  return {{"x_m", pose.position_m.x()},
+          {"y_m", pose.position_m.y()},
           {"yaw_deg", pose.yaw_rad * kRadToDeg}};
 }
 

@@ -25,8 +25,8 @@ nlohmann::json PlanesToJson(const perception::PlaneDetection& detection) {
     for (int i = 0; i < p.hull_size; ++i) hull.push_back(Vec(h[i]));
     nlohmann::json covariance = nlohmann::json::array();
     for (int r = 0; r < 4; ++r) {
-      covariance.push_back({p.covariance(r, 0), p.covariance(r, 1), p.covariance(r, 2),
-                            p.covariance(r, 3)});
+      covariance.push_back(
+          {p.covariance(r, 0), p.covariance(r, 1), p.covariance(r, 2), p.covariance(r, 3)});
     }
     const Eigen::Vector3d rect_center =
         p.centroid_m + p.extent.center.x() * p.axis_u + p.extent.center.y() * p.axis_v;
@@ -43,9 +43,10 @@ nlohmann::json PlanesToJson(const perception::PlaneDetection& detection) {
         {"rms_m", p.rms_m},
         {"covariance", covariance},
         {"hull_m", hull},
-        {"rectangle", {{"center_m", Vec(rect_center)},
-                       {"axis", Vec(rect_axis)},
-                       {"size_m", Vec(p.extent.size)}}},
+        {"rectangle",
+         {{"center_m", Vec(rect_center)},
+          {"axis", Vec(rect_axis)},
+          {"size_m", Vec(p.extent.size)}}},
     });
   }
   return {{"status", perception::to_string(detection.status)},
@@ -67,12 +68,24 @@ void LabelColor(int label, uint8_t rgb[3]) {
   const double x = c * (1.0 - std::abs(std::fmod(hue, 2.0) - 1.0));
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(hue)) {
-    case 0: r = c, g = x; break;
-    case 1: r = x, g = c; break;
-    case 2: g = c, b = x; break;
-    case 3: g = x, b = c; break;
-    case 4: r = x, b = c; break;
-    default: r = c, b = x; break;
+    case 0:
+      r = c, g = x;
+      break;
+    case 1:
+      r = x, g = c;
+      break;
+    case 2:
+      g = c, b = x;
+      break;
+    case 3:
+      g = x, b = c;
+      break;
+    case 4:
+      r = x, b = c;
+      break;
+    default:
+      r = c, b = x;
+      break;
   }
   const double m = value - c;
   rgb[0] = static_cast<uint8_t>(std::lround(255 * (r + m)));
@@ -107,9 +120,9 @@ std::vector<uint8_t> RenderOverlay(const sensor::OrganizedCloud& cloud,
     LabelColor(label, color);
     // Plane boundaries darker, so neighbouring planes of similar colour stay apart.
     const size_t u = i % cloud.width, v = i / cloud.width;
-    const bool edge = (u + 1 < static_cast<size_t>(cloud.width) && detection.labels[i + 1] != label) ||
-                      (v + 1 < static_cast<size_t>(cloud.height) &&
-                       detection.labels[i + cloud.width] != label);
+    const bool edge =
+        (u + 1 < static_cast<size_t>(cloud.width) && detection.labels[i + 1] != label) ||
+        (v + 1 < static_cast<size_t>(cloud.height) && detection.labels[i + cloud.width] != label);
     const float shade = edge ? 0.45f : (0.55f + 0.45f * grey / 230.0f);
     for (int ch = 0; ch < 3; ++ch) out[ch] = static_cast<uint8_t>(color[ch] * shade);
   }

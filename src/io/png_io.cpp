@@ -166,15 +166,14 @@ void WriteGray16Png(const std::string& path, int width, int height,
   std::vector<uint8_t> encoded;
   char error[256] = {0};
   if (!Encode(width, height, 16, PNG_COLOR_TYPE_GRAY,
-              reinterpret_cast<const uint8_t*>(pixels.data()), sizeof(uint16_t) * width,
-              &encoded, error)) {
+              reinterpret_cast<const uint8_t*>(pixels.data()), sizeof(uint16_t) * width, &encoded,
+              error)) {
     throw InputError(path + ": cannot encode PNG: " + error);
   }
   WriteFileBytes(path, encoded.data(), encoded.size());
 }
 
-void WriteRgbPng(const std::string& path, int width, int height,
-                 const std::vector<uint8_t>& rgb) {
+void WriteRgbPng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb) {
   CheckSize(path, width, height, rgb.size(), 3);
   std::vector<uint8_t> encoded;
   char error[256] = {0};

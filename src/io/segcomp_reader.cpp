@@ -39,9 +39,8 @@ SunRaster ReadSunRaster(const std::string& path) {
   const size_t row_bytes = ((static_cast<size_t>(width) * 8 + 15) / 16) * 2;  // 16-bit rows
   const size_t start = kHeader + static_cast<size_t>(map_length);
   if (map_length > bytes.size() || start + row_bytes * height > bytes.size()) {
-    throw InputError(path + ": truncated: " + std::to_string(bytes.size()) +
-                     " bytes for a " + std::to_string(width) + " x " + std::to_string(height) +
-                     " image");
+    throw InputError(path + ": truncated: " + std::to_string(bytes.size()) + " bytes for a " +
+                     std::to_string(width) + " x " + std::to_string(height) + " image");
   }
   SunRaster raster;
   raster.width = static_cast<int>(width);
@@ -75,12 +74,11 @@ int SegCompImageNumber(const std::string& path) {
   return -1;
 }
 
-sensor::OrganizedCloud SegCompRangeToCloud(const SunRaster& range,
-                                           const SegCompCalibration& cal) {
+sensor::OrganizedCloud SegCompRangeToCloud(const SunRaster& range, const SegCompCalibration& cal) {
   sensor::OrganizedCloud cloud;
   cloud.Resize(range.width, range.height);
   const double abs_f = std::abs(cal.f);
-  const double center_col = 0.5 * (range.width - 1);   // 255 for the 512-px ABW images
+  const double center_col = 0.5 * (range.width - 1);  // 255 for the 512-px ABW images
   const double center_row = 0.5 * (range.height - 1);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   constexpr double kMm = 1e-3;
@@ -98,8 +96,8 @@ sensor::OrganizedCloud SegCompRangeToCloud(const SunRaster& range,
       cloud.z[i] = static_cast<float>((255.0 - v) / cal.scal * kMm);
     }
   }
-  cloud.viewpoint_m = Eigen::Vector3f(0.0f, 0.0f,
-                                      static_cast<float>((cal.offset + 255.0 / cal.scal) * kMm));
+  cloud.viewpoint_m =
+      Eigen::Vector3f(0.0f, 0.0f, static_cast<float>((cal.offset + 255.0 / cal.scal) * kMm));
   return cloud;
 }
 

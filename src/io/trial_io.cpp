@@ -11,10 +11,10 @@ namespace planegrip::io {
 namespace {
 
 constexpr const char* kHeaderStart =
-    "run,seed,terminal_state,success,reached_grip_pose,width_error_mm,height_error_mm,"
-    "observation_p_error_mm,observation_q_error_mm,grip_position_error_mm,lift_clearance_mm,"
-    "squeeze_force_n,compute_ms";
-constexpr size_t kFields = 13 + 9;
+    "run,seed,terminal_state,success,false_carry,reached_grip_pose,width_error_mm,"
+    "height_error_mm,observation_p_error_mm,observation_q_error_mm,grip_position_error_mm,"
+    "lift_clearance_mm,squeeze_force_n,compute_ms";
+constexpr size_t kFields = 14 + 9;
 
 // The header: the fixed columns, then centre_error_mm_<face>_<view> for the nine pairs.
 std::string Header() {
@@ -39,10 +39,10 @@ void WriteRunsCsv(const std::string& path, const std::vector<mission::TrialRecor
   out << Header() << "\n";
   for (const auto& r : records) {
     out << r.run << ',' << r.seed << ',' << r.terminal_state << ',' << r.success << ','
-        << r.reached_grip_pose << ',' << r.width_error_mm << ',' << r.height_error_mm << ','
-        << r.observation_p_error_mm << ',' << r.observation_q_error_mm << ','
-        << r.grip_position_error_mm << ',' << r.lift_clearance_mm << ',' << r.squeeze_force_n << ','
-        << r.compute_ms;
+        << r.false_carry << ',' << r.reached_grip_pose << ',' << r.width_error_mm << ','
+        << r.height_error_mm << ',' << r.observation_p_error_mm << ',' << r.observation_q_error_mm
+        << ',' << r.grip_position_error_mm << ',' << r.lift_clearance_mm << ',' << r.squeeze_force_n
+        << ',' << r.compute_ms;
     for (const auto& row : r.plane_centre_error_mm) {
       for (double e : row) {
         out << ',';
@@ -79,17 +79,18 @@ std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {
       r.seed = static_cast<unsigned>(std::stoul(f[1]));
       r.terminal_state = f[2];
       r.success = f[3] == "1";
-      r.reached_grip_pose = f[4] == "1";
-      r.width_error_mm = std::stod(f[5]);
-      r.height_error_mm = std::stod(f[6]);
-      r.observation_p_error_mm = std::stod(f[7]);
-      r.observation_q_error_mm = std::stod(f[8]);
-      r.grip_position_error_mm = std::stod(f[9]);
-      r.lift_clearance_mm = std::stod(f[10]);
-      r.squeeze_force_n = std::stod(f[11]);
-      r.compute_ms = std::stod(f[12]);
+      r.false_carry = f[4] == "1";
+      r.reached_grip_pose = f[5] == "1";
+      r.width_error_mm = std::stod(f[6]);
+      r.height_error_mm = std::stod(f[7]);
+      r.observation_p_error_mm = std::stod(f[8]);
+      r.observation_q_error_mm = std::stod(f[9]);
+      r.grip_position_error_mm = std::stod(f[10]);
+      r.lift_clearance_mm = std::stod(f[11]);
+      r.squeeze_force_n = std::stod(f[12]);
+      r.compute_ms = std::stod(f[13]);
       for (size_t k = 0; k < 9; ++k) {
-        const std::string& e = f[13 + k];
+        const std::string& e = f[14 + k];
         r.plane_centre_error_mm[k / 3][k % 3] = e.empty() ? std::nan("") : std::stod(e);
       }
       records.push_back(r);
@@ -114,6 +115,7 @@ nlohmann::json TrialSummaryToJson(const mission::TrialSummary& s) {
   return {{"runs", s.runs},
           {"successes", s.successes},
           {"success_rate", s.runs > 0 ? static_cast<double>(s.successes) / s.runs : 0.0},
+          {"false_carries", s.false_carries},
           {"reached_grip_pose", s.reached_grip_pose},
           {"terminal_states", states},
           {"width_error_mm", Json(s.width_error_mm)},

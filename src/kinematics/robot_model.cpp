@@ -4,6 +4,14 @@
 
 namespace planegrip::kinematics {
 
+ArmPosture StowedPosture() {
+  // Hip straight ahead, upper arm raised 80 deg, forearm folded 57 deg below level: for
+  // planegrip's legs (hips 195 mm up, 120 mm links) the wrists sit 86 mm ahead of the hips
+  // and 17 mm above them, clear of the top of an object in front of the body.
+  const std::array<double, 4> q{0.0, 1.4, -2.4, 0.0};
+  return {q, q};
+}
+
 Eigen::Isometry3d ForwardKinematics(const LegModel& leg, const std::array<double, 4>& q) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   for (const ChainJoint& joint : leg.chain) {

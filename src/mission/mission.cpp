@@ -28,6 +28,8 @@ std::string to_string(MissionState state) {
       return "no_contact";
     case MissionState::kObjectSlipped:
       return "object_slipped";
+    case MissionState::kRobotStopped:
+      return "robot_stopped";
     case MissionState::kCarried:
       return "carried";
   }
@@ -38,6 +40,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
                          const sensor::PinholeCamera& camera, double depth_scale_m,
                          const MissionConfig& config) {
   MissionReport report;
+  GripController controller(robot, model, config.controller);
   perception::PlaneDetector detector(config.detector);
   mapping::PlaneMap map(config.map);
   sensor::OrganizedCloud cloud;
@@ -55,8 +58,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     report.state = state;
     report.message = message;
     report.final_pose_believed = believed();
-    robot->StowArms();
-    report.arms_stowed = robot->ArmsStowed();
+    report.arms_stowed = controller.Stow();
     return report;
   };
 
@@ -195,14 +197,25 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   move_to(report.grip.X_WR);
   add_phase({"move to R", 0.0, ""});
   report.final_pose_believed = believed();
-  report.manipulation = robot->GripLiftCarry(report.motion);
-  report.arms_stowed = robot->ArmsStowed();
-  add_phase({"grip, lift, carry", 0.0,
-             report.manipulation.carried ? "carried" : report.manipulation.failure});
-  if (!report.manipulation.carried) {
-    return fail(report.manipulation.failed_phase == "close" ? MissionState::kNoContact
-                                                            : MissionState::kObjectSlipped,
-                report.manipulation.failed_phase + ": " + report.manipulation.failure);
+  report.manipulation = controller.Run(report.motion);
+  report.arms_stowed = controller.ArmsStowed();
+  const GripOutcome& grip = report.manipulation;
+  add_phase({"grip, lift, carry", 0.0, grip.carried ? "carried" : grip.message});
+  if (!grip.carried) {
+    const std::string message = grip.phase + ": " + grip.message;
+    switch (grip.failure) {
+      case GripFailure::kNoFace:
+      case GripFailure::kCloseLimit:
+        return fail(MissionState::kNoContact, message);
+      case GripFailure::kLiftUnreachable:
+        return fail(MissionState::kGripUnreachable, message);
+      case GripFailure::kStopped:
+        report.state = MissionState::kRobotStopped;
+        report.message = message;
+        return report;
+      default:
+        return fail(MissionState::kObjectSlipped, message);
+    }
   }
   report.state = MissionState::kCarried;
   report.message =

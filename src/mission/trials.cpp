@@ -7,20 +7,21 @@
 namespace planegrip::mission {
 
 TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
-                            double true_width_m, double true_height_m,
-                            const std::vector<Pose2>& true_view_poses, const Pose2& true_final,
-                            const std::vector<TrueFace>& true_faces) {
+                            const TrialTruth& truth) {
+  const std::vector<Pose2>& true_view_poses = truth.view_poses;
+  const std::vector<TrueFace>& true_faces = truth.faces;
   TrialRecord r;
   r.run = run;
   r.seed = seed;
   r.terminal_state = to_string(report.state);
-  r.success = report.state == MissionState::kCarried;
+  r.success = report.state == MissionState::kCarried && truth.carried;
+  r.false_carry = report.state == MissionState::kCarried && !truth.carried;
   r.reached_grip_pose = report.state == MissionState::kCarried ||
                         report.state == MissionState::kObjectSlipped ||
                         report.state == MissionState::kNoContact;
   if (report.first_estimate.status == perception::ObjectStatus::kOk) {
-    r.width_error_mm = 1e3 * (report.first_estimate.width_m - true_width_m);
-    r.height_error_mm = 1e3 * (report.first_estimate.height_m - true_height_m);
+    r.width_error_mm = 1e3 * (report.first_estimate.width_m - truth.width_m);
+    r.height_error_mm = 1e3 * (report.first_estimate.height_m - truth.height_m);
   }
   for (size_t i = 0; i < report.views.size() && i < true_view_poses.size(); ++i) {
     const double error =
@@ -30,12 +31,11 @@ TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
   }
   if (r.reached_grip_pose) {
     r.grip_position_error_mm =
-        1e3 * (report.final_pose_believed.position_m - true_final.position_m).norm();
+        1e3 * (report.final_pose_believed.position_m - truth.grip_pose.position_m).norm();
   }
   if (r.reached_grip_pose) {
-    r.lift_clearance_mm = 1e3 * report.manipulation.lift_clearance_m;
-    r.squeeze_force_n = 0.5 * (report.manipulation.squeeze_force_left_n +
-                               report.manipulation.squeeze_force_right_n);
+    r.lift_clearance_mm = 1e3 * truth.lift_clearance_m;
+    r.squeeze_force_n = truth.squeeze_force_n;
   }
   for (auto& row : r.plane_centre_error_mm) row.fill(std::nan(""));
   for (size_t f = 0; f < kTrialFaces.size(); ++f) {
@@ -93,6 +93,7 @@ TrialSummary Summarize(const std::vector<TrialRecord>& records) {
   for (const TrialRecord& r : records) {
     summary.successes += r.success;
     summary.reached_grip_pose += r.reached_grip_pose;
+    summary.false_carries += r.false_carry;
     compute.push_back(r.compute_ms);
     auto state = std::find_if(summary.terminal_states.begin(), summary.terminal_states.end(),
                               [&](const auto& s) { return s.first == r.terminal_state; });

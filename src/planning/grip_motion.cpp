@@ -58,14 +58,6 @@ void ValidateConfig(const GripMotionConfig& c) {
   if (!(std::abs(c.carry_m) <= 10.0)) fail("carry_m", "in [-10, 10]");
 }
 
-ArmPosture StowedPosture() {
-  // Hip straight ahead, upper arm raised 80 deg, forearm folded 57 deg below level: for
-  // planegrip's legs (hips 195 mm up, 120 mm links) the wrists sit 86 mm ahead of the hips
-  // and 17 mm above them, clear of the top of an object in front of the body.
-  const std::array<double, 4> q{0.0, 1.4, -2.4, 0.0};
-  return {q, q};
-}
-
 std::array<double, 4> SqueezeTargets(const kinematics::LegModel& leg,
                                      const std::array<double, 4>& q, const Eigen::Vector3d& push,
                                      double force_n, double stiffness_nm_per_rad) {
@@ -108,7 +100,7 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
                                 to_string(plan.status));
   }
   GripMotion motion;
-  motion.stowed = StowedPosture();
+  motion.stowed = kinematics::StowedPosture();
   motion.contact = {plan.q_left, plan.q_right};
   motion.config = config;
   motion.open_clearance_m = grip.approach_clearance_m;

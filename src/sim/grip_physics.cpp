@@ -7,7 +7,6 @@
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -114,21 +113,6 @@ std::string ObjectGeom(const ObjectSpec& object, std::string* assets) {
   return s.str();
 }
 
-double Smooth(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  return t * t * (3.0 - 2.0 * t);
-}
-
-// Minimum-jerk progress along a path, 0 to 1, and its rate per unit of t.
-double MinimumJerk(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  return t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
-}
-double MinimumJerkRate(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  return 30.0 * t * t * (1.0 - t) * (1.0 - t);
-}
-
 }  // namespace
 
 void ValidateConfig(const PhysicsConfig& c) {
@@ -143,9 +127,8 @@ void ValidateConfig(const PhysicsConfig& c) {
   if (!(c.servo_torque_limit_nm > 0.0 && std::isfinite(c.servo_torque_limit_nm)))
     fail("servo_torque_limit_nm", "positive");
   if (!(c.link_mass_kg > 0.0 && c.link_mass_kg <= 10.0)) fail("link_mass_kg", "in (0, 10]");
-  if (!(c.posture_time_s > 0.0 && c.posture_time_s <= 10.0)) fail("posture_time_s", "in (0, 10]");
-  if (!(c.hold_time_s >= 0.0 && c.hold_time_s <= 10.0)) fail("hold_time_s", "in [0, 10]");
-  if (!(c.carry_speed_m_s > 0.0 && c.carry_speed_m_s <= 2.0)) fail("carry_speed_m_s", "in (0, 2]");
+  if (!(c.control_period_s >= c.timestep_s && c.control_period_s <= 0.1))
+    fail("control_period_s", "in [timestep_s, 0.1]");
   if (!(c.clearance_m > 0.0 && c.clearance_m < 0.3)) fail("clearance_m", "in (0, 0.3)");
   if (!(c.slip_m > 0.0 && c.slip_m < 0.3)) fail("slip_m", "in (0, 0.3)");
   if (!(c.contact_loss_s >= 0.0 && c.contact_loss_s <= 1.0)) fail("contact_loss_s", "in [0, 1]");
@@ -206,9 +189,14 @@ struct GripPhysics::Impl {
   mjData* data = nullptr;
   ObjectSpec object;
   kinematics::RobotModel robot;
-  Pose2 X_WB;
+  Pose2 X_WB, X_start;                             // where the base is, and where it started
+  double forward_m_s = 0.0, yaw_rate_rad_s = 0.0;  // its commanded velocity
   PhysicsConfig config;
-  std::vector<Eigen::Vector3d> vertices_O;  // the object's vertices in its frame
+  // The judge's state.
+  double next_sample = 0.0;
+  std::array<double, 2> untouched_s{0.0, 0.0};
+  Eigen::Vector3d grip_offset = Eigen::Vector3d::Zero();  // the object in the hands at the carry
+  std::vector<Eigen::Vector3d> vertices_O;                // the object's vertices in its frame
   int object_body = -1, object_geom = -1;
   std::array<int, 3> base_qpos{}, base_dof{};  // x, y, yaw
   struct Hand {
@@ -263,7 +251,7 @@ struct GripPhysics::Impl {
   }
 
   // Puts the arms at a posture at rest (the mimic joints follow), with the servos holding it.
-  void SetPosture(const planning::ArmPosture& posture) {
+  void SetPosture(const kinematics::ArmPosture& posture) {
     for (int side = 0; side < 2; ++side) {
       const kinematics::LegModel& leg = robot.legs[side == 0 ? robot.left_hand : robot.right_hand];
       const std::array<double, 4>& q = side == 0 ? posture.left : posture.right;
@@ -277,21 +265,21 @@ struct GripPhysics::Impl {
     mj_forward(model, data);
   }
 
-  void Command(const planning::ArmPosture& a, const planning::ArmPosture& b, double s) {
+  void Command(const kinematics::ArmPosture& targets) {
     for (int j = 0; j < 4; ++j) {
-      data->ctrl[hands[0].actuator[j]] = a.left[j] + s * (b.left[j] - a.left[j]);
-      data->ctrl[hands[1].actuator[j]] = a.right[j] + s * (b.right[j] - a.right[j]);
+      data->ctrl[hands[0].actuator[j]] = targets.left[j];
+      data->ctrl[hands[1].actuator[j]] = targets.right[j];
     }
   }
 
-  // Puts the base at X, moving with velocity v (world frame) and no turn rate.
-  void SetBase(const Pose2& X, const Eigen::Vector2d& v) {
+  // Puts the base at X, moving with velocity v (world frame) and turn rate w.
+  void SetBase(const Pose2& X, const Eigen::Vector2d& v, double w = 0.0) {
     data->qpos[base_qpos[0]] = X.position_m.x();
     data->qpos[base_qpos[1]] = X.position_m.y();
     data->qpos[base_qpos[2]] = X.yaw_rad;
     data->qvel[base_dof[0]] = v.x();
     data->qvel[base_dof[1]] = v.y();
-    data->qvel[base_dof[2]] = 0.0;
+    data->qvel[base_dof[2]] = w;
   }
 
   void Step() {
@@ -368,19 +356,11 @@ struct GripPhysics::Impl {
     }
     return force;
   }
-
-  double MaxPostureError(const planning::ArmPosture& posture) const {
-    double worst = 0.0;
-    for (int j = 0; j < 4; ++j) {
-      worst = std::max(worst, std::abs(data->qpos[hands[0].qpos[j]] - posture.left[j]));
-      worst = std::max(worst, std::abs(data->qpos[hands[1].qpos[j]] - posture.right[j]));
-    }
-    return worst;
-  }
 };
 
 GripPhysics::GripPhysics(const ObjectSpec& object, const kinematics::RobotModel& robot,
-                         const Pose2& X_WB, const PhysicsConfig& config)
+                         const Pose2& X_WB, const kinematics::ArmPosture& arms,
+                         const PhysicsConfig& config)
     : impl_(std::make_unique<Impl>()) {
   ValidateConfig(config);
   if (robot.left_hand < 0 || robot.right_hand < 0)
@@ -401,248 +381,152 @@ GripPhysics::GripPhysics(const ObjectSpec& object, const kinematics::RobotModel&
   impl_->object = object;
   impl_->robot = robot;
   impl_->X_WB = X_WB;
+  impl_->X_start = X_WB;
   impl_->config = config;
   impl_->Index();
+  impl_->SetBase(X_WB, Eigen::Vector2d::Zero());
+  impl_->SetPosture(arms);
 }
 
 GripPhysics::~GripPhysics() = default;
 
-PhysicsResult GripPhysics::Run(const planning::GripMotion& motion) {
+void GripPhysics::SetArmTargets(const kinematics::ArmPosture& targets) { impl_->Command(targets); }
+
+void GripPhysics::SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) {
+  impl_->forward_m_s = forward_m_s;
+  impl_->yaw_rate_rad_s = yaw_rate_rad_s;
+}
+
+void GripPhysics::Advance(double duration_s) {
+  Impl& sim = *impl_;
+  const double dt = sim.config.timestep_s;
+  const int steps = std::max(1, static_cast<int>(std::lround(duration_s / dt)));
+  for (int i = 0; i < steps && !unstable_; ++i) {
+    // The base where its velocity has taken it, moving on at that velocity.
+    const Eigen::Vector2d heading(std::cos(sim.X_WB.yaw_rad), std::sin(sim.X_WB.yaw_rad));
+    sim.SetBase(sim.X_WB, sim.forward_m_s * heading, sim.yaw_rate_rad_s);
+    sim.Step();
+    sim.X_WB = {sim.X_WB.position_m + sim.forward_m_s * dt * heading,
+                sim.X_WB.yaw_rad + sim.yaw_rate_rad_s * dt};
+    if (sim.Unstable()) {
+      unstable_ = true;
+      result_.carried = false;
+      result_.failure = "the physics became unstable";
+      result_.failure_time_s = sim.data->time;
+      break;
+    }
+    Judge();
+  }
+  result_.sim_time_s = sim.data->time;
+  result_.carried_m = (sim.X_WB.position_m - sim.X_start.position_m).norm();
+}
+
+void GripPhysics::Judge() {
   Impl& sim = *impl_;
   const PhysicsConfig& config = sim.config;
-  PhysicsResult result;
-  mj_resetData(sim.model, sim.data);
-  sim.SetBase(sim.X_WB, Eigen::Vector2d::Zero());
-  sim.SetPosture(motion.stowed);
-  double next_sample = 0.0;
   const auto mm = [](double m) {
     return std::to_string(static_cast<int>(std::lround(m * 1000.0))) + " mm";
   };
-  planning::ArmPosture commanded = motion.stowed;
-  Pose2 base = sim.X_WB;
-
-  const auto sample = [&](const std::string& phase) {
-    if (sim.data->time + 1e-12 < next_sample) return;
-    next_sample += config.trace_interval_s;
+  const double clearance = sim.Clearance();
+  const auto force = sim.HandForces();
+  const double off_hands = sim.OffHands();
+  double along = 0.0;
+  const Eigen::Vector3d offset = sim.RelativeToHands(&along);
+  if (sim.data->time + 1e-12 >= sim.next_sample) {
+    sim.next_sample += config.trace_interval_s;
     PhysicsSample s;
     s.t_s = sim.data->time;
-    s.phase = phase;
     s.object_W = {sim.data->xipos[3 * sim.object_body], sim.data->xipos[3 * sim.object_body + 1],
                   sim.data->xipos[3 * sim.object_body + 2]};
     s.tip_left_W = sim.BodyPosition(sim.hands[0].tip_body);
     s.tip_right_W = sim.BodyPosition(sim.hands[1].tip_body);
-    s.clearance_m = sim.Clearance();
-    s.off_hands_m = sim.OffHands();
-    const auto f = sim.HandForces();
-    s.force_left_n = f[0];
-    s.force_right_n = f[1];
-    result.trace.push_back(std::move(s));
-  };
-  // Moves the arms from the commanded posture to `to` (and the base by `carry_m` along its
-  // heading) over `duration`; `check` may stop it early with a failure.
-  const auto segment = [&](const std::string& phase, const planning::ArmPosture& to,
-                           double duration, double carry_m,
-                           const std::function<std::string()>& check) -> bool {
-    const planning::ArmPosture from = commanded;
-    const Pose2 base_from = base;
-    const int steps = std::max(1, static_cast<int>(std::lround(duration / config.timestep_s)));
-    const Eigen::Vector2d heading(std::cos(base_from.yaw_rad), std::sin(base_from.yaw_rad));
-    for (int i = 1; i <= steps; ++i) {
-      const double s = static_cast<double>(i) / steps;
-      sim.Command(from, to, Smooth(s));
-      // The base where its path has it at the start of this step (still, outside a carry).
-      const double s0 = static_cast<double>(i - 1) / steps;
-      base = {base_from.position_m + carry_m * MinimumJerk(s0) * heading, base_from.yaw_rad};
-      sim.SetBase(base, carry_m * MinimumJerkRate(s0) / (steps * config.timestep_s) * heading);
-      sim.Step();
-      if (sim.Unstable()) {
-        result.failure = "the physics became unstable";
-        result.failed_phase = phase;
-        return false;
-      }
-      sample(phase);
-      if (check) {
-        const std::string why = check();
-        if (!why.empty()) {
-          result.failure = why;
-          result.failed_phase = phase;
-          commanded = to;
-          return false;
-        }
-      }
-    }
-    commanded = to;
-    return true;
-  };
-  // Held: clear of the floor, touching both hands, between them, and not sliding in them.
-  Eigen::Vector3d grip_offset = Eigen::Vector3d::Zero();  // the object in the hands after the lift
-  std::array<double, 2> untouched_s{0.0, 0.0};
-  const auto held = [&]() -> std::string {
-    const double clearance = sim.Clearance();
-    double along = 0.0;
-    const Eigen::Vector3d offset = sim.RelativeToHands(&along);
-    const double slip = (offset - grip_offset).norm();
-    const auto force = sim.HandForces();
-    result.min_clearance_carry_m = std::min(result.min_clearance_carry_m, clearance);
-    result.max_off_hands_m = std::max(result.max_off_hands_m, sim.OffHands());
-    result.max_slip_m = std::max(result.max_slip_m, slip);
-    if (clearance < config.clearance_m) {
-      return "the object slipped: its lowest point came down to " + mm(clearance) +
-             " above the floor (held means at least " + mm(config.clearance_m) + ")";
-    }
-    if (!(along > 0.0 && along < 1.0)) return "the object slipped out from between the hands";
-    // Contact points come and go from step to step; a hand that stays off for a while has let go.
-    for (int side = 0; side < 2; ++side) {
-      untouched_s[side] = force[side] > 0.0 ? 0.0 : untouched_s[side] + config.timestep_s;
-      if (untouched_s[side] > config.contact_loss_s) {
-        return std::string("the object slipped: it lost touch with the ") +
-               (side == 0 ? "left" : "right") + " hand";
-      }
-    }
-    if (slip > config.slip_m) {
-      return "the object slipped: it moved " + mm(slip) + " in the hands (held means less than " +
-             mm(config.slip_m) + ")";
-    }
-    return "";
-  };
-
-  // The hands close from the open posture along their push until each feels its face (the
-  // controller's guarded move), then squeeze from there.
-  const auto leg = [&](int side) -> const kinematics::LegModel& {
-    return sim.robot.legs[side == 0 ? sim.robot.left_hand : sim.robot.right_hand];
-  };
-  const auto push = [&](int side) { return side == 0 ? motion.push_left_B : motion.push_right_B; };
-  const auto yaw = [&](int side) { return std::atan2(push(side).y(), push(side).x()); };
-  std::array<Eigen::Vector3d, 2> contact_tip;
-  planning::ArmPosture squeeze = motion.open, lifted = motion.open;
-  const auto close = [&]() -> bool {
-    std::array<bool, 2> touched{false, false};
-    std::array<double, 2> travelled{0.0, 0.0};
-    std::array<Eigen::Vector3d, 2> open_tip;
-    for (int side = 0; side < 2; ++side) {
-      open_tip[side] = (side == 0 ? motion.tip_left_B : motion.tip_right_B) -
-                       motion.open_clearance_m * push(side);
-      contact_tip[side] = open_tip[side];
-    }
-    const double limit = motion.open_clearance_m + motion.reach_past_m;
-    const double step = motion.config.close_speed_m_s * config.timestep_s;
-    planning::ArmPosture target = commanded;
-    while (!(touched[0] && touched[1])) {
-      for (int side = 0; side < 2; ++side) {
-        if (touched[side]) continue;
-        if (travelled[side] + step > limit) {
-          result.failed_phase = "close";
-          result.failure = std::string("the ") + (side == 0 ? "left" : "right") +
-                           " hand found no face within " + mm(motion.reach_past_m) +
-                           " past where the map has it";
-          commanded = target;
-          return false;
-        }
-        travelled[side] += step;
-        const Eigen::Vector3d tip = open_tip[side] + travelled[side] * push(side);
-        std::array<double, 4>& q = side == 0 ? target.left : target.right;
-        if (!planning::NearestLegIk(leg(side), tip, yaw(side), q, &q)) {
-          result.failed_phase = "close";
-          result.failure = std::string("the ") + (side == 0 ? "left" : "right") +
-                           " hand reached its limit without finding its face";
-          commanded = target;
-          return false;
-        }
-        contact_tip[side] = tip;
-      }
-      sim.Command(target, target, 1.0);
-      sim.Step();
-      if (sim.Unstable()) {
-        result.failure = "the physics became unstable";
-        result.failed_phase = "close";
-        return false;
-      }
-      sample("close");
-      const auto force = sim.HandForces();
-      for (int side = 0; side < 2; ++side)
-        touched[side] = touched[side] || force[side] > motion.config.contact_force_n;
-    }
-    commanded = target;
-    result.contact_travel_m = {travelled[0] - motion.open_clearance_m,
-                               travelled[1] - motion.open_clearance_m};
-    squeeze.left =
-        planning::SqueezeTargets(leg(0), target.left, push(0), motion.config.squeeze_force_n,
-                                 motion.config.servo_stiffness_nm_per_rad);
-    squeeze.right =
-        planning::SqueezeTargets(leg(1), target.right, push(1), motion.config.squeeze_force_n,
-                                 motion.config.servo_stiffness_nm_per_rad);
-    return true;
-  };
-
-  bool ok = segment("settle", motion.stowed, config.hold_time_s, 0.0, nullptr) &&
-            segment("turn", motion.turned, config.posture_time_s, 0.0, nullptr) &&
-            segment("above", motion.above, config.posture_time_s, 0.0, nullptr) &&
-            segment("open", motion.open, config.posture_time_s, 0.0, nullptr) && close() &&
-            segment("squeeze", squeeze, config.posture_time_s, 0.0, nullptr) &&
-            segment("hold", squeeze, config.hold_time_s, 0.0, nullptr);
-  if (ok) {
-    const auto f = sim.HandForces();
-    result.squeeze_force_left_n = f[0];
-    result.squeeze_force_right_n = f[1];
-    // Lift: the tips up from where they met their faces, pressing as in the squeeze.
-    for (int side = 0; side < 2; ++side) {
-      const Eigen::Vector3d up = contact_tip[side] + Eigen::Vector3d(0.0, 0.0, motion.lift_m);
-      std::array<double, 4> q = side == 0 ? squeeze.left : squeeze.right;
-      if (!planning::NearestLegIk(leg(side), up, yaw(side), q, &q)) {
-        ok = false;
-        result.failed_phase = "lift";
-        result.failure = std::string("the ") + (side == 0 ? "left" : "right") +
-                         " hand cannot rise " + mm(motion.lift_m) + " from where it met its face";
-        break;
-      }
-      (side == 0 ? lifted.left : lifted.right) =
-          planning::SqueezeTargets(leg(side), q, push(side), motion.config.squeeze_force_n,
-                                   motion.config.servo_stiffness_nm_per_rad);
-    }
-    ok = ok && segment("lift", lifted, config.posture_time_s, 0.0, nullptr) &&
-         segment("hold lifted", lifted, config.hold_time_s, 0.0, nullptr);
+    s.clearance_m = clearance;
+    s.off_hands_m = off_hands;
+    s.force_left_n = force[0];
+    s.force_right_n = force[1];
+    result_.trace.push_back(s);
   }
-  if (ok) {
-    result.clearance_after_lift_m = sim.Clearance();
-    result.min_clearance_carry_m = result.clearance_after_lift_m;
-    result.max_off_hands_m = sim.OffHands();
-    double along = 0.0;
-    grip_offset = sim.RelativeToHands(&along);
-    if (result.clearance_after_lift_m < config.clearance_m) {
-      ok = false;
-      result.failed_phase = "lift";
-      result.failure = "the object was not lifted: its lowest point is " +
-                       mm(result.clearance_after_lift_m) +
-                       " above the floor (held means at least " + mm(config.clearance_m) + ")";
-    } else if (const std::string why = held(); !why.empty()) {
-      ok = false;
-      result.failed_phase = "lift";
-      result.failure = why;
+  // Contact points come and go from step to step; a hand that stays off for a while has let go.
+  for (int side = 0; side < 2; ++side) {
+    sim.untouched_s[side] = force[side] > 0.0 ? 0.0 : sim.untouched_s[side] + config.timestep_s;
+  }
+  const bool touching =
+      sim.untouched_s[0] <= config.contact_loss_s && sim.untouched_s[1] <= config.contact_loss_s;
+  const bool between = along > 0.0 && along < 1.0;
+  const bool clear = clearance >= config.clearance_m;
+  if (clear && touching && between) result_.lifted = true;
+  if (!result_.carry_started) {
+    result_.clearance_after_lift_m = std::max(result_.clearance_after_lift_m, clearance);
+    if (sim.forward_m_s == 0.0 && sim.yaw_rate_rad_s == 0.0) return;
+    // The carry begins: from here on the object must stay held.
+    result_.carry_started = true;
+    result_.clearance_after_lift_m = clearance;
+    result_.min_clearance_carry_m = clearance;
+    result_.max_off_hands_m = off_hands;
+    result_.squeeze_force_left_n = force[0];
+    result_.squeeze_force_right_n = force[1];
+    sim.grip_offset = offset;
+    result_.carried = true;
+    if (!(clear && touching && between)) {
+      result_.carried = false;
+      result_.failure_time_s = sim.data->time;
+      result_.failure = "the object was not lifted when the carry began: its lowest point is " +
+                        mm(clearance) + " above the floor (held means at least " +
+                        mm(config.clearance_m) + ", between and touching both hands)";
     }
-    result.lifted = ok;
+    return;
   }
-  if (ok) {
-    const double carry_time = 1.875 * std::abs(motion.config.carry_m) / config.carry_speed_m_s;
-    ok = segment("carry", lifted, std::max(carry_time, config.timestep_s), motion.config.carry_m,
-                 held) &&
-         segment("hold carried", lifted, config.hold_time_s, 0.0, held);
-    result.carried = ok;
+  if (!result_.carried) return;
+  const double slip = (offset - sim.grip_offset).norm();
+  result_.min_clearance_carry_m = std::min(result_.min_clearance_carry_m, clearance);
+  result_.max_off_hands_m = std::max(result_.max_off_hands_m, off_hands);
+  result_.max_slip_m = std::max(result_.max_slip_m, slip);
+  std::string why;
+  if (!clear) {
+    why = "the object slipped: its lowest point came down to " + mm(clearance) +
+          " above the floor (held means at least " + mm(config.clearance_m) + ")";
+  } else if (!between) {
+    why = "the object slipped out from between the hands";
+  } else if (!touching) {
+    why = std::string("the object slipped: it lost touch with the ") +
+          (sim.untouched_s[0] > config.contact_loss_s ? "left" : "right") + " hand";
+  } else if (slip > config.slip_m) {
+    why = "the object slipped: it moved " + mm(slip) + " in the hands (held means less than " +
+          mm(config.slip_m) + ")";
   }
-  result.carried_m =
-      (Eigen::Vector2d(sim.data->qpos[sim.base_qpos[0]], sim.data->qpos[sim.base_qpos[1]]) -
-       sim.X_WB.position_m)
-          .norm();
-  if (!ok && result.failure != "the physics became unstable") {
-    // Let go and stow the arms: open, up, fold.
-    segment("release", motion.open, config.posture_time_s, 0.0, nullptr) &&
-        segment("raise", motion.above, config.posture_time_s, 0.0, nullptr) &&
-        segment("fold", motion.turned, config.posture_time_s, 0.0, nullptr) &&
-        segment("stow", motion.stowed, config.posture_time_s, 0.0, nullptr) &&
-        segment("hold stowed", motion.stowed, config.hold_time_s, 0.0, nullptr);
-    result.arms_stowed = sim.MaxPostureError(motion.stowed) < 0.05;
+  if (!why.empty()) {
+    result_.carried = false;
+    result_.failure = why;
+    result_.failure_time_s = sim.data->time;
   }
-  result.sim_time_s = sim.data->time;
-  return result;
 }
+
+const PhysicsResult& GripPhysics::result() const {
+  if (!result_.carry_started && !unstable_) {
+    result_.failure = result_.lifted ? "the object was lifted but never carried"
+                                     : "the object was not lifted: its lowest point rose to " +
+                                           std::to_string(static_cast<int>(std::lround(
+                                               result_.clearance_after_lift_m * 1000.0))) +
+                                           " mm above the floor (held means at least " +
+                                           std::to_string(static_cast<int>(
+                                               std::lround(impl_->config.clearance_m * 1000.0))) +
+                                           " mm)";
+  }
+  return result_;
+}
+
+mission::ArmState GripPhysics::ReadArms() const {
+  const Impl& sim = *impl_;
+  mission::ArmState state;
+  for (int j = 0; j < 4; ++j) {
+    state.position_rad.left[j] = sim.data->qpos[sim.hands[0].qpos[j]];
+    state.position_rad.right[j] = sim.data->qpos[sim.hands[1].qpos[j]];
+    state.effort_nm.left[j] = sim.data->actuator_force[sim.hands[0].actuator[j]];
+    state.effort_nm.right[j] = sim.data->actuator_force[sim.hands[1].actuator[j]];
+  }
+  return state;
+}
+
+Pose2 GripPhysics::BasePose() const { return impl_->X_WB; }
 
 }  // namespace planegrip::sim

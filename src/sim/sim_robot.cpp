@@ -1,12 +1,15 @@
 #include "planegrip/sim/sim_robot.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace planegrip::sim {
 
 std::vector<ConvexSolid> RobotSolids(const kinematics::RobotModel& model, const Pose2& X_WB,
-                                     const planning::ArmPosture& arms, int first_id) {
+                                     const kinematics::ArmPosture& arms, int first_id) {
   std::vector<ConvexSolid> solids;
   const Eigen::Isometry3d X_W = ToIsometry3(X_WB);
-  const planning::ArmPosture stowed = planning::StowedPosture();
+  const kinematics::ArmPosture stowed = kinematics::StowedPosture();
   for (int i = 0; i < static_cast<int>(model.legs.size()); ++i) {
     const kinematics::LegModel& leg = model.legs[i];
     const std::array<double, 4>& q = i == model.left_hand    ? arms.left
@@ -31,46 +34,109 @@ SimRobot::SimRobot(const Scene& scene, const kinematics::RobotModel& model,
                    const SlipConfig& slip, const PhysicsConfig& physics)
     : object_(scene.object),
       model_(model),
-      physics_(physics),
+      physics_config_(physics),
       sensor_(camera, noise),
       base_(scene.robot_start, slip, scene.seed * 2654435761u + 1u),
+      truth_after_move_(scene.robot_start),
       solids_{ObjectSolid(scene.object)},
       rng_(scene.seed),
-      arms_(planning::StowedPosture()) {}
+      arms_(kinematics::StowedPosture()) {
+  ValidateConfig(physics);
+}
+
+SimRobot::~SimRobot() = default;
 
 sensor::DepthImage SimRobot::Observe() {
-  observed_from_.push_back(base_.truth());
+  const Pose2 X_WB = truth();
+  observed_from_.push_back(X_WB);
   // The object and the robot's own legs, which the camera sees where they come into its view.
   std::vector<ConvexSolid> solids = solids_;
-  for (ConvexSolid& part : RobotSolids(model_, base_.truth(), arms_))
-    solids.push_back(std::move(part));
-  return sensor_.Render(solids, kinematics::CameraPoseInWorld(model_, base_.truth()), &rng_);
+  for (ConvexSolid& part : RobotSolids(model_, X_WB, arms_)) solids.push_back(std::move(part));
+  return sensor_.Render(solids, kinematics::CameraPoseInWorld(model_, X_WB), &rng_);
 }
 
 Pose2 SimRobot::MoveTo(const Pose2& target) {
+  if (stopped_) return base_.believed();
+  EndPhysics();
   base_.MoveTo(target);
+  truth_after_move_ = base_.truth();
   return base_.believed();
 }
 
-mission::ManipulationResult SimRobot::GripLiftCarry(const planning::GripMotion& motion) {
-  GripPhysics physics(object_, model_, base_.truth(), physics_);
-  physics_result_ = physics.Run(motion);
-  arms_stowed_ = physics_result_.arms_stowed;
-  mission::ManipulationResult result;
-  result.lifted = physics_result_.lifted;
-  result.carried = physics_result_.carried;
-  result.failure = physics_result_.failure;
-  result.failed_phase = physics_result_.failed_phase;
-  result.lift_clearance_m = physics_result_.clearance_after_lift_m;
-  result.squeeze_force_left_n = physics_result_.squeeze_force_left_n;
-  result.squeeze_force_right_n = physics_result_.squeeze_force_right_n;
-  return result;
+Pose2 SimRobot::Odometry() const { return base_.believed(); }
+
+void SimRobot::SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) {
+  if (stopped_) return;
+  forward_m_s_ = forward_m_s;
+  yaw_rate_rad_s_ = yaw_rate_rad_s;
+  if (physics_) physics_->SetBaseVelocity(forward_m_s, yaw_rate_rad_s);
 }
 
-void SimRobot::StowArms() {
-  // Before a grip the arms never left the stowed posture; after a failed one the physics
-  // run has already stowed them, or says it could not.
-  if (physics_result_.trace.empty()) arms_stowed_ = true;
+bool SimRobot::SetArmTargets(const kinematics::ArmPosture& targets) {
+  if (stopped_) return false;
+  bool within = true;
+  kinematics::ArmPosture clamped = targets;
+  for (int side = 0; side < 2; ++side) {
+    const kinematics::LegModel& leg = model_.legs[side == 0 ? model_.left_hand : model_.right_hand];
+    std::array<double, 4>& q = side == 0 ? clamped.left : clamped.right;
+    for (int j = 0; j < 4; ++j) {
+      const double limited = std::clamp(q[j], leg.limits[j].lower_rad, leg.limits[j].upper_rad);
+      within = within && limited == q[j];
+      q[j] = limited;
+    }
+  }
+  if (!physics_) {
+    physics_ =
+        std::make_unique<GripPhysics>(object_, model_, base_.truth(), arms_, physics_config_);
+    physics_->SetBaseVelocity(forward_m_s_, yaw_rate_rad_s_);
+  }
+  arms_ = clamped;
+  physics_->SetArmTargets(clamped);
+  return within;
+}
+
+mission::ArmState SimRobot::ReadArms() const {
+  if (physics_) return physics_->ReadArms();
+  mission::ArmState state;  // at rest where the servos hold them, bearing nothing
+  state.position_rad = arms_;
+  return state;
+}
+
+bool SimRobot::Cycle() {
+  if (stopped_) return false;
+  const double dt = physics_config_.control_period_s;
+  // Odometry integrates the commanded velocity.
+  const Pose2 believed = base_.believed();
+  const Eigen::Vector2d heading(std::cos(believed.yaw_rad), std::sin(believed.yaw_rad));
+  const Pose2 next{believed.position_m + forward_m_s_ * dt * heading,
+                   believed.yaw_rad + yaw_rate_rad_s_ * dt};
+  if (physics_) {
+    physics_->Advance(dt);
+    base_.Place(next, physics_->BasePose());
+  } else {
+    const Pose2 X = base_.truth();
+    const Eigen::Vector2d h(std::cos(X.yaw_rad), std::sin(X.yaw_rad));
+    base_.Place(next, {X.position_m + forward_m_s_ * dt * h, X.yaw_rad + yaw_rate_rad_s_ * dt});
+  }
+  return true;
+}
+
+void SimRobot::EmergencyStop() {
+  SetBaseVelocity(0.0, 0.0);
+  if (physics_) SetArmTargets(physics_->ReadArms().position_rad);
+  stopped_ = true;
+}
+
+const PhysicsResult& SimRobot::physics() const {
+  return physics_ ? physics_->result() : physics_result_;
+}
+
+Pose2 SimRobot::truth() const { return base_.truth(); }
+
+void SimRobot::EndPhysics() {
+  if (!physics_) return;
+  physics_result_ = physics_->result();
+  physics_.reset();
 }
 
 }  // namespace planegrip::sim

@@ -31,7 +31,8 @@ MoveRecord TrackedBase::MoveTo(const Pose2& target) {
   // The command, as the robot plans it in its believed world.
   const Eigen::Vector2d delta = target.position_m - believed_.position_m;
   record.distance_m = delta.norm();
-  const double heading = record.distance_m > 1e-9 ? std::atan2(delta.y(), delta.x()) : believed_.yaw_rad;
+  const double heading =
+      record.distance_m > 1e-9 ? std::atan2(delta.y(), delta.x()) : believed_.yaw_rad;
   record.first_turn_rad = WrapAngle(heading - believed_.yaw_rad);
   record.last_turn_rad = WrapAngle(target.yaw_rad - heading);
   // Executed with slip.

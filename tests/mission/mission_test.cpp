@@ -11,7 +11,8 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// The simulated robot, with every call the mission makes written down.
+// The simulated robot, with every call the mission makes written down: "observe", "move",
+// and "arms" for each run of joint commands and control cycles.
 class RecordingRobot : public Robot {
  public:
   explicit RecordingRobot(sim::SimRobot* robot) : robot_(robot) {}
@@ -25,20 +26,34 @@ class RecordingRobot : public Robot {
     return robot_->MoveTo(target);
   }
   Pose2 Odometry() const override { return robot_->Odometry(); }
-  ManipulationResult GripLiftCarry(const planning::GripMotion& motion) override {
-    calls.push_back("grip");
-    return robot_->GripLiftCarry(motion);
+  void SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) override {
+    Arms();
+    robot_->SetBaseVelocity(forward_m_s, yaw_rate_rad_s);
   }
-  void StowArms() override {
-    calls.push_back("stow");
-    robot_->StowArms();
+  bool SetArmTargets(const kinematics::ArmPosture& q) override {
+    Arms();
+    return robot_->SetArmTargets(q);
   }
-  bool ArmsStowed() const override { return robot_->ArmsStowed(); }
+  ArmState ReadArms() const override { return robot_->ReadArms(); }
+  double ControlPeriod() const override { return robot_->ControlPeriod(); }
+  bool Cycle() override {
+    Arms();
+    ++cycles;
+    return robot_->Cycle();
+  }
+  void EmergencyStop() override {
+    calls.push_back("stop");
+    robot_->EmergencyStop();
+  }
 
   std::vector<std::string> calls;
   std::vector<Pose2> targets;
+  int cycles = 0;
 
  private:
+  void Arms() {
+    if (calls.empty() || calls.back() != "arms") calls.push_back("arms");
+  }
   sim::SimRobot* robot_;
 };
 
@@ -59,7 +74,7 @@ Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {}) {
   RecordingRobot recording(&robot);
   Outcome run;
   run.report = RunMission(&recording, model, camera, 0.001, config);
-  run.final_truth = robot.truth();
+  run.final_truth = robot.truth_after_move();
   run.observed_from = robot.observed_from();
   run.calls = recording.calls;
   run.targets = recording.targets;
@@ -68,8 +83,9 @@ Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {}) {
 }
 
 using Calls = std::vector<std::string>;
-const Calls kToTheGrip = {"observe", "move", "observe", "move", "observe", "move", "grip"};
-const Calls kFusedButNoGrip = {"observe", "move", "observe", "move", "observe", "stow"};
+const Calls kToTheGrip = {"observe", "move", "observe", "move", "observe", "move", "arms"};
+// The arms never move: they were stowed all along.
+const Calls kFusedButNoGrip = {"observe", "move", "observe", "move", "observe"};
 
 TEST(RunMission, ThePaperSceneGripsLiftsAndCarriesTheBox) {
   sim::Scene scene;  // the paper's box and start
@@ -162,7 +178,7 @@ TEST(RunMission, NoObjectInViewIsANamedEndWithTheArmsStowed) {
   const Outcome run = RunScene(scene);
   EXPECT_EQ(run.report.state, MissionState::kNoObjectInView);
   EXPECT_EQ(run.report.views.size(), 1u);
-  EXPECT_EQ(run.calls, (Calls{"observe", "stow"}));
+  EXPECT_EQ(run.calls, (Calls{"observe"}));
   EXPECT_TRUE(run.report.arms_stowed);
 }
 
@@ -176,7 +192,7 @@ TEST(RunMission, AnObjectWhoseTopTheSensorNeverSeesIsNotPlannedFor) {
   const Outcome run = RunScene(scene, config);
   EXPECT_EQ(run.report.state, MissionState::kViewsNotPlanned)
       << to_string(run.report.state) << ": " << run.report.message;
-  EXPECT_EQ(run.calls, (Calls{"observe", "stow"}));
+  EXPECT_EQ(run.calls, (Calls{"observe"}));
   EXPECT_TRUE(run.report.arms_stowed);
 }
 
@@ -195,10 +211,10 @@ TEST(RunMission, ABoxTooHeavyForTheSqueezeSlipsAndTheArmsAreStowed) {
   scene.object.mass_kg = 3.0;  // 29 N against 2 x 0.6 x 15 N of friction
   const Outcome run = RunScene(scene);
   EXPECT_EQ(run.report.state, MissionState::kObjectSlipped) << run.report.message;
-  Calls expected = kToTheGrip;
-  expected.push_back("stow");
-  EXPECT_EQ(run.calls, expected);
+  EXPECT_EQ(run.calls, kToTheGrip);  // the grip, and the arms' way back to stowed
+  EXPECT_EQ(run.report.manipulation.failure, GripFailure::kNotLifted);
   EXPECT_FALSE(run.report.manipulation.lifted);
+  EXPECT_FALSE(run.physics.lifted);  // the judge agrees
   EXPECT_NE(run.report.message.find("not lifted"), std::string::npos) << run.report.message;
   EXPECT_TRUE(run.report.arms_stowed);
 }

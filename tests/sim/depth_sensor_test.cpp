@@ -167,7 +167,7 @@ TEST(RobotSolids, TheCameraSeesAnArmOnlyWhenItSwingsIntoTheView) {
   TofNoiseConfig exact;
   exact.enabled = false;
   const SimulatedDepthSensor sensor(camera, exact);
-  const auto robot_pixels = [&](const planning::ArmPosture& arms) {
+  const auto robot_pixels = [&](const kinematics::ArmPosture& arms) {
     std::mt19937 rng(1);
     std::vector<int> surfaces;
     sensor.Render(RobotSolids(model, Pose2{}, arms), kinematics::CameraPoseInWorld(model, Pose2{}),
@@ -177,9 +177,9 @@ TEST(RobotSolids, TheCameraSeesAnArmOnlyWhenItSwingsIntoTheView) {
     return count;
   };
   // Stowed (as the robot observes), the arms are outside the 60 x 45 deg view.
-  EXPECT_EQ(robot_pixels(planning::StowedPosture()), 0);
+  EXPECT_EQ(robot_pixels(kinematics::StowedPosture()), 0);
   // The left arm swung 52 deg inward and level passes in front of the lens.
-  planning::ArmPosture across = planning::StowedPosture();
+  kinematics::ArmPosture across = kinematics::StowedPosture();
   across.left = {-0.9, -0.3, 0.0, 0.0};
   EXPECT_GT(robot_pixels(across), 1000);
 }

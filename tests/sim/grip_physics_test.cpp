@@ -4,7 +4,10 @@
 
 #include "planegrip/core/error.hpp"
 #include "planegrip/io/robot_loader.hpp"
+#include "planegrip/mission/grip_controller.hpp"
 #include "planegrip/planning/grip_planner.hpp"
+#include "planegrip/sensor/camera_model.hpp"
+#include "planegrip/sim/sim_robot.hpp"
 
 namespace planegrip::sim {
 namespace {
@@ -37,12 +40,37 @@ Planned PlanFromTruth(const ObjectSpec& object, const kinematics::RobotModel& ro
   return p;
 }
 
-TEST(GripPhysics, AHeldBoxStaysHeldOverTheCarry) {
+// The grip controller on the simulated robot standing exactly at the planned pose: what the
+// controller sensed and what the judge saw.
+struct Gripped {
+  mission::GripOutcome outcome;
+  PhysicsResult judged;
+  bool stowed = false;
+};
+Gripped GripAtThePlannedPose(const ObjectSpec& object,
+                             const planning::GripMotionConfig& motion_config = {},
+                             const PhysicsConfig& physics = {}) {
   const kinematics::RobotModel robot = Robot();
+  const Planned p = PlanFromTruth(object, robot, Pose2{}, motion_config);
+  Scene scene;
+  scene.object = object;
+  scene.robot_start = p.plan.X_WR;
+  SimRobot sim(scene, robot, sensor::CameraFromFov(224, 171, 1.05, 0.79), {},
+               SlipConfig{0, 0, 0, 0}, physics);
+  mission::GripController controller(&sim, robot, {});
+  Gripped g;
+  g.outcome = controller.Run(p.motion);
+  g.judged = sim.physics();
+  g.stowed = controller.ArmsStowed();
+  return g;
+}
+
+TEST(GripPhysics, AHeldBoxStaysHeldOverTheCarry) {
   const ObjectSpec box;  // the paper's box, 0.4 kg, friction 0.6
-  const Planned p = PlanFromTruth(box, robot, Pose2{}, {});
-  GripPhysics physics(box, robot, p.plan.X_WR, {});
-  const PhysicsResult r = physics.Run(p.motion);
+  const Gripped g = GripAtThePlannedPose(box);
+  EXPECT_EQ(g.outcome.failure, mission::GripFailure::kNone) << g.outcome.message;
+  EXPECT_TRUE(g.outcome.carried);
+  const PhysicsResult& r = g.judged;
   EXPECT_TRUE(r.lifted) << r.failure;
   EXPECT_TRUE(r.carried) << r.failure;
   EXPECT_EQ(r.failure, "");
@@ -50,24 +78,29 @@ TEST(GripPhysics, AHeldBoxStaysHeldOverTheCarry) {
   EXPECT_GE(r.min_clearance_carry_m, 0.03);
   EXPECT_LE(r.max_off_hands_m, 0.03);
   EXPECT_NEAR(r.carried_m, 1.0, 1e-6);
-  // The servos press with about the force the motion was planned for.
+  // The servos press with about the force the motion was planned for, as the contacts
+  // measure it and as the joints sense it.
   EXPECT_NEAR(r.squeeze_force_left_n, 15.0, 5.0);
   EXPECT_NEAR(r.squeeze_force_right_n, 15.0, 5.0);
+  EXPECT_NEAR(g.outcome.squeeze_force_n[0], 15.0, 3.0);
+  EXPECT_NEAR(g.outcome.squeeze_force_n[1], 15.0, 3.0);
+  // The hands bear the box's weight: 0.4 kg x 9.81.
+  EXPECT_NEAR(g.outcome.lift_load_n, 0.4 * 9.81, 0.8);
 }
 
 TEST(GripPhysics, ABoxSqueezedTooLightlySlipsAndTheArmsAreStowed) {
-  const kinematics::RobotModel robot = Robot();
   const ObjectSpec box;
   planning::GripMotionConfig light;
   light.squeeze_force_n = 2.0;  // 2 x 0.6 x 2 N of friction against 3.9 N of weight
   light.contact_force_n = 0.5;
-  const Planned p = PlanFromTruth(box, robot, Pose2{}, light);
-  GripPhysics physics(box, robot, p.plan.X_WR, {});
-  const PhysicsResult r = physics.Run(p.motion);
-  EXPECT_FALSE(r.lifted);
-  EXPECT_FALSE(r.carried);
-  EXPECT_NE(r.failure.find("not lifted"), std::string::npos) << r.failure;
-  EXPECT_TRUE(r.arms_stowed);
+  const Gripped g = GripAtThePlannedPose(box, light);
+  EXPECT_EQ(g.outcome.failure, mission::GripFailure::kNotLifted) << g.outcome.message;
+  EXPECT_EQ(g.outcome.phase, "lift");
+  EXPECT_FALSE(g.judged.lifted);
+  EXPECT_FALSE(g.judged.carried);
+  EXPECT_NE(g.judged.failure.find("not lifted"), std::string::npos) << g.judged.failure;
+  EXPECT_TRUE(g.outcome.arms_stowed);
+  EXPECT_TRUE(g.stowed);
 }
 
 TEST(GripPhysics, APrismIsAMeshStandingOnTheFloorAndIsCarried) {
@@ -75,28 +108,55 @@ TEST(GripPhysics, APrismIsAMeshStandingOnTheFloorAndIsCarried) {
   ObjectSpec prism;
   prism.shape = ObjectShape::kPrism;  // hexagonal, 0.13 m circumradius, 0.15 m high
   prism.X_WO = {{0.56, 0.0}, 0.0};
-  const Planned p = PlanFromTruth(prism, robot, Pose2{}, {});
-  GripPhysics physics(prism, robot, p.plan.X_WR, {});
+  GripPhysics physics(prism, robot, Pose2{}, kinematics::StowedPosture(), {});
   EXPECT_NE(physics.mjcf().find("<mesh name=\"object\""), std::string::npos);
-  const PhysicsResult r = physics.Run(p.motion);
-  ASSERT_FALSE(r.trace.empty());
+  physics.Advance(0.1);
+  const PhysicsResult& settled = physics.result();
+  ASSERT_FALSE(settled.trace.empty());
   // Settled where the scene put it: on the floor, its centre of mass half its height up.
-  EXPECT_NEAR(r.trace.front().clearance_m, 0.0, 0.002);
-  EXPECT_NEAR(r.trace.front().object_W.z(), 0.075, 0.002);
-  EXPECT_NEAR(r.trace.front().object_W.x(), 0.56, 0.002);
-  EXPECT_TRUE(r.carried) << r.failure;
+  EXPECT_NEAR(settled.trace.back().clearance_m, 0.0, 0.002);
+  EXPECT_NEAR(settled.trace.back().object_W.z(), 0.075, 0.002);
+  EXPECT_NEAR(settled.trace.back().object_W.x(), 0.56, 0.002);
+  const Gripped g = GripAtThePlannedPose(prism);
+  EXPECT_TRUE(g.judged.carried) << g.judged.failure;
+  EXPECT_EQ(g.outcome.failure, mission::GripFailure::kNone) << g.outcome.message;
 }
 
 TEST(GripPhysics, AHeavierBoxThanTheSqueezeHoldsSlipsDuringTheLift) {
-  const kinematics::RobotModel robot = Robot();
   ObjectSpec box;
   box.mass_kg = 3.0;  // 29 N of weight against 2 x 0.6 x 15 N = 18 N of friction
-  const Planned p = PlanFromTruth(box, robot, Pose2{}, {});
-  GripPhysics physics(box, robot, p.plan.X_WR, {});
-  const PhysicsResult r = physics.Run(p.motion);
-  EXPECT_FALSE(r.lifted);
-  EXPECT_EQ(r.failed_phase, "lift");
-  EXPECT_TRUE(r.arms_stowed);
+  const Gripped g = GripAtThePlannedPose(box);
+  EXPECT_EQ(g.outcome.failure, mission::GripFailure::kNotLifted) << g.outcome.message;
+  EXPECT_EQ(g.outcome.phase, "lift");
+  EXPECT_FALSE(g.judged.lifted);
+  EXPECT_FALSE(g.judged.carry_started);  // the controller never carried it
+  EXPECT_TRUE(g.outcome.arms_stowed);
+}
+
+TEST(GripPhysics, ReadsTheServosTorquesAndTheBaseMovesWithItsVelocity) {
+  const kinematics::RobotModel robot = Robot();
+  ObjectSpec far;
+  far.X_WO = {{3.0, 0.0}, 0.0};  // out of the arms' way
+  GripPhysics physics(far, robot, Pose2{}, kinematics::StowedPosture(), {});
+  physics.Advance(0.2);
+  const mission::ArmState at_rest = physics.ReadArms();
+  // Gravity-compensated arms at rest: the servos hold them with next to no torque.
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_NEAR(at_rest.position_rad.left[j], kinematics::StowedPosture().left[j], 0.01);
+    EXPECT_NEAR(at_rest.effort_nm.left[j], 0.0, 0.05);
+  }
+  // A target 0.1 rad off in the shoulder: the servo's torque is stiffness x error at first.
+  kinematics::ArmPosture target = kinematics::StowedPosture();
+  target.left[1] += 0.1;
+  physics.SetArmTargets(target);
+  physics.Advance(0.001);
+  EXPECT_NEAR(physics.ReadArms().effort_nm.left[1], 40.0 * 0.1, 0.3);
+  physics.SetBaseVelocity(0.2, 0.0);
+  physics.Advance(0.5);
+  EXPECT_NEAR(physics.BasePose().position_m.x(), 0.1, 1e-9);
+  EXPECT_NEAR(physics.result().carried_m, 0.1, 1e-9);
+  EXPECT_TRUE(physics.result().carry_started);
+  EXPECT_FALSE(physics.result().carried);  // nothing was lifted when it began
 }
 
 TEST(GripPhysics, RejectsBadSettingsByName) {
@@ -104,14 +164,18 @@ TEST(GripPhysics, RejectsBadSettingsByName) {
   PhysicsConfig config;
   config.timestep_s = 0.0;
   try {
-    GripPhysics physics(ObjectSpec{}, robot, Pose2{}, config);
+    GripPhysics physics(ObjectSpec{}, robot, Pose2{}, kinematics::StowedPosture(), config);
     FAIL() << "accepted a zero timestep";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("timestep_s"), std::string::npos) << e.what();
   }
   config = {};
   config.clearance_m = -1.0;
-  EXPECT_THROW(GripPhysics(ObjectSpec{}, robot, Pose2{}, config), InputError);
+  EXPECT_THROW(GripPhysics(ObjectSpec{}, robot, Pose2{}, kinematics::StowedPosture(), config),
+               InputError);
+  config = {};
+  config.control_period_s = 0.0005;  // shorter than a timestep
+  EXPECT_THROW(ValidateConfig(config), InputError);
   planning::GripMotionConfig motion;
   motion.squeeze_force_n = 0.0;
   EXPECT_THROW(planning::ValidateConfig(motion), InputError);

@@ -12,7 +12,7 @@ namespace planegrip::io {
 struct MissionTruth {
   double width_m = 0.0, height_m = 0.0;  ///< of the front face the robot starts facing
   std::vector<Pose2> view_poses;         ///< the true pose at each view
-  Pose2 final_pose;
+  Pose2 final_pose;  ///< where the robot truly was when it arrived at the grip pose
   const sim::PhysicsResult* physics = nullptr;  ///< the grip's physics run, if there was one
 };
 
@@ -24,7 +24,7 @@ struct MissionTruth {
 /// "final_pose": {"believed", "true"}, "compute_ms"}.
 nlohmann::json MissionReportToJson(const mission::MissionReport& report, const MissionTruth& truth);
 
-/// The physics run, one row per trace sample: t_s, phase, the object's centre, the tips,
+/// The physics run, one row per trace sample: t_s, the object's centre, the tips,
 /// the clearance, the distance off the hands' line and the hands' forces.
 void WritePhysicsTraceCsv(const std::string& path, const sim::PhysicsResult& physics);
 

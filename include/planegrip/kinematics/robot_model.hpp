@@ -71,6 +71,16 @@ inline double JointAngle(const ChainJoint& joint, const std::array<double, 4>& q
   return 0.0;
 }
 
+/// Joint angles or targets (hip yaw, shoulder, elbow, wrist), radians, for the two hands.
+struct ArmPosture {
+  std::array<double, 4> left{};
+  std::array<double, 4> right{};
+};
+
+/// The safe posture the arms drive with and return to after any failure: folded and raised,
+/// hands above the hips.
+ArmPosture StowedPosture();
+
 /// X_BT: the tip frame of `leg` in B for actuated joint angles q, through every joint of its
 /// chain (mimic joints follow their source). Independent of the closed-form model.
 Eigen::Isometry3d ForwardKinematics(const LegModel& leg, const std::array<double, 4>& q);

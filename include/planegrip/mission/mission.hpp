@@ -7,6 +7,7 @@
 #include "planegrip/kinematics/robot_model.hpp"
 #include "planegrip/mapping/plane_map.hpp"
 #include "planegrip/mapping/plane_registration.hpp"
+#include "planegrip/mission/grip_controller.hpp"
 #include "planegrip/mission/robot.hpp"
 #include "planegrip/perception/object_estimator.hpp"
 #include "planegrip/perception/plane_detector.hpp"
@@ -34,6 +35,7 @@ struct MissionConfig {
   planning::ObservationPlannerConfig observation;
   planning::GripPlannerConfig grip;
   planning::GripMotionConfig motion;
+  GripControllerConfig controller;
   bool right_first = true;  ///< O-P-Q (true) or O-Q-P
   /// When the object's front face reaches the side of the first view, back off this many
   /// times at most (each far enough for the front seen so far, stretched by a quarter on the
@@ -55,6 +57,7 @@ enum class MissionState {
   kGripUnreachable,  ///< pairs exist, but no pose lets both hands reach (or open, or lift)
   kNoContact,        ///< a hand, closing, found no face where the map had it
   kObjectSlipped,    ///< gripped, but the object was not lifted or not held in the carry
+  kRobotStopped,     ///< the robot stopped (emergency stop, or its controller out of reach)
   kCarried,          ///< gripped, lifted and carried: the mission's success
 };
 std::string to_string(MissionState state);
@@ -80,8 +83,8 @@ struct MissionReport {
   std::vector<planning::GripFace> grip_faces;
   planning::GripPlan grip;
   planning::GripMotion motion;
-  ManipulationResult manipulation;
-  bool arms_stowed = false;  ///< the arms ended stowed (every failure; not while carrying)
+  GripOutcome manipulation;  ///< what the grip controller sensed
+  bool arms_stowed = false;  ///< the arms ended stowed, as measured (every failure but a stop)
   Pose2 final_pose_believed;
   double compute_ms = 0.0;  ///< perception, fusion and planning, not the robot's motion
 };

@@ -1,41 +1,58 @@
 #pragma once
 
-#include <string>
-
 #include "planegrip/core/pose.hpp"
-#include "planegrip/planning/grip_motion.hpp"
+#include "planegrip/kinematics/robot_model.hpp"
 #include "planegrip/sensor/organized_cloud.hpp"
 
 namespace planegrip::mission {
 
-/// What a grip, lift and carry did, as the robot senses it.
-struct ManipulationResult {
-  bool lifted = false;   ///< the object came clear of the floor with the hands
-  bool carried = false;  ///< and stayed held over the carry
-  std::string failure;   ///< why not, empty on success
-  std::string failed_phase;
-  double lift_clearance_m = 0.0;  ///< the object's lowest point over the floor after the lift
-  double squeeze_force_left_n = 0.0, squeeze_force_right_n = 0.0;  ///< before the lift
+/// What the hand legs' joints report: for each hand's four actuated joints (hip yaw,
+/// shoulder, elbow, wrist), the measured angle (rad) and the servo's effort (N m, positive
+/// along the joint's axis: the torque the servo applies). A tip pushing with force F on
+/// something that stops it shows as effort J^T F.
+struct ArmState {
+  kinematics::ArmPosture position_rad;
+  kinematics::ArmPosture effort_nm;
 };
 
-/// What the mission drives: the simulator or the real robot's controller.
+/// What the mission drives, at the level a robot's motor controller offers: the simulator
+/// (sim::SimRobot) or the real robot over its serial link. Nothing here says what really
+/// happened to an object; the mission knows only what these readings tell it.
 class Robot {
  public:
   virtual ~Robot() = default;
+
+  // The depth camera.
   /// One depth frame from where the robot is.
   virtual sensor::DepthImage Observe() = 0;
-  /// Drives the base to `target` (in the believed world frame) and returns where odometry
-  /// believes it is.
+
+  // The base.
+  /// Drives the base to `target` (in the odometry frame: turn, drive, turn) and returns where
+  /// odometry believes it is. Only with the arms stowed.
   virtual Pose2 MoveTo(const Pose2& target) = 0;
   /// Where odometry believes the robot is.
   virtual Pose2 Odometry() const = 0;
-  /// From the grip pose: takes the arms through the motion's postures (above, open,
-  /// squeeze, lift) and carries. On a failure it lets go and stows the arms itself.
-  virtual ManipulationResult GripLiftCarry(const planning::GripMotion& motion) = 0;
-  /// Puts the arms in the stowed (safe) posture.
-  virtual void StowArms() = 0;
-  /// Whether the arms are in the stowed posture.
-  virtual bool ArmsStowed() const = 0;
+  /// A velocity command held over the following control cycles: forward (m/s) and turn rate
+  /// (rad/s, counter-clockwise).
+  virtual void SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) = 0;
+
+  // The joints.
+  /// Position targets for both hands' joints, held until the next. A target outside the
+  /// joint's URDF limits is clamped to them, and the call returns false.
+  virtual bool SetArmTargets(const kinematics::ArmPosture& targets) = 0;
+  /// The joints' latest measured angles and efforts.
+  virtual ArmState ReadArms() const = 0;
+
+  // Time and safety.
+  /// The control period (s): Cycle() returns once per period.
+  virtual double ControlPeriod() const = 0;
+  /// Waits for the next control cycle (the simulator advances by one period; the real robot
+  /// waits for its telemetry). False when the robot cannot go on: emergency-stopped, or its
+  /// controller is out of reach.
+  virtual bool Cycle() = 0;
+  /// Stops the base and holds the joints where they are, at once. Cycle() returns false
+  /// after it.
+  virtual void EmergencyStop() = 0;
 };
 
 }  // namespace planegrip::mission

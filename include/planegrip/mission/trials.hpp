@@ -27,28 +27,40 @@ struct TrialRecord {
   int run = 0;
   unsigned seed = 0;
   std::string terminal_state;
-  bool success = false;            ///< gripped, lifted and carried
+  bool success = false;  ///< the mission ended carried, and the simulator's judge agrees
+  /// The mission ended carried, but the judge saw the object slip or fall: a wrong grip
+  /// the robot's senses missed.
+  bool false_carry = false;
   bool reached_grip_pose = false;  ///< drove to R and tried to grip
   double width_error_mm = 0.0;     ///< estimated (first view) minus true
   double height_error_mm = 0.0;
   double observation_p_error_mm = 0.0;  ///< believed vs true robot position at P
   double observation_q_error_mm = 0.0;  ///< and at Q
   double grip_position_error_mm = 0.0;  ///< believed vs true robot position at R
-  double lift_clearance_mm = 0.0;       ///< the object's lowest point after the lift
-  double squeeze_force_n = 0.0;         ///< the mean of the two hands' normal forces
+  double lift_clearance_mm = 0.0;       ///< the object's lowest point when the carry began (judge)
+  double squeeze_force_n = 0.0;         ///< the mean of the two hands' normal forces then (judge)
   /// The distance from the centre of the plane detected in each view to the true face's
   /// centre, [face][view] in kTrialFaces x kTrialViews order; NaN where not detected.
   std::array<std::array<double, 3>, 3> plane_centre_error_mm{};
   double compute_ms = 0.0;
 };
 
+/// What the simulator knows of one run.
+struct TrialTruth {
+  double width_m = 0.0, height_m = 0.0;  ///< the object's, as the first view should see it
+  std::vector<Pose2> view_poses;         ///< where the robot truly was at each view
+  Pose2 grip_pose;                       ///< and when it arrived at the grip pose
+  std::vector<TrueFace> faces;
+  bool carried = false;           ///< the physics judge: held over the carry
+  double lift_clearance_m = 0.0;  ///< the judge's clearance when the carry began
+  double squeeze_force_n = 0.0;   ///< the hands' mean normal force then
+};
+
 /// The record of one mission run, given what the simulator knows. A view's plane matches a
 /// true face when their normals agree within 20 deg and its centre is within 0.1 m of the
 /// face's plane; the nearest centre wins.
 TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
-                            double true_width_m, double true_height_m,
-                            const std::vector<Pose2>& true_view_poses, const Pose2& true_final,
-                            const std::vector<TrueFace>& true_faces);
+                            const TrialTruth& truth);
 
 /// The seed of run i of a series started with seed K (distinct, reproducible).
 unsigned TrialSeed(unsigned base_seed, int run);
@@ -65,6 +77,7 @@ MeanStd Stats(const std::vector<double>& values);
 struct TrialSummary {
   int runs = 0;
   int successes = 0;
+  int false_carries = 0;  ///< runs the mission believed carried that the judge did not
   int reached_grip_pose = 0;
   MeanStd width_error_mm, height_error_mm, observation_p_error_mm, observation_q_error_mm,
       grip_position_error_mm, lift_clearance_mm, squeeze_force_n, compute_ms;

@@ -9,11 +9,7 @@
 
 namespace planegrip::planning {
 
-/// Joint targets (hip yaw, shoulder, elbow, wrist) for the two hands.
-struct ArmPosture {
-  std::array<double, 4> left{};
-  std::array<double, 4> right{};
-};
+using kinematics::ArmPosture;
 
 /// Settings of the grip, lift and carry motion. Lengths in metres, forces in newtons.
 /// How far the tips wait outside their faces and how high they lift are the grip planner's
@@ -36,10 +32,6 @@ struct GripMotionConfig {
 
 /// Throws InputError naming the setting when one is out of range.
 void ValidateConfig(const GripMotionConfig& config);
-
-/// The safe posture the arms drive with and return to after any failure: folded and raised,
-/// hands above the hips.
-ArmPosture StowedPosture();
 
 enum class GripMotionStatus {
   kOpenUnreachable,  ///< the hands cannot wait outside their faces

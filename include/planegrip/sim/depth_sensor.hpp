@@ -36,9 +36,9 @@ struct TofNoiseConfig {
   double min_range_m = 0.10;        ///< nearer: no return
   double max_range_m = 4.0;         ///< farther: no return
   double grazing_limit_rad = 80.0 * M_PI / 180.0;  ///< steeper incidence: no return
-  double edge_jump_m = 0.04;        ///< a neighbour this much farther or nearer is a depth edge
+  double edge_jump_m = 0.04;  ///< a neighbour this much farther or nearer is a depth edge
   double flying_pixel_probability = 0.5;  ///< an edge pixel mixes the two depths this often
-  bool enabled = true;              ///< false: exact depth, no faults (range limits still hold)
+  bool enabled = true;  ///< false: exact depth, no faults (range limits still hold)
 };
 
 /// Renders depth images as a time-of-flight camera would: planar depth in millimetres

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -16,42 +17,57 @@ namespace planegrip::sim {
 /// for the hand legs at `arms` and the hind legs stowed, on the robot standing at X_WB. Not
 /// the body, which holds the camera (it looks out of the body's front).
 std::vector<ConvexSolid> RobotSolids(const kinematics::RobotModel& model, const Pose2& X_WB,
-                                     const planning::ArmPosture& arms, int first_id = 10);
+                                     const kinematics::ArmPosture& arms, int first_id = 10);
 
 /// The robot in simulation: a tracked base that slips, a time-of-flight camera on its
-/// URDF mount, the scene's object on the floor, and the grip, lift and carry in MuJoCo from
-/// where the base truly stands. Keeps the true poses and the physics run for the report.
+/// URDF mount, the scene's object on the floor, and, from the first joint target on, the
+/// arms, the base and the object in MuJoCo from where the base truly stands (a move ends
+/// that physics). It keeps the true poses and the physics judge's verdict, for reports and
+/// tests; the mission sees only what the Robot interface reports.
 class SimRobot : public mission::Robot {
  public:
   SimRobot(const Scene& scene, const kinematics::RobotModel& model,
            const sensor::PinholeCamera& camera, const TofNoiseConfig& noise, const SlipConfig& slip,
            const PhysicsConfig& physics = {});
+  ~SimRobot() override;
 
   sensor::DepthImage Observe() override;
   Pose2 MoveTo(const Pose2& target) override;
-  Pose2 Odometry() const override { return base_.believed(); }
-  mission::ManipulationResult GripLiftCarry(const planning::GripMotion& motion) override;
-  void StowArms() override;
-  bool ArmsStowed() const override { return arms_stowed_; }
+  Pose2 Odometry() const override;
+  void SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) override;
+  bool SetArmTargets(const kinematics::ArmPosture& targets) override;
+  mission::ArmState ReadArms() const override;
+  double ControlPeriod() const override { return physics_config_.control_period_s; }
+  bool Cycle() override;
+  void EmergencyStop() override;
 
-  /// The physics run of the last GripLiftCarry (empty before one).
-  const PhysicsResult& physics() const { return physics_result_; }
+  /// The judge's verdict on the physics so far (the last one, after a move; empty before).
+  const PhysicsResult& physics() const;
 
-  const Pose2& truth() const { return base_.truth(); }
+  /// Where the robot truly is.
+  Pose2 truth() const;
+  /// Where it truly was when its last move ended (at the grip pose, before the carry).
+  const Pose2& truth_after_move() const { return truth_after_move_; }
   /// The true pose at each Observe().
   const std::vector<Pose2>& observed_from() const { return observed_from_; }
+  bool emergency_stopped() const { return stopped_; }
 
  private:
+  void EndPhysics();
+
   ObjectSpec object_;
   kinematics::RobotModel model_;
-  PhysicsConfig physics_;
-  PhysicsResult physics_result_;
-  bool arms_stowed_ = true;  // the robot arrives with its arms stowed
+  PhysicsConfig physics_config_;
+  std::unique_ptr<GripPhysics> physics_;  // from the first joint target to the next move
+  PhysicsResult physics_result_;          // the last physics' verdict
   SimulatedDepthSensor sensor_;
   TrackedBase base_;
+  Pose2 truth_after_move_;
+  double forward_m_s_ = 0.0, yaw_rate_rad_s_ = 0.0;
+  bool stopped_ = false;
   std::vector<ConvexSolid> solids_;
   std::mt19937 rng_;
-  planning::ArmPosture arms_;  // where the arms are (stowed while observing)
+  kinematics::ArmPosture arms_;  // the joint targets (stowed until the first)
   std::vector<Pose2> observed_from_;
 };
 

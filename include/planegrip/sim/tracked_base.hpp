@@ -11,8 +11,8 @@ namespace planegrip::sim {
 /// standard deviation of a seeded normal distribution). Defaults give errors of the size
 /// the paper reports for its robot: about 5-10 mm and under 1 deg per observation move.
 struct SlipConfig {
-  double distance_scale_sigma = 0.012;  ///< relative error of the distance driven
-  double turn_scale_sigma = 0.004;      ///< relative error of each turn
+  double distance_scale_sigma = 0.012;   ///< relative error of the distance driven
+  double turn_scale_sigma = 0.004;       ///< relative error of each turn
   double drift_sigma_rad_per_m = 0.006;  ///< heading drift while driving straight, rad/m
   double turn_offset_sigma_rad = 0.002;  ///< a turn's error independent of its size
 };
@@ -37,6 +37,9 @@ class TrackedBase {
   /// Moves to `target_believed` (a pose in the believed world). Returns both motions.
   MoveRecord MoveTo(const Pose2& target_believed);
 
+  /// The base moved by other means (a velocity command in the physics): odometry now
+  /// believes `believed`, and it truly is at `truth`.
+  void Place(const Pose2& believed, const Pose2& truth) { believed_ = believed, true_ = truth; }
   const Pose2& believed() const { return believed_; }
   const Pose2& truth() const { return true_; }
 

@@ -1,0 +1,102 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+
+#include "planegrip/kinematics/robot_model.hpp"
+#include "planegrip/mission/robot.hpp"
+#include "planegrip/planning/grip_motion.hpp"
+
+namespace planegrip::mission {
+
+/// Settings of the grip, lift and carry controller. SI units.
+struct GripControllerConfig {
+  double posture_time_s = 1.0;   ///< each change of posture takes this long
+  double hold_time_s = 0.5;      ///< and is held this long before the next
+  double carry_speed_m_s = 0.3;  ///< the base's top speed while carrying
+  /// The friction coefficient between the hands and an object that the controller counts on
+  /// (a belief, not the object's truth): a hand whose sensed force along its face exceeds
+  /// this times its push is at the limit of friction, and the object is slipping.
+  double friction_coefficient = 0.5;
+  /// After the lift the hands together must bear at least this much weight (N): less, and
+  /// they hold nothing.
+  double min_lift_load_n = 0.5;
+  /// A hand whose push falls below this fraction of the planned squeeze has let go.
+  double lost_push_fraction = 0.3;
+  /// The hands' load falling below this fraction of the load after the lift: dropped.
+  double drop_fraction = 0.5;
+  /// Closing, a hand feels its face when its sensed push rises by the motion's
+  /// contact_force_n over the least push of this last stretch of time (a freely moving hand
+  /// pushes on its own damping, which drifts slowly).
+  double contact_window_s = 0.05;
+  /// How long a sensed fault must last to count (contacts flicker from cycle to cycle).
+  double fault_time_s = 0.05;
+  /// A joint within this of its stowed angle counts as stowed.
+  double stowed_tolerance_rad = 0.05;
+};
+
+/// Throws InputError naming the setting when one is out of range.
+void ValidateConfig(const GripControllerConfig& config);
+
+/// Why a grip, lift and carry ended; the default is a failure.
+enum class GripFailure {
+  kStopped,          ///< the robot stopped (emergency stop, or its controller out of reach)
+  kNoFace,           ///< closing, a hand felt no face within reach_past_m past the map's face
+  kCloseLimit,       ///< closing, a hand met its joint limits before its face
+  kLiftUnreachable,  ///< a hand cannot rise from where it met its face
+  kNotLifted,        ///< after the lift the hands bear no weight, or friction is at its limit
+  kLostContact,      ///< a hand stopped feeling its face while holding
+  kSlipping,         ///< while carrying, a hand's friction reached its limit
+  kDropped,          ///< while carrying, the hands' load fell
+  kNone,             ///< gripped, lifted and carried
+};
+std::string to_string(GripFailure failure);
+
+/// What a grip, lift and carry did, as the robot's joints sensed it.
+struct GripOutcome {
+  GripFailure failure = GripFailure::kStopped;
+  std::string phase;         ///< the phase it ended in ("close", "lift", "carry", ...)
+  std::string message;       ///< why, for a person; empty on success
+  bool lifted = false;       ///< the hands bore the object's weight after the lift
+  bool carried = false;      ///< and kept it over the carry
+  bool arms_stowed = false;  ///< the arms ended stowed (after a failure)
+  /// How far past (negative: short of) its expected face each hand met its face, left, right.
+  std::array<double, 2> contact_travel_m{0.0, 0.0};
+  std::array<double, 2> squeeze_force_n{0.0, 0.0};  ///< each hand's sensed push, held
+  double lift_load_n = 0.0;  ///< the weight both hands bear after the lift (sensed)
+  double duration_s = 0.0;   ///< control time from start to end
+  int cycles = 0;            ///< control cycles run
+};
+
+/// The force (N, in B) that a tip at joint angles q applies, from its four joints' efforts
+/// (N m): the least-squares F of effort = J^T F, with J the tip's position Jacobian.
+Eigen::Vector3d SensedTipForce(const kinematics::LegModel& leg, const std::array<double, 4>& q,
+                               const std::array<double, 4>& effort_nm);
+
+/// The grip, lift and carry of a planned GripMotion, run on a Robot at its control rate:
+/// stowed, turned, above, open; a guarded close of each hand along its push until it feels
+/// its face (from the joint efforts); the squeeze; the lift (the tips up from where they met
+/// their faces); a forward carry with a minimum-jerk profile. While holding it watches each
+/// hand's push and friction and the hands' load. On a failure it lets go and stows the arms.
+class GripController {
+ public:
+  GripController(Robot* robot, const kinematics::RobotModel& model,
+                 const GripControllerConfig& config);
+
+  GripOutcome Run(const planning::GripMotion& motion);
+
+  /// Drives the arms from where they are to the stowed posture and holds it; true when they
+  /// ended there.
+  bool Stow();
+
+  /// Whether the arms' measured angles are all within stowed_tolerance_rad of the stowed ones.
+  bool ArmsStowed() const;
+
+ private:
+  Robot* robot_;
+  kinematics::RobotModel model_;
+  GripControllerConfig config_;
+};
+
+}  // namespace planegrip::mission
