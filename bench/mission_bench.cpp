@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "planegrip/io/robot_loader.hpp"
+#include "planegrip/io/scene_loader.hpp"
 #include "planegrip/mission/mission.hpp"
 #include "planegrip/sim/grip_physics.hpp"
 #include "planegrip/sim/sim_robot.hpp"
@@ -45,7 +46,7 @@ void BM_GripPhysics_PaperBox(benchmark::State& state) {
   const sim::ObjectSpec box;
   std::vector<planning::GripFace> faces;
   for (const sim::SceneFace& f : sim::ObjectFaces(box, Pose2{})) {
-    if (f.name != "top") faces.push_back(sim::ToGripFace(f));
+    if (f.name != "top") faces.push_back(io::ToGripFace(f));
   }
   const mission::MissionConfig config;
   const planning::GripPlan plan =

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "planegrip/io/robot_loader.hpp"
+#include "planegrip/io/scene_loader.hpp"
 #include "planegrip/planning/grip_planner.hpp"
 #include "planegrip/planning/observation_planner.hpp"
 #include "planegrip/sim/scene.hpp"
@@ -26,7 +27,7 @@ void BM_PlanGrip_Section61(benchmark::State& state) {
   std::vector<planning::GripFace> faces;
   for (const auto& f : sim::ObjectFaces(box, Pose2{})) {
     if (f.name == "front" || f.name == "left" || f.name == "right") {
-      faces.push_back(sim::ToGripFace(f));
+      faces.push_back(io::ToGripFace(f));
     }
   }
   const std::vector<Eigen::Vector2d> footprint = sim::ObjectFootprint(box);

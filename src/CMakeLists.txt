@@ -30,8 +30,7 @@ planegrip_add_library(mission
 
 planegrip_add_library(sim
   SOURCES sim/scene.cpp sim/depth_sensor.cpp sim/tracked_base.cpp sim/sim_robot.cpp sim/grip_physics.cpp
-  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::planning planegrip::mission
-          mujoco::mujoco)
+  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::mission mujoco::mujoco)
 
 planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp

@@ -45,7 +45,7 @@ planegrip_add_test(mapping_test
   SOURCES mapping/plane_map_test.cpp mapping/plane_registration_test.cpp
   DEPENDS planegrip::mapping)
 planegrip_add_test(mission_test
-  SOURCES mission/mission_test.cpp mission/trials_test.cpp
+  SOURCES mission/mission_test.cpp mission/trials_test.cpp mission/grip_controller_test.cpp
   DEPENDS planegrip::mission planegrip::sim planegrip::io)
 planegrip_add_test(sim_test
   SOURCES sim/scene_test.cpp sim/depth_sensor_test.cpp sim/tracked_base_test.cpp

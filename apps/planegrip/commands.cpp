@@ -379,7 +379,7 @@ int RunPlanGrip(const PlanGripOptions& options) {
       bool found = false;
       for (const sim::SceneFace& f : all) {
         if (!every && f.name != name) continue;
-        faces.push_back(sim::ToGripFace(f));
+        faces.push_back(io::ToGripFace(f));
         found = true;
       }
       if (!found) {

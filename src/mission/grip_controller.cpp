@@ -169,6 +169,9 @@ class Runner {
     const size_t window =
         1 + static_cast<size_t>(std::max(1.0, std::round(config_.contact_window_s / period_)));
     std::array<std::vector<double>, 2> recent;
+    // The first window of closing is the hand getting up to speed (its damping's push rises
+    // from nothing): no contact is sensed, nor is it taken for the baseline.
+    size_t starting = window;
     while (!(touched[0] && touched[1])) {
       for (int side = 0; side < 2; ++side) {
         if (touched[side]) continue;
@@ -194,6 +197,10 @@ class Runner {
       const ArmState state = robot_->ReadArms();
       // A hand moving freely pushes on nothing but its own damping, which drifts slowly as
       // the arm turns; its face shows as a rise over the least push of the last window.
+      if (starting > 0) {
+        --starting;
+        continue;
+      }
       for (int side = 0; side < 2; ++side) {
         const double push = Push(side, state);
         recent[side].push_back(push);
@@ -251,11 +258,14 @@ class Runner {
     return true;
   }
 
+  // The weight a hand bears is friction on its face: more than friction_coefficient times
+  // its push, and the object slides down. (Only the vertical share counts: a hand pressing
+  // near an edge of its face, or on a face not square to its push, also feels horizontal
+  // force that the object's geometry holds, not friction.)
   bool AtFrictionLimit(int side, const ArmState& state) const {
     const Eigen::Vector3d f = Force(side, state);
     const double push = f.dot(PushDirection(side));
-    const double along_face = (f - push * PushDirection(side)).norm();
-    return along_face > config_.friction_coefficient * std::max(push, 0.0);
+    return std::abs(f.z()) > config_.friction_coefficient * std::max(push, 0.0);
   }
 
   // While holding: each hand still pushes and within friction, and the load stays. A fault
@@ -407,3 +417,4 @@ bool GripController::ArmsStowed() const {
 }
 
 }  // namespace planegrip::mission
+

@@ -1,4 +1,5 @@
 #include "planegrip/io/figures.hpp"
+#include "planegrip/io/scene_loader.hpp"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -94,7 +95,7 @@ TEST(DrawGripFigure, WritesBothFormatsAndRejectsAnUnwritablePath) {
   const sim::ObjectSpec box;
   std::vector<planning::GripFace> faces;
   for (const auto& f : sim::ObjectFaces(box, Pose2{})) {
-    if (f.name == "left" || f.name == "right") faces.push_back(sim::ToGripFace(f));
+    if (f.name == "left" || f.name == "right") faces.push_back(io::ToGripFace(f));
   }
   const planning::GripPlan plan =
       planning::PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, robot, {});

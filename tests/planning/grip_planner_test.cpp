@@ -1,4 +1,5 @@
 #include "planegrip/planning/grip_planner.hpp"
+#include "planegrip/io/scene_loader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +22,7 @@ std::vector<GripFace> Faces(const sim::ObjectSpec& object, const std::vector<std
   std::vector<GripFace> faces;
   for (const sim::SceneFace& f : sim::ObjectFaces(object, Pose2{})) {
     for (const std::string& name : names) {
-      if (f.name == name) faces.push_back(sim::ToGripFace(f));
+      if (f.name == name) faces.push_back(io::ToGripFace(f));
     }
   }
   return faces;

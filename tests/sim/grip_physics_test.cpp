@@ -1,4 +1,5 @@
 #include "planegrip/sim/grip_physics.hpp"
+#include "planegrip/io/scene_loader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,7 +27,7 @@ Planned PlanFromTruth(const ObjectSpec& object, const kinematics::RobotModel& ro
                       const Pose2& X_WB, const planning::GripMotionConfig& motion_config) {
   std::vector<planning::GripFace> faces;
   for (const SceneFace& f : ObjectFaces(object, X_WB)) {
-    if (f.name != "top") faces.push_back(ToGripFace(f));
+    if (f.name != "top") faces.push_back(io::ToGripFace(f));
   }
   Planned p;
   planning::GripPlannerConfig grip;

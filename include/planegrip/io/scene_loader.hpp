@@ -10,6 +10,12 @@
 
 namespace planegrip::io {
 
+/// A true face of a scene's object as the grip planner takes it (for planning from the truth:
+/// tests, benchmarks, `planegrip plan-grip --scene`).
+inline planning::GripFace ToGripFace(const sim::SceneFace& face) {
+  return {face.name, face.normal_W, face.centre_W, face.outline_W, face.area_m2};
+}
+
 /// Reads a scene file (docs/scenes.md):
 ///   object: {shape: box | prism | polyhedron, size_m: [l, w, h] (box),
 ///            prism: {sides, circumradius_m, height_m}, vertices_m: [[x, y, z], ...]

@@ -24,8 +24,10 @@ struct GripControllerConfig {
   double min_lift_load_n = 0.5;
   /// A hand whose push falls below this fraction of the planned squeeze has let go.
   double lost_push_fraction = 0.3;
-  /// The hands' load falling below this fraction of the load after the lift: dropped.
-  double drop_fraction = 0.5;
+  /// The hands' load falling below this fraction of the load after the lift: dropped. (The
+  /// load sensed from the efforts follows the weight within some 50 % on a prism, whose faces
+  /// the pads meet near their edges: a drop shows as a load near zero.)
+  double drop_fraction = 0.25;
   /// Closing, a hand feels its face when its sensed push rises by the motion's
   /// contact_force_n over the least push of this last stretch of time (a freely moving hand
   /// pushes on its own damping, which drifts slowly).

@@ -5,7 +5,6 @@
 #include <vector>
 
 #include "planegrip/core/pose.hpp"
-#include "planegrip/planning/grip_planner.hpp"
 
 namespace planegrip::sim {
 
@@ -70,11 +69,5 @@ struct SceneFace {
 /// (facing it), "back", "left" (towards its +Y), "right", "top"; a prism's other sides are
 /// "side1".. counter-clockwise from the front. Throws InputError for a polyhedron.
 std::vector<SceneFace> ObjectFaces(const ObjectSpec& object, const Pose2& X_WB);
-
-/// A true face as the grip planner takes it (for planning from the truth: tests, benchmarks,
-/// `planegrip plan-grip --scene`).
-inline planning::GripFace ToGripFace(const SceneFace& face) {
-  return {face.name, face.normal_W, face.centre_W, face.outline_W, face.area_m2};
-}
 
 }  // namespace planegrip::sim

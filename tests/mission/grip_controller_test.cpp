@@ -1,0 +1,260 @@
+#include "planegrip/mission/grip_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "planegrip/core/error.hpp"
+#include "planegrip/io/robot_loader.hpp"
+#include "planegrip/io/scene_loader.hpp"
+#include "planegrip/planning/grip_planner.hpp"
+#include "planegrip/sim/scene.hpp"
+
+namespace planegrip::mission {
+namespace {
+
+kinematics::RobotModel Model() {
+  return io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                            "/config/robot/planegrip_quadruped.urdf");
+}
+
+// The paper box's grip, planned from its true side faces with the robot at the origin.
+planning::GripMotion PaperBoxMotion(const kinematics::RobotModel& model) {
+  const sim::ObjectSpec box;
+  std::vector<planning::GripFace> faces;
+  for (const sim::SceneFace& f : sim::ObjectFaces(box, Pose2{})) {
+    if (f.name == "left" || f.name == "right") faces.push_back(io::ToGripFace(f));
+  }
+  planning::GripPlannerConfig grip;
+  grip.reach_past_m = 0.04;
+  const planning::GripPlan plan =
+      planning::PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, model, grip);
+  EXPECT_EQ(plan.status, planning::GripStatus::kOk);
+  return planning::PlanGripMotion(plan, 0.15, model, grip, {});
+}
+
+// A robot whose joints follow their targets at once and whose efforts are J^T F for a
+// scripted force F on each tip: each hand's face stands `face_offset_m` past where the motion
+// expects it (pressing into it gives stiffness x depth along the push); once the tips have
+// risen 10 mm above where they met their faces, they bear `weight_n` between them. Faults are
+// scripted by the time since the carry began (the base's first motion).
+class ScriptedRobot : public Robot {
+ public:
+  ScriptedRobot(const kinematics::RobotModel& model, const planning::GripMotion& motion)
+      : model_(model), motion_(motion), q_(kinematics::StowedPosture()) {}
+
+  double face_offset_m = 0.0;
+  double face_stiffness_n_per_m = 3000.0;
+  double weight_n = 3.9;
+  double weight_on_push = 0.0;  ///< the weight each hand bears per newton of push, if above
+  double lose_right_hand_after_s = -1.0;  ///< the right face vanishes this long into the carry
+  double drop_after_s = -1.0;             ///< the weight goes this long into the carry
+  int stop_after_cycles = -1;             ///< Cycle() fails from this cycle on
+
+  sensor::DepthImage Observe() override { return {}; }
+  Pose2 MoveTo(const Pose2& target) override { return odometry_ = target; }
+  Pose2 Odometry() const override { return odometry_; }
+  void SetBaseVelocity(double forward_m_s, double) override {
+    forward_m_s_ = forward_m_s;
+    if (forward_m_s != 0.0 && carry_start_s_ < 0.0) carry_start_s_ = time_s_;
+  }
+  bool SetArmTargets(const kinematics::ArmPosture& targets) override {
+    q_ = targets;
+    return true;
+  }
+  ArmState ReadArms() const override {
+    ArmState state;
+    state.position_rad = q_;
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Vector4d tau =
+          planning::TipJacobian(Leg(side), Q(side)).transpose() * Force(side);
+      for (int j = 0; j < 4; ++j)
+        (side == 0 ? state.effort_nm.left : state.effort_nm.right)[j] = tau[j];
+    }
+    return state;
+  }
+  double ControlPeriod() const override { return 0.01; }
+  bool Cycle() override {
+    ++cycles;
+    if (stop_after_cycles >= 0 && cycles > stop_after_cycles) return false;
+    time_s_ += 0.01;
+    odometry_.position_m.x() += forward_m_s_ * 0.01;
+    // Where each tip first met its face: the face's contact height.
+    for (int side = 0; side < 2; ++side) {
+      if (std::isnan(contact_z_[side]) && Depth(side) > 0.0) contact_z_[side] = Tip(side).z();
+    }
+    return true;
+  }
+  void EmergencyStop() override { stop_after_cycles = 0; }
+
+  int cycles = 0;
+  double forward_m_s() const { return forward_m_s_; }
+
+ private:
+  const kinematics::LegModel& Leg(int side) const {
+    return model_.legs[side == 0 ? model_.left_hand : model_.right_hand];
+  }
+  const std::array<double, 4>& Q(int side) const { return side == 0 ? q_.left : q_.right; }
+  Eigen::Vector3d Tip(int side) const {
+    return kinematics::ForwardKinematics(Leg(side), Q(side)).translation();
+  }
+  const Eigen::Vector3d& Push(int side) const {
+    return side == 0 ? motion_.push_left_B : motion_.push_right_B;
+  }
+  double Depth(int side) const {
+    const Eigen::Vector3d face =
+        (side == 0 ? motion_.tip_left_B : motion_.tip_right_B) + face_offset_m * Push(side);
+    return (Tip(side) - face).dot(Push(side));
+  }
+  double Carried() const { return carry_start_s_ < 0.0 ? -1.0 : time_s_ - carry_start_s_; }
+  Eigen::Vector3d Force(int side) const {
+    if (side == 1 && lose_right_hand_after_s >= 0.0 && Carried() > lose_right_hand_after_s) {
+      return Eigen::Vector3d::Zero();
+    }
+    const double depth = Depth(side);
+    if (depth <= 0.0) return Eigen::Vector3d::Zero();
+    const double push = face_stiffness_n_per_m * depth;
+    Eigen::Vector3d f = push * Push(side);
+    const bool dropped = drop_after_s >= 0.0 && Carried() > drop_after_s;
+    if (!std::isnan(contact_z_[side]) && Tip(side).z() > contact_z_[side] + 0.01 && !dropped) {
+      f.z() += weight_on_push > 0.0 ? weight_on_push * push : 0.5 * weight_n;
+    }
+    return f;
+  }
+
+  kinematics::RobotModel model_;
+  planning::GripMotion motion_;
+  kinematics::ArmPosture q_;
+  Pose2 odometry_;
+  double forward_m_s_ = 0.0, time_s_ = 0.0, carry_start_s_ = -1.0;
+  std::array<double, 2> contact_z_{std::nan(""), std::nan("")};
+};
+
+struct Fixture {
+  kinematics::RobotModel model = Model();
+  planning::GripMotion motion = PaperBoxMotion(model);
+  ScriptedRobot robot{model, motion};
+  GripOutcome Run() {
+    GripController dut(&robot, model, {});
+    return dut.Run(motion);
+  }
+};
+
+TEST(SensedTipForce, RecoversTheForceFromItsJointTorques) {
+  const kinematics::RobotModel model = Model();
+  const kinematics::LegModel& leg = model.legs[model.left_hand];
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::array<double, 4> q = kinematics::StowedPosture().left;
+    for (double& a : q) a += 0.3 * u(rng);
+    const Eigen::Vector3d F(10 * u(rng), 10 * u(rng), 10 * u(rng));
+    const Eigen::Vector4d tau = planning::TipJacobian(leg, q).transpose() * F;
+    const Eigen::Vector3d sensed = SensedTipForce(leg, q, {tau[0], tau[1], tau[2], tau[3]});
+    EXPECT_LT((sensed - F).norm(), 1e-6) << trial;
+  }
+}
+
+TEST(GripController, FeelsEachFaceWhereItIsFromTheEfforts) {
+  Fixture f;
+  f.robot.face_offset_m = 0.012;  // the map put the faces 12 mm short
+  const GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
+  // Contact within a cycle's travel (0.4 mm) and the first millimetre of pressing (3 N).
+  for (int side = 0; side < 2; ++side) EXPECT_NEAR(out.contact_travel_m[side], 0.012, 0.0015);
+  EXPECT_TRUE(out.lifted);
+  EXPECT_TRUE(out.carried);
+  EXPECT_NEAR(out.lift_load_n, 3.9, 1e-6);
+  EXPECT_GT(out.squeeze_force_n[0], 5.0);  // pressing into the face, as commanded
+  // The carry: 1 m at a minimum-jerk profile, then stopped.
+  EXPECT_EQ(f.robot.forward_m_s(), 0.0);
+  EXPECT_NEAR(f.robot.Odometry().position_m.x(), 1.0, 1e-9);
+  EXPECT_EQ(out.cycles, f.robot.cycles);
+}
+
+TEST(GripController, AFaceBeyondReachIsNoFaceAndTheArmsAreStowed) {
+  Fixture f;
+  f.robot.face_offset_m = 0.06;  // beyond the 40 mm it may close past the map's face
+  const GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kNoFace);
+  EXPECT_EQ(out.phase, "close");
+  EXPECT_NE(out.message.find("found no face"), std::string::npos) << out.message;
+  EXPECT_TRUE(out.arms_stowed);
+  EXPECT_TRUE(GripController(&f.robot, f.model, {}).ArmsStowed());
+}
+
+TEST(GripController, HandsThatBearNoWeightAfterTheLiftDidNotLiftIt) {
+  Fixture f;
+  f.robot.weight_n = 0.2;  // below the 0.5 N that holding anything shows
+  const GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kNotLifted);
+  EXPECT_EQ(out.phase, "lift");
+  EXPECT_FALSE(out.lifted);
+  EXPECT_TRUE(out.arms_stowed);
+}
+
+TEST(GripController, AGripAtTheLimitOfFrictionIsNotLifted) {
+  Fixture f;
+  f.robot.weight_on_push = 0.55;  // each hand bears 0.55 N per N of push: over the 0.5 believed
+  GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kNotLifted);
+  EXPECT_NE(out.message.find("friction"), std::string::npos) << out.message;
+  Fixture within;
+  within.robot.weight_on_push = 0.45;
+  out = within.Run();
+  EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
+}
+
+TEST(GripController, AHandThatLosesItsFaceInTheCarryLetsGo) {
+  Fixture f;
+  f.robot.lose_right_hand_after_s = 1.0;
+  const GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kLostContact);
+  EXPECT_EQ(out.phase, "carry");
+  EXPECT_NE(out.message.find("right hand"), std::string::npos) << out.message;
+  EXPECT_TRUE(out.lifted);
+  EXPECT_FALSE(out.carried);
+  EXPECT_EQ(f.robot.forward_m_s(), 0.0);  // the base stopped
+  EXPECT_LT(f.robot.Odometry().position_m.x(), 0.5);
+  EXPECT_TRUE(out.arms_stowed);
+}
+
+TEST(GripController, ALoadThatFallsInTheCarryIsADrop) {
+  Fixture f;
+  f.robot.drop_after_s = 2.0;
+  const GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kDropped);
+  EXPECT_EQ(out.phase, "carry");
+  EXPECT_NE(out.message.find("load fell"), std::string::npos) << out.message;
+  // Noticed within the fault time (50 ms) and a cycle of the drop: the base stopped short.
+  EXPECT_EQ(f.robot.forward_m_s(), 0.0);
+  EXPECT_LT(f.robot.Odometry().position_m.x(), 0.9);
+  EXPECT_TRUE(out.arms_stowed);
+}
+
+TEST(GripController, ARobotThatStopsEndsTheGripAtOnce) {
+  Fixture f;
+  f.robot.stop_after_cycles = 120;  // during "turn" (after 50 cycles of settling)
+  const GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kStopped);
+  EXPECT_EQ(out.phase, "turn");
+  EXPECT_EQ(f.robot.cycles, 121);  // no cycle more: no release, no stow
+  EXPECT_FALSE(out.arms_stowed);
+}
+
+TEST(GripController, RejectsBadSettingsByName) {
+  const kinematics::RobotModel model = Model();
+  const planning::GripMotion motion = PaperBoxMotion(model);
+  ScriptedRobot robot(model, motion);
+  GripControllerConfig config;
+  config.friction_coefficient = 0.0;
+  try {
+    GripController dut(&robot, model, config);
+    FAIL() << "accepted a zero friction coefficient";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("friction_coefficient"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace planegrip::mission
