@@ -45,3 +45,14 @@ planegrip_add_library(io
 # lets it vectorise them. NaN tests stay valid (no -ffinite-math-only).
 set_source_files_properties(perception/plane_detector.cpp sensor/organized_cloud.cpp
   PROPERTIES COMPILE_OPTIONS "-fassociative-math;-fno-signed-zeros;-fno-trapping-math;-fno-math-errno")
+
+# The link and the motor controller's side of it are portable (the firmware builds them too):
+# no exceptions, no RTTI, no library but the C++ standard's headers.
+planegrip_add_library(link
+  SOURCES link/frame.cpp link/messages.cpp)
+planegrip_add_library(controller
+  SOURCES controller/controller.cpp
+  DEPENDS planegrip::link)
+foreach(portable planegrip_link planegrip_controller)
+  target_compile_options(${portable} PRIVATE -fno-exceptions -fno-rtti)
+endforeach()

@@ -55,3 +55,9 @@ planegrip_add_test(app_test
   SOURCES apps/planegrip_cli_test.cpp
   DEPENDS planegrip::io planegrip::sim planegrip::mission)
 add_dependencies(app_test planegrip)
+planegrip_add_test(link_test
+  SOURCES link/frame_test.cpp
+  DEPENDS planegrip::link)
+planegrip_add_test(controller_test
+  SOURCES controller/controller_test.cpp
+  DEPENDS planegrip::controller)
