@@ -30,7 +30,9 @@ planegrip_add_library(mission
 
 planegrip_add_library(sim
   SOURCES sim/scene.cpp sim/depth_sensor.cpp sim/tracked_base.cpp sim/sim_robot.cpp sim/grip_physics.cpp
-  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::mission mujoco::mujoco)
+          sim/emulator.cpp
+  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::mission
+          planegrip::controller mujoco::mujoco)
 
 planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp
@@ -56,3 +58,9 @@ planegrip_add_library(controller
 foreach(portable planegrip_link planegrip_controller)
   target_compile_options(${portable} PRIVATE -fno-exceptions -fno-rtti)
 endforeach()
+
+planegrip_add_library(hw
+  SOURCES hw/serial.cpp hw/link_robot.cpp hw/serve.cpp
+  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::mission planegrip::link)
+find_package(Threads REQUIRED)
+target_link_libraries(planegrip_hw PUBLIC Threads::Threads)

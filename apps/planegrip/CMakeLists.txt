@@ -1,6 +1,7 @@
-add_executable(planegrip main.cpp commands.cpp)
+add_executable(planegrip main.cpp commands.cpp link_commands.cpp)
 target_link_libraries(planegrip PRIVATE planegrip::io planegrip::perception planegrip::planning
-                      planegrip::sim planegrip::kinematics planegrip::mission CLI11::CLI11)
+                      planegrip::sim planegrip::kinematics planegrip::mission planegrip::hw
+                      CLI11::CLI11)
 planegrip_configure_target(planegrip)
 # The shipped robot and sensor files, the default for --robot.
 target_compile_definitions(planegrip PRIVATE PLANEGRIP_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -443,15 +443,6 @@ int RunPlanGrip(const PlanGripOptions& options) {
   return plan.status == planning::GripStatus::kOk ? 0 : 1;
 }
 
-namespace {
-
-// The scene with its run settings; the command line's robot overrides the scene's, and the
-// scene's the default.
-struct RunSetup {
-  io::SceneSettings settings;
-  kinematics::RobotModel model;
-  sensor::DepthSensorConfig sensor;
-};
 RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_file) {
   RunSetup setup;
   setup.settings = io::LoadSceneSettings(scene_file);
@@ -466,9 +457,11 @@ RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_fi
   return setup;
 }
 
-}  // namespace
-
 int RunMissionCommand(const MissionOptions& options) {
+  if (!options.link.empty()) return RunMissionOverLink(options);
+  if (options.scene_file.empty() || options.out_dir.empty()) {
+    throw InputError("mission needs --scene FILE (or --link PATH) and --out DIR");
+  }
   const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
   sim::Scene scene = setup.settings.scene;
   if (options.seed >= 0) scene.seed = static_cast<unsigned>(options.seed);
@@ -646,23 +639,41 @@ int RunTrials(const TrialsOptions& options) {
   const std::vector<mission::TrueFace> true_faces = TrueFaces(base);
   const std::vector<int> runs = mission::ShardRuns(options.runs, index, count);
   std::vector<mission::TrialRecord> records;
+  const sim::LinkFaults faults = ParseLinkFaults(options.link_faults);
+  uint64_t link_dropped = 0, link_retries = 0, wire_dropped = 0, wire_corrupted = 0;
   for (size_t k = 0; k < runs.size(); ++k) {
     sim::Scene scene = base;
     scene.seed = mission::TrialSeed(static_cast<unsigned>(options.seed), runs[k]);
-    sim::SimRobot robot(scene, model, sensor.camera, setup.settings.noise, setup.settings.slip,
-                        setup.settings.physics);
-    const mission::MissionReport report = mission::RunMission(
-        &robot, model, sensor.camera, sensor.depth_scale_m, setup.settings.mission);
+    mission::MissionReport report;
     mission::TrialTruth truth;
     truth.width_m = true_width;
     truth.height_m = true_height;
-    truth.view_poses = robot.observed_from();
-    truth.grip_pose = robot.truth_after_move();
     truth.faces = true_faces;
-    const sim::PhysicsResult& judged = robot.physics();
-    truth.carried = judged.carried;
-    truth.lift_clearance_m = judged.clearance_after_lift_m;
-    truth.squeeze_force_n = 0.5 * (judged.squeeze_force_left_n + judged.squeeze_force_right_n);
+    if (options.over_link) {
+      const OverLinkRun run = RunMissionOverPty(setup, scene, setup.settings.mission, faults);
+      report = run.report;
+      truth.view_poses = run.truth.observed_from;
+      truth.grip_pose = run.truth.truth_after_move;
+      truth.carried = run.truth.physics.carried;
+      truth.lift_clearance_m = run.truth.physics.clearance_after_lift_m;
+      truth.squeeze_force_n =
+          0.5 * (run.truth.physics.squeeze_force_left_n + run.truth.physics.squeeze_force_right_n);
+      link_dropped += run.counters.frames_dropped + run.counters.controller_frames_dropped;
+      link_retries += run.counters.commands_retried;
+      wire_dropped += run.truth.frames_dropped_on_wire;
+      wire_corrupted += run.truth.frames_corrupted_on_wire;
+    } else {
+      sim::SimRobot robot(scene, model, sensor.camera, setup.settings.noise, setup.settings.slip,
+                          setup.settings.physics);
+      report = mission::RunMission(&robot, model, sensor.camera, sensor.depth_scale_m,
+                                   setup.settings.mission);
+      truth.view_poses = robot.observed_from();
+      truth.grip_pose = robot.truth_after_move();
+      const sim::PhysicsResult& judged = robot.physics();
+      truth.carried = judged.carried;
+      truth.lift_clearance_m = judged.clearance_after_lift_m;
+      truth.squeeze_force_n = 0.5 * (judged.squeeze_force_left_n + judged.squeeze_force_right_n);
+    }
     records.push_back(mission::MakeTrialRecord(runs[k], scene.seed, report, truth));
     // Progress bar.
     const int width = 40, done = static_cast<int>(width * (k + 1) / runs.size());
@@ -671,6 +682,14 @@ int RunTrials(const TrialsOptions& options) {
   }
   std::fprintf(stderr, "\n");
   WriteTrialOutputs(options.out_dir, records);
+  if (options.over_link) {
+    std::printf("over the link: %llu frames lost and %llu corrupted on the wire; %llu frames "
+                "dropped by the decoders (none acted on), %llu commands resent\n",
+                static_cast<unsigned long long>(wire_dropped),
+                static_cast<unsigned long long>(wire_corrupted),
+                static_cast<unsigned long long>(link_dropped),
+                static_cast<unsigned long long>(link_retries));
+  }
   return 0;
 }
 

@@ -3,7 +3,26 @@
 #include <string>
 #include <vector>
 
+#include "planegrip/io/scene_loader.hpp"
+#include "planegrip/io/yaml_config.hpp"
+#include "planegrip/kinematics/robot_model.hpp"
+#include "planegrip/hw/link_robot.hpp"
+#include "planegrip/mission/mission.hpp"
+#include "planegrip/sim/emulator.hpp"
+
 namespace planegrip::app {
+
+/// A scene with its run settings; the command line's robot overrides the scene's, and the
+/// scene's the default.
+struct RunSetup {
+  io::SceneSettings settings;
+  kinematics::RobotModel model;
+  sensor::DepthSensorConfig sensor;
+};
+RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_file);
+
+/// "corrupt=R,drop=R,latency_ms=T,cut_after_s=T" (any subset); InputError naming the part.
+sim::LinkFaults ParseLinkFaults(const std::string& text);
 
 struct DetectOptions {
   std::string input;           ///< .png, .pcd or .range
@@ -50,6 +69,18 @@ struct MissionOptions {
   std::string robot_file;           ///< empty: the scene's robot.description, else the default URDF
   bool left_first = false;          ///< O-Q-P instead of O-P-Q
   bool no_pose_correction = false;  ///< fuse views on odometry alone
+  std::string link;                 ///< a serial device: the mission over the link, no scene
+  int baud = 460800;
+  std::string camera_file;          ///< over the link: the sensor YAML (default: pico flex)
+};
+
+struct EmulatorOptions {
+  std::string scene_file;
+  std::string pty_path;     ///< a symbolic link to the pseudo-terminal is made here
+  std::string robot_file;
+  std::string truth_file;   ///< default: PATH.truth.json
+  long long seed = -1;
+  sim::LinkFaults faults;
 };
 
 struct TrialsOptions {
@@ -59,6 +90,8 @@ struct TrialsOptions {
   std::string out_dir;
   std::string shard = "0/1";  ///< "i/n": the runs with index % n == i
   std::string robot_file;     ///< empty: the scene's robot.description, else the default URDF
+  bool over_link = false;     ///< each mission through the protocol, over a pty pair
+  std::string link_faults;    ///< "corrupt=R,drop=R,latency_ms=T"
 };
 
 struct TrialsMergeOptions {
@@ -79,5 +112,17 @@ int RunPlanGrip(const PlanGripOptions& options);
 int RunMissionCommand(const MissionOptions& options);
 int RunTrials(const TrialsOptions& options);
 int RunTrialsMerge(const TrialsMergeOptions& options);
+int RunEmulator(const EmulatorOptions& options);
+int RunMissionOverLink(const MissionOptions& options);
+
+/// One mission through the protocol: the controller emulator and the host's LinkRobot in
+/// one process, over a pseudo-terminal pair, in real time.
+struct OverLinkRun {
+  mission::MissionReport report;
+  sim::EmulatorTruth truth;
+  hw::LinkCounters counters;
+};
+OverLinkRun RunMissionOverPty(const RunSetup& setup, const sim::Scene& scene,
+                              const mission::MissionConfig& config, const sim::LinkFaults& faults);
 
 }  // namespace planegrip::app

@@ -74,7 +74,16 @@ int main(int argc, char** argv) {
   MissionOptions mission;
   CLI::App* mission_cmd = app.add_subcommand(
       "mission", "Run the autonomous mission in simulation (observe, plan, move, fuse, grip)");
-  mission_cmd->add_option("--scene", mission.scene_file, "Scene YAML file")->required();
+  auto* mission_scene = mission_cmd->add_option("--scene", mission.scene_file, "Scene YAML file");
+  auto* mission_link = mission_cmd->add_option(
+      "--link", mission.link,
+      "Run over the serial link at this device (the robot, or planegrip emulator's --pty)");
+  mission_scene->excludes(mission_link);
+  mission_cmd->add_option("--baud", mission.baud, "The link's baud rate (default 460800)")
+      ->needs(mission_link);
+  mission_cmd->add_option("--camera", mission.camera_file,
+                          "Over the link: the depth sensor's YAML (default: the pico flex)")
+      ->needs(mission_link);
   mission_cmd->add_option("--out", mission.out_dir, "Output directory")->required();
   mission_cmd->add_option("--seed", mission.seed, "Seed (default: the scene's)")
       ->check(CLI::Range(0LL, 4294967295LL));
@@ -96,6 +105,38 @@ int main(int argc, char** argv) {
   trials_cmd->add_option("--shard", trials.shard, "i/n: run the i-th of n disjoint slices");
   trials_cmd->add_option("--robot", trials.robot_file,
                          "Robot URDF (default: the scene's, else the shipped robot)");
+  auto* over_link = trials_cmd->add_flag(
+      "--over-link", trials.over_link,
+      "Run each mission through the serial protocol (emulator and host over a pty, real time)");
+  trials_cmd
+      ->add_option("--link-faults", trials.link_faults,
+                   "Faults on the wire: corrupt=R,drop=R,latency_ms=T,cut_after_s=T")
+      ->needs(over_link);
+
+  EmulatorOptions emulator;
+  CLI::App* emulator_cmd = app.add_subcommand(
+      "emulator", "Emulate the robot's motor controller on a pseudo-terminal (simulated robot)");
+  emulator_cmd->add_option("--scene", emulator.scene_file, "Scene YAML file")->required();
+  emulator_cmd->add_option("--pty", emulator.pty_path,
+                           "Make a symbolic link to the pseudo-terminal here (the camera's "
+                           "socket is PATH.camera)")
+      ->required();
+  emulator_cmd->add_option("--robot", emulator.robot_file, "Robot URDF");
+  emulator_cmd->add_option("--seed", emulator.seed, "Seed (default: the scene's)")
+      ->check(CLI::Range(0LL, 4294967295LL));
+  emulator_cmd->add_option("--truth", emulator.truth_file,
+                           "Where to write what really happened (default PATH.truth.json)");
+  emulator_cmd->add_option("--corrupt-rate", emulator.faults.corrupt_rate,
+                           "Probability that a frame has a byte changed")
+      ->check(CLI::Range(0.0, 1.0));
+  emulator_cmd->add_option("--drop-rate", emulator.faults.drop_rate,
+                           "Probability that a frame is lost")
+      ->check(CLI::Range(0.0, 1.0));
+  emulator_cmd->add_option("--latency-ms", emulator.faults.latency_ms, "Delay every frame")
+      ->check(CLI::Range(0.0, 10000.0));
+  emulator_cmd->add_option("--cut-after-s", emulator.faults.cut_after_s,
+                           "Cut the link this long after the start")
+      ->check(CLI::Range(0.0, 1e6));
   TrialsMergeOptions merge;
   CLI::App* merge_cmd = trials_cmd->add_subcommand("merge", "Combine the shards' results");
   merge_cmd->add_option("dirs", merge.dirs, "Directories with runs.csv")->required();
@@ -115,7 +156,7 @@ int main(int argc, char** argv) {
   if (!known) {
     std::fprintf(stderr,
                  "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, "
-                 "plan-grip, mission, trials, config)\n",
+                 "plan-grip, mission, trials, emulator, config)\n",
                  argv[1]);
     return 2;
   }
@@ -129,6 +170,7 @@ int main(int argc, char** argv) {
     if (mission_cmd->parsed()) return RunMissionCommand(mission);
     if (merge_cmd->parsed()) return RunTrialsMerge(merge);
     if (trials_cmd->parsed()) return RunTrials(trials);
+    if (emulator_cmd->parsed()) return RunEmulator(emulator);
   } catch (const planegrip::InputError& e) {
     std::fprintf(stderr, "planegrip: error: %s\n", e.what());
     return 2;

@@ -30,6 +30,8 @@ std::string to_string(MissionState state) {
       return "object_slipped";
     case MissionState::kRobotStopped:
       return "robot_stopped";
+    case MissionState::kLinkLost:
+      return "link_lost";
     case MissionState::kCarried:
       return "carried";
   }
@@ -60,6 +62,20 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     report.final_pose_believed = believed();
     report.arms_stowed = controller.Stow();
     return report;
+  };
+
+  // A robot that stopped (an emergency stop, a lost link) is not moved again: the mission
+  // ends in its named state with what it has.
+  const auto halted = [&]() -> bool {
+    const RobotStop stop = robot->StopReason();
+    if (stop == RobotStop::kNone) return false;
+    report.state =
+        stop == RobotStop::kLinkLost ? MissionState::kLinkLost : MissionState::kRobotStopped;
+    report.message = stop == RobotStop::kLinkLost ? "the link to the robot's controller was lost"
+                     : stop == RobotStop::kEmergencyStop ? "emergency stop"
+                                                         : "the robot's controller stopped itself";
+    report.final_pose_believed = believed();
+    return true;
   };
 
   // Observe where the robot is, detect, and put the planes in the believed world.
@@ -94,6 +110,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   // unknown (only a lower bound): with `max_back_offs`, back off along the heading and look
   // again, the earlier view discarded.
   observe("O");
+  if (halted()) return report;
   auto start = Clock::now();
   report.first_estimate = perception::EstimateObject(report.views[0].planes,
                                                      report.views[0].pose_believed, config.object);
@@ -125,7 +142,9 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     map = mapping::PlaneMap(config.map);
     move_to({here.position_m - back * heading, here.yaw_rad});
     add_phase({"back off", 0.0, ""});
+    if (halted()) return report;
     observe("O");
+    if (halted()) return report;
     start = Clock::now();
     report.first_estimate = perception::EstimateObject(
         report.views[0].planes, report.views[0].pose_believed, config.object);
@@ -152,7 +171,9 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
                           : std::vector<std::pair<std::string, Pose2>>{{"Q", left}, {"P", right}}) {
     move_to(pose);
     add_phase({"move to " + name, 0.0, ""});
+    if (halted()) return report;
     observe(name);
+    if (halted()) return report;
   }
 
   start = Clock::now();
@@ -196,6 +217,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   }
   move_to(report.grip.X_WR);
   add_phase({"move to R", 0.0, ""});
+  if (halted()) return report;
   report.final_pose_believed = believed();
   report.manipulation = controller.Run(report.motion);
   report.arms_stowed = controller.ArmsStowed();
@@ -210,8 +232,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
       case GripFailure::kLiftUnreachable:
         return fail(MissionState::kGripUnreachable, message);
       case GripFailure::kStopped:
-        report.state = MissionState::kRobotStopped;
-        report.message = message;
+        if (!halted()) report.state = MissionState::kRobotStopped, report.message = message;
         return report;
       default:
         return fail(MissionState::kObjectSlipped, message);

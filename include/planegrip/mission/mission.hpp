@@ -57,7 +57,8 @@ enum class MissionState {
   kGripUnreachable,  ///< pairs exist, but no pose lets both hands reach (or open, or lift)
   kNoContact,        ///< a hand, closing, found no face where the map had it
   kObjectSlipped,    ///< gripped, but the object was not lifted or not held in the carry
-  kRobotStopped,     ///< the robot stopped (emergency stop, or its controller out of reach)
+  kRobotStopped,     ///< the robot stopped (an emergency stop, or its controller's watchdog)
+  kLinkLost,         ///< the link to the robot's controller was lost
   kCarried,          ///< gripped, lifted and carried: the mission's success
 };
 std::string to_string(MissionState state);

@@ -15,6 +15,14 @@ struct ArmState {
   kinematics::ArmPosture effort_nm;
 };
 
+/// Why a robot stopped going on (Cycle() false).
+enum class RobotStop {
+  kNone,
+  kEmergencyStop,      ///< an emergency stop (EmergencyStop(), or the operator's)
+  kLinkLost,           ///< its controller out of reach: no telemetry within the link's timeout
+  kControllerStopped,  ///< its controller stopped itself (its watchdog tripped)
+};
+
 /// What the mission drives, at the level a robot's motor controller offers: the simulator
 /// (sim::SimRobot) or the real robot over its serial link. Nothing here says what really
 /// happened to an object; the mission knows only what these readings tell it.
@@ -53,6 +61,8 @@ class Robot {
   /// Stops the base and holds the joints where they are, at once. Cycle() returns false
   /// after it.
   virtual void EmergencyStop() = 0;
+  /// Why the robot stopped, kNone while it goes on.
+  virtual RobotStop StopReason() const { return RobotStop::kNone; }
 };
 
 }  // namespace planegrip::mission

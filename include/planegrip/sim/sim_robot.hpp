@@ -40,6 +40,9 @@ class SimRobot : public mission::Robot {
   double ControlPeriod() const override { return physics_config_.control_period_s; }
   bool Cycle() override;
   void EmergencyStop() override;
+  mission::RobotStop StopReason() const override {
+    return stopped_ ? mission::RobotStop::kEmergencyStop : mission::RobotStop::kNone;
+  }
 
   /// The judge's verdict on the physics so far (the last one, after a move; empty before).
   const PhysicsResult& physics() const;

@@ -1,0 +1,109 @@
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "planegrip/hw/serial.hpp"
+#include "planegrip/kinematics/robot_model.hpp"
+#include "planegrip/link/frame.hpp"
+#include "planegrip/link/messages.hpp"
+#include "planegrip/mission/robot.hpp"
+
+namespace planegrip::hw {
+
+/// Settings of the host's end of the link (docs/protocol.md).
+struct LinkConfig {
+  double control_period_s = 0.01;  ///< a SETPOINT every period
+  int loss_timeout_ms = 250;       ///< no valid TELEMETRY this long: the link is lost
+  int retry_ms = 50;               ///< an unacknowledged command is sent again after this
+  int retries = 10;                ///< and given up (the link lost) after this many
+  double move_speed_m_s = 0.2;     ///< MOVE's driving speed
+  double turn_rate_rad_s = 0.5;    ///< and turning speed
+};
+
+/// What went over the link, for the report.
+struct LinkCounters {
+  uint32_t setpoints_sent = 0;
+  uint32_t telemetry_received = 0;
+  uint32_t commands_retried = 0;
+  uint32_t frames_dropped = 0;             ///< by the host's decoder (corrupt, cut short)
+  uint32_t controller_frames_dropped = 0;  ///< by the controller's, from its telemetry
+  uint32_t watchdog_trips = 0;             ///< the controller's, from its telemetry
+};
+
+/// A depth camera as the host sees it: one frame per call (empty when none came).
+using DepthCamera = std::function<sensor::DepthImage()>;
+
+/// The controller emulator's camera channel (docs/protocol.md, "Depth frames"): a Unix
+/// socket at `path`. Throws InputError naming it when it cannot connect.
+DepthCamera SocketCamera(const std::string& path);
+
+/// The real robot, or the controller emulator, through the serial link: the host's end of
+/// the protocol as a mission::Robot. An I/O thread sends a SETPOINT every control period
+/// (the latest joint targets and base velocity; also the controller's heartbeat), reads
+/// TELEMETRY and acknowledgements, resends unacknowledged commands, and notices a lost link.
+class LinkRobot : public mission::Robot {
+ public:
+  LinkRobot(std::unique_ptr<SerialPort> port, DepthCamera camera,
+            const kinematics::RobotModel& model, const LinkConfig& config = {});
+  ~LinkRobot() override;
+
+  /// The handshake: HELLO (versions must agree), then ARM. False, with the reason in
+  /// StopReason() and message(), when the controller does not answer or disagrees.
+  bool Connect();
+
+  sensor::DepthImage Observe() override;
+  Pose2 MoveTo(const Pose2& target) override;
+  Pose2 Odometry() const override;
+  void SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) override;
+  bool SetArmTargets(const kinematics::ArmPosture& targets) override;
+  mission::ArmState ReadArms() const override;
+  double ControlPeriod() const override { return config_.control_period_s; }
+  bool Cycle() override;
+  void EmergencyStop() override;
+  mission::RobotStop StopReason() const override;
+
+  const std::string& message() const { return message_; }
+  LinkCounters counters() const;
+
+ private:
+  void Run();
+  void SendFrame(link::MessageType type, uint8_t seq, const uint8_t* body, size_t n);
+  // Sends an acknowledged command and waits for its ACK (or HELLO_ACK); false when lost.
+  bool Command(link::MessageType type, const uint8_t* body, size_t n, link::AckResult* result);
+  void Lose(const std::string& why);
+
+  std::unique_ptr<SerialPort> port_;
+  DepthCamera camera_;
+  kinematics::RobotModel model_;
+  LinkConfig config_;
+  std::array<int, 2> hand_first_joint_{0, 4};  // the hands' first joint in the protocol's order
+
+  std::mutex write_mutex_;  // one frame at a time on the wire
+  mutable std::mutex mutex_;
+  std::condition_variable telemetry_arrived_;
+  link::Setpoint setpoint_;       // what the I/O thread sends
+  link::Telemetry telemetry_;     // the latest
+  uint64_t telemetry_count_ = 0;  // how many arrived
+  uint64_t consumed_ = 0;         // the last one a Cycle() waited for
+  std::chrono::steady_clock::time_point last_telemetry_;
+  bool have_telemetry_ = false;
+  // The command in flight.
+  bool pending_ = false, answered_ = false;
+  uint8_t pending_type_ = 0, pending_seq_ = 0;
+  link::AckResult answer_ = link::AckResult::kOk;
+  link::HelloAck hello_ack_;
+  uint8_t seq_ = 0, move_id_ = 0;
+  std::atomic<bool> quit_{false};
+  bool lost_ = false, stopped_ = false, connected_ = false;
+  std::string message_;
+  LinkCounters counters_;
+  link::FrameDecoder decoder_{link::BodyLength};
+  std::thread io_;
+};
+
+}  // namespace planegrip::hw

@@ -1,0 +1,363 @@
+#include "planegrip/hw/link_robot.hpp"
+
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "planegrip/core/error.hpp"
+
+namespace planegrip::hw {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int16_t ToUnits(double value, double unit) {
+  return static_cast<int16_t>(std::clamp(std::lround(value / unit), -32767L, 32767L));
+}
+
+double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+bool ReadAll(int fd, uint8_t* out, size_t n) {
+  size_t done = 0;
+  while (done < n) {
+    const ssize_t r = read(fd, out + done, n - done);
+    if (r <= 0) return false;
+    done += static_cast<size_t>(r);
+  }
+  return true;
+}
+
+}  // namespace
+
+DepthCamera SocketCamera(const std::string& path) {
+  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  if (fd < 0 || path.size() >= sizeof address.sun_path) {
+    if (fd >= 0) close(fd);
+    throw InputError(path + ": cannot use this as the camera's socket");
+  }
+  std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
+  if (connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
+    close(fd);
+    throw InputError(path + ": cannot connect to the camera (" + strerror(errno) + ")");
+  }
+  // Shared by every copy of the function; closed with the last.
+  const auto socket_fd = std::shared_ptr<int>(new int(fd), [](int* p) {
+    close(*p);
+    delete p;
+  });
+  return [socket_fd]() {
+    sensor::DepthImage image;
+    const uint8_t request = 'F';
+    uint8_t header[8];
+    if (write(*socket_fd, &request, 1) != 1 || !ReadAll(*socket_fd, header, sizeof header)) {
+      return image;
+    }
+    const int width = header[0] | (header[1] << 8), height = header[2] | (header[3] << 8);
+    if (width <= 0 || height <= 0 || width > 4096 || height > 4096) return image;
+    std::vector<uint8_t> bytes(2 * static_cast<size_t>(width) * height);
+    if (!ReadAll(*socket_fd, bytes.data(), bytes.size())) return image;
+    image.width = width;
+    image.height = height;
+    image.data.resize(static_cast<size_t>(width) * height);
+    for (size_t i = 0; i < image.data.size(); ++i) {
+      image.data[i] = static_cast<uint16_t>(bytes[2 * i] | (bytes[2 * i + 1] << 8));
+    }
+    return image;
+  };
+}
+
+LinkRobot::LinkRobot(std::unique_ptr<SerialPort> port, DepthCamera camera,
+                     const kinematics::RobotModel& model, const LinkConfig& config)
+    : port_(std::move(port)), camera_(std::move(camera)), model_(model), config_(config) {
+  if (model.left_hand < 0 || model.right_hand < 0) throw InputError("link: the robot has no hands");
+  // The protocol's leg order: fl, fr, hl, hr.
+  const char* order[4] = {"fl", "fr", "hl", "hr"};
+  const kinematics::ArmPosture stowed = kinematics::StowedPosture();
+  for (int k = 0; k < 4; ++k) {
+    for (int j = 0; j < 4; ++j) setpoint_.joint_target[4 * k + j] = ToUnits(stowed.left[j], 1e-4);
+    for (int side = 0; side < 2; ++side) {
+      const int leg = side == 0 ? model.left_hand : model.right_hand;
+      if (model.legs[leg].name == order[k]) hand_first_joint_[side] = 4 * k;
+    }
+  }
+  last_telemetry_ = Clock::now();
+  io_ = std::thread([this] { Run(); });
+}
+
+LinkRobot::~LinkRobot() {
+  quit_ = true;
+  if (io_.joinable()) io_.join();
+}
+
+void LinkRobot::SendFrame(link::MessageType type, uint8_t seq, const uint8_t* body, size_t n) {
+  uint8_t frame[link::kMaxEncoded];
+  const size_t length =
+      link::EncodeFrame(static_cast<uint8_t>(type), seq, body, n, frame, sizeof frame);
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  port_->Write(frame, length);
+}
+
+void LinkRobot::Lose(const std::string& why) {
+  if (!lost_) message_ = why;
+  lost_ = true;
+  telemetry_arrived_.notify_all();
+}
+
+// The I/O thread: a SETPOINT every period, and everything that arrives.
+void LinkRobot::Run() {
+  auto next = Clock::now();
+  const auto period =
+      std::chrono::microseconds(static_cast<int64_t>(std::llround(config_.control_period_s * 1e6)));
+  uint8_t buffer[512];
+  link::Frame frame;
+  while (!quit_) {
+    const auto now = Clock::now();
+    if (now >= next) {
+      next += period;
+      if (next < now) next = now + period;  // fell behind: do not burst
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (connected_ && !lost_) {
+        uint8_t body[link::kMaxBody];
+        const size_t n = link::Encode(setpoint_, body);
+        const uint8_t seq = seq_++;
+        ++counters_.setpoints_sent;
+        lock.unlock();
+        SendFrame(link::MessageType::kSetpoint, seq, body, n);
+        lock.lock();
+      }
+      if (have_telemetry_ && !lost_ &&
+          now - last_telemetry_ > std::chrono::milliseconds(config_.loss_timeout_ms)) {
+        Lose("link lost: no telemetry for " + std::to_string(config_.loss_timeout_ms) + " ms");
+      }
+    }
+    const int wait_ms = static_cast<int>(std::max<int64_t>(
+        0, std::chrono::duration_cast<std::chrono::milliseconds>(next - Clock::now()).count()));
+    const long got = port_->Read(buffer, sizeof buffer, std::min(wait_ms, 5));
+    if (got < 0) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      Lose("link lost: the serial device closed");
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      continue;
+    }
+    for (long i = 0; i < got; ++i) {
+      if (!decoder_.Push(buffer[i], &frame)) continue;
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto type = static_cast<link::MessageType>(frame.type);
+      if (type == link::MessageType::kTelemetry) {
+        link::Telemetry t;
+        if (!link::Decode(frame.body, frame.body_length, &t)) continue;
+        telemetry_ = t;
+        ++telemetry_count_;
+        ++counters_.telemetry_received;
+        have_telemetry_ = true;
+        last_telemetry_ = Clock::now();
+        telemetry_arrived_.notify_all();
+      } else if (type == link::MessageType::kAck) {
+        link::Ack ack;
+        if (link::Decode(frame.body, frame.body_length, &ack) && pending_ &&
+            ack.seq == pending_seq_ && ack.type == pending_type_) {
+          answered_ = true;
+          answer_ = ack.result;
+          telemetry_arrived_.notify_all();
+        }
+      } else if (type == link::MessageType::kHelloAck) {
+        link::HelloAck h;
+        if (link::Decode(frame.body, frame.body_length, &h) && pending_ &&
+            pending_type_ == static_cast<uint8_t>(link::MessageType::kHello)) {
+          hello_ack_ = h;
+          answered_ = true;
+          answer_ = h.version == link::kProtocolVersion ? link::AckResult::kOk
+                                                        : link::AckResult::kBadVersion;
+          telemetry_arrived_.notify_all();
+        }
+      }
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    counters_.frames_dropped = decoder_.counters().dropped();
+  }
+}
+
+bool LinkRobot::Command(link::MessageType type, const uint8_t* body, size_t n,
+                        link::AckResult* result) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (lost_) return false;
+  pending_ = true;
+  answered_ = false;
+  pending_type_ = static_cast<uint8_t>(type);
+  pending_seq_ = seq_++;
+  const uint8_t seq = pending_seq_;
+  for (int attempt = 0; attempt <= config_.retries; ++attempt) {
+    if (attempt > 0) ++counters_.commands_retried;
+    lock.unlock();
+    SendFrame(type, seq, body, n);  // the same seq each time: acted on once
+    lock.lock();
+    if (telemetry_arrived_.wait_for(lock, std::chrono::milliseconds(config_.retry_ms),
+                                    [&] { return answered_ || lost_; })) {
+      break;
+    }
+  }
+  pending_ = false;
+  if (!answered_) {
+    Lose("link lost: no answer to a command after " + std::to_string(config_.retries + 1) +
+         " tries");
+    return false;
+  }
+  *result = answer_;
+  return !lost_;
+}
+
+bool LinkRobot::Connect() {
+  uint8_t body[link::kMaxBody];
+  link::AckResult result = link::AckResult::kOk;
+  if (!Command(link::MessageType::kHello, body, link::Encode(link::Hello{}, body), &result)) {
+    return false;
+  }
+  if (result != link::AckResult::kOk) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Lose("link: the controller speaks protocol version " + std::to_string(hello_ack_.version) +
+         ", the host " + std::to_string(link::kProtocolVersion));
+    return false;
+  }
+  if (!Command(link::MessageType::kArm, body, 0, &result)) return false;
+  if (result != link::AckResult::kOk) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Lose("link: the controller refused ARM");
+    return false;
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  connected_ = true;
+  last_telemetry_ = Clock::now();
+  // The first telemetry after arming, so that odometry and the joints are known.
+  const uint64_t seen = telemetry_count_;
+  telemetry_arrived_.wait_for(lock, std::chrono::milliseconds(config_.loss_timeout_ms), [&] {
+    return lost_ || (telemetry_count_ > seen && (telemetry_.flags & link::kArmed));
+  });
+  if (telemetry_count_ == seen) Lose("link lost: no telemetry after ARM");
+  consumed_ = telemetry_count_;
+  return !lost_;
+}
+
+sensor::DepthImage LinkRobot::Observe() { return camera_ ? camera_() : sensor::DepthImage{}; }
+
+Pose2 LinkRobot::Odometry() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return {{telemetry_.x_um * 1e-6, telemetry_.y_um * 1e-6}, telemetry_.yaw_urad * 1e-6};
+}
+
+Pose2 LinkRobot::MoveTo(const Pose2& target) {
+  // Turn towards the target, drive to it, turn to its heading: from where odometry is.
+  const Pose2 here = Odometry();
+  const Eigen::Vector2d d = target.position_m - here.position_m;
+  const double distance = d.norm();
+  const double heading = distance > 1e-6 ? std::atan2(d.y(), d.x()) : here.yaw_rad;
+  link::Move move;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    move.move_id = ++move_id_;
+    if (move_id_ == 0) move.move_id = move_id_ = 1;
+  }
+  const double first = WrapAngle(heading - here.yaw_rad),
+               last = WrapAngle(target.yaw_rad - heading);
+  move.first_turn_urad = static_cast<int32_t>(std::lround(first * 1e6));
+  move.distance_um = static_cast<int32_t>(std::lround(distance * 1e6));
+  move.last_turn_urad = static_cast<int32_t>(std::lround(last * 1e6));
+  move.speed_mm_s = static_cast<uint16_t>(std::lround(config_.move_speed_m_s * 1e3));
+  move.turn_mrad_s = static_cast<uint16_t>(std::lround(config_.turn_rate_rad_s * 1e3));
+  uint8_t body[link::kMaxBody];
+  link::AckResult result = link::AckResult::kOk;
+  if (!Command(link::MessageType::kMove, body, link::Encode(move, body), &result)) return here;
+  if (result != link::AckResult::kOk) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Lose("link: the controller refused the move");
+    return here;
+  }
+  // Wait until the move is done, as long as the motion takes and a few seconds more.
+  const double expected_s = (std::abs(first) + std::abs(last)) / config_.turn_rate_rad_s +
+                            distance / config_.move_speed_m_s;
+  std::unique_lock<std::mutex> lock(mutex_);
+  const bool done = telemetry_arrived_.wait_for(
+      lock, std::chrono::milliseconds(static_cast<int64_t>(1000 * expected_s) + 3000), [&] {
+        return lost_ ||
+               (telemetry_.move_done == move.move_id && !(telemetry_.flags & link::kMoving));
+      });
+  if (!done && !lost_) Lose("link: the move did not end in time");
+  consumed_ = telemetry_count_;
+  lock.unlock();
+  return Odometry();
+}
+
+void LinkRobot::SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  setpoint_.forward_mm_s = ToUnits(forward_m_s, 1e-3);
+  setpoint_.yaw_mrad_s = ToUnits(yaw_rate_rad_s, 1e-3);
+}
+
+bool LinkRobot::SetArmTargets(const kinematics::ArmPosture& targets) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  bool within = true;
+  for (int side = 0; side < 2; ++side) {
+    const kinematics::LegModel& leg = model_.legs[side == 0 ? model_.left_hand : model_.right_hand];
+    const std::array<double, 4>& q = side == 0 ? targets.left : targets.right;
+    for (int j = 0; j < 4; ++j) {
+      const double limited = std::clamp(q[j], leg.limits[j].lower_rad, leg.limits[j].upper_rad);
+      within = within && limited == q[j];
+      setpoint_.joint_target[hand_first_joint_[side] + j] = ToUnits(limited, 1e-4);
+    }
+  }
+  return within;
+}
+
+mission::ArmState LinkRobot::ReadArms() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  mission::ArmState state;
+  for (int j = 0; j < 4; ++j) {
+    state.position_rad.left[j] = telemetry_.joint_position[hand_first_joint_[0] + j] * 1e-4;
+    state.position_rad.right[j] = telemetry_.joint_position[hand_first_joint_[1] + j] * 1e-4;
+    state.effort_nm.left[j] = telemetry_.joint_effort[hand_first_joint_[0] + j] * 1e-3;
+    state.effort_nm.right[j] = telemetry_.joint_effort[hand_first_joint_[1] + j] * 1e-3;
+  }
+  return state;
+}
+
+bool LinkRobot::Cycle() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  telemetry_arrived_.wait_for(lock, std::chrono::milliseconds(config_.loss_timeout_ms),
+                              [&] { return lost_ || telemetry_count_ > consumed_; });
+  if (telemetry_count_ == consumed_ && !lost_) Lose("link lost: no telemetry");
+  consumed_ = telemetry_count_;
+  return !lost_ && !stopped_ && !(telemetry_.flags & (link::kWatchdogTripped | link::kStopped));
+}
+
+void LinkRobot::EmergencyStop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopped_ = true;
+    setpoint_.forward_mm_s = setpoint_.yaw_mrad_s = 0;
+  }
+  link::AckResult result;
+  Command(link::MessageType::kStop, nullptr, 0, &result);
+}
+
+mission::RobotStop LinkRobot::StopReason() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (lost_) return mission::RobotStop::kLinkLost;
+  if (stopped_ || (telemetry_.flags & link::kStopped)) return mission::RobotStop::kEmergencyStop;
+  if (telemetry_.flags & link::kWatchdogTripped) return mission::RobotStop::kControllerStopped;
+  return mission::RobotStop::kNone;
+}
+
+LinkCounters LinkRobot::counters() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  LinkCounters c = counters_;
+  c.controller_frames_dropped = telemetry_.frames_dropped;
+  c.watchdog_trips = telemetry_.watchdog_trips;
+  return c;
+}
+
+}  // namespace planegrip::hw
