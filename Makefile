@@ -7,7 +7,7 @@ DATA_DIR ?= ../shared/data
 CMAKE_FLAGS ?=
 MAKEFLAGS += --no-print-directory
 
-.PHONY: all deps configure build test demo bench bench-pcl debug fresh-check format clean
+.PHONY: all deps configure build test demo bench bench-pcl debug fresh-check fuzz firmware-check format clean
 
 all: build
 
@@ -44,8 +44,20 @@ debug:
 fresh-check:
 	@scripts/fresh-check.sh
 
+# The link's frame decoder under libFuzzer (clang, ASan, UBSan) for FUZZ_SECONDS (default 60).
+FUZZ_SECONDS ?= 60
+fuzz:
+	@scripts/install-deps.sh --only clang libclang-rt-14-dev
+	@scripts/run-fuzzer.sh $(FUZZ_SECONDS)
+
+# The portable link and controller libraries cross-compiled for the LPC1768's Cortex-M3, with
+# their code and RAM sizes (installs gcc-arm-none-eabi, about 800 MB; not in CI).
+firmware-check:
+	@scripts/install-deps.sh --only gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib libstdc++-arm-none-eabi-dev
+	@scripts/firmware-check.sh
+
 format:
 	@git ls-files '*.hpp' '*.cpp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR) build-debug build-pcl out
+	rm -rf $(BUILD_DIR) build-debug build-pcl build-fuzz build-firmware out

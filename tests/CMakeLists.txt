@@ -55,6 +55,11 @@ planegrip_add_test(app_test
   SOURCES apps/planegrip_cli_test.cpp
   DEPENDS planegrip::io planegrip::sim planegrip::mission)
 add_dependencies(app_test planegrip)
+planegrip_add_test(link_cli_test
+  SOURCES apps/link_cli_test.cpp
+  DEPENDS planegrip::core)
+add_dependencies(link_cli_test planegrip)
+target_link_libraries(link_cli_test PRIVATE nlohmann_json::nlohmann_json)
 planegrip_add_test(link_test
   SOURCES link/frame_test.cpp
   DEPENDS planegrip::link)

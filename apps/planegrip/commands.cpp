@@ -683,12 +683,13 @@ int RunTrials(const TrialsOptions& options) {
   std::fprintf(stderr, "\n");
   WriteTrialOutputs(options.out_dir, records);
   if (options.over_link) {
-    std::printf("over the link: %llu frames lost and %llu corrupted on the wire; %llu frames "
-                "dropped by the decoders (none acted on), %llu commands resent\n",
-                static_cast<unsigned long long>(wire_dropped),
-                static_cast<unsigned long long>(wire_corrupted),
-                static_cast<unsigned long long>(link_dropped),
-                static_cast<unsigned long long>(link_retries));
+    std::printf(
+        "over the link: %llu frames lost and %llu corrupted on the wire; %llu frames "
+        "dropped by the decoders (none acted on), %llu commands resent\n",
+        static_cast<unsigned long long>(wire_dropped),
+        static_cast<unsigned long long>(wire_corrupted),
+        static_cast<unsigned long long>(link_dropped),
+        static_cast<unsigned long long>(link_retries));
   }
   return 0;
 }

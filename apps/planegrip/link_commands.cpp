@@ -13,8 +13,8 @@
 #include "planegrip/core/error.hpp"
 #include "planegrip/hw/serve.hpp"
 #include "planegrip/io/mission_writers.hpp"
-#include "planegrip/io/png_io.hpp"
 #include "planegrip/io/plane_writers.hpp"
+#include "planegrip/io/png_io.hpp"
 #include "planegrip/io/robot_loader.hpp"
 
 namespace planegrip::app {
@@ -26,7 +26,8 @@ std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
 
 nlohmann::json PoseJson(const Pose2& p) {
-  return {{"x_m", p.position_m.x()}, {"y_m", p.position_m.y()}, {"yaw_deg", p.yaw_rad * 180 / M_PI}};
+  return {
+      {"x_m", p.position_m.x()}, {"y_m", p.position_m.y()}, {"yaw_deg", p.yaw_rad * 180 / M_PI}};
 }
 
 nlohmann::json TruthJson(const sim::EmulatorTruth& t) {
@@ -48,10 +49,11 @@ nlohmann::json TruthJson(const sim::EmulatorTruth& t) {
             {"carried_m", t.physics.carried_m}}},
           {"watchdog_trips", trips},
           {"emergency_stopped", t.emergency_stopped},
-          {"controller_frames", {{"valid", t.controller_frames.frames},
-                                 {"dropped", t.controller_frames.dropped()}}},
-          {"wire", {{"frames_dropped", t.frames_dropped_on_wire},
-                    {"frames_corrupted", t.frames_corrupted_on_wire}}}};
+          {"controller_frames",
+           {{"valid", t.controller_frames.frames}, {"dropped", t.controller_frames.dropped()}}},
+          {"wire",
+           {{"frames_dropped", t.frames_dropped_on_wire},
+            {"frames_corrupted", t.frames_corrupted_on_wire}}}};
 }
 
 nlohmann::json CountersJson(const hw::LinkCounters& c) {
@@ -96,9 +98,11 @@ sim::LinkFaults ParseLinkFaults(const std::string& text) {
       faults.latency_ms = value;
     } else if (key == "cut_after_s") {
       faults.cut_after_s = value;
+    } else if (key == "cut_in_carry_s") {
+      faults.cut_in_carry_s = value;
     } else {
       throw InputError("--link-faults: unknown fault '" + key +
-                       "' (corrupt, drop, latency_ms, cut_after_s)");
+                       "' (corrupt, drop, latency_ms, cut_after_s, cut_in_carry_s)");
     }
   }
   sim::ValidateFaults(faults);
@@ -124,11 +128,12 @@ OverLinkRun RunMissionOverPty(const RunSetup& setup, const sim::Scene& scene,
           stop);
     });
     {
-      hw::LinkRobot robot(std::make_unique<hw::SerialPort>(pty.slave_path, 460800),
-                          [&] { return emulator.Frame(); }, setup.model);
+      hw::LinkRobot robot(
+          std::make_unique<hw::SerialPort>(pty.slave_path, 460800),
+          [&] { return emulator.Frame(); }, setup.model);
       if (robot.Connect()) {
-        run.report = mission::RunMission(&robot, setup.model, sensor.camera, sensor.depth_scale_m,
-                                         config);
+        run.report =
+            mission::RunMission(&robot, setup.model, sensor.camera, sensor.depth_scale_m, config);
       } else {
         run.report.state = mission::MissionState::kLinkLost;
         run.report.message = robot.message();
@@ -164,8 +169,8 @@ int RunEmulator(const EmulatorOptions& options) {
       options.truth_file.empty() ? options.pty_path + ".truth.json" : options.truth_file;
   {
     hw::SerialPort master(pty.master_fd);
-    hw::CameraServer camera(options.pty_path + ".camera", [&] { return emulator.Frame(); },
-                            setup.sensor.depth_scale_m);
+    hw::CameraServer camera(
+        options.pty_path + ".camera", [&] { return emulator.Frame(); }, setup.sensor.depth_scale_m);
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
     std::printf("emulator: scene %s, seed %u; controller on %s (%s), camera on %s.camera\n",
@@ -228,9 +233,10 @@ int RunMissionOverLink(const MissionOptions& options) {
   std::printf("end: %s (%s); computation %.1f ms\n", mission::to_string(report.state).c_str(),
               report.message.c_str(), report.compute_ms);
   const hw::LinkCounters c = robot.counters();
-  std::printf("link: %u setpoints sent, %u telemetry received, %u retries, %u + %u frames dropped\n",
-              c.setpoints_sent, c.telemetry_received, c.commands_retried, c.frames_dropped,
-              c.controller_frames_dropped);
+  std::printf(
+      "link: %u setpoints sent, %u telemetry received, %u retries, %u + %u frames dropped\n",
+      c.setpoints_sent, c.telemetry_received, c.commands_retried, c.frames_dropped,
+      c.controller_frames_dropped);
   std::printf("wrote %s/report.json\n", options.out_dir.c_str());
   return report.state == mission::MissionState::kCarried ? 0 : 1;
 }

@@ -81,8 +81,9 @@ int main(int argc, char** argv) {
   mission_scene->excludes(mission_link);
   mission_cmd->add_option("--baud", mission.baud, "The link's baud rate (default 460800)")
       ->needs(mission_link);
-  mission_cmd->add_option("--camera", mission.camera_file,
-                          "Over the link: the depth sensor's YAML (default: the pico flex)")
+  mission_cmd
+      ->add_option("--camera", mission.camera_file,
+                   "Over the link: the depth sensor's YAML (default: the pico flex)")
       ->needs(mission_link);
   mission_cmd->add_option("--out", mission.out_dir, "Output directory")->required();
   mission_cmd->add_option("--seed", mission.seed, "Seed (default: the scene's)")
@@ -117,25 +118,32 @@ int main(int argc, char** argv) {
   CLI::App* emulator_cmd = app.add_subcommand(
       "emulator", "Emulate the robot's motor controller on a pseudo-terminal (simulated robot)");
   emulator_cmd->add_option("--scene", emulator.scene_file, "Scene YAML file")->required();
-  emulator_cmd->add_option("--pty", emulator.pty_path,
-                           "Make a symbolic link to the pseudo-terminal here (the camera's "
-                           "socket is PATH.camera)")
+  emulator_cmd
+      ->add_option("--pty", emulator.pty_path,
+                   "Make a symbolic link to the pseudo-terminal here (the camera's "
+                   "socket is PATH.camera)")
       ->required();
   emulator_cmd->add_option("--robot", emulator.robot_file, "Robot URDF");
   emulator_cmd->add_option("--seed", emulator.seed, "Seed (default: the scene's)")
       ->check(CLI::Range(0LL, 4294967295LL));
   emulator_cmd->add_option("--truth", emulator.truth_file,
                            "Where to write what really happened (default PATH.truth.json)");
-  emulator_cmd->add_option("--corrupt-rate", emulator.faults.corrupt_rate,
-                           "Probability that a frame has a byte changed")
+  emulator_cmd
+      ->add_option("--corrupt-rate", emulator.faults.corrupt_rate,
+                   "Probability that a frame has a byte changed")
       ->check(CLI::Range(0.0, 1.0));
-  emulator_cmd->add_option("--drop-rate", emulator.faults.drop_rate,
-                           "Probability that a frame is lost")
+  emulator_cmd
+      ->add_option("--drop-rate", emulator.faults.drop_rate, "Probability that a frame is lost")
       ->check(CLI::Range(0.0, 1.0));
   emulator_cmd->add_option("--latency-ms", emulator.faults.latency_ms, "Delay every frame")
       ->check(CLI::Range(0.0, 10000.0));
-  emulator_cmd->add_option("--cut-after-s", emulator.faults.cut_after_s,
-                           "Cut the link this long after the start")
+  emulator_cmd
+      ->add_option("--cut-after-s", emulator.faults.cut_after_s,
+                   "Cut the link this long after the start")
+      ->check(CLI::Range(0.0, 1e6));
+  emulator_cmd
+      ->add_option("--cut-in-carry-s", emulator.faults.cut_in_carry_s,
+                   "Cut the link this long after the carry begins")
       ->check(CLI::Range(0.0, 1e6));
   TrialsMergeOptions merge;
   CLI::App* merge_cmd = trials_cmd->add_subcommand("merge", "Combine the shards' results");

@@ -23,6 +23,7 @@ void ValidateFaults(const LinkFaults& f) {
   if (!(f.latency_ms >= 0.0 && f.latency_ms <= 10000.0))
     throw InputError("--latency-ms must be in [0, 10000]");
   if (!(std::isfinite(f.cut_after_s))) throw InputError("--cut-after-s must be a number");
+  if (!(std::isfinite(f.cut_in_carry_s))) throw InputError("--cut-in-carry-s must be a number");
 }
 
 // The controller's Hardware on the simulated robot: the hands' joints are the simulated
@@ -130,7 +131,9 @@ double Emulator::control_period_s() const { return robot_.ControlPeriod(); }
 
 void Emulator::Pass(Wire* wire, const uint8_t* bytes, size_t n, double now_s,
                     std::vector<uint8_t>* out) {
-  const bool cut = faults_.cut_after_s >= 0.0 && now_s >= faults_.cut_after_s;
+  const bool cut = (faults_.cut_after_s >= 0.0 && now_s >= faults_.cut_after_s) ||
+                   (faults_.cut_in_carry_s >= 0.0 && carry_start_s_ >= 0.0 &&
+                    now_s >= carry_start_s_ + faults_.cut_in_carry_s);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (size_t i = 0; i < n && !cut; ++i) {
     wire->partial.push_back(bytes[i]);
@@ -170,6 +173,7 @@ void Emulator::Step(const uint8_t* in, size_t n, double now_s, std::vector<uint8
     truth_.watchdog_trips.push_back(
         {controller_->trip_time_ms() * 1e-3, controller_->last_valid_frame_ms() * 1e-3});
   }
+  if (carry_start_s_ < 0.0 && robot_.physics().carry_started) carry_start_s_ = now_s;
   robot_.Cycle();
   controller_->QueueTelemetry(now_ms);
   uint8_t bytes[1024];

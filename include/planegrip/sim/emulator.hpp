@@ -16,6 +16,9 @@ struct LinkFaults {
   double drop_rate = 0.0;     ///< a frame is lost with this probability
   double latency_ms = 0.0;    ///< every frame arrives this much later
   double cut_after_s = -1.0;  ///< from this time on nothing crosses the wire (< 0: never)
+  /// Or this long after the carry began (the base's first velocity command with the arms'
+  /// physics running), < 0: never.
+  double cut_in_carry_s = -1.0;
   unsigned seed = 1;
 };
 
@@ -76,6 +79,7 @@ class Emulator {
   Wire to_controller_, to_host_;
   EmulatorTruth truth_;
   uint32_t trips_seen_ = 0;
+  double carry_start_s_ = -1.0;
 };
 
 }  // namespace planegrip::sim

@@ -1,0 +1,117 @@
+// The mission over the serial link, end to end: `planegrip emulator` on a pseudo-terminal in
+// one process, `planegrip mission --link` in another, in real time (about 40 s a mission).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "support/temp_dir.hpp"
+
+namespace planegrip {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+bool WaitFor(const std::string& path, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (fs::exists(path)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+// The emulator in the background, stopped (SIGTERM) when the test is done with it.
+class Emulator {
+ public:
+  Emulator(const testing::TempDir& dir, const std::string& options) : dir_(dir) {
+    const std::string command = std::string(PLANEGRIP_BINARY) + " emulator --scene " +
+                                PLANEGRIP_SOURCE_DIR "/config/scenes/paper_box.yaml --pty " +
+                                Pty() + " " + options + " > " + dir.File("emulator.log") +
+                                " 2>&1 & echo $! > " + dir.File("emulator.pid");
+    EXPECT_EQ(std::system(command.c_str()), 0);
+    EXPECT_TRUE(WaitFor(Pty() + ".camera", 20.0)) << Read(dir.File("emulator.log"));
+    pid_ = std::stoi(Read(dir.File("emulator.pid")));
+  }
+  ~Emulator() { Stop(); }
+  std::string Pty() const { return dir_.File("robot"); }
+  nlohmann::json Stop() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      pid_ = -1;
+      WaitFor(Pty() + ".truth.json", 20.0);
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    std::ifstream in(Pty() + ".truth.json");
+    return in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
+  }
+
+ private:
+  const testing::TempDir& dir_;
+  int pid_ = -1;
+};
+
+int RunMissionOverLink(const testing::TempDir& dir, const std::string& pty) {
+  const std::string command = std::string(PLANEGRIP_BINARY) + " mission --link " + pty + " --out " +
+                              dir.File("out") + " > " + dir.File("mission.log") + " 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(MissionOverTheLink, CarriesThePaperBoxThroughTheProtocol) {
+  testing::TempDir dir;
+  Emulator emulator(dir, "--seed 3");
+  EXPECT_EQ(RunMissionOverLink(dir, emulator.Pty()), 0) << Read(dir.File("mission.log"));
+  const nlohmann::json truth = emulator.Stop();
+  std::ifstream in(dir.File("out/report.json"));
+  ASSERT_TRUE(in) << Read(dir.File("mission.log"));
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["terminal_state"], "carried") << report["message"];
+  EXPECT_EQ(report.count("object_truth"), 0u);  // the host knows no scene
+  EXPECT_GT(report["link"]["telemetry_received"].get<int>(), 1000);
+  EXPECT_EQ(report["link"]["frames_dropped_by_host"].get<int>(), 0);
+  // What really happened agrees: held over the carry, and the watchdog never tripped.
+  ASSERT_TRUE(truth.is_object()) << Read(dir.File("emulator.log"));
+  EXPECT_TRUE(truth["physics"]["carried"].get<bool>()) << truth["physics"]["failure"];
+  EXPECT_TRUE(truth["watchdog_trips"].empty());
+  EXPECT_EQ(truth["view_poses_true"].size(), 3u);
+}
+
+TEST(MissionOverTheLink, ALinkCutDuringTheCarryStopsTheRobotAndEndsInLinkLost) {
+  testing::TempDir dir;
+  Emulator emulator(dir, "--seed 3 --cut-in-carry-s 1.0");
+  EXPECT_EQ(RunMissionOverLink(dir, emulator.Pty()), 1) << Read(dir.File("mission.log"));
+  const nlohmann::json truth = emulator.Stop();
+  std::ifstream in(dir.File("out/report.json"));
+  ASSERT_TRUE(in) << Read(dir.File("mission.log"));
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["terminal_state"], "link_lost") << report["message"];
+  EXPECT_NE(report["message"].get<std::string>().find("no telemetry"), std::string::npos)
+      << report["message"];
+  // The controller's watchdog stopped the robot within 250 ms of the last valid frame.
+  ASSERT_TRUE(truth.is_object()) << Read(dir.File("emulator.log"));
+  ASSERT_EQ(truth["watchdog_trips"].size(), 1u) << truth.dump();
+  const double after = truth["watchdog_trips"][0]["after_last_frame_ms"].get<double>();
+  std::printf("watchdog: stopped %.0f ms after the last valid frame\n", after);
+  EXPECT_GT(after, 200.0);
+  EXPECT_LE(after, 250.0);
+  // Stopped short of the full carry.
+  EXPECT_LT(truth["physics"]["carried_m"].get<double>(), 0.9);
+}
+
+}  // namespace
+}  // namespace planegrip
