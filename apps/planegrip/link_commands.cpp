@@ -205,8 +205,10 @@ int RunMissionOverLink(const MissionOptions& options) {
   std::error_code error;
   fs::create_directories(options.out_dir, error);
   if (error) throw InputError(options.out_dir + ": cannot create the directory");
-  hw::LinkRobot robot(std::make_unique<hw::SerialPort>(options.link, options.baud),
-                      hw::SocketCamera(options.link + ".camera"), model);
+  // The device first (its errors name it), then the camera beside it.
+  auto port = std::make_unique<hw::SerialPort>(options.link, options.baud);
+  hw::DepthCamera camera = hw::SocketCamera(options.link + ".camera");
+  hw::LinkRobot robot(std::move(port), std::move(camera), model);
   mission::MissionConfig config = Printing({});
   if (options.left_first) config.right_first = false;
   if (options.no_pose_correction) config.correct_poses = false;

@@ -168,7 +168,13 @@ int main(int argc, char** argv) {
                  argv[1]);
     return 2;
   }
-  CLI11_PARSE(app, argc, argv);
+  // Help and version exit 0; every other parse error is bad input: its message, and 2.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
   try {
     if (detect_cmd->parsed()) return RunDetect(detect);
     if (eval_cmd->parsed()) return RunEvalSegComp(eval);

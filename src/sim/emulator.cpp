@@ -15,15 +15,17 @@ int16_t Units(double value, double unit) {
 }  // namespace
 
 void ValidateFaults(const LinkFaults& f) {
-  const auto rate = [](double r, const char* name) {
-    if (!(r >= 0.0 && r <= 1.0)) throw InputError(std::string("--") + name + " must be in [0, 1]");
+  // Named as both front ends spell them: the emulator's option and --link-faults' key.
+  const auto fail = [](const char* option, const char* key, const char* range) {
+    throw InputError(std::string("link faults: --") + option + " (" + key + "=) must be " + range);
   };
-  rate(f.corrupt_rate, "corrupt-rate");
-  rate(f.drop_rate, "drop-rate");
+  if (!(f.corrupt_rate >= 0.0 && f.corrupt_rate <= 1.0))
+    fail("corrupt-rate", "corrupt", "in [0, 1]");
+  if (!(f.drop_rate >= 0.0 && f.drop_rate <= 1.0)) fail("drop-rate", "drop", "in [0, 1]");
   if (!(f.latency_ms >= 0.0 && f.latency_ms <= 10000.0))
-    throw InputError("--latency-ms must be in [0, 10000]");
-  if (!(std::isfinite(f.cut_after_s))) throw InputError("--cut-after-s must be a number");
-  if (!(std::isfinite(f.cut_in_carry_s))) throw InputError("--cut-in-carry-s must be a number");
+    fail("latency-ms", "latency_ms", "in [0, 10000]");
+  if (!std::isfinite(f.cut_after_s)) fail("cut-after-s", "cut_after_s", "a number");
+  if (!std::isfinite(f.cut_in_carry_s)) fail("cut-in-carry-s", "cut_in_carry_s", "a number");
 }
 
 // The controller's Hardware on the simulated robot: the hands' joints are the simulated

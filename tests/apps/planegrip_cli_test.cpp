@@ -388,5 +388,39 @@ TEST(PlanegripConfigDump, PrintsAPresetThatLoadsBack) {
   EXPECT_EQ(dut.cell_size_px, perception::DetectorPreset("segcomp-abw").cell_size_px);
 }
 
+// The link's commands meet bad input like every other: a message naming the device, option
+// or fault, and exit 2, before anything runs.
+TEST(PlanegripLink, BadDevicesRatesAndFaultsAreNamedErrors) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  const struct {
+    std::string arguments, expected;
+  } cases[] = {
+      {"mission --link " + dir.File("none") + " --out " + dir.File("o"),
+       "cannot open the serial device"},
+      {"mission --link /dev/null --out " + dir.File("o"), "/dev/null: not a serial device"},
+      {"mission --link /dev/null --baud 1234 --out " + dir.File("o"), "--baud: 1234"},
+      {"mission --scene " + scene + " --link /dev/null --out " + dir.File("o"), "excludes"},
+      {"trials --scene " + scene + " --runs 1 --over-link --link-faults drop=2 --out " +
+           dir.File("o"),
+       "drop=) must be in [0, 1]"},
+      {"trials --scene " + scene + " --runs 1 --over-link --link-faults bogus=1 --out " +
+           dir.File("o"),
+       "unknown fault 'bogus'"},
+      {"trials --scene " + scene + " --runs 1 --over-link --link-faults drop --out " +
+           dir.File("o"),
+       "'drop' is not key=number"},
+      {"trials --scene " + scene + " --runs 1 --link-faults drop=0.1 --out " + dir.File("o"),
+       "requires --over-link"},
+      {"emulator --scene " + scene + " --pty " + dir.Write("file", "x"), "not a symbolic link"},
+      {"emulator --scene " + scene + " --pty " + dir.File("p") + " --drop-rate 1.5", "drop-rate"},
+  };
+  for (const auto& c : cases) {
+    const Outcome out = RunPlanegrip(c.arguments, dir);
+    EXPECT_EQ(out.exit_code, 2) << c.arguments << "\n" << out.output;
+    EXPECT_NE(out.output.find(c.expected), std::string::npos) << c.arguments << "\n" << out.output;
+  }
+}
+
 }  // namespace
 }  // namespace planegrip
