@@ -76,15 +76,15 @@ LinkRobot::LinkRobot(std::unique_ptr<SerialPort> port, DepthCamera camera,
                      const kinematics::RobotModel& model, const LinkConfig& config)
     : port_(std::move(port)), camera_(std::move(camera)), model_(model), config_(config) {
   if (model.left_hand < 0 || model.right_hand < 0) throw InputError("link: the robot has no hands");
-  // The protocol's leg order: fl, fr, hl, hr.
-  const char* order[4] = {"fl", "fr", "hl", "hr"};
+  // The hind legs stay stowed; the hands are where the protocol's leg order puts them.
   const kinematics::ArmPosture stowed = kinematics::StowedPosture();
+  for (int k = 0; k < link::kJoints; ++k) {
+    setpoint_.joint_target[k] = ToUnits(stowed.left[k % 4], 1e-4);
+  }
+  const std::array<int, 4> legs = kinematics::LegsInProtocolOrder(model);
   for (int k = 0; k < 4; ++k) {
-    for (int j = 0; j < 4; ++j) setpoint_.joint_target[4 * k + j] = ToUnits(stowed.left[j], 1e-4);
-    for (int side = 0; side < 2; ++side) {
-      const int leg = side == 0 ? model.left_hand : model.right_hand;
-      if (model.legs[leg].name == order[k]) hand_first_joint_[side] = 4 * k;
-    }
+    if (legs[k] == model.left_hand) hand_first_joint_[0] = 4 * k;
+    if (legs[k] == model.right_hand) hand_first_joint_[1] = 4 * k;
   }
   last_telemetry_ = Clock::now();
   io_ = std::thread([this] { Run(); });
@@ -299,16 +299,12 @@ void LinkRobot::SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) {
 }
 
 bool LinkRobot::SetArmTargets(const kinematics::ArmPosture& targets) {
+  kinematics::ArmPosture clamped = targets;
+  const bool within = kinematics::ClampToLimits(model_, &clamped);
   std::lock_guard<std::mutex> lock(mutex_);
-  bool within = true;
-  for (int side = 0; side < 2; ++side) {
-    const kinematics::LegModel& leg = model_.legs[side == 0 ? model_.left_hand : model_.right_hand];
-    const std::array<double, 4>& q = side == 0 ? targets.left : targets.right;
-    for (int j = 0; j < 4; ++j) {
-      const double limited = std::clamp(q[j], leg.limits[j].lower_rad, leg.limits[j].upper_rad);
-      within = within && limited == q[j];
-      setpoint_.joint_target[hand_first_joint_[side] + j] = ToUnits(limited, 1e-4);
-    }
+  for (int j = 0; j < 4; ++j) {
+    setpoint_.joint_target[hand_first_joint_[0] + j] = ToUnits(clamped.left[j], 1e-4);
+    setpoint_.joint_target[hand_first_joint_[1] + j] = ToUnits(clamped.right[j], 1e-4);
   }
   return within;
 }

@@ -1,5 +1,6 @@
 #include "planegrip/kinematics/robot_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace planegrip::kinematics {
@@ -10,6 +11,31 @@ ArmPosture StowedPosture() {
   // and 17 mm above them, clear of the top of an object in front of the body.
   const std::array<double, 4> q{0.0, 1.4, -2.4, 0.0};
   return {q, q};
+}
+
+bool ClampToLimits(const RobotModel& robot, ArmPosture* posture) {
+  bool within = true;
+  for (int side = 0; side < 2; ++side) {
+    const LegModel& leg = robot.legs[side == 0 ? robot.left_hand : robot.right_hand];
+    std::array<double, 4>& q = side == 0 ? posture->left : posture->right;
+    for (int j = 0; j < 4; ++j) {
+      const double limited = std::clamp(q[j], leg.limits[j].lower_rad, leg.limits[j].upper_rad);
+      within = within && limited == q[j];
+      q[j] = limited;
+    }
+  }
+  return within;
+}
+
+std::array<int, 4> LegsInProtocolOrder(const RobotModel& robot) {
+  const char* order[4] = {"fl", "fr", "hl", "hr"};
+  std::array<int, 4> index{-1, -1, -1, -1};
+  for (int k = 0; k < 4; ++k) {
+    for (int i = 0; i < static_cast<int>(robot.legs.size()); ++i) {
+      if (robot.legs[i].name == order[k]) index[k] = i;
+    }
+  }
+  return index;
 }
 
 Eigen::Isometry3d ForwardKinematics(const LegModel& leg, const std::array<double, 4>& q) {

@@ -34,12 +34,10 @@ void ValidateFaults(const LinkFaults& f) {
 class Emulator::Hardware : public controller::Hardware {
  public:
   Hardware(SimRobot* robot, const kinematics::RobotModel& model) : robot_(robot), model_(model) {
-    const char* order[4] = {"fl", "fr", "hl", "hr"};
+    const std::array<int, 4> legs = kinematics::LegsInProtocolOrder(model);
     for (int k = 0; k < 4; ++k) {
-      for (int side = 0; side < 2; ++side) {
-        if (model.legs[side == 0 ? model.left_hand : model.right_hand].name == order[k])
-          first_[side] = 4 * k;
-      }
+      if (legs[k] == model.left_hand) first_[0] = 4 * k;
+      if (legs[k] == model.right_hand) first_[1] = 4 * k;
     }
   }
   double now_s = 0.0;
@@ -114,14 +112,13 @@ Emulator::Emulator(const Scene& scene, const kinematics::RobotModel& model,
   ValidateFaults(faults);
   hardware_ = std::make_unique<Hardware>(&robot_, model);
   controller::ControllerConfig config = controller::DefaultControllerConfig();
-  const char* order[4] = {"fl", "fr", "hl", "hr"};
+  const std::array<int, 4> legs = kinematics::LegsInProtocolOrder(model);
   for (int k = 0; k < 4; ++k) {
-    for (const kinematics::LegModel& leg : model.legs) {
-      if (leg.name != order[k]) continue;
-      for (int j = 0; j < 4; ++j) {
-        config.joint_lower[4 * k + j] = Units(leg.limits[j].lower_rad, 1e-4);
-        config.joint_upper[4 * k + j] = Units(leg.limits[j].upper_rad, 1e-4);
-      }
+    if (legs[k] < 0) continue;
+    const kinematics::LegModel& leg = model.legs[legs[k]];
+    for (int j = 0; j < 4; ++j) {
+      config.joint_lower[4 * k + j] = Units(leg.limits[j].lower_rad, 1e-4);
+      config.joint_upper[4 * k + j] = Units(leg.limits[j].upper_rad, 1e-4);
     }
   }
   controller_ = std::make_unique<controller::Controller>(hardware_.get(), config);

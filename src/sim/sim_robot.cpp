@@ -74,17 +74,8 @@ void SimRobot::SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) {
 
 bool SimRobot::SetArmTargets(const kinematics::ArmPosture& targets) {
   if (stopped_) return false;
-  bool within = true;
   kinematics::ArmPosture clamped = targets;
-  for (int side = 0; side < 2; ++side) {
-    const kinematics::LegModel& leg = model_.legs[side == 0 ? model_.left_hand : model_.right_hand];
-    std::array<double, 4>& q = side == 0 ? clamped.left : clamped.right;
-    for (int j = 0; j < 4; ++j) {
-      const double limited = std::clamp(q[j], leg.limits[j].lower_rad, leg.limits[j].upper_rad);
-      within = within && limited == q[j];
-      q[j] = limited;
-    }
-  }
+  const bool within = kinematics::ClampToLimits(model_, &clamped);
   if (!physics_) {
     physics_ =
         std::make_unique<GripPhysics>(object_, model_, base_.truth(), arms_, physics_config_);

@@ -83,3 +83,41 @@ TEST(SolveLegIk, ReturnsBothElbowBranches) {
 
 }  // namespace
 }  // namespace planegrip::kinematics
+
+namespace planegrip::kinematics {
+namespace {
+
+RobotModel ShippedRobot() {
+  return io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                            "/config/robot/planegrip_quadruped.urdf");
+}
+
+TEST(ClampToLimits, ClampsOnlyWhatIsOutsideAndSaysSo) {
+  const RobotModel robot = ShippedRobot();
+  ArmPosture q = StowedPosture();
+  EXPECT_TRUE(ClampToLimits(robot, &q));
+  EXPECT_EQ(q.left, StowedPosture().left);
+  const JointLimits& shoulder = robot.legs[robot.right_hand].limits[1];
+  q.right[1] = shoulder.upper_rad + 0.5;
+  EXPECT_FALSE(ClampToLimits(robot, &q));
+  EXPECT_EQ(q.right[1], shoulder.upper_rad);
+  EXPECT_EQ(q.left, StowedPosture().left);  // the other hand untouched
+}
+
+TEST(LegsInProtocolOrder, PutsTheShippedLegsInFrontLeftFrontRightHindLeftHindRightOrder) {
+  const RobotModel robot = ShippedRobot();
+  const std::array<int, 4> legs = LegsInProtocolOrder(robot);
+  const char* names[4] = {"fl", "fr", "hl", "hr"};
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_GE(legs[k], 0) << names[k];
+    EXPECT_EQ(robot.legs[legs[k]].name, names[k]);
+  }
+  EXPECT_EQ(legs[0], robot.left_hand);
+  EXPECT_EQ(legs[1], robot.right_hand);
+  RobotModel no_hind = robot;
+  no_hind.legs[legs[3]].name = "xx";
+  EXPECT_EQ(LegsInProtocolOrder(no_hind)[3], -1);
+}
+
+}  // namespace
+}  // namespace planegrip::kinematics

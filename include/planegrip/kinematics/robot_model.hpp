@@ -81,6 +81,14 @@ struct ArmPosture {
 /// hands above the hips.
 ArmPosture StowedPosture();
 
+/// Clamps both hands' joint angles to their URDF limits; false when any had to be.
+bool ClampToLimits(const RobotModel& robot, ArmPosture* posture);
+
+/// The legs' indices in robot.legs in the order front-left, front-right, hind-left,
+/// hind-right (the serial protocol's joint order, docs/protocol.md), by their names "fl",
+/// "fr", "hl", "hr"; -1 for a leg the model does not have.
+std::array<int, 4> LegsInProtocolOrder(const RobotModel& robot);
+
 /// X_BT: the tip frame of `leg` in B for actuated joint angles q, through every joint of its
 /// chain (mimic joints follow their source). Independent of the closed-form model.
 Eigen::Isometry3d ForwardKinematics(const LegModel& leg, const std::array<double, 4>& q);
