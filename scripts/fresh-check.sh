@@ -4,7 +4,8 @@
 # Builds (once, then cached) a bare Debian 12 root with mmdebstrap from this machine's own apt
 # sources, holding only apt, make, git and ca-certificates. Each run unpacks a fresh copy,
 # clones the commit being checked into it with a copy of ../shared beside it, and runs there,
-# under chroot with /proc and /dev mounted (unmounted again however the run ends):
+# under chroot with /proc and /dev (and /dev/pts) mounted (unmounted again however the run
+# ends):
 #   no-sudo   scripts/install-deps.sh as a user without root or sudo must refuse, listing
 #             the packages to install;
 #   test      make test (installs the packages, builds, runs every test);
@@ -124,10 +125,12 @@ unpack_root() {
   echo "commit $commit in $root/work/planegrip"
 }
 
+# /proc, /dev, and /dev/pts within it (the link's tests open pseudo-terminals).
 mount_root() {
   mount -t proc proc "$root/proc" && mounts+=("$root/proc")
   mount --bind /dev "$root/dev" && mounts+=("$root/dev")
-  [[ ${#mounts[@]} -eq 2 ]]
+  mount --bind /dev/pts "$root/dev/pts" && mounts+=("$root/dev/pts")
+  [[ ${#mounts[@]} -eq 3 ]]
 }
 
 # in_root [USERSPEC] -- COMMAND: a login-less shell in the root's checkout, with a clean environment.

@@ -92,7 +92,8 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
   nlohmann::json physics = nullptr;
   if (truth.physics != nullptr && !truth.physics->trace.empty()) {
     const sim::PhysicsResult& p = *truth.physics;
-    physics = {{"lifted", p.lifted},
+    physics = {{"held", sim::to_string(p.held)},
+               {"lifted", p.lifted},
                {"carry_started", p.carry_started},
                {"carried", p.carried},
                {"failure", p.failure},

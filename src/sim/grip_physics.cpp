@@ -194,9 +194,7 @@ struct GripPhysics::Impl {
   PhysicsConfig config;
   // The judge's state.
   double next_sample = 0.0;
-  std::array<double, 2> untouched_s{0.0, 0.0};
-  Eigen::Vector3d grip_offset = Eigen::Vector3d::Zero();  // the object in the hands at the carry
-  std::vector<Eigen::Vector3d> vertices_O;                // the object's vertices in its frame
+  std::vector<Eigen::Vector3d> vertices_O;  // the object's vertices in its frame
   int object_body = -1, object_geom = -1;
   std::array<int, 3> base_qpos{}, base_dof{};  // x, y, yaw
   struct Hand {
@@ -386,6 +384,7 @@ GripPhysics::GripPhysics(const ObjectSpec& object, const kinematics::RobotModel&
   impl_->Index();
   impl_->SetBase(X_WB, Eigen::Vector2d::Zero());
   impl_->SetPosture(arms);
+  judge_ = std::make_unique<HeldJudge>(config, &result_);
 }
 
 GripPhysics::~GripPhysics() = default;
@@ -410,9 +409,7 @@ void GripPhysics::Advance(double duration_s) {
                 sim.X_WB.yaw_rad + sim.yaw_rate_rad_s * dt};
     if (sim.Unstable()) {
       unstable_ = true;
-      result_.carried = false;
-      result_.failure = "the physics became unstable";
-      result_.failure_time_s = sim.data->time;
+      judge_->Unstable(sim.data->time);
       break;
     }
     Judge();
@@ -423,96 +420,144 @@ void GripPhysics::Advance(double duration_s) {
 
 void GripPhysics::Judge() {
   Impl& sim = *impl_;
-  const PhysicsConfig& config = sim.config;
-  const auto mm = [](double m) {
-    return std::to_string(static_cast<int>(std::lround(m * 1000.0))) + " mm";
-  };
-  const double clearance = sim.Clearance();
-  const auto force = sim.HandForces();
-  const double off_hands = sim.OffHands();
-  double along = 0.0;
-  const Eigen::Vector3d offset = sim.RelativeToHands(&along);
-  if (sim.data->time + 1e-12 >= sim.next_sample) {
-    sim.next_sample += config.trace_interval_s;
+  HeldObservation o;
+  o.t_s = sim.data->time;
+  o.clearance_m = sim.Clearance();
+  o.force_n = sim.HandForces();
+  o.off_hands_m = sim.OffHands();
+  o.offset = sim.RelativeToHands(&o.along);
+  o.base_moving = sim.forward_m_s != 0.0 || sim.yaw_rate_rad_s != 0.0;
+  if (o.t_s + 1e-12 >= sim.next_sample) {
+    sim.next_sample += sim.config.trace_interval_s;
     PhysicsSample s;
-    s.t_s = sim.data->time;
+    s.t_s = o.t_s;
     s.object_W = {sim.data->xipos[3 * sim.object_body], sim.data->xipos[3 * sim.object_body + 1],
                   sim.data->xipos[3 * sim.object_body + 2]};
     s.tip_left_W = sim.BodyPosition(sim.hands[0].tip_body);
     s.tip_right_W = sim.BodyPosition(sim.hands[1].tip_body);
-    s.clearance_m = clearance;
-    s.off_hands_m = off_hands;
-    s.force_left_n = force[0];
-    s.force_right_n = force[1];
+    s.clearance_m = o.clearance_m;
+    s.off_hands_m = o.off_hands_m;
+    s.force_left_n = o.force_n[0];
+    s.force_right_n = o.force_n[1];
     result_.trace.push_back(s);
   }
-  // Contact points come and go from step to step; a hand that stays off for a while has let go.
-  for (int side = 0; side < 2; ++side) {
-    sim.untouched_s[side] = force[side] > 0.0 ? 0.0 : sim.untouched_s[side] + config.timestep_s;
-  }
-  const bool touching =
-      sim.untouched_s[0] <= config.contact_loss_s && sim.untouched_s[1] <= config.contact_loss_s;
-  const bool between = along > 0.0 && along < 1.0;
-  const bool clear = clearance >= config.clearance_m;
-  if (clear && touching && between) result_.lifted = true;
-  if (!result_.carry_started) {
-    result_.clearance_after_lift_m = std::max(result_.clearance_after_lift_m, clearance);
-    if (sim.forward_m_s == 0.0 && sim.yaw_rate_rad_s == 0.0) return;
-    // The carry begins: from here on the object must stay held.
-    result_.carry_started = true;
-    result_.clearance_after_lift_m = clearance;
-    result_.min_clearance_carry_m = clearance;
-    result_.max_off_hands_m = off_hands;
-    result_.squeeze_force_left_n = force[0];
-    result_.squeeze_force_right_n = force[1];
-    sim.grip_offset = offset;
-    result_.carried = true;
-    if (!(clear && touching && between)) {
-      result_.carried = false;
-      result_.failure_time_s = sim.data->time;
-      result_.failure = "the object was not lifted when the carry began: its lowest point is " +
-                        mm(clearance) + " above the floor (held means at least " +
-                        mm(config.clearance_m) + ", between and touching both hands)";
-    }
-    return;
-  }
-  if (!result_.carried) return;
-  const double slip = (offset - sim.grip_offset).norm();
-  result_.min_clearance_carry_m = std::min(result_.min_clearance_carry_m, clearance);
-  result_.max_off_hands_m = std::max(result_.max_off_hands_m, off_hands);
-  result_.max_slip_m = std::max(result_.max_slip_m, slip);
-  std::string why;
-  if (!clear) {
-    why = "the object slipped: its lowest point came down to " + mm(clearance) +
-          " above the floor (held means at least " + mm(config.clearance_m) + ")";
-  } else if (!between) {
-    why = "the object slipped out from between the hands";
-  } else if (!touching) {
-    why = std::string("the object slipped: it lost touch with the ") +
-          (sim.untouched_s[0] > config.contact_loss_s ? "left" : "right") + " hand";
-  } else if (slip > config.slip_m) {
-    why = "the object slipped: it moved " + mm(slip) + " in the hands (held means less than " +
-          mm(config.slip_m) + ")";
-  }
-  if (!why.empty()) {
-    result_.carried = false;
-    result_.failure = why;
-    result_.failure_time_s = sim.data->time;
-  }
+  judge_->Observe(o);
 }
 
 const PhysicsResult& GripPhysics::result() const {
-  if (!result_.carry_started && !unstable_) {
-    result_.failure = result_.lifted ? "the object was lifted but never carried"
-                                     : "the object was not lifted: its lowest point rose to " +
-                                           std::to_string(static_cast<int>(std::lround(
-                                               result_.clearance_after_lift_m * 1000.0))) +
-                                           " mm above the floor (held means at least " +
-                                           std::to_string(static_cast<int>(
-                                               std::lround(impl_->config.clearance_m * 1000.0))) +
-                                           " mm)";
-  }
+  judge_->Finish();
   return result_;
+}
+
+std::string to_string(HeldFailure failure) {
+  switch (failure) {
+    case HeldFailure::kNotCarried:
+      return "not_carried";
+    case HeldFailure::kNotLifted:
+      return "not_lifted";
+    case HeldFailure::kCameDown:
+      return "came_down";
+    case HeldFailure::kOutOfHands:
+      return "out_of_hands";
+    case HeldFailure::kLostTouch:
+      return "lost_touch";
+    case HeldFailure::kSlid:
+      return "slid";
+    case HeldFailure::kUnstable:
+      return "unstable";
+    case HeldFailure::kNone:
+      return "none";
+  }
+  return "unknown";
+}
+
+namespace {
+std::string Millimetres(double m) {
+  return std::to_string(static_cast<int>(std::lround(m * 1000.0))) + " mm";
+}
+}  // namespace
+
+HeldJudge::HeldJudge(const PhysicsConfig& config, PhysicsResult* result)
+    : config_(config), result_(result) {}
+
+void HeldJudge::Fail(HeldFailure failure, double t_s, const std::string& why) {
+  result_->held = failure;
+  result_->carried = false;
+  result_->failure = why;
+  result_->failure_time_s = t_s;
+}
+
+void HeldJudge::Unstable(double t_s) {
+  if (result_->held == HeldFailure::kUnstable) return;
+  Fail(HeldFailure::kUnstable, t_s, "the physics became unstable");
+}
+
+void HeldJudge::Observe(const HeldObservation& o) {
+  PhysicsResult& r = *result_;
+  if (r.held == HeldFailure::kUnstable) return;
+  // Contact points come and go from step to step; a hand that stays off for a while has let go.
+  // Counted in whole steps, so that 50 steps of 1 ms are exactly the 50 ms allowed.
+  const long allowed = std::lround(config_.contact_loss_s / config_.timestep_s);
+  for (int side = 0; side < 2; ++side) {
+    untouched_steps_[side] = o.force_n[side] > 0.0 ? 0 : untouched_steps_[side] + 1;
+  }
+  const bool touching = untouched_steps_[0] <= allowed && untouched_steps_[1] <= allowed;
+  const bool between = o.along > 0.0 && o.along < 1.0;
+  const bool clear = o.clearance_m >= config_.clearance_m;
+  if (clear && touching && between) r.lifted = true;
+  if (!r.carry_started) {
+    r.clearance_after_lift_m = std::max(r.clearance_after_lift_m, o.clearance_m);
+    if (!o.base_moving) return;
+    // The carry begins: from here on the object must stay held.
+    r.carry_started = true;
+    r.clearance_after_lift_m = o.clearance_m;
+    r.min_clearance_carry_m = o.clearance_m;
+    r.max_off_hands_m = o.off_hands_m;
+    r.squeeze_force_left_n = o.force_n[0];
+    r.squeeze_force_right_n = o.force_n[1];
+    grip_offset_ = o.offset;
+    if (clear && touching && between) {
+      r.held = HeldFailure::kNone;
+      r.carried = true;
+      r.failure.clear();
+    } else {
+      Fail(HeldFailure::kNotLifted, o.t_s,
+           "the object was not lifted when the carry began: its lowest point is " +
+               Millimetres(o.clearance_m) + " above the floor (held means at least " +
+               Millimetres(config_.clearance_m) + ", between and touching both hands)");
+    }
+    return;
+  }
+  if (r.held != HeldFailure::kNone) return;
+  const double slip = (o.offset - grip_offset_).norm();
+  r.min_clearance_carry_m = std::min(r.min_clearance_carry_m, o.clearance_m);
+  r.max_off_hands_m = std::max(r.max_off_hands_m, o.off_hands_m);
+  r.max_slip_m = std::max(r.max_slip_m, slip);
+  if (!clear) {
+    Fail(HeldFailure::kCameDown, o.t_s,
+         "the object slipped: its lowest point came down to " + Millimetres(o.clearance_m) +
+             " above the floor (held means at least " + Millimetres(config_.clearance_m) + ")");
+  } else if (!between) {
+    Fail(HeldFailure::kOutOfHands, o.t_s, "the object slipped out from between the hands");
+  } else if (!touching) {
+    Fail(HeldFailure::kLostTouch, o.t_s,
+         std::string("the object slipped: it lost touch with the ") +
+             (untouched_steps_[0] > allowed ? "left" : "right") + " hand");
+  } else if (slip > config_.slip_m) {
+    Fail(HeldFailure::kSlid, o.t_s,
+         "the object slipped: it moved " + Millimetres(slip) +
+             " in the hands (held means less than " + Millimetres(config_.slip_m) + ")");
+  }
+}
+
+void HeldJudge::Finish() const {
+  PhysicsResult& r = *result_;
+  if (r.carry_started || r.held == HeldFailure::kUnstable) return;
+  r.failure = r.lifted ? "the object was lifted but never carried"
+                       : "the object was not lifted: its lowest point rose to " +
+                             Millimetres(r.clearance_after_lift_m) +
+                             " above the floor (held means at least " +
+                             Millimetres(config_.clearance_m) + ")";
 }
 
 mission::ArmState GripPhysics::ReadArms() const {

@@ -184,3 +184,161 @@ TEST(GripPhysics, RejectsBadSettingsByName) {
 
 }  // namespace
 }  // namespace planegrip::sim
+
+namespace planegrip::sim {
+namespace {
+
+// The judge fed a scripted carry, one observation per physics step (1 ms).
+struct Script {
+  PhysicsConfig config;
+  PhysicsResult result;
+  HeldJudge judge{config, &result};
+  double t_s = 0.0;
+  void Steps(int n, HeldObservation o) {
+    for (int i = 0; i < n; ++i) {
+      o.t_s = (t_s += config.timestep_s);
+      judge.Observe(o);
+    }
+  }
+};
+
+// Held as the paper's box is: 57 mm clear, centred between the hands, pressed by both.
+HeldObservation Held(bool moving = true) {
+  HeldObservation o;
+  o.clearance_m = 0.057;
+  o.along = 0.5;
+  o.force_n = {15.0, 15.0};
+  o.base_moving = moving;
+  return o;
+}
+
+TEST(HeldJudge, AnObjectHeldFromTheCarryOnIsCarried) {
+  Script s;
+  s.Steps(500, Held(false));  // lifted, before the carry
+  s.Steps(6000, Held());
+  EXPECT_EQ(s.result.held, HeldFailure::kNone);
+  EXPECT_TRUE(s.result.lifted);
+  EXPECT_TRUE(s.result.carry_started);
+  EXPECT_TRUE(s.result.carried);
+  EXPECT_EQ(s.result.failure, "");
+}
+
+TEST(HeldJudge, AnObjectNotClearWhenTheCarryBeginsWasNotLifted) {
+  Script s;
+  HeldObservation low = Held();
+  low.clearance_m = 0.029;  // 1 mm short of the 30 mm that held means
+  s.Steps(10, low);
+  EXPECT_EQ(s.result.held, HeldFailure::kNotLifted);
+  EXPECT_FALSE(s.result.carried);
+  EXPECT_NE(s.result.failure.find("29 mm"), std::string::npos) << s.result.failure;
+}
+
+TEST(HeldJudge, ComingDownBelowTheClearanceInTheCarryIsAFailure) {
+  Script at_the_edge, below;
+  HeldObservation edge = Held();
+  edge.clearance_m = 0.030;  // exactly the bound: still held
+  at_the_edge.Steps(100, Held());
+  at_the_edge.Steps(100, edge);
+  EXPECT_EQ(at_the_edge.result.held, HeldFailure::kNone);
+  HeldObservation low = Held();
+  low.clearance_m = 0.0295;
+  below.Steps(100, Held());
+  below.Steps(1, low);
+  EXPECT_EQ(below.result.held, HeldFailure::kCameDown);
+  EXPECT_NEAR(below.result.failure_time_s, 0.101, 1e-9);
+}
+
+TEST(HeldJudge, ACentreOfMassOutsideTheTipsIsOutOfTheHands) {
+  for (const double along : {0.0, 1.0, 1.5, -0.2}) {
+    Script s;
+    HeldObservation out = Held();
+    out.along = along;
+    s.Steps(100, Held());
+    s.Steps(1, out);
+    EXPECT_EQ(s.result.held, HeldFailure::kOutOfHands) << along;
+  }
+  Script inside;
+  HeldObservation near_the_tip = Held();
+  near_the_tip.along = 0.999;
+  inside.Steps(100, Held());
+  inside.Steps(100, near_the_tip);
+  EXPECT_EQ(inside.result.held, HeldFailure::kNone);
+}
+
+TEST(HeldJudge, AHandOffTheObjectLongerThanTheLimitHasLetGo) {
+  // contact_loss_s = 50 ms: 50 steps without force are a flicker, 51 a hand let go.
+  HeldObservation right_off = Held();
+  right_off.force_n[1] = 0.0;
+  Script flicker, lost;
+  flicker.Steps(100, Held());
+  flicker.Steps(50, right_off);
+  flicker.Steps(100, Held());
+  EXPECT_EQ(flicker.result.held, HeldFailure::kNone);
+  lost.Steps(100, Held());
+  lost.Steps(51, right_off);
+  EXPECT_EQ(lost.result.held, HeldFailure::kLostTouch);
+  EXPECT_NE(lost.result.failure.find("right hand"), std::string::npos) << lost.result.failure;
+}
+
+TEST(HeldJudge, MovingMoreThanTheSlipLimitInTheHandsIsAFailure) {
+  Script within, beyond;
+  HeldObservation moved = Held();
+  moved.offset = {0.0, 0.0, -0.029};
+  within.Steps(100, Held());
+  within.Steps(100, moved);
+  EXPECT_EQ(within.result.held, HeldFailure::kNone);
+  EXPECT_NEAR(within.result.max_slip_m, 0.029, 1e-12);
+  moved.offset = {0.0, 0.031, 0.0};
+  beyond.Steps(100, Held());
+  beyond.Steps(1, moved);
+  EXPECT_EQ(beyond.result.held, HeldFailure::kSlid);
+}
+
+TEST(HeldJudge, TheFirstFailureIsTheVerdictAndACarryThatNeverBeganIsNone) {
+  Script s;
+  HeldObservation slid = Held();
+  slid.offset = {0.0, 0.0, -0.04};
+  s.Steps(100, Held());
+  s.Steps(1, slid);
+  slid.clearance_m = 0.0;  // then it falls: the verdict stays the slip
+  s.Steps(100, slid);
+  EXPECT_EQ(s.result.held, HeldFailure::kSlid);
+  Script never;
+  never.Steps(1000, Held(false));
+  never.judge.Finish();
+  EXPECT_EQ(never.result.held, HeldFailure::kNotCarried);
+  EXPECT_TRUE(never.result.lifted);
+  EXPECT_NE(never.result.failure.find("never carried"), std::string::npos);
+  Script unstable;
+  unstable.Steps(100, Held());
+  unstable.judge.Unstable(0.2);
+  unstable.Steps(100, Held());
+  EXPECT_EQ(unstable.result.held, HeldFailure::kUnstable);
+}
+
+// The physics itself at the edge of friction. Two hands squeezing with N each hold a box of
+// mass m when 2 mu N >= m g: mu_min = m g / (2 N), with N the squeeze the judge measures when
+// the carry begins. At 1.1 mu_min the box must be carried, at 0.9 mu_min it must not be lifted.
+// The 10 % margin: N varies by 2 % between runs (16.3 to 16.8 N), and MuJoCo's soft contacts
+// let the box creep 5 mm at 1.03 mu_min while still holding it, and fail at 0.94 mu_min; a
+// friction 20 % off in the model moves one of the two cases across.
+TEST(GripPhysics, TheBoxHoldsJustAboveTheFrictionItsSqueezeNeedsAndSlipsJustBelow) {
+  ObjectSpec box;  // 0.4 kg
+  const Gripped reference = GripAtThePlannedPose(box);
+  ASSERT_EQ(reference.judged.held, HeldFailure::kNone) << reference.judged.failure;
+  const double squeeze =
+      0.5 * (reference.judged.squeeze_force_left_n + reference.judged.squeeze_force_right_n);
+  ASSERT_NEAR(squeeze, 16.5, 1.5);
+  const double mu_min = box.mass_kg * 9.81 / (2.0 * squeeze);
+  box.friction = 1.1 * mu_min;
+  const Gripped above = GripAtThePlannedPose(box);
+  EXPECT_EQ(above.judged.held, HeldFailure::kNone)
+      << "mu " << box.friction << ": " << above.judged.failure;
+  box.friction = 0.9 * mu_min;
+  const Gripped below = GripAtThePlannedPose(box);
+  EXPECT_NE(below.judged.held, HeldFailure::kNone) << "mu " << box.friction;
+  EXPECT_FALSE(below.judged.lifted);
+}
+
+}  // namespace
+}  // namespace planegrip::sim

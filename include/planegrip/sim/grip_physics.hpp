@@ -49,8 +49,22 @@ struct PhysicsSample {
   double force_left_n = 0.0, force_right_n = 0.0;  ///< normal force on each hand's face
 };
 
+/// Why the judge says the object was not held over the carry; kNone when it was.
+enum class HeldFailure {
+  kNotCarried,  ///< the carry never began
+  kNotLifted,   ///< when it began, the object was not clear, touching both hands and between
+  kCameDown,    ///< in the carry its lowest point came below clearance_m
+  kOutOfHands,  ///< its centre of mass left the space between the tips
+  kLostTouch,   ///< a hand was off it for longer than contact_loss_s
+  kSlid,        ///< it moved more than slip_m in the hands
+  kUnstable,    ///< the physics became unstable
+  kNone,        ///< held from the start of the carry on
+};
+std::string to_string(HeldFailure failure);
+
 /// What really happened, as the judge saw it.
 struct PhysicsResult {
+  HeldFailure held = HeldFailure::kNotCarried;  ///< the judge's verdict
   bool lifted = false;  ///< the object was clear of the floor by clearance_m between the hands
   bool carry_started = false;  ///< the base moved with the arms out
   bool carried = false;        ///< lifted when the carry began, and held from then on
@@ -65,6 +79,41 @@ struct PhysicsResult {
   double squeeze_force_right_n = 0.0;
   double sim_time_s = 0.0;
   std::vector<PhysicsSample> trace;
+};
+
+/// One physics step as the judge sees it.
+struct HeldObservation {
+  double t_s = 0.0;
+  double clearance_m = 0.0;  ///< the object's lowest point above the floor
+  /// Where the object's centre of mass projects on the segment between the tips: 0 at the
+  /// left tip, 1 at the right; between the hands means strictly inside (0, 1).
+  double along = 0.5;
+  double off_hands_m = 0.0;  ///< its distance from that segment
+  /// The centre of mass relative to the tips' midpoint (W): its change is the slip.
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  std::array<double, 2> force_n{0.0, 0.0};  ///< the normal force on the left and right hand
+  bool base_moving = false;                 ///< the base has a velocity command
+};
+
+/// The judge of "held" (PhysicsConfig): fed one observation per physics step, it gives the
+/// verdict in a PhysicsResult. The carry begins at the first step with the base moving: then
+/// the object must be clear, touching both hands and between them, and from then on stay so
+/// and move less than slip_m in the hands. The first failure is the verdict.
+class HeldJudge {
+ public:
+  HeldJudge(const PhysicsConfig& config, PhysicsResult* result);
+  void Observe(const HeldObservation& o);
+  /// The physics became unstable at t_s: not held.
+  void Unstable(double t_s);
+  /// Words the verdict of a run whose carry never began (call before reading the result).
+  void Finish() const;
+
+ private:
+  void Fail(HeldFailure failure, double t_s, const std::string& why);
+  PhysicsConfig config_;
+  PhysicsResult* result_;
+  std::array<long, 2> untouched_steps_{0, 0};  // each hand's steps without force
+  Eigen::Vector3d grip_offset_ = Eigen::Vector3d::Zero();
 };
 
 /// The arms, the base and the object in MuJoCo, stepped by a controller: the floor; the
@@ -110,6 +159,7 @@ class GripPhysics {
   std::unique_ptr<Impl> impl_;
   std::string mjcf_;
   mutable PhysicsResult result_;  // result() words the verdict of a run that never carried
+  std::unique_ptr<HeldJudge> judge_;
   bool unstable_ = false;
 };
 
