@@ -122,13 +122,11 @@ void LinkRobot::Run() {
       next += period;
       if (next < now) next = now + period;  // fell behind: do not burst
       std::unique_lock<std::mutex> lock(mutex_);
-      if (connected_ && !lost_) {
-        uint8_t body[link::kMaxBody];
-        const size_t n = link::Encode(setpoint_, body);
-        const uint8_t seq = seq_++;
-        ++counters_.setpoints_sent;
+      // The heartbeat: a setpoint whenever the mission has not sent one this period (it sends
+      // its own as each cycle begins, in step with the telemetry).
+      if (connected_ && !lost_ && now - last_setpoint_ >= period) {
         lock.unlock();
-        SendFrame(link::MessageType::kSetpoint, seq, body, n);
+        SendSetpoint();
         lock.lock();
       }
       if (have_telemetry_ && !lost_ &&
@@ -181,6 +179,20 @@ void LinkRobot::Run() {
     std::lock_guard<std::mutex> lock(mutex_);
     counters_.frames_dropped = decoder_.counters().dropped();
   }
+}
+
+void LinkRobot::SendSetpoint() {
+  uint8_t body[link::kMaxBody];
+  size_t n = 0;
+  uint8_t seq = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    n = link::Encode(setpoint_, body);
+    seq = seq_++;
+    ++counters_.setpoints_sent;
+    last_setpoint_ = Clock::now();
+  }
+  SendFrame(link::MessageType::kSetpoint, seq, body, n);
 }
 
 bool LinkRobot::Command(link::MessageType type, const uint8_t* body, size_t n,
@@ -322,6 +334,7 @@ mission::ArmState LinkRobot::ReadArms() const {
 }
 
 bool LinkRobot::Cycle() {
+  if (connected_) SendSetpoint();  // this cycle's targets, now
   std::unique_lock<std::mutex> lock(mutex_);
   telemetry_arrived_.wait_for(lock, std::chrono::milliseconds(config_.loss_timeout_ms),
                               [&] { return lost_ || telemetry_count_ > consumed_; });

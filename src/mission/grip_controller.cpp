@@ -169,6 +169,10 @@ class Runner {
     const size_t window =
         1 + static_cast<size_t>(std::max(1.0, std::round(config_.contact_window_s / period_)));
     std::array<std::vector<double>, 2> recent;
+    std::array<int, 2> rising{0, 0};
+    std::array<std::array<double, 4>, 2> first_q{};
+    std::array<double, 2> first_travel{0.0, 0.0};
+    std::array<Eigen::Vector3d, 2> first_tip;
     // The first window of closing is the hand getting up to speed (its damping's push rises
     // from nothing): no contact is sensed, nor is it taken for the baseline.
     size_t starting = window;
@@ -196,17 +200,39 @@ class Runner {
       if (!Tick(target, "close")) return false;
       const ArmState state = robot_->ReadArms();
       // A hand moving freely pushes on nothing but its own damping, which drifts slowly as
-      // the arm turns; its face shows as a rise over the least push of the last window.
+      // the arm turns; its face shows as a rise over the median push of the window before,
+      // lasting contact_cycles cycles. (A late or lost cycle on a serial link makes the
+      // hand stop and then catch up: one cycle's spike, which a face does not make.)
       if (starting > 0) {
         --starting;
         continue;
       }
       for (int side = 0; side < 2; ++side) {
+        if (touched[side]) continue;
         const double push = Push(side, state);
-        recent[side].push_back(push);
-        if (recent[side].size() > window) recent[side].erase(recent[side].begin());
-        const double baseline = *std::min_element(recent[side].begin(), recent[side].end());
-        touched[side] = touched[side] || push - baseline > motion_.config.contact_force_n;
+        if (recent[side].size() == window) {
+          std::vector<double> sorted = recent[side];
+          std::nth_element(sorted.begin(), sorted.begin() + window / 2, sorted.end());
+          const double baseline = sorted[window / 2];
+          rising[side] = push - baseline > motion_.config.contact_force_n ? rising[side] + 1 : 0;
+          // Where the rise began is where the face is: the squeeze starts from there.
+          if (rising[side] == 1) {
+            first_q[side] = Side(target, side);
+            first_travel[side] = travelled[side];
+            first_tip[side] = contact_tip_[side];
+          }
+          if (rising[side] >= config_.contact_cycles) {
+            touched[side] = true;
+            Side(target, side) = first_q[side];
+            travelled[side] = first_travel[side];
+            contact_tip_[side] = first_tip[side];
+          }
+        }
+        // The window holds the pushes before the rise began.
+        if (rising[side] == 0) {
+          recent[side].push_back(push);
+          if (recent[side].size() > window) recent[side].erase(recent[side].begin());
+        }
       }
     }
     out_.contact_travel_m = {travelled[0] - motion_.open_clearance_m,
@@ -347,6 +373,7 @@ void ValidateConfig(const GripControllerConfig& c) {
   if (!(c.fault_time_s >= 0.0 && c.fault_time_s <= 1.0)) fail("fault_time_s", "in [0, 1]");
   if (!(c.contact_window_s > 0.0 && c.contact_window_s <= 1.0))
     fail("contact_window_s", "in (0, 1]");
+  if (!(c.contact_cycles >= 1 && c.contact_cycles <= 20)) fail("contact_cycles", "in 1..20");
   if (!(c.stowed_tolerance_rad > 0.0 && c.stowed_tolerance_rad <= 0.5))
     fail("stowed_tolerance_rad", "in (0, 0.5]");
 }
@@ -417,4 +444,3 @@ bool GripController::ArmsStowed() const {
 }
 
 }  // namespace planegrip::mission
-

@@ -43,8 +43,9 @@ using DepthCamera = std::function<sensor::DepthImage()>;
 DepthCamera SocketCamera(const std::string& path);
 
 /// The real robot, or the controller emulator, through the serial link: the host's end of
-/// the protocol as a mission::Robot. An I/O thread sends a SETPOINT every control period
-/// (the latest joint targets and base velocity; also the controller's heartbeat), reads
+/// the protocol as a mission::Robot. Each Cycle() sends the latest joint targets and base
+/// velocity as a SETPOINT and waits for the next TELEMETRY; an I/O thread keeps the
+/// heartbeat (a SETPOINT in every control period the mission sends none), reads
 /// TELEMETRY and acknowledgements, resends unacknowledged commands, and notices a lost link.
 class LinkRobot : public mission::Robot {
  public:
@@ -72,6 +73,7 @@ class LinkRobot : public mission::Robot {
 
  private:
   void Run();
+  void SendSetpoint();
   void SendFrame(link::MessageType type, uint8_t seq, const uint8_t* body, size_t n);
   // Sends an acknowledged command and waits for its ACK (or HELLO_ACK); false when lost.
   bool Command(link::MessageType type, const uint8_t* body, size_t n, link::AckResult* result);
@@ -90,7 +92,7 @@ class LinkRobot : public mission::Robot {
   link::Telemetry telemetry_;     // the latest
   uint64_t telemetry_count_ = 0;  // how many arrived
   uint64_t consumed_ = 0;         // the last one a Cycle() waited for
-  std::chrono::steady_clock::time_point last_telemetry_;
+  std::chrono::steady_clock::time_point last_telemetry_, last_setpoint_;
   bool have_telemetry_ = false;
   // The command in flight.
   bool pending_ = false, answered_ = false;

@@ -29,9 +29,11 @@ struct GripControllerConfig {
   /// the pads meet near their edges: a drop shows as a load near zero.)
   double drop_fraction = 0.25;
   /// Closing, a hand feels its face when its sensed push rises by the motion's
-  /// contact_force_n over the least push of this last stretch of time (a freely moving hand
-  /// pushes on its own damping, which drifts slowly).
+  /// contact_force_n over the median push of this stretch of time before (a freely moving
+  /// hand pushes on its own damping, which drifts slowly) ...
   double contact_window_s = 0.05;
+  /// ... in this many control cycles in a row (a cycle late or lost on the link is a spike).
+  int contact_cycles = 3;
   /// How long a sensed fault must last to count (contacts flicker from cycle to cycle).
   double fault_time_s = 0.05;
   /// A joint within this of its stowed angle counts as stowed.
