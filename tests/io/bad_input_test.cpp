@@ -29,10 +29,13 @@ const std::vector<std::pair<std::string, Reader>>& Readers() {
   return readers;
 }
 
-// Reads `path`; success is allowed, but any failure must be an InputError naming the file.
-void ExpectCleanOutcome(const Reader& read, const std::string& path, const std::string& what) {
+// Reads `path`: any failure must be an InputError naming the file; with `must_fail`, a
+// successful read is a failure of the test too.
+void ExpectCleanOutcome(const Reader& read, const std::string& path, const std::string& what,
+                        bool must_fail = false) {
   try {
     read(path);
+    if (must_fail) ADD_FAILURE() << what << ": read without an error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << what << ": " << e.what();
   } catch (const std::exception& e) {
@@ -46,19 +49,21 @@ std::vector<uint8_t> Sample(const std::string& kind, const testing::TempDir& dir
     return ReadFileBytes(dir.File("s.png"));
   }
   if (kind == "pcd") {
-    std::string text = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                       "WIDTH 4\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 8\nDATA binary\n";
+    std::string text =
+        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+        "WIDTH 4\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 8\nDATA binary\n";
     text.append(8 * 12, '\x01');
     return {text.begin(), text.end()};
   }
   if (kind == "range") {
     std::vector<uint8_t> bytes = {0x59, 0xa6, 0x6a, 0x95, 0, 0, 0, 8, 0, 0, 0, 8, 0, 0, 0, 8,
-                                  0, 0, 0, 64, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0};
+                                  0,    0,    0,    64,   0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0};
     bytes.resize(32 + 64, 100);
     return bytes;
   }
-  const std::string yaml = "camera: {width_px: 224, height_px: 171, horizontal_fov_deg: 60, "
-                           "vertical_fov_deg: 45}\nnoise: {linear: 0.01}\n";
+  const std::string yaml =
+      "camera: {width_px: 224, height_px: 171, horizontal_fov_deg: 60, "
+      "vertical_fov_deg: 45}\nnoise: {linear: 0.01}\n";
   return {yaml.begin(), yaml.end()};
 }
 
@@ -66,11 +71,17 @@ TEST(BadInput, TruncatedFilesGiveAClearError) {
   testing::TempDir dir;
   for (const auto& [kind, read] : Readers()) {
     const std::vector<uint8_t> full = Sample(kind, dir);
-    ExpectCleanOutcome(read, dir.Write("full." + kind, full), kind + " full");
+    EXPECT_NO_THROW(read(dir.Write("full." + kind, full))) << kind;
+    // The sensor YAML's first line is a whole file by itself (the noise takes its defaults):
+    // cut at its end, with or without the newline, it reads, as does the whole file without
+    // its last newline. Every other cut must not.
+    const size_t first_line = std::string(full.begin(), full.end()).find('\n');
     for (size_t length = 0; length < full.size(); length += std::max<size_t>(1, full.size() / 97)) {
       const std::vector<uint8_t> cut(full.begin(), full.begin() + length);
+      const bool whole = kind == "yaml" && (length == first_line || length == first_line + 1 ||
+                                            length + 1 == full.size());
       ExpectCleanOutcome(read, dir.Write("cut." + kind, cut),
-                         kind + " cut at " + std::to_string(length));
+                         kind + " cut at " + std::to_string(length), !whole);
     }
   }
 }
@@ -92,8 +103,10 @@ TEST(BadInput, RandomAndCorruptedBytesGiveAClearError) {
               static_cast<uint8_t>(byte(rng));
         }
       }
+      // Pure noise is never a file (no magic number, no YAML mapping of the right keys); a
+      // good file with a few bytes changed may still be one (a PCD's point data, say).
       ExpectCleanOutcome(read, dir.Write("noise." + kind, bytes),
-                         kind + " trial " + std::to_string(trial));
+                         kind + " trial " + std::to_string(trial), trial < 20);
     }
   }
 }

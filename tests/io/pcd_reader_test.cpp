@@ -16,11 +16,10 @@ namespace {
 std::string Header(const std::string& data, int width = 3, int height = 2,
                    const std::string& fields = "x y z rgb", const std::string& size = "4 4 4 4",
                    const std::string& type = "F F F U") {
-  return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " + fields +
-         "\nSIZE " + size + "\nTYPE " + type + "\nCOUNT 1 1 1 1\nWIDTH " +
-         std::to_string(width) + "\nHEIGHT " + std::to_string(height) +
-         "\nVIEWPOINT 0.5 0 0 1 0 0 0\nPOINTS " + std::to_string(width * height) + "\nDATA " +
-         data + "\n";
+  return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " + fields + "\nSIZE " +
+         size + "\nTYPE " + type + "\nCOUNT 1 1 1 1\nWIDTH " + std::to_string(width) + "\nHEIGHT " +
+         std::to_string(height) + "\nVIEWPOINT 0.5 0 0 1 0 0 0\nPOINTS " +
+         std::to_string(width * height) + "\nDATA " + data + "\n";
 }
 
 // Point i = (i, 2i, 3i) except point 4, which is NaN.
@@ -104,8 +103,8 @@ TEST(LzfDecompress, ExpandsBackReferencesIncludingOverlappingOnes) {
   uint8_t out[10];
   ASSERT_TRUE(LzfDecompress(in, sizeof(in), out, sizeof(out)));
   EXPECT_EQ(std::string(reinterpret_cast<char*>(out), 10), "abcabcabca");
-  EXPECT_FALSE(LzfDecompress(in, sizeof(in), out, 9));     // too long for the output
-  const uint8_t bad[] = {(1 << 5), 9};                      // reference before the start
+  EXPECT_FALSE(LzfDecompress(in, sizeof(in), out, 9));  // too long for the output
+  const uint8_t bad[] = {(1 << 5), 9};                  // reference before the start
   EXPECT_FALSE(LzfDecompress(bad, sizeof(bad), out, 3));
 }
 
@@ -119,7 +118,8 @@ TEST(ReadOrganizedPcd, RejectsBadHeadersWithTheFieldNamed) {
   EXPECT_NE(message(Header("binary", 100000, 2)).find("WIDTH"), std::string::npos);
   EXPECT_NE(message(Header("zip")).find("DATA"), std::string::npos);
   EXPECT_NE(message(Header("binary", 3, 2, "a b c d")).find("'x'"), std::string::npos);
-  EXPECT_NE(message(Header("binary", 3, 2, "x y z rgb", "4 4 4 4", "F F U U")).find("z"),
+  EXPECT_NE(message(Header("binary", 3, 2, "x y z rgb", "4 4 4 4", "F F U U"))
+                .find("field z must be a single F 4 or F 8 value"),
             std::string::npos);
   EXPECT_NE(message(Header("binary") + "short").find("truncated"), std::string::npos);
   EXPECT_NE(message(Header("ascii") + "1 2 3 4\n1 2").find("truncated"), std::string::npos);

@@ -69,8 +69,9 @@ TEST(RenderOverlay, ColoursPlanesAndLeavesInvalidPixelsBlack) {
   Fixture f;
   const std::vector<uint8_t> dut = RenderOverlay(f.cloud, f.detection);
   ASSERT_EQ(dut.size(), 8u * 3u);
-  EXPECT_EQ(dut[21], 0);  // pixel 7 invalid
+  EXPECT_EQ(dut[21], 0);  // pixel 7 invalid: black in all three channels
   EXPECT_EQ(dut[22], 0);
+  EXPECT_EQ(dut[23], 0);
   // Pixel 0 (plane 1) and pixel 3 (plane 2) differ in colour.
   EXPECT_NE(std::vector<uint8_t>(dut.begin(), dut.begin() + 3),
             std::vector<uint8_t>(dut.begin() + 9, dut.begin() + 12));

@@ -31,7 +31,7 @@ double HandYaw(const Eigen::Isometry3d& X_BT) {
 TEST(SolveLegIk, ForwardOfInverseIsTheTargetOverThousandsOfRandomTargets) {
   const RobotModel robot = Robot();
   std::mt19937 rng(11);
-  int checked = 0;
+  int several_branches = 0;  // targets reached by more than one branch (elbow up and down)
   for (const LegModel& leg : robot.legs) {
     for (int trial = 0; trial < 2000; ++trial) {
       const std::array<double, 4> q = RandomWithinLimits(leg, &rng);
@@ -45,14 +45,15 @@ TEST(SolveLegIk, ForwardOfInverseIsTheTargetOverThousandsOfRandomTargets) {
         EXPECT_NEAR(std::remainder(HandYaw(back) - HandYaw(X_BT), 2 * M_PI), 0.0, 1e-9);
         EXPECT_NEAR(back.linear().col(2).z(), 1.0, 1e-9) << "the hand must stay level";
         bool same = true;
-        for (int j = 0; j < 4; ++j) same = same && std::abs(std::remainder(s.q[j] - q[j], 2 * M_PI)) < 1e-6;
+        for (int j = 0; j < 4; ++j)
+          same = same && std::abs(std::remainder(s.q[j] - q[j], 2 * M_PI)) < 1e-6;
         found_original = found_original || same;
       }
       EXPECT_TRUE(found_original) << "the branch the pose came from is among the solutions";
-      ++checked;
+      several_branches += dut.solutions.size() > 1;
     }
   }
-  EXPECT_EQ(checked, 8000);
+  EXPECT_GT(several_branches, 0);  // a solver that returned only one branch would fail
 }
 
 TEST(SolveLegIk, ReportsWhyItFails) {

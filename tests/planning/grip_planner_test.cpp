@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <random>
 
 #include "planegrip/io/robot_loader.hpp"
@@ -47,9 +49,28 @@ TEST(PlanGrip, ReproducesSection61) {
   EXPECT_NEAR(dut.X_WR.yaw_rad, 0.0, 1e-9);           // facing +X
   EXPECT_NEAR(dut.movement_m, 0.457, 0.010);          // paper: 457.2 mm from Q
   EXPECT_LT(dut.X_WR.position_m.x() + 0.195, 0.470);  // the body clears the box
+  // The pose it picks is the feasible one nearest to Q (Section 3.1: minimum movement), and
+  // further feasible poses lie along f (the paper shows R1..R4).
   int feasible = 0;
-  for (const GripCandidate& c : dut.candidates) feasible += c.feasible;
-  EXPECT_GE(feasible, 2);  // paper: R1..R4
+  for (const GripCandidate& c : dut.candidates) {
+    if (!c.feasible) continue;
+    ++feasible;
+    EXPECT_GE(c.movement_m, dut.movement_m - 1e-12);
+    EXPECT_NEAR(c.X_WR.position_m.y(), 0.0, 1e-9);
+  }
+  EXPECT_GE(feasible, 4);
+  EXPECT_NEAR(dut.movement_m, (dut.X_WR.position_m - kQ.position_m).norm(), 1e-9);
+  // The stance: both tips on the side faces' centres, (x, +-135, 75) mm in B with x the box
+  // centre's distance ahead of R.
+  const kinematics::RobotModel robot = Robot();
+  const double ahead = 0.5725 - dut.X_WR.position_m.x();
+  for (const auto& [leg, q, y] : {std::make_tuple(robot.left_hand, dut.q_left, 0.135),
+                                  std::make_tuple(robot.right_hand, dut.q_right, -0.135)}) {
+    const Eigen::Vector3d tip = kinematics::ForwardKinematics(robot.legs[leg], q).translation();
+    EXPECT_NEAR(tip.x(), ahead, 1e-3);
+    EXPECT_NEAR(tip.y(), y, 1e-3);
+    EXPECT_NEAR(tip.z(), 0.075, 1e-3);
+  }
 }
 
 TEST(PlanGrip, ResultsRotateAndMoveWithTheBox) {
