@@ -43,7 +43,7 @@ PY
     printf '%-55s caught by the build\n' "$what"
     caught=$((caught + 1))
   else
-    failed=$("$build/tests/$target" --gtest_filter="$filter" 2>&1 | sed -n 's/^\[  FAILED  \] \([^ ]*\) .*/\1/p' | sort -u | head -3 | tr '\n' ' ')
+    failed=$("$build/tests/$target" --gtest_filter="$filter" 2>&1 | sed -n 's/^\[  FAILED  \] \([A-Za-z0-9_]*\.[A-Za-z0-9_]*\).*/\1/p' | sort -u | head -3 | tr '\n' ' ')
     if [[ -n $failed ]]; then
       printf '%-55s caught: %s\n' "$what" "$failed"
       caught=$((caught + 1))

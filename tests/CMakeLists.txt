@@ -4,8 +4,9 @@ include(GoogleTest)
 # needs it skips with a message when it is absent (PLANEGRIP_DATA_DIR overrides).
 set(PLANEGRIP_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
 
+# SERIAL: the test runs alone (a real-time one, which a loaded machine would make late).
 function(planegrip_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -15,7 +16,11 @@ function(planegrip_add_test name)
     PLANEGRIP_BINARY="$<TARGET_FILE:planegrip>")
   planegrip_configure_target(${name})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(ARG_SERIAL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 planegrip_add_test(core_test
@@ -55,7 +60,7 @@ planegrip_add_test(app_test
   SOURCES apps/planegrip_cli_test.cpp
   DEPENDS planegrip::io planegrip::sim planegrip::mission)
 add_dependencies(app_test planegrip)
-planegrip_add_test(link_cli_test
+planegrip_add_test(link_cli_test SERIAL
   SOURCES apps/link_cli_test.cpp
   DEPENDS planegrip::core)
 add_dependencies(link_cli_test planegrip)

@@ -160,8 +160,10 @@ TEST(GripController, FeelsEachFaceWhereItIsFromTheEfforts) {
   f.robot.face_offset_m = 0.012;  // the map put the faces 12 mm short
   const GripOutcome out = f.Run();
   EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
-  // Contact within a cycle's travel (0.4 mm) and the first millimetre of pressing (3 N).
-  for (int side = 0; side < 2; ++side) EXPECT_NEAR(out.contact_travel_m[side], 0.012, 0.0015);
+  // The hands close 0.4 mm a cycle (40 mm/s at 100 Hz): 30 cycles reach the face, and the
+  // 31st presses 0.4 mm into it, 1.2 N at 3000 N/m, over the 1 N that is contact. The rise
+  // began there, so the contact is 12.4 mm past the map's face (at 2 N it would be 12.8).
+  for (int side = 0; side < 2; ++side) EXPECT_NEAR(out.contact_travel_m[side], 0.0124, 1e-4);
   EXPECT_TRUE(out.lifted);
   EXPECT_TRUE(out.carried);
   EXPECT_NEAR(out.lift_load_n, 3.9, 1e-6);
