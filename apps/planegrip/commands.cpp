@@ -1,8 +1,10 @@
 #include "commands.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -11,6 +13,7 @@
 #include "planegrip/core/error.hpp"
 #include "planegrip/core/polygon.hpp"
 #include "planegrip/io/figures.hpp"
+#include "planegrip/io/file_bytes.hpp"
 #include "planegrip/io/mission_writers.hpp"
 #include "planegrip/io/pcd_reader.hpp"
 #include "planegrip/io/plan_writers.hpp"
@@ -575,13 +578,16 @@ std::vector<mission::TrueFace> TrueFaces(const sim::Scene& scene) {
   return faces;
 }
 
-void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord> records) {
+void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord> records,
+                       bool interrupted = false) {
   std::sort(records.begin(), records.end(),
             [](const auto& a, const auto& b) { return a.run < b.run; });
   const fs::path out(dir);
   io::WriteRunsCsv((out / "runs.csv").string(), records);
   const mission::TrialSummary summary = mission::Summarize(records);
-  io::WriteJson((out / "summary.json").string(), io::TrialSummaryToJson(summary));
+  nlohmann::json summary_json = io::TrialSummaryToJson(summary);
+  summary_json["interrupted"] = interrupted;
+  io::WriteJson((out / "summary.json").string(), summary_json);
   // Figs. 13 and 14: the plane centres' errors per face and view, and the robot's position
   // errors at P, Q and R.
   std::vector<io::Bar> centres;
@@ -619,9 +625,50 @@ void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord>
 
 }  // namespace
 
-int RunTrials(const TrialsOptions& options) {
+namespace {
+
+std::atomic<bool> g_trials_interrupted{false};
+void OnTrialsSignal(int) { g_trials_interrupted = true; }
+
+// series.json: what a series is, so that --resume can complete it.
+void WriteSeries(const TrialsOptions& o) {
+  io::WriteJson((fs::path(o.out_dir) / "series.json").string(),
+                {{"scene", fs::absolute(o.scene_file).string()},
+                 {"runs", o.runs},
+                 {"seed", o.seed},
+                 {"shard", o.shard},
+                 {"robot", o.robot_file.empty() ? "" : fs::absolute(o.robot_file).string()},
+                 {"over_link", o.over_link},
+                 {"link_faults", o.link_faults}});
+}
+
+TrialsOptions ReadSeries(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "series.json").string();
+  const std::vector<uint8_t> bytes = io::ReadFileBytes(path, 1 << 20);
+  const nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+  TrialsOptions o;
+  try {
+    o.scene_file = j.at("scene").get<std::string>();
+    o.runs = j.at("runs").get<int>();
+    o.seed = j.at("seed").get<long long>();
+    o.shard = j.at("shard").get<std::string>();
+    o.robot_file = j.at("robot").get<std::string>();
+    o.over_link = j.at("over_link").get<bool>();
+    o.link_faults = j.at("link_faults").get<std::string>();
+  } catch (const std::exception&) {
+    throw InputError(path + ": not a series.json of planegrip trials");
+  }
+  o.out_dir = dir;
+  return o;
+}
+
+}  // namespace
+
+int RunTrials(const TrialsOptions& given) {
+  const bool resuming = !given.resume_dir.empty();
+  const TrialsOptions options = resuming ? ReadSeries(given.resume_dir) : given;
   if (options.scene_file.empty() || options.runs <= 0 || options.out_dir.empty()) {
-    throw InputError("trials needs --scene FILE, --runs N and --out DIR");
+    throw InputError("trials needs --scene FILE, --runs N and --out DIR (or --resume DIR)");
   }
   int index = -1, count = -1;
   if (std::sscanf(options.shard.c_str(), "%d/%d", &index, &count) != 2 || count < 1 || index < 0 ||
@@ -637,11 +684,33 @@ int RunTrials(const TrialsOptions& options) {
   const double true_width = (front.l_W - front.r_W).norm();
   const double true_height = front.top_z_m - front.bottom_z_m;
   const std::vector<mission::TrueFace> true_faces = TrueFaces(base);
-  const std::vector<int> runs = mission::ShardRuns(options.runs, index, count);
-  std::vector<mission::TrialRecord> records;
+  const std::vector<int> all_runs = mission::ShardRuns(options.runs, index, count);
   const sim::LinkFaults faults = ParseLinkFaults(options.link_faults);
+  // Nothing lost: runs.csv gets each run as it ends (written now, so that an unwritable
+  // directory stops the series before its first run); --resume keeps the runs there.
+  const std::string runs_csv = (fs::path(options.out_dir) / "runs.csv").string();
+  std::vector<mission::TrialRecord> records;
+  if (resuming && fs::exists(runs_csv)) {
+    records = io::ReadRunsCsv(runs_csv);
+  } else {
+    WriteSeries(options);
+    io::WriteRunsCsv(runs_csv, {});
+  }
+  std::vector<int> runs;
+  for (int run : all_runs) {
+    if (std::none_of(records.begin(), records.end(), [&](const auto& r) { return r.run == run; }))
+      runs.push_back(run);
+  }
+  if (resuming) {
+    std::printf("trials: resuming %s: %zu runs done, %zu to go\n", options.out_dir.c_str(),
+                records.size(), runs.size());
+  }
+  g_trials_interrupted = false;
+  std::signal(SIGINT, OnTrialsSignal);
+  std::signal(SIGTERM, OnTrialsSignal);
   uint64_t link_dropped = 0, link_retries = 0, wire_dropped = 0, wire_corrupted = 0;
-  for (size_t k = 0; k < runs.size(); ++k) {
+  // A signal ends the series after the run under way (which is kept).
+  for (size_t k = 0; k < runs.size() && !g_trials_interrupted; ++k) {
     sim::Scene scene = base;
     scene.seed = mission::TrialSeed(static_cast<unsigned>(options.seed), runs[k]);
     mission::MissionReport report;
@@ -675,13 +744,24 @@ int RunTrials(const TrialsOptions& options) {
       truth.squeeze_force_n = 0.5 * (judged.squeeze_force_left_n + judged.squeeze_force_right_n);
     }
     records.push_back(mission::MakeTrialRecord(runs[k], scene.seed, report, truth));
+    io::AppendRunsCsv(runs_csv, records.back());
     // Progress bar.
     const int width = 40, done = static_cast<int>(width * (k + 1) / runs.size());
     std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(done, '#').c_str(),
                  std::string(width - done, ' ').c_str(), k + 1, runs.size());
   }
   std::fprintf(stderr, "\n");
-  WriteTrialOutputs(options.out_dir, records);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  const bool interrupted = g_trials_interrupted;
+  WriteTrialOutputs(options.out_dir, records, interrupted);
+  if (interrupted) {
+    std::printf(
+        "trials: interrupted after %zu of %zu runs; complete them with "
+        "planegrip trials --resume %s\n",
+        records.size(), all_runs.size(), options.out_dir.c_str());
+    return 1;
+  }
   if (options.over_link) {
     std::printf(
         "over the link: %llu frames lost and %llu corrupted on the wire; %llu frames "

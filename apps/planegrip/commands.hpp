@@ -92,6 +92,7 @@ struct TrialsOptions {
   std::string robot_file;     ///< empty: the scene's robot.description, else the default URDF
   bool over_link = false;     ///< each mission through the protocol, over a pty pair
   std::string link_faults;    ///< "corrupt=R,drop=R,latency_ms=T"
+  std::string resume_dir;     ///< complete the interrupted series in this directory
 };
 
 struct TrialsMergeOptions {

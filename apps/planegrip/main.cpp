@@ -102,7 +102,11 @@ int main(int argc, char** argv) {
   trials_cmd->add_option("--runs", trials.runs, "Number of runs")->check(CLI::Range(1, 1000000));
   trials_cmd->add_option("--seed", trials.seed, "Seed K the runs' seeds derive from")
       ->check(CLI::Range(0LL, 4294967295LL));
-  trials_cmd->add_option("--out", trials.out_dir, "Output directory");
+  auto* trials_out = trials_cmd->add_option("--out", trials.out_dir, "Output directory");
+  trials_cmd
+      ->add_option("--resume", trials.resume_dir,
+                   "Complete the interrupted series in this directory (its series.json)")
+      ->excludes(trials_out);
   trials_cmd->add_option("--shard", trials.shard, "i/n: run the i-th of n disjoint slices");
   trials_cmd->add_option("--robot", trials.robot_file,
                          "Robot URDF (default: the scene's, else the shipped robot)");

@@ -1,5 +1,7 @@
 #include "planegrip/io/file_bytes.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -31,10 +33,25 @@ std::vector<uint8_t> ReadFileBytes(const std::string& path, uint64_t max_bytes) 
 }
 
 void WriteFileBytes(const std::string& path, const void* data, size_t size) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path + ": cannot create (" + std::strerror(errno) + ")");
-  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-  if (!out) throw InputError(path + ": write error");
+  // Atomically: a temporary file beside it, then a rename, so that a reader (or a run cut
+  // short) sees the old file or the new one, never half of one.
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot create (" + std::strerror(errno) + ")");
+    out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(temporary);
+      throw InputError(path + ": write error");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    std::filesystem::remove(temporary);
+    throw InputError(path + ": cannot write (" + ec.message() + ")");
+  }
 }
 
 }  // namespace planegrip::io

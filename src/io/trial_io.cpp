@@ -1,6 +1,11 @@
 #include "planegrip/io/trial_io.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -33,26 +38,38 @@ nlohmann::json Json(const mission::MeanStd& s) {
 
 }  // namespace
 
-void WriteRunsCsv(const std::string& path, const std::vector<mission::TrialRecord>& records) {
+std::string RunsCsvRow(const mission::TrialRecord& r) {
   std::ostringstream out;
   out.precision(10);
-  out << Header() << "\n";
-  for (const auto& r : records) {
-    out << r.run << ',' << r.seed << ',' << r.terminal_state << ',' << r.success << ','
-        << r.false_carry << ',' << r.reached_grip_pose << ',' << r.width_error_mm << ','
-        << r.height_error_mm << ',' << r.observation_p_error_mm << ',' << r.observation_q_error_mm
-        << ',' << r.grip_position_error_mm << ',' << r.lift_clearance_mm << ',' << r.squeeze_force_n
-        << ',' << r.compute_ms;
-    for (const auto& row : r.plane_centre_error_mm) {
-      for (double e : row) {
-        out << ',';
-        if (std::isfinite(e)) out << e;  // empty: the face was not detected in that view
-      }
+  out << r.run << ',' << r.seed << ',' << r.terminal_state << ',' << r.success << ','
+      << r.false_carry << ',' << r.reached_grip_pose << ',' << r.width_error_mm << ','
+      << r.height_error_mm << ',' << r.observation_p_error_mm << ',' << r.observation_q_error_mm
+      << ',' << r.grip_position_error_mm << ',' << r.lift_clearance_mm << ',' << r.squeeze_force_n
+      << ',' << r.compute_ms;
+  for (const auto& row : r.plane_centre_error_mm) {
+    for (double e : row) {
+      out << ',';
+      if (std::isfinite(e)) out << e;  // empty: the face was not detected in that view
     }
-    out << "\n";
   }
-  const std::string text = out.str();
+  out << "\n";
+  return out.str();
+}
+
+void WriteRunsCsv(const std::string& path, const std::vector<mission::TrialRecord>& records) {
+  std::string text = Header() + "\n";
+  for (const auto& r : records) text += RunsCsvRow(r);
   WriteFileBytes(path, text.data(), text.size());
+}
+
+void AppendRunsCsv(const std::string& path, const mission::TrialRecord& record) {
+  const std::string row = RunsCsvRow(record);
+  std::FILE* file = std::fopen(path.c_str(), "a");
+  if (file == nullptr) throw InputError(path + ": cannot append (" + std::strerror(errno) + ")");
+  const bool ok = std::fwrite(row.data(), 1, row.size(), file) == row.size() &&
+                  std::fflush(file) == 0 && fsync(fileno(file)) == 0;
+  std::fclose(file);
+  if (!ok) throw InputError(path + ": write error");
 }
 
 std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {

@@ -1,6 +1,9 @@
 // The planegrip program end to end: real processes, real files, exit codes and messages.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <chrono>
+#include <thread>
 
 #include <Eigen/Geometry>
 #include <cstdio>
@@ -37,6 +40,13 @@ Outcome RunPlanegrip(const std::string& arguments, const testing::TempDir& dir) 
   text << in.rdbuf();
   outcome.output = text.str();
   return outcome;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 nlohmann::json ReadJson(const std::string& path) {
@@ -420,6 +430,74 @@ TEST(PlanegripLink, BadDevicesRatesAndFaultsAreNamedErrors) {
     EXPECT_EQ(out.exit_code, 2) << c.arguments << "\n" << out.output;
     EXPECT_NE(out.output.find(c.expected), std::string::npos) << c.arguments << "\n" << out.output;
   }
+}
+
+// runs.csv without its compute_ms column (the one field that is a time, not a result).
+std::string ResultsOf(const std::string& runs_csv) {
+  std::ifstream in(runs_csv);
+  std::string line, all;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream split(line);
+    for (std::string f; std::getline(split, f, ',');) fields.push_back(f);
+    for (size_t i = 0; i < fields.size(); ++i) {
+      if (i != 13) all += fields[i] + ",";
+    }
+    all += "\n";
+  }
+  return all;
+}
+
+int Rows(const std::string& runs_csv) {
+  std::ifstream in(runs_csv);
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) lines += !line.empty();
+  return lines - 1;
+}
+
+TEST(PlanegripTrials, AnInterruptKeepsTheRunsDoneAndResumeCompletesTheSameSeries) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  const std::string series = "trials --scene " + scene + " --runs 8 --seed 4 --out ";
+  ASSERT_EQ(RunPlanegrip(series + dir.File("whole"), dir).exit_code, 0);
+  // The same series, interrupted (SIGINT) once two runs are in runs.csv.
+  const std::string command = std::string(PLANEGRIP_BINARY) + " " + series + dir.File("cut") +
+                              " > " + dir.File("cut.log") + " 2>&1 & echo $! > " + dir.File("pid");
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const int pid = std::stoi(ReadText(dir.File("pid")));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (Rows(dir.File("cut/runs.csv")) < 2 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGINT);
+  while (kill(pid, 0) == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const nlohmann::json cut = ReadJson(dir.File("cut/summary.json"));
+  EXPECT_TRUE(cut["interrupted"].get<bool>());
+  const int done = cut["runs"].get<int>();
+  EXPECT_GE(done, 2);
+  EXPECT_LT(done, 8) << ReadText(dir.File("cut.log"));
+  EXPECT_EQ(Rows(dir.File("cut/runs.csv")), done);
+  EXPECT_NE(ReadText(dir.File("cut.log")).find("--resume"), std::string::npos);
+  // Resumed: the rest of the runs, and the same results as the series run whole.
+  const Outcome resumed = RunPlanegrip("trials --resume " + dir.File("cut"), dir);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_FALSE(ReadJson(dir.File("cut/summary.json"))["interrupted"].get<bool>());
+  EXPECT_EQ(ResultsOf(dir.File("cut/runs.csv")), ResultsOf(dir.File("whole/runs.csv")));
+  EXPECT_EQ(Rows(dir.File("cut/runs.csv")), 8);
+}
+
+TEST(PlanegripTrials, AnUnwritableOutputStopsBeforeTheFirstRun) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  dir.Write("file", "not a directory");
+  const Outcome out =
+      RunPlanegrip("trials --scene " + scene + " --runs 50 --out " + dir.File("file/sub"), dir);
+  EXPECT_EQ(out.exit_code, 2) << out.output;
+  EXPECT_NE(out.output.find(dir.File("file")), std::string::npos) << out.output;
+  EXPECT_EQ(out.output.find("1/50"), std::string::npos) << "a run began: " << out.output;
 }
 
 }  // namespace

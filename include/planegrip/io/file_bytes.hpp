@@ -8,8 +8,7 @@ namespace planegrip::io {
 
 /// Reads a whole file. Throws InputError naming the path when it cannot be opened, is a
 /// directory, or is larger than `max_bytes` (default 2 GiB).
-std::vector<uint8_t> ReadFileBytes(const std::string& path,
-                                   uint64_t max_bytes = uint64_t{1} << 31);
+std::vector<uint8_t> ReadFileBytes(const std::string& path, uint64_t max_bytes = uint64_t{1} << 31);
 
 /// Writes bytes to a file, replacing it. Throws InputError naming the path on failure.
 void WriteFileBytes(const std::string& path, const void* data, size_t size);

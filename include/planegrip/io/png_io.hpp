@@ -18,7 +18,6 @@ void WriteGray16Png(const std::string& path, int width, int height,
                     const std::vector<uint16_t>& pixels);
 
 /// Writes an 8-bit RGB PNG from width * height * 3 bytes. Throws InputError on failure.
-void WriteRgbPng(const std::string& path, int width, int height,
-                 const std::vector<uint8_t>& rgb);
+void WriteRgbPng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
 
 }  // namespace planegrip::io

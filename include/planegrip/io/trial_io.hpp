@@ -10,6 +10,10 @@ namespace planegrip::io {
 
 /// runs.csv: a header line, then one line per run (the fields of TrialRecord).
 void WriteRunsCsv(const std::string& path, const std::vector<mission::TrialRecord>& records);
+/// One record as a line of runs.csv, and that line appended to `path` and flushed to disk
+/// (InputError naming the file when it cannot be).
+std::string RunsCsvRow(const mission::TrialRecord& record);
+void AppendRunsCsv(const std::string& path, const mission::TrialRecord& record);
 /// Reads a runs.csv that WriteRunsCsv wrote. Throws InputError naming the file and line.
 std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path);
 
