@@ -321,6 +321,7 @@ int RunPlanViews(const PlanViewsOptions& options) {
   planning::ObjectExtent extent{front.l_W, front.r_W, front.top_z_m, front.bottom_z_m};
   planning::ObservationPlannerConfig config;  // the paper's field of view, m and phi
   const kinematics::RobotModel robot = io::LoadRobotModel(options.robot_file);
+  sim::CheckSceneAgainstRobot(scene, robot, options.scene_file);
   const kinematics::SensorMount mount = kinematics::SensorMountOf(robot);
   config.sensor_forward_m = mount.forward_m;
   config.sensor_height_m = mount.height_m;
@@ -371,6 +372,7 @@ int RunPlanGrip(const PlanGripOptions& options) {
   Pose2 X_WB;
   if (!options.scene_file.empty()) {
     const sim::Scene scene = io::LoadScene(options.scene_file);
+    sim::CheckSceneAgainstRobot(scene, robot, options.scene_file);
     X_WB = ParsePose(options.from, "--from");
     // Faces are named as the robot saw them from its start (front faces it, left is +Y).
     std::vector<sim::SceneFace> all = sim::ObjectFaces(scene.object, scene.robot_start);
@@ -453,6 +455,7 @@ RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_fi
   if (robot.empty()) robot = setup.settings.robot_file;
   if (robot.empty()) robot = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
   setup.model = io::LoadRobotModel(robot);
+  sim::CheckSceneAgainstRobot(setup.settings.scene, setup.model, scene_file);
   const std::string sensor = setup.settings.sensor_file.empty()
                                  ? std::string(PLANEGRIP_CONFIG_DIR) + "/sensors/pico_flex.yaml"
                                  : setup.settings.sensor_file;

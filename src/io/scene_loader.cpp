@@ -10,6 +10,10 @@ namespace {
 using internal::LoadYamlFile;
 using internal::Section;
 constexpr double kDeg = M_PI / 180.0;
+// Limits of a scene (docs/scenes.md): an object at most 5 m across with at most 200
+// vertices, placed (as the robot) within 100 m of the origin.
+constexpr double kMaxObjectM = 5.0, kMaxPlaceM = 100.0;
+constexpr size_t kMaxVertices = 200;
 
 std::vector<double> Numbers(const Section& section, const std::string& key, size_t count) {
   const std::vector<double> values = section.Get<std::vector<double>>(key);
@@ -162,7 +166,10 @@ SceneSettings LoadSceneSettings(const std::string& path) {
     if (object.Has("size_m")) {
       const std::vector<double> size = Numbers(object, "size_m", 3);
       for (double v : size) {
-        if (!(v > 0.0)) throw InputError(path + ": key 'object.size_m' must be positive");
+        if (!(v > 0.0 && v <= kMaxObjectM)) {
+          throw InputError(path + ": key 'object.size_m' must be in (0, " +
+                           Section::Number(kMaxObjectM) + "] m");
+        }
       }
       spec.size_m = {size[0], size[1], size[2]};
     }
@@ -184,8 +191,9 @@ SceneSettings LoadSceneSettings(const std::string& path) {
     require_only("size_m", "box");
     require_only("prism", "prism");
     const YAML::Node points = object.Child("vertices_m");
-    if (!points || !points.IsSequence() || points.size() < 4) {
-      throw InputError(path + ": key 'object.vertices_m' must list at least 4 points");
+    if (!points || !points.IsSequence() || points.size() < 4 || points.size() > kMaxVertices) {
+      throw InputError(path + ": key 'object.vertices_m' must list 4 to " +
+                       std::to_string(kMaxVertices) + " points");
     }
     for (size_t i = 0; i < points.size(); ++i) {
       std::vector<double> p;
@@ -193,10 +201,11 @@ SceneSettings LoadSceneSettings(const std::string& path) {
         p = points[i].as<std::vector<double>>();
       } catch (const YAML::Exception&) {
       }
-      if (p.size() != 3 || !std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]) ||
-          p[2] < 0.0) {
+      const auto within = [](double v) { return std::isfinite(v) && std::abs(v) <= kMaxObjectM; };
+      if (p.size() != 3 || !within(p[0]) || !within(p[1]) || !within(p[2]) || p[2] < 0.0) {
         throw InputError(path + ": key 'object.vertices_m' point " + std::to_string(i) +
-                         " must be [x, y, z] with z >= 0");
+                         " must be [x, y, z] in metres, each within " +
+                         Section::Number(kMaxObjectM) + " m, z >= 0");
       }
       spec.vertices_m.emplace_back(p[0], p[1], p[2]);
     }
@@ -206,9 +215,13 @@ SceneSettings LoadSceneSettings(const std::string& path) {
   }
   if (object.Has("position_m")) {
     const std::vector<double> p = Numbers(object, "position_m", 2);
+    if (std::abs(p[0]) > kMaxPlaceM || std::abs(p[1]) > kMaxPlaceM) {
+      throw InputError(path + ": key 'object.position_m' must be within " +
+                       Section::Number(kMaxPlaceM) + " m of the origin");
+    }
     spec.X_WO.position_m = {p[0], p[1]};
   }
-  if (object.Has("yaw_deg")) spec.X_WO.yaw_rad = object.Get<double>("yaw_deg") * kDeg;
+  if (object.Has("yaw_deg")) spec.X_WO.yaw_rad = object.Within("yaw_deg", -360.0, 360.0) * kDeg;
   if (object.Has("mass_kg")) spec.mass_kg = object.Positive("mass_kg");
   if (object.Has("friction")) spec.friction = object.Positive("friction");
 
@@ -222,9 +235,12 @@ SceneSettings LoadSceneSettings(const std::string& path) {
     }
     if (robot.Has("start")) {
       const Section start(path, "robot.start", robot.Child("start"), {"x_m", "y_m", "yaw_deg"});
-      start.Read("x_m", &scene.robot_start.position_m.x());
-      start.Read("y_m", &scene.robot_start.position_m.y());
-      if (start.Has("yaw_deg")) scene.robot_start.yaw_rad = start.Get<double>("yaw_deg") * kDeg;
+      if (start.Has("x_m"))
+        scene.robot_start.position_m.x() = start.Within("x_m", -kMaxPlaceM, kMaxPlaceM);
+      if (start.Has("y_m"))
+        scene.robot_start.position_m.y() = start.Within("y_m", -kMaxPlaceM, kMaxPlaceM);
+      if (start.Has("yaw_deg"))
+        scene.robot_start.yaw_rad = start.Within("yaw_deg", -360.0, 360.0) * kDeg;
     }
   }
   return settings;

@@ -5,7 +5,10 @@
 
 #include <cmath>
 #include <set>
+#include <sstream>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "planegrip/core/error.hpp"
 
@@ -49,14 +52,37 @@ class Section {
   }
   const YAML::Node Child(const std::string& key) const { return node_[key]; }
 
+  // Every number read is finite: YAML's .nan and .inf are refused by name.
   template <typename T>
   T Get(const std::string& key) const {
     if (!Has(key)) throw InputError(file_ + ": missing key '" + Name(key) + "'");
+    T value;
     try {
-      return node_[key].as<T>();
+      value = node_[key].as<T>();
     } catch (const YAML::Exception&) {
       throw InputError(file_ + ": key '" + Name(key) + "' has a value of the wrong type");
     }
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(value)) {
+        throw InputError(file_ + ": key '" + Name(key) + "' must be a finite number");
+      }
+    } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+      for (double v : value) {
+        if (!std::isfinite(v)) {
+          throw InputError(file_ + ": key '" + Name(key) + "' must hold finite numbers");
+        }
+      }
+    }
+    return value;
+  }
+  // A finite number within [lower, upper], named with its unit's range when it is not.
+  double Within(const std::string& key, double lower, double upper) const {
+    const double value = Get<double>(key);
+    if (!(value >= lower && value <= upper)) {
+      throw InputError(file_ + ": key '" + Name(key) + "' must be in [" + Number(lower) + ", " +
+                       Number(upper) + "], not " + Number(value));
+    }
+    return value;
   }
   template <typename T>
   void Read(const std::string& key, T* value) const {
@@ -71,6 +97,11 @@ class Section {
   }
 
   const std::string& file() const { return file_; }
+  static std::string Number(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
 
  private:
   std::string file_, where_;

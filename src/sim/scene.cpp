@@ -143,4 +143,34 @@ std::vector<SceneFace> ObjectFaces(const ObjectSpec& object, const Pose2& X_WB) 
   return faces;
 }
 
+bool ConvexPolygonsOverlap(const std::vector<Eigen::Vector2d>& a,
+                           const std::vector<Eigen::Vector2d>& b) {
+  if (a.size() < 3 || b.size() < 3) return false;
+  // Separating axis theorem: convex polygons overlap unless some edge normal separates them.
+  for (const auto* polygon : {&a, &b}) {
+    const std::vector<Eigen::Vector2d>& p = *polygon;
+    for (size_t i = 0; i < p.size(); ++i) {
+      const Eigen::Vector2d edge = p[(i + 1) % p.size()] - p[i];
+      const Eigen::Vector2d axis(-edge.y(), edge.x());
+      double a_min = INFINITY, a_max = -INFINITY, b_min = INFINITY, b_max = -INFINITY;
+      for (const auto& v : a)
+        a_min = std::min(a_min, axis.dot(v)), a_max = std::max(a_max, axis.dot(v));
+      for (const auto& v : b)
+        b_min = std::min(b_min, axis.dot(v)), b_max = std::max(b_max, axis.dot(v));
+      if (a_max <= b_min || b_max <= a_min) return false;
+    }
+  }
+  return true;
+}
+
+void CheckSceneAgainstRobot(const Scene& scene, const kinematics::RobotModel& robot,
+                            const std::string& scene_file) {
+  if (ConvexPolygonsOverlap(ObjectFootprint(scene.object),
+                            kinematics::BodyOutline(robot, scene.robot_start))) {
+    throw InputError(scene_file +
+                     ": the object stands on the robot's start (its footprint overlaps the "
+                     "robot's body there): no mission can begin");
+  }
+}
+
 }  // namespace planegrip::sim

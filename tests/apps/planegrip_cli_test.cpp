@@ -500,5 +500,24 @@ TEST(PlanegripTrials, AnUnwritableOutputStopsBeforeTheFirstRun) {
   EXPECT_EQ(out.output.find("1/50"), std::string::npos) << "a run began: " << out.output;
 }
 
+// An object standing on the robot's start is no scene to plan in: every command that reads a
+// scene with a robot refuses it by file, exit 2.
+TEST(PlanegripScenes, AnObjectOnTheRobotsStartIsRefusedByEveryCommand) {
+  testing::TempDir dir;
+  const std::string scene =
+      dir.Write("on_robot.yaml", "object: {shape: box, position_m: [0.1, 0.0]}\n");
+  for (const std::string& command :
+       {"plan-views --scene " + scene, "plan-grip --scene " + scene + " --faces all --from 0,0,0",
+        "mission --scene " + scene + " --out " + dir.File("m"),
+        "trials --scene " + scene + " --runs 1 --out " + dir.File("t")}) {
+    const Outcome out = RunPlanegrip(command, dir);
+    EXPECT_EQ(out.exit_code, 2) << command << "\n" << out.output;
+    EXPECT_NE(out.output.find("on_robot.yaml: the object stands on the robot's start"),
+              std::string::npos)
+        << command << "\n"
+        << out.output;
+  }
+}
+
 }  // namespace
 }  // namespace planegrip

@@ -77,6 +77,39 @@ TEST(LoadScene, NamesTheKeyOfEveryMistake) {
   EXPECT_NE(error("object: {shape: box}\nseed: -3").find("seed"), std::string::npos);
 }
 
+// Numbers out of any physical range, and YAML's .nan and .inf, are refused by key.
+TEST(LoadScene, RefusesNonFiniteAndOutOfRangeNumbersByKey) {
+  testing::TempDir dir;
+  const auto error = [&](const std::string& text) {
+    return testing::InputErrorOf([&] { LoadScene(dir.Write("bad.yaml", text)); });
+  };
+  const std::pair<std::string, std::string> cases[] = {
+      {"object: {shape: box, yaw_deg: .nan}", "'object.yaw_deg' must be a finite number"},
+      {"object: {shape: box, yaw_deg: .inf}", "'object.yaw_deg' must be a finite number"},
+      {"object: {shape: box, yaw_deg: 1e9}", "'object.yaw_deg' must be in [-360, 360]"},
+      {"object: {shape: box, size_m: [1e300, 0.2, 0.2]}", "'object.size_m' must be in (0, 5] m"},
+      {"object: {shape: box, size_m: [.nan, 0.2, 0.2]}", "'object.size_m' must hold finite"},
+      {"object: {shape: box, position_m: [1e6, 0]}", "'object.position_m' must be within 100 m"},
+      {"object: {shape: box, mass_kg: .inf}", "'object.mass_kg' must be a finite number"},
+      {"object: {shape: box}\nrobot: {start: {x_m: .nan}}", "'robot.start.x_m' must be a finite"},
+      {"object: {shape: box}\nrobot: {start: {y_m: 1000}}", "'robot.start.y_m' must be in"},
+      {"object: {shape: box}\nrobot: {start: {yaw_deg: -.inf}}", "'robot.start.yaw_deg'"},
+      {"object: {shape: polyhedron, vertices_m: [[0,0,0],[1,0,0],[0,1,0],[0,0,1e9]]}",
+       "each within 5 m"},
+  };
+  for (const auto& [text, expected] : cases) {
+    EXPECT_NE(error(text).find(expected), std::string::npos) << text << ": " << error(text);
+  }
+  // At most 200 vertices: 201 are refused before any hull is built.
+  std::string many = "object: {shape: polyhedron, vertices_m: [";
+  for (int i = 0; i < 201; ++i) {
+    many += (i ? ", [" : "[") + std::to_string(std::cos(i)) + ", " + std::to_string(std::sin(i)) +
+            ", " + std::to_string(0.001 * i) + "]";
+  }
+  many += "]}";
+  EXPECT_NE(error(many).find("4 to 200 points"), std::string::npos) << error(many);
+}
+
 TEST(LoadSceneSettings, ReadsTheRunSettingsAndKeepsDefaultsForTheRest) {
   testing::TempDir dir;
   dir.Write("cam.yaml", "");  // only needs to exist here

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "planegrip/core/error.hpp"
+
+#include "planegrip/io/robot_loader.hpp"
+
 namespace planegrip::sim {
 namespace {
 
@@ -45,6 +49,40 @@ TEST(ObjectVerticesInWorld, BuildsEachShape) {
   tetra.X_WO = Pose2{};
   EXPECT_EQ(ObjectFootprint(tetra).size(), 3u);
   EXPECT_DOUBLE_EQ(TrueFrontExtent(tetra, Pose2{{-1, 0}, 0}).top_z_m, 0.3);
+}
+
+TEST(ConvexPolygonsOverlap, SeparatesOnAnyEdgeNormal) {
+  const std::vector<Eigen::Vector2d> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const auto moved = [&](double x, double y) {
+    std::vector<Eigen::Vector2d> p = square;
+    for (auto& v : p) v += Eigen::Vector2d(x, y);
+    return p;
+  };
+  EXPECT_TRUE(ConvexPolygonsOverlap(square, moved(0.5, 0.5)));
+  EXPECT_FALSE(ConvexPolygonsOverlap(square, moved(1.0, 0.0)));  // touching edges
+  EXPECT_FALSE(ConvexPolygonsOverlap(square, moved(2.0, 0.0)));
+  // A cross: neither has a corner inside the other, and still they overlap.
+  const std::vector<Eigen::Vector2d> wide = {{-1, 0.4}, {2, 0.4}, {2, 0.6}, {-1, 0.6}};
+  EXPECT_TRUE(ConvexPolygonsOverlap(square, wide));
+  // A diamond beside the square's corner: separated only by one of the diamond's edges.
+  const std::vector<Eigen::Vector2d> diamond = {{1.6, 1.0}, {2.0, 1.4}, {1.6, 1.8}, {1.2, 1.4}};
+  EXPECT_FALSE(ConvexPolygonsOverlap(square, diamond));
+}
+
+TEST(CheckSceneAgainstRobot, RefusesAnObjectOnTheRobotsStartByFile) {
+  const kinematics::RobotModel robot = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
+  Scene scene;  // the paper's box, 470 mm ahead: clear of the body
+  EXPECT_NO_THROW(CheckSceneAgainstRobot(scene, robot, "paper.yaml"));
+  scene.object.X_WO.position_m = {0.1, 0.0};  // on the body
+  try {
+    CheckSceneAgainstRobot(scene, robot, "on_robot.yaml");
+    FAIL() << "accepted an object on the robot";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("on_robot.yaml: the object stands on the robot's start"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "planegrip/core/pose.hpp"
+#include "planegrip/kinematics/robot_model.hpp"
 
 namespace planegrip::sim {
 
@@ -43,6 +44,16 @@ std::vector<Eigen::Vector3d> ObjectVerticesInWorld(const ObjectSpec& object);
 /// The object's footprint in W: the convex hull of its vertices on the floor,
 /// counter-clockwise.
 std::vector<Eigen::Vector2d> ObjectFootprint(const ObjectSpec& object);
+
+/// Whether two convex polygons (counter-clockwise or clockwise, in order) overlap: no
+/// separating axis among their edges' normals. Touching edges do not overlap.
+bool ConvexPolygonsOverlap(const std::vector<Eigen::Vector2d>& a,
+                           const std::vector<Eigen::Vector2d>& b);
+
+/// Throws InputError naming `scene_file` when the object stands on the robot's start (its
+/// footprint overlaps the body's outline there), a scene no mission can begin in.
+void CheckSceneAgainstRobot(const Scene& scene, const kinematics::RobotModel& robot,
+                            const std::string& scene_file);
 
 /// The extent a robot at `X_WB` sees in front of it (the paper's Section 4.1, Fig. 3): l and
 /// r the object's extremes across the robot's line of sight (the nearest of vertices within
