@@ -16,13 +16,16 @@ std::vector<uint8_t> ReadFileBytes(const std::string& path, uint64_t max_bytes) 
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) throw InputError(path + ": no such file");
   if (std::filesystem::is_directory(status)) throw InputError(path + ": is a directory");
+  // Only regular files: a FIFO or a device would block or never end.
+  if (!std::filesystem::is_regular_file(status)) throw InputError(path + ": not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) throw InputError(path + ": cannot determine the file size");
   if (static_cast<uint64_t>(size) > max_bytes) {
-    throw InputError(path + ": file of " + std::to_string(size) + " bytes is too large");
+    throw InputError(path + ": file of " + std::to_string(size) + " bytes is larger than the " +
+                     std::to_string(max_bytes) + " allowed");
   }
   in.seekg(0, std::ios::beg);
   std::vector<uint8_t> bytes(static_cast<size_t>(size));

@@ -12,6 +12,9 @@ namespace planegrip::io {
 namespace {
 
 constexpr uint32_t kMaxSide = 16384;
+// At most 2^24 pixels (a 4096 x 4096 frame; a 4K frame is 8.3 M): a depth image's cloud
+// takes 12 bytes a pixel more, and 16384 x 16384 ended in std::bad_alloc at 6 GB.
+constexpr uint64_t kMaxPixels = uint64_t{1} << 24;
 
 struct MemoryReader {
   const uint8_t* data;
@@ -77,6 +80,12 @@ bool DecodeGray16(const std::vector<uint8_t>& bytes, PngHeader* header,
                   "unsupported PNG: bit depth %d, colour type %d; a depth image must be "
                   "16-bit greyscale",
                   header->bit_depth, header->color_type);
+    return false;
+  }
+  if (static_cast<uint64_t>(header->width) * header->height > kMaxPixels) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    std::snprintf(error, 256, "%u x %u pixels is more than a depth image may have (%llu)",
+                  header->width, header->height, static_cast<unsigned long long>(kMaxPixels));
     return false;
   }
   png_set_swap(png);  // PNG stores 16-bit samples big-endian

@@ -11,14 +11,17 @@
 #include <vector>
 
 #include "planegrip/core/error.hpp"
+#include "planegrip/io/file_bytes.hpp"
 
 namespace planegrip::io::internal {
 
+// A YAML file of at most 1 MiB (a scene or a config is a few hundred bytes; 50 MB took 46 s
+// and 4.9 GB before it was refused), and only a regular file.
+constexpr uint64_t kMaxYamlBytes = uint64_t{1} << 20;
 inline YAML::Node LoadYamlFile(const std::string& path) {
+  const std::vector<uint8_t> bytes = ReadFileBytes(path, kMaxYamlBytes);
   try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path + ": cannot open");
+    return YAML::Load(std::string(bytes.begin(), bytes.end()));
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": not valid YAML: " + e.what());
   }

@@ -2,6 +2,8 @@
 // file, never a crash, a hang or another exception.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <functional>
 #include <random>
 
@@ -11,6 +13,7 @@
 #include "planegrip/io/png_io.hpp"
 #include "planegrip/io/segcomp_reader.hpp"
 #include "planegrip/io/yaml_config.hpp"
+#include "support/errors.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
 
@@ -146,6 +149,31 @@ TEST(BadInput, RealFilesCutShortAreRejected) {
       }
     }
   }
+}
+
+}  // namespace
+}  // namespace planegrip::io
+
+namespace planegrip::io {
+namespace {
+
+// Only regular files, and each kind within its size limit: a FIFO would block forever, a
+// 50 MB scene took 46 s and 4.9 GB, a 16384 x 16384 PNG ended in std::bad_alloc.
+TEST(BadInput, FifosOversizedYamlAndHugeImagesAreRefusedByName) {
+  testing::TempDir dir;
+  const std::string fifo = dir.File("scene.fifo");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(testing::InputErrorOf([&] { LoadDepthSensorConfig(fifo); }).find("not a regular file"),
+            std::string::npos);
+  const std::string big =
+      dir.Write("big.yaml", "camera: {width_px: 224}\n" + std::string(2 << 20, '#') + "\n");
+  EXPECT_NE(testing::InputErrorOf([&] { LoadDepthSensorConfig(big); }).find("larger than the"),
+            std::string::npos);
+  // 4097 x 4097 zeros: a small file, but one pixel more than 4096 x 4096.
+  WriteGray16Png(dir.File("huge.png"), 4097, 4097, std::vector<uint16_t>(4097u * 4097u, 0));
+  const std::string message = testing::InputErrorOf([&] { ReadDepthPng(dir.File("huge.png")); });
+  EXPECT_NE(message.find("huge.png: 4097 x 4097 pixels is more than"), std::string::npos)
+      << message;
 }
 
 }  // namespace
