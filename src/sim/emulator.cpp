@@ -184,8 +184,16 @@ void Emulator::Step(const uint8_t* in, size_t n, double now_s, std::vector<uint8
 }
 
 sensor::DepthImage Emulator::Frame() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return robot_.Observe();
+  // The view under the lock, the rendering outside it: a slow render (a debug build takes
+  // some 300 ms) must not hold up the controller's cycle, as a camera on its own USB link
+  // would not.
+  SimRobot::View view;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    view = robot_.PrepareView();
+  }
+  std::lock_guard<std::mutex> camera(camera_mutex_);
+  return robot_.RenderView(view);
 }
 
 EmulatorTruth Emulator::Truth() const {

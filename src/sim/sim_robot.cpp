@@ -46,13 +46,21 @@ SimRobot::SimRobot(const Scene& scene, const kinematics::RobotModel& model,
 
 SimRobot::~SimRobot() = default;
 
-sensor::DepthImage SimRobot::Observe() {
+sensor::DepthImage SimRobot::Observe() { return RenderView(PrepareView()); }
+
+SimRobot::View SimRobot::PrepareView() {
   const Pose2 X_WB = truth();
   observed_from_.push_back(X_WB);
   // The object and the robot's own legs, which the camera sees where they come into its view.
-  std::vector<ConvexSolid> solids = solids_;
-  for (ConvexSolid& part : RobotSolids(model_, X_WB, arms_)) solids.push_back(std::move(part));
-  return sensor_.Render(solids, kinematics::CameraPoseInWorld(model_, X_WB), &rng_);
+  View view;
+  view.solids = solids_;
+  for (ConvexSolid& part : RobotSolids(model_, X_WB, arms_)) view.solids.push_back(std::move(part));
+  view.X_WC = kinematics::CameraPoseInWorld(model_, X_WB);
+  return view;
+}
+
+sensor::DepthImage SimRobot::RenderView(const View& view) {
+  return sensor_.Render(view.solids, view.X_WC, &rng_);
 }
 
 Pose2 SimRobot::MoveTo(const Pose2& target) {

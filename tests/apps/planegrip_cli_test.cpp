@@ -466,7 +466,8 @@ TEST(PlanegripTrials, AnInterruptKeepsTheRunsDoneAndResumeCompletesTheSameSeries
   ASSERT_EQ(std::system(command.c_str()), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const int pid = std::stoi(ReadText(dir.File("pid")));
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  // A bound on waiting, not a timing goal: generous enough for a sanitizer build.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(900);
   while (Rows(dir.File("cut/runs.csv")) < 2 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

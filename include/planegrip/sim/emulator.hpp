@@ -70,7 +70,8 @@ class Emulator {
   };
   void Pass(Wire* wire, const uint8_t* bytes, size_t n, double now_s, std::vector<uint8_t>* out);
 
-  mutable std::mutex mutex_;
+  mutable std::mutex mutex_;  // the controller and the robot's state
+  std::mutex camera_mutex_;   // the camera's rendering (its own noise generator)
   SimRobot robot_;
   std::unique_ptr<Hardware> hardware_;
   std::unique_ptr<controller::Controller> controller_;

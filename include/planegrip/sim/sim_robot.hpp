@@ -32,6 +32,15 @@ class SimRobot : public mission::Robot {
   ~SimRobot() override;
 
   sensor::DepthImage Observe() override;
+  /// Observe() in two halves, for a camera that runs beside the controller: what the
+  /// camera sees from where the robot truly is (recorded as a view), then the rendering,
+  /// which touches only the camera's own state.
+  struct View {
+    std::vector<ConvexSolid> solids;
+    Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  };
+  View PrepareView();
+  sensor::DepthImage RenderView(const View& view);
   Pose2 MoveTo(const Pose2& target) override;
   Pose2 Odometry() const override;
   void SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) override;
