@@ -30,7 +30,8 @@ planegrip_add_test(sensor_test
   SOURCES sensor/camera_model_test.cpp sensor/organized_cloud_test.cpp
   DEPENDS planegrip::sensor)
 planegrip_add_test(perception_test
-  SOURCES perception/plane_detector_test.cpp perception/segmentation_score_test.cpp
+  SOURCES perception/plane_detector_test.cpp perception/merge_tolerance_test.cpp
+          perception/segmentation_score_test.cpp
           perception/real_data_test.cpp perception/object_estimator_test.cpp
   DEPENDS planegrip::perception planegrip::io planegrip::sim)
 planegrip_add_test(io_test

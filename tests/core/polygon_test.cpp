@@ -8,12 +8,23 @@ namespace planegrip {
 namespace {
 
 TEST(ConvexHull, KeepsTheCornersOfASquareAndDropsInteriorAndEdgePoints) {
-  std::vector<Eigen::Vector2d> points = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5},
-                                         {0.5, 0}, {0.2, 0.7}, {1, 1}};
+  std::vector<Eigen::Vector2d> points = {{0, 0},     {1, 0},   {1, 1},     {0, 1},
+                                         {0.5, 0.5}, {0.5, 0}, {0.2, 0.7}, {1, 1}};
   std::vector<Eigen::Vector2d> dut;
   ConvexHull(&points, &dut);
   ASSERT_EQ(dut.size(), 4u);
   EXPECT_NEAR(PolygonArea(dut), 1.0, 1e-12);  // counter-clockwise: positive
+}
+
+TEST(PolygonArea, IsSignedByTheWindingAndIndependentOfWhereThePolygonLies) {
+  // A right triangle of legs 2 and 1 away from the origin (a unit square at the origin
+  // would give 1 even with a wrong cross product), and an L-shaped hexagon.
+  const std::vector<Eigen::Vector2d> triangle = {{1, 1}, {3, 1}, {1, 2}};
+  EXPECT_NEAR(PolygonArea(triangle), 1.0, 1e-12);
+  const std::vector<Eigen::Vector2d> clockwise(triangle.rbegin(), triangle.rend());
+  EXPECT_NEAR(PolygonArea(clockwise), -1.0, 1e-12);
+  const std::vector<Eigen::Vector2d> ell = {{5, 5}, {8, 5}, {8, 6}, {6, 6}, {6, 9}, {5, 9}};
+  EXPECT_NEAR(PolygonArea(ell), 3.0 + 3.0, 1e-12);  // 3 x 1 foot and 1 x 3 upright
 }
 
 TEST(ConvexHull, HandlesDegenerateInput) {

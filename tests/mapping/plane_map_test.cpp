@@ -46,5 +46,35 @@ TEST(PlaneMap, ParallelOffsetFacesAndDistantCoplanarOnesStayApart) {
   EXPECT_EQ(dut.planes().size(), 4u);
 }
 
+// Each of the three rules at its edge, 10 % inside and 10 % outside: a tolerance 10 % wider
+// or narrower than the configured one fails here.
+TEST(PlaneMap, JoinsFacesOnlyWithinEachTolerance) {
+  const PlaneMapConfig config;
+  const auto joined = [&](const perception::WorldPlane& second) {
+    PlaneMap dut(config);
+    dut.Add({Face(0.470, -0.135, 0.05)}, 0);
+    dut.Add({second}, 1);
+    return dut.planes().size() == 1u;
+  };
+  for (double k : {0.9, 1.1}) {
+    SCOPED_TRACE(k);
+    const bool inside = k < 1.0;
+    // Offset: the second face behind the first by k times the tolerance.
+    EXPECT_EQ(joined(Face(0.470 + k * config.offset_tolerance_m, -0.05, 0.135)), inside);
+    // Outline: coplanar, starting k times the gap beyond the first's edge.
+    EXPECT_EQ(joined(Face(0.470, 0.05 + k * config.outline_gap_m, 0.2)), inside);
+    // Angle: turned about its centroid's vertical by k times the tolerance.
+    perception::WorldPlane turned = Face(0.470, 0.0, 0.1);
+    const double a = k * config.normal_tolerance_rad;
+    turned.plane.normal = Eigen::Vector3d(-std::cos(a), std::sin(a), 0.0);
+    turned.plane.offset_m = -turned.plane.normal.dot(turned.centroid_W);
+    for (Eigen::Vector3d& h : turned.hull_W) {  // the outline turned with it
+      const Eigen::Vector3d r = h - turned.centroid_W;
+      h = turned.centroid_W + Eigen::Vector3d(r.y() * std::sin(a), r.y() * std::cos(a), r.z());
+    }
+    EXPECT_EQ(joined(turned), inside);
+  }
+}
+
 }  // namespace
 }  // namespace planegrip::mapping
