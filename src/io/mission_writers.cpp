@@ -71,6 +71,8 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
               {"squeeze", Posture(m.squeeze)},
               {"lifted", Posture(m.lifted)},
               {"squeeze_force_n", m.config.squeeze_force_n},
+              {"servo_stiffness_nm_per_rad", m.config.servo_stiffness_nm_per_rad},
+              {"lift_m", m.lift_m},
               {"carry_m", m.config.carry_m}};
   }
   const auto& man = report.manipulation;

@@ -13,9 +13,15 @@
 
 #include "planegrip/io/png_io.hpp"
 #include "planegrip/io/robot_loader.hpp"
+#include "planegrip/io/scene_loader.hpp"
+#include "planegrip/io/segcomp_reader.hpp"
 #include "planegrip/io/trial_io.hpp"
 #include "planegrip/io/yaml_config.hpp"
+#include "planegrip/perception/plane_detector.hpp"
+#include "planegrip/perception/segmentation_score.hpp"
+#include "planegrip/planning/grip_planner.hpp"
 #include "planegrip/sim/scene.hpp"
+#include "support/load_sag.hpp"
 #include "support/synthetic_scene.hpp"
 #include "support/temp_dir.hpp"
 #include "support/test_data.hpp"
@@ -152,9 +158,29 @@ TEST(PlanegripEvalSegComp, PrintsTheHooverTableAndWritesJson) {
     EXPECT_NE(run.output.find(column), std::string::npos) << column;
   }
   const nlohmann::json json = ReadJson(dir.File("abw.json"));
-  EXPECT_EQ(json["images"].size(), 10u);
-  EXPECT_GT(json["correct_fraction"].get<double>(), 0.5);
+  ASSERT_EQ(json["images"].size(), 10u);
   EXPECT_DOUBLE_EQ(json["tolerance"].get<double>(), 0.8);
+  // Each image's counts are the library's (the preset's detector, Hoover's scorer at
+  // T = 0.8), and the fraction is their sum's ratio.
+  perception::PlaneDetector detector(perception::DetectorPreset("segcomp-abw"));
+  perception::PlaneDetection detection;
+  int truth = 0, correct = 0;
+  for (const nlohmann::json& image : json["images"]) {
+    const std::string base = testing::DataFile("segcomp-abw/" + image["image"].get<std::string>());
+    SCOPED_TRACE(base);
+    const sensor::OrganizedCloud cloud = io::ReadSegCompRange(base + ".range");
+    detector.Detect(cloud, &detection);
+    const perception::SegmentationScore s = perception::ScoreDetection(
+        detection, cloud, io::ReadSunRaster(base + ".gt-seg").pixels, 0.8);
+    EXPECT_EQ(image["truth_regions"].get<int>(), s.truth_regions);
+    EXPECT_EQ(image["correct"].get<int>(), s.correct);
+    EXPECT_EQ(image["over"].get<int>(), s.over);
+    EXPECT_EQ(image["under"].get<int>(), s.under);
+    EXPECT_EQ(image["noise"].get<int>(), s.noise);
+    truth += s.truth_regions, correct += s.correct;
+  }
+  EXPECT_EQ(truth, 192);  // the ten images' ground truth (docs/BENCHMARK.md)
+  EXPECT_DOUBLE_EQ(json["correct_fraction"].get<double>(), static_cast<double>(correct) / truth);
 }
 
 TEST(PlanegripEvalSegComp, ADirectoryWithoutImagesIsAnError) {
@@ -261,7 +287,29 @@ TEST(PlanegripPlanGrip, PlansFromDetectedPlanesInTheCameraFrame) {
                                    dir);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json json = ReadJson(dir.File("grip.json"));
-  EXPECT_NEAR(json["pose"]["x_m"].get<double>(), 0.2162, 0.002);  // as from the scene's faces
+  // The planner takes the pose nearest Q on the box's axis: the one farthest back from the box
+  // that each hand still reaches at its face centre, 40 mm out from it (the approach) and
+  // 60 mm above it (the lift), the hand level and across the box. The elbow is straight
+  // there: the wrist, L3 behind the tip, lies L1 + L2 from the hip. Whichever target is
+  // farthest sets the stance.
+  const planning::GripPlannerConfig plan_config;
+  const sim::ObjectSpec box;
+  double ahead = std::numeric_limits<double>::infinity();  // box centre ahead of the base
+  for (int leg : {robot.left_hand, robot.right_hand}) {
+    const kinematics::LegModel& arm = robot.legs[leg];
+    const double side = arm.p_BH.y() > 0 ? 1.0 : -1.0;  // the hand points across, inwards
+    const double face_y = side * 0.5 * box.size_m.y(), face_z = 0.5 * box.size_m.z();
+    for (const auto& [y, z] :
+         {std::make_pair(face_y, face_z),
+          std::make_pair(face_y + side * plan_config.approach_clearance_m, face_z),
+          std::make_pair(face_y, face_z + plan_config.lift_m)}) {
+      const double dy = y + side * arm.hand_m - arm.p_BH.y(), dz = z - arm.p_BH.z();
+      const double reach = arm.upper_arm_m + arm.forearm_m;
+      ahead = std::min(ahead, arm.p_BH.x() + std::sqrt(reach * reach - dy * dy - dz * dz));
+    }
+  }
+  const double straight_elbow_x = box.X_WO.position_m.x() - ahead;
+  EXPECT_NEAR(json["pose"]["x_m"].get<double>(), straight_elbow_x, 1e-4);
   EXPECT_NEAR(json["pose"]["y_m"].get<double>(), 0.0, 1e-6);
   EXPECT_NEAR(json["movement_m"].get<double>(), 0.457, 0.010);
 }
@@ -311,7 +359,22 @@ TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
   EXPECT_EQ(report["terminal_state"], "carried");
   EXPECT_TRUE(report["success"].get<bool>());
   EXPECT_TRUE(report["physics"]["carried"].get<bool>());
-  EXPECT_GE(report["physics"]["clearance_after_lift_m"].get<double>(), 0.03);
+  // The box rises with the hands by the lift, less what its weight bends the servos at the
+  // contact posture the report gives (tests/support/load_sag.hpp; 1 mm for what that leaves
+  // out, as in GripPhysics.AHeldBoxStaysHeldOverTheCarry).
+  planning::GripMotion motion;
+  motion.contact.left = report["motion"]["contact"]["left_rad"].get<std::array<double, 4>>();
+  motion.contact.right = report["motion"]["contact"]["right_rad"].get<std::array<double, 4>>();
+  motion.config.servo_stiffness_nm_per_rad =
+      report["motion"]["servo_stiffness_nm_per_rad"].get<double>();
+  const double sag = testing::LoadSag(
+      io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                         "/config/robot/planegrip_quadruped.urdf"),
+      motion,
+      io::LoadScene(std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml")
+          .object.mass_kg);
+  EXPECT_NEAR(report["physics"]["clearance_after_lift_m"].get<double>(),
+              report["motion"]["lift_m"].get<double>() - sag, 0.001);
   EXPECT_NEAR(report["physics"]["carried_m"].get<double>(), 1.0, 1e-3);
   EXPECT_FALSE(report["arms_stowed"].get<bool>());  // holding the box
   EXPECT_EQ(report["motion"]["status"], "ok");
@@ -391,11 +454,35 @@ TEST(PlanegripTrials, ShardsMergeIntoTheSameRunsAsOneSeries) {
 
 TEST(PlanegripConfigDump, PrintsAPresetThatLoadsBack) {
   testing::TempDir dir;
-  const Outcome run = RunPlanegrip("config dump --preset segcomp-abw", dir);
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  const perception::PlaneDetectorConfig dut =
-      io::LoadDetectorConfig(dir.Write("dump.yaml", run.output));
-  EXPECT_EQ(dut.cell_size_px, perception::DetectorPreset("segcomp-abw").cell_size_px);
+  // Every field of every preset comes back as it went out (segcomp-abw's differ from the
+  // defaults in most fields, so a field the dump leaves out shows as the default).
+  for (const std::string& name : perception::DetectorPresetNames()) {
+    SCOPED_TRACE(name);
+    const Outcome run = RunPlanegrip("config dump --preset " + name, dir);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const perception::PlaneDetectorConfig dut =
+        io::LoadDetectorConfig(dir.Write(name + ".yaml", run.output));
+    const perception::PlaneDetectorConfig want = perception::DetectorPreset(name);
+    EXPECT_EQ(dut.cell_size_px, want.cell_size_px);
+    EXPECT_DOUBLE_EQ(dut.normal_tolerance_rad, want.normal_tolerance_rad);
+    EXPECT_EQ(dut.max_noise_cells, want.max_noise_cells);
+    EXPECT_DOUBLE_EQ(dut.min_valid_fraction, want.min_valid_fraction);
+    EXPECT_DOUBLE_EQ(dut.planarity_sigmas, want.planarity_sigmas);
+    EXPECT_DOUBLE_EQ(dut.depth_jump_ratio, want.depth_jump_ratio);
+    EXPECT_DOUBLE_EQ(dut.merge_distance_sigmas, want.merge_distance_sigmas);
+    EXPECT_DOUBLE_EQ(dut.pixel_distance_sigmas, want.pixel_distance_sigmas);
+    EXPECT_EQ(dut.refine_boundaries, want.refine_boundaries);
+    EXPECT_EQ(dut.grow_pixels, want.grow_pixels);
+    EXPECT_EQ(dut.leftover_min_pixels, want.leftover_min_pixels);
+    EXPECT_EQ(dut.fit_interior_pixels, want.fit_interior_pixels);
+    EXPECT_DOUBLE_EQ(dut.noise.constant_m, want.noise.constant_m);
+    EXPECT_DOUBLE_EQ(dut.noise.linear, want.noise.linear);
+    EXPECT_DOUBLE_EQ(dut.noise.quadratic_per_m, want.noise.quadratic_per_m);
+  }
+  // The preset differs from the defaults where its comment says, so the check above can fail.
+  const perception::PlaneDetectorConfig abw = perception::DetectorPreset("segcomp-abw");
+  EXPECT_NE(abw.cell_size_px, perception::PlaneDetectorConfig{}.cell_size_px);
+  EXPECT_NE(abw.normal_tolerance_rad, perception::PlaneDetectorConfig{}.normal_tolerance_rad);
 }
 
 // The link's commands meet bad input like every other: a message naming the device, option

@@ -104,8 +104,42 @@ TEST(DrawGripFigure, WritesBothFormatsAndRejectsAnUnwritablePath) {
       DrawGripFigure(dir.File("fig10"), plan, faces, sim::ObjectFootprint(box), Pose2{}, robot);
   ExpectTextInside(layout);
   EXPECT_EQ(AllText(layout), "now\nA\nB\nR\n");
-  EXPECT_GT(std::filesystem::file_size(dir.File("fig10.png")), 1000u);
-  EXPECT_GT(std::filesystem::file_size(dir.File("fig10.svg")), 1000u);
+  // The same fit the figure makes: footprint, both bodies and the feasible poses.
+  std::vector<Eigen::Vector2d> extent = sim::ObjectFootprint(box);
+  for (const Pose2& pose : {Pose2{}, plan.X_WR}) {
+    for (const auto& p : kinematics::BodyOutline(robot, pose)) extent.push_back(p);
+  }
+  for (const auto& c : plan.candidates) {
+    if (c.feasible) extent.push_back(c.X_WR.position_m);
+  }
+  const FigureFrame frame = FitFigure(extent);
+  const std::string png = dir.File("fig10.png");
+  // The object's footprint, magenta, off the line AB.
+  const Eigen::Vector3i object = PixelAt(png, frame.ToPixel({0.5725 + 0.06, 0.07}));
+  EXPECT_GT(object.x(), 200);
+  EXPECT_GT(object.z(), 200);
+  EXPECT_LT(object.y(), 200);
+  // Inside the start's body (blue over white), and inside R's ahead of the start's
+  // (green over white).
+  const Eigen::Vector3i now = PixelAt(png, frame.ToPixel({-0.1, 0.1}));
+  EXPECT_GT(now.z(), now.x());
+  EXPECT_GT(now.z(), now.y());
+  const Eigen::Vector3i at_r = PixelAt(png, frame.ToPixel(plan.X_WR * Eigen::Vector2d(0.15, 0.05)));
+  EXPECT_GT(at_r.y(), at_r.x());
+  EXPECT_GT(at_r.y(), at_r.z());
+  // A and B are labelled beside the faces' centres (6 px right and up of the point).
+  for (const TextBox& label : layout.text) {
+    if (label.text != "A" && label.text != "B") continue;
+    const auto& face = faces[label.text == "A" ? plan.face_left : plan.face_right];
+    const Eigen::Vector2d at = frame.ToPixel(face.centre_W.head<2>());
+    EXPECT_NEAR(label.x_min_px, at.x() + 6, 2.0) << label.text;
+    EXPECT_NEAR(label.y_max_px, at.y() - 6, 4.0) << label.text;
+  }
+  EXPECT_EQ(PixelAt(png, {2, 2}), Eigen::Vector3i(255, 255, 255));
+  std::ifstream svg(dir.File("fig10.svg"));
+  std::stringstream svg_text;
+  svg_text << svg.rdbuf();
+  EXPECT_NE(svg_text.str().find("<svg"), std::string::npos);
   EXPECT_THROW(DrawGripFigure(dir.File("no/such/dir/fig"), plan, faces, sim::ObjectFootprint(box),
                               Pose2{}, robot),
                InputError);

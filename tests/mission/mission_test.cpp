@@ -5,6 +5,7 @@
 #include "planegrip/io/robot_loader.hpp"
 #include "planegrip/io/scene_loader.hpp"
 #include "planegrip/sim/sim_robot.hpp"
+#include "support/load_sag.hpp"
 
 namespace planegrip::mission {
 namespace {
@@ -66,9 +67,13 @@ struct Outcome {
   sim::PhysicsResult physics;
 };
 
+kinematics::RobotModel Model() {
+  return io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                            "/config/robot/planegrip_quadruped.urdf");
+}
+
 Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {}) {
-  const kinematics::RobotModel model = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
-                                                          "/config/robot/planegrip_quadruped.urdf");
+  const kinematics::RobotModel model = Model();
   const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
   sim::SimRobot robot(scene, model, camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
   RecordingRobot recording(&robot);
@@ -97,7 +102,12 @@ TEST(RunMission, ThePaperSceneGripsLiftsAndCarriesTheBox) {
   EXPECT_TRUE(r.manipulation.lifted);
   EXPECT_TRUE(r.manipulation.carried);
   EXPECT_FALSE(r.arms_stowed);  // holding the box
-  EXPECT_GE(run.physics.min_clearance_carry_m, 0.03);
+  // The hands rise by the lift, the box with them less what its weight bends the servos
+  // (tests/support/load_sag.hpp; 1 mm for what that estimate leaves out, as in
+  // GripPhysics.AHeldBoxStaysHeldOverTheCarry), and it stays there over the carry.
+  const double sag = testing::LoadSag(Model(), r.motion, scene.object.mass_kg);
+  EXPECT_NEAR(run.physics.clearance_after_lift_m, r.motion.lift_m - sag, 0.001);
+  EXPECT_NEAR(run.physics.min_clearance_carry_m, run.physics.clearance_after_lift_m, 0.001);
   EXPECT_NEAR(run.physics.carried_m, 1.0, 1e-3);
   ASSERT_EQ(r.views.size(), 3u);
   EXPECT_EQ(r.views[1].name, "P");

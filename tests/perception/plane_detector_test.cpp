@@ -258,20 +258,39 @@ TEST(PlaneDetector, AFaceSplitByAScanGapIsStillOnePlane) {
   }
 }
 
-// Fraction of the pixels of the true surfaces labelled with their best-matching plane.
-double LabelAgreement(const std::vector<int>& truth, const std::vector<uint16_t>& labels) {
+// The pixels of the true surfaces not labelled with their surface's best-matching plane, and
+// how many of those lie farther than `radius_px` (in x and y) from every pixel of another
+// surface: mislabels away from the true edges.
+struct Mislabels {
+  long all = 0, away_from_edges = 0;
+};
+Mislabels CountMislabels(const std::vector<int>& truth, const std::vector<uint16_t>& labels,
+                         int width, int radius_px) {
   std::map<std::pair<int, int>, int> overlap;
   for (size_t i = 0; i < truth.size(); ++i) {
     if (truth[i] > 0) ++overlap[{truth[i], labels[i]}];
   }
-  std::map<int, int> best;
+  std::map<int, std::pair<int, int>> best;  // surface: (count, label)
   for (const auto& [key, count] : overlap) {
-    if (key.second > 0) best[key.first] = std::max(best[key.first], count);
+    if (key.second > 0 && count > best[key.first].first) best[key.first] = {count, key.second};
   }
-  long total = 0, matched = 0;
-  for (int t : truth) total += t > 0;
-  for (const auto& [surface, count] : best) matched += count;
-  return static_cast<double>(matched) / total;
+  const int height = static_cast<int>(truth.size()) / width;
+  Mislabels m;
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const int t = truth[static_cast<size_t>(v) * width + u];
+      if (t <= 0 || labels[static_cast<size_t>(v) * width + u] == best[t].second) continue;
+      ++m.all;
+      bool near_edge = false;
+      for (int y = std::max(0, v - radius_px); y <= std::min(height - 1, v + radius_px); ++y) {
+        for (int x = std::max(0, u - radius_px); x <= std::min(width - 1, u + radius_px); ++x) {
+          near_edge = near_edge || truth[static_cast<size_t>(y) * width + x] != t;
+        }
+      }
+      m.away_from_edges += !near_edge;
+    }
+  }
+  return m;
 }
 
 TEST(PlaneDetector, BoundaryPixelsFollowTheObjectNotTheCellGrid) {
@@ -281,17 +300,20 @@ TEST(PlaneDetector, BoundaryPixelsFollowTheObjectNotTheCellGrid) {
   const sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera), camera);
   const std::vector<int> truth = testing::RenderSurfaces(scene, camera);
 
-  const auto agreement = [&](bool refine) {
+  const auto mislabels = [&](bool refine) {
     PlaneDetectorConfig config = DetectorPreset("paper");
     config.refine_boundaries = refine;
-    PlaneDetector dut(config);
     PlaneDetection result;
-    dut.Detect(cloud, &result);
-    return LabelAgreement(truth, result.labels);
+    PlaneDetector(config).Detect(cloud, &result);
+    return CountMislabels(truth, result.labels, camera.width_px, 1);
   };
-  const double cells_only = agreement(false), refined = agreement(true);
-  EXPECT_GT(refined, 0.985);
-  EXPECT_GT(refined, cells_only + 0.005);
+  // A pixel can be wrong only where it may see two surfaces: within a pixel of a true edge.
+  // The cells alone get whole stretches of a cell wrong (half a cell each side of an edge
+  // that crosses the grid), so this can fail.
+  const Mislabels cells_only = mislabels(false), refined = mislabels(true);
+  EXPECT_GT(cells_only.away_from_edges, 100);  // measured: 831 of 1566
+  EXPECT_EQ(refined.away_from_edges, 0);
+  EXPECT_LT(refined.all, cells_only.all);
 }
 
 // A low-noise structured-light sensor (like SegComp ABW's) with the paper's cells.
@@ -367,14 +389,20 @@ TEST(PlaneDetector, PixelStagesKeepTheCreasesBetweenFaces) {
   const sensor::PinholeCamera camera = PicoFlex();
   const sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera), camera);
   const std::vector<int> truth = testing::RenderSurfaces(scene, camera);
-  const auto agreement = [&](bool pixel_stages) {
+  const auto mislabels = [&](bool pixel_stages, int radius_px) {
     PlaneDetection result;
     PlaneDetector(LowNoise(pixel_stages)).Detect(cloud, &result);
-    return LabelAgreement(truth, result.labels);
+    return CountMislabels(truth, result.labels, camera.width_px, radius_px);
   };
-  const double cells = agreement(false), grown = agreement(true);
-  EXPECT_GT(grown, 0.998);
-  EXPECT_GT(grown, cells - 0.0005);
+  // The pixel stages may not do worse than the cells alone: no more pixels wrong, and no
+  // more wrong away from the true edges (measured: 44 against 69; 2 against 5 farther than a
+  // pixel from an edge, 1 against 1 farther than two).
+  for (int radius_px : {1, 2}) {
+    SCOPED_TRACE(radius_px);
+    const Mislabels cells = mislabels(false, radius_px), grown = mislabels(true, radius_px);
+    EXPECT_LE(grown.all, cells.all);
+    EXPECT_LE(grown.away_from_edges, cells.away_from_edges);
+  }
 }
 
 // A wall at 1 m over the left half of a pico frame (so the cells find a plane), and a 16 x 16

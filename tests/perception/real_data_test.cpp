@@ -224,7 +224,10 @@ TEST(SegCompAbw, FittingPlanesOffTheirEdgesLowersTheOrientationError) {
 }
 
 // ABW's thin chamfers and faces seen at grazing angles hold few whole cells: the pixel
-// stages (growing, leftover planes) find what the cells alone miss.
+// stages (growing, leftover planes) find what the cells alone miss. Measured: 169 of the 192
+// regions with them, 148 without (docs/BENCHMARK.md). The 15 asked for is the 21 less 6
+// regions of room, as much as the spread of the one-setting-at-a-time sweep there (a
+// region is 0.5 %).
 TEST(SegCompAbw, PixelStagesFindFacesTheCellsMiss) {
   PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.0.range");
   PlaneDetectorConfig cells_only = DetectorPreset("segcomp-abw");

@@ -9,6 +9,7 @@
 #include "planegrip/planning/grip_planner.hpp"
 #include "planegrip/sensor/camera_model.hpp"
 #include "planegrip/sim/sim_robot.hpp"
+#include "support/load_sag.hpp"
 
 namespace planegrip::sim {
 namespace {
@@ -75,8 +76,16 @@ TEST(GripPhysics, AHeldBoxStaysHeldOverTheCarry) {
   EXPECT_TRUE(r.lifted) << r.failure;
   EXPECT_TRUE(r.carried) << r.failure;
   EXPECT_EQ(r.failure, "");
-  EXPECT_GE(r.clearance_after_lift_m, 0.03);
-  EXPECT_GE(r.min_clearance_carry_m, 0.03);
+  // The hands rise by the planned lift; the object with them, less what its weight bends the
+  // arms' position servos: each hand carries m g / 2, and a tip held by servos of stiffness k
+  // gives (J J^T)_zz / k metres per newton vertically (J: the tip's Jacobian). 2.3 mm here,
+  // against the 2.6 mm the physics shows: the 1 mm allowed covers what the estimate leaves
+  // out (the soft contacts' give, the links' own weight, J taken at the contact posture).
+  const kinematics::RobotModel robot = Robot();
+  const Planned p = PlanFromTruth(box, robot, Pose2{}, {});
+  const double sag = testing::LoadSag(robot, p.motion, box.mass_kg);
+  EXPECT_NEAR(r.clearance_after_lift_m, p.motion.lift_m - sag, 0.001);
+  EXPECT_NEAR(r.min_clearance_carry_m, r.clearance_after_lift_m, 0.001);  // nothing slid down
   EXPECT_LE(r.max_off_hands_m, 0.03);
   EXPECT_NEAR(r.carried_m, 1.0, 1e-6);
   // The servos press with about the force the motion was planned for, as the contacts
