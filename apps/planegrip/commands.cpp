@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -634,9 +635,34 @@ std::atomic<bool> g_trials_interrupted{false};
 void OnTrialsSignal(int) { g_trials_interrupted = true; }
 
 // series.json: what a series is, so that --resume can complete it.
+// The scene file's bytes, as FNV-1a 64 in hex: the shards of a series and a resumed series
+// must run the same scene, not only one of the same name.
+std::string SceneFingerprint(const std::string& scene_file) {
+  uint64_t hash = 1469598103934665603ull;
+  for (uint8_t byte : io::ReadFileBytes(scene_file, 1 << 20)) {
+    hash = (hash ^ byte) * 1099511628211ull;
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+// "i/n" with 0 <= i < n <= 100000, digits only, nothing after.
+void ParseShard(const std::string& text, int* index, int* count) {
+  static const std::regex kShard(R"(([0-9]{1,6})/([0-9]{1,6}))");
+  std::smatch m;
+  if (std::regex_match(text, m, kShard)) {
+    *index = std::stoi(m[1]);
+    *count = std::stoi(m[2]);
+    if (*count >= 1 && *count <= 100000 && *index < *count) return;
+  }
+  throw InputError("--shard: expected i/n with 0 <= i < n <= 100000, not '" + text + "'");
+}
+
 void WriteSeries(const TrialsOptions& o) {
   io::WriteJson((fs::path(o.out_dir) / "series.json").string(),
                 {{"scene", fs::absolute(o.scene_file).string()},
+                 {"scene_fnv1a", SceneFingerprint(o.scene_file)},
                  {"runs", o.runs},
                  {"seed", o.seed},
                  {"shard", o.shard},
@@ -658,6 +684,7 @@ TrialsOptions ReadSeries(const std::string& dir) {
     o.robot_file = j.at("robot").get<std::string>();
     o.over_link = j.at("over_link").get<bool>();
     o.link_faults = j.at("link_faults").get<std::string>();
+    o.scene_fingerprint = j.at("scene_fnv1a").get<std::string>();
   } catch (const std::exception&) {
     throw InputError(path + ": not a series.json of planegrip trials");
   }
@@ -674,9 +701,10 @@ int RunTrials(const TrialsOptions& given) {
     throw InputError("trials needs --scene FILE, --runs N and --out DIR (or --resume DIR)");
   }
   int index = -1, count = -1;
-  if (std::sscanf(options.shard.c_str(), "%d/%d", &index, &count) != 2 || count < 1 || index < 0 ||
-      index >= count) {
-    throw InputError("--shard: expected i/n with 0 <= i < n, not '" + options.shard + "'");
+  ParseShard(options.shard, &index, &count);
+  if (resuming && SceneFingerprint(options.scene_file) != options.scene_fingerprint) {
+    throw InputError(options.scene_file + ": changed since the series in " + given.resume_dir +
+                     " began; resume needs the same scene");
   }
   const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
   const sim::Scene& base = setup.settings.scene;
@@ -778,16 +806,72 @@ int RunTrials(const TrialsOptions& given) {
 }
 
 int RunTrialsMerge(const TrialsMergeOptions& options) {
+  // The shards must be one series: the same scene (by its bytes), robot, seed, number of
+  // runs and link settings, each shard i/n once and all n present, each complete, and every
+  // row one of its shard's runs with that run's seed.
   std::vector<mission::TrialRecord> all;
-  std::vector<int> seen;
+  std::vector<std::string> shard_dirs;
+  TrialsOptions first;
+  int shards = 0;
   for (const std::string& dir : options.dirs) {
-    for (const mission::TrialRecord& r : io::ReadRunsCsv((fs::path(dir) / "runs.csv").string())) {
-      if (std::find(seen.begin(), seen.end(), r.run) != seen.end()) {
-        throw InputError(dir + "/runs.csv: run " + std::to_string(r.run) +
-                         " is in more than one shard");
+    const TrialsOptions series = ReadSeries(dir);
+    const std::string where = (fs::path(dir) / "series.json").string();
+    int index = -1, count = -1;
+    ParseShard(series.shard, &index, &count);
+    if (shard_dirs.empty()) {
+      first = series;
+      shards = count;
+      shard_dirs.assign(count, "");
+    } else {
+      const auto differs = [&](const char* what, const std::string& mine,
+                               const std::string& theirs) {
+        if (mine != theirs) {
+          throw InputError(where + ": " + what + " '" + mine + "' differs from '" + theirs +
+                           "' of " + options.dirs.front() + ": not shards of one series");
+        }
+      };
+      differs("scene", series.scene_file, first.scene_file);
+      differs("scene contents (fnv1a)", series.scene_fingerprint, first.scene_fingerprint);
+      differs("robot", series.robot_file, first.robot_file);
+      differs("seed", std::to_string(series.seed), std::to_string(first.seed));
+      differs("runs", std::to_string(series.runs), std::to_string(first.runs));
+      differs("over_link", series.over_link ? "true" : "false", first.over_link ? "true" : "false");
+      differs("link_faults", series.link_faults, first.link_faults);
+      differs("number of shards", std::to_string(count), std::to_string(shards));
+    }
+    if (!shard_dirs[index].empty()) {
+      throw InputError(where + ": shard " + series.shard + " is also " + shard_dirs[index]);
+    }
+    shard_dirs[index] = dir;
+    const std::string runs_csv = (fs::path(dir) / "runs.csv").string();
+    const std::vector<int> expected = mission::ShardRuns(series.runs, index, count);
+    std::vector<bool> have(expected.size(), false);
+    for (const mission::TrialRecord& r : io::ReadRunsCsv(runs_csv)) {
+      const auto at = std::lower_bound(expected.begin(), expected.end(), r.run);
+      if (at == expected.end() || *at != r.run) {
+        throw InputError(runs_csv + ": run " + std::to_string(r.run) + " is not one of shard " +
+                         series.shard + "'s runs");
       }
-      seen.push_back(r.run);
+      const size_t k = static_cast<size_t>(at - expected.begin());
+      if (have[k]) throw InputError(runs_csv + ": run " + std::to_string(r.run) + " twice");
+      have[k] = true;
+      if (r.seed != mission::TrialSeed(static_cast<unsigned>(series.seed), r.run)) {
+        throw InputError(runs_csv + ": run " + std::to_string(r.run) + " has seed " +
+                         std::to_string(r.seed) + ", not the series' seed for it");
+      }
       all.push_back(r);
+    }
+    const long done = std::count(have.begin(), have.end(), true);
+    if (done != static_cast<long>(expected.size())) {
+      throw InputError(runs_csv + ": shard " + series.shard + " holds " + std::to_string(done) +
+                       " of its " + std::to_string(expected.size()) +
+                       " runs; complete it with planegrip trials --resume " + dir);
+    }
+  }
+  for (int i = 0; i < shards; ++i) {
+    if (shard_dirs[i].empty()) {
+      throw InputError("trials merge: shard " + std::to_string(i) + "/" + std::to_string(shards) +
+                       " is missing");
     }
   }
   MakeDirectory(options.out_dir);

@@ -3,10 +3,10 @@
 #include <string>
 #include <vector>
 
+#include "planegrip/hw/link_robot.hpp"
 #include "planegrip/io/scene_loader.hpp"
 #include "planegrip/io/yaml_config.hpp"
 #include "planegrip/kinematics/robot_model.hpp"
-#include "planegrip/hw/link_robot.hpp"
 #include "planegrip/mission/mission.hpp"
 #include "planegrip/sim/emulator.hpp"
 
@@ -71,14 +71,14 @@ struct MissionOptions {
   bool no_pose_correction = false;  ///< fuse views on odometry alone
   std::string link;                 ///< a serial device: the mission over the link, no scene
   int baud = 460800;
-  std::string camera_file;          ///< over the link: the sensor YAML (default: pico flex)
+  std::string camera_file;  ///< over the link: the sensor YAML (default: pico flex)
 };
 
 struct EmulatorOptions {
   std::string scene_file;
-  std::string pty_path;     ///< a symbolic link to the pseudo-terminal is made here
+  std::string pty_path;  ///< a symbolic link to the pseudo-terminal is made here
   std::string robot_file;
-  std::string truth_file;   ///< default: PATH.truth.json
+  std::string truth_file;  ///< default: PATH.truth.json
   long long seed = -1;
   sim::LinkFaults faults;
 };
@@ -88,11 +88,12 @@ struct TrialsOptions {
   int runs = 0;
   long long seed = 1;
   std::string out_dir;
-  std::string shard = "0/1";  ///< "i/n": the runs with index % n == i
-  std::string robot_file;     ///< empty: the scene's robot.description, else the default URDF
-  bool over_link = false;     ///< each mission through the protocol, over a pty pair
-  std::string link_faults;    ///< "corrupt=R,drop=R,latency_ms=T"
-  std::string resume_dir;     ///< complete the interrupted series in this directory
+  std::string shard = "0/1";      ///< "i/n": the runs with index % n == i
+  std::string robot_file;         ///< empty: the scene's robot.description, else the default URDF
+  bool over_link = false;         ///< each mission through the protocol, over a pty pair
+  std::string link_faults;        ///< "corrupt=R,drop=R,latency_ms=T"
+  std::string resume_dir;         ///< complete the interrupted series in this directory
+  std::string scene_fingerprint;  ///< read from a series.json: the scene's bytes when it began
 };
 
 struct TrialsMergeOptions {

@@ -1,11 +1,36 @@
 // planegrip: the command-line program. Parses arguments, calls the library, reports.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 
 #include "commands.hpp"
 #include "planegrip/core/error.hpp"
+
+namespace {
+
+// A number in [lo, hi], and finite: CLI11's Range and PositiveNumber let NaN through (every
+// comparison with it is false). With `above_lo`, lo itself is refused.
+CLI::Validator FiniteIn(double lo, double hi, bool above_lo = false) {
+  char description[96];
+  std::snprintf(description, sizeof description, "FLOAT in %s%g, %g]", above_lo ? "(" : "[", lo,
+                hi);
+  return CLI::Validator(
+      [lo, hi, above_lo](std::string& text) -> std::string {
+        double value = 0.0;
+        char bound[96];
+        std::snprintf(bound, sizeof bound, "%s%g, %g]", above_lo ? "(" : "[", lo, hi);
+        if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || value < lo ||
+            value > hi || (above_lo && value == lo)) {
+          return "'" + text + "' is not a finite number in " + bound;
+        }
+        return std::string();
+      },
+      description);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace planegrip::app;
@@ -23,7 +48,7 @@ int main(int argc, char** argv) {
   detect_cmd
       ->add_option("--depth-scale", detect.depth_scale_m,
                    "Metres per depth unit of a PNG (default 0.001 or the sensor file's)")
-      ->check(CLI::PositiveNumber);
+      ->check(FiniteIn(0.0, 1.0, true));
   detect_cmd->add_option("--preset", detect.preset,
                          "Detector preset: paper, kinect, segcomp-abw (default by input type)");
   detect_cmd->add_option("--detector", detect.detector_file, "Detector YAML over the preset");
@@ -37,7 +62,7 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("dir", eval.dir, "Directory of abw.test.N.range and .gt-seg files")
       ->required();
   eval_cmd->add_option("--tolerance", eval.tolerance, "Overlap tolerance T in (0.5, 1]")
-      ->check(CLI::Range(0.5000001, 1.0));
+      ->check(FiniteIn(0.5, 1.0, true));
   eval_cmd->add_option("--json", eval.json_file, "Also write the results as JSON");
   eval_cmd->add_option("--preset", eval.preset, "Detector preset");
   eval_cmd->add_option("--detector", eval.detector_file, "Detector YAML over the preset");
@@ -135,20 +160,20 @@ int main(int argc, char** argv) {
   emulator_cmd
       ->add_option("--corrupt-rate", emulator.faults.corrupt_rate,
                    "Probability that a frame has a byte changed")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(FiniteIn(0.0, 1.0));
   emulator_cmd
       ->add_option("--drop-rate", emulator.faults.drop_rate, "Probability that a frame is lost")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(FiniteIn(0.0, 1.0));
   emulator_cmd->add_option("--latency-ms", emulator.faults.latency_ms, "Delay every frame")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(FiniteIn(0.0, 10000.0));
   emulator_cmd
       ->add_option("--cut-after-s", emulator.faults.cut_after_s,
                    "Cut the link this long after the start")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(FiniteIn(0.0, 1e6));
   emulator_cmd
       ->add_option("--cut-in-carry-s", emulator.faults.cut_in_carry_s,
                    "Cut the link this long after the carry begins")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(FiniteIn(0.0, 1e6));
   TrialsMergeOptions merge;
   CLI::App* merge_cmd = trials_cmd->add_subcommand("merge", "Combine the shards' results");
   merge_cmd->add_option("dirs", merge.dirs, "Directories with runs.csv")->required();

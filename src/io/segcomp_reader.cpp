@@ -70,8 +70,13 @@ int SegCompImageNumber(const std::string& path) {
   static const std::regex kName(R"(abw\.test\.(\d+)\.[A-Za-z-]+)");
   std::smatch match;
   const std::string name = std::filesystem::path(path).filename().string();
-  if (std::regex_match(name, match, kName)) return std::stoi(match[1]);
-  return -1;
+  if (!std::regex_match(name, match, kName)) return -1;
+  const std::string digits = match[1];
+  if (digits.size() > 6) {  // ABW has 40 images; SegComp's sets, at most a few hundred
+    throw InputError(path + ": image number " + digits.substr(0, 12) +
+                     (digits.size() > 12 ? "..." : "") + " is too large (at most 6 digits)");
+  }
+  return std::stoi(digits);
 }
 
 sensor::OrganizedCloud SegCompRangeToCloud(const SunRaster& range, const SegCompCalibration& cal) {

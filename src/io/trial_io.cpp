@@ -72,13 +72,44 @@ void AppendRunsCsv(const std::string& path, const mission::TrialRecord& record) 
   if (!ok) throw InputError(path + ": write error");
 }
 
+namespace {
+
+// A whole field as a number, or false: no sign where none belongs, no trailing text.
+bool ParseInt(const std::string& text, long long lo, long long hi, long long* value) {
+  if (text.empty() || text.size() > 19) return false;
+  size_t used = 0;
+  try {
+    *value = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == text.size() && *value >= lo && *value <= hi;
+}
+
+bool ParseNumber(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  size_t used = 0;
+  try {
+    *value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == text.size();
+}
+
+}  // namespace
+
 std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open");
+  // A million runs of about 200 bytes: 256 MiB is room enough, and a bound.
+  const std::vector<uint8_t> bytes = ReadFileBytes(path, 256u << 20);
+  std::istringstream in(std::string(bytes.begin(), bytes.end()));
   std::string line;
   if (!std::getline(in, line) || line != Header()) {
     throw InputError(path + ": not a runs.csv of planegrip trials (header differs)");
   }
+  std::vector<std::string> names;  // the columns, for the messages
+  std::stringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) names.push_back(name);
   std::vector<mission::TrialRecord> records;
   for (int number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
@@ -86,35 +117,52 @@ std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {
     std::stringstream fields(line);
     for (std::string item; std::getline(fields, item, ',');) f.push_back(item);
     if (!line.empty() && line.back() == ',') f.push_back("");  // getline drops a last empty field
+    const std::string where = path + ": line " + std::to_string(number);
     if (f.size() != kFields) {
-      throw InputError(path + ": line " + std::to_string(number) + " has " +
-                       std::to_string(f.size()) + " fields, not " + std::to_string(kFields));
+      throw InputError(where + " has " + std::to_string(f.size()) + " fields, not " +
+                       std::to_string(kFields));
     }
-    try {
-      mission::TrialRecord r;
-      r.run = std::stoi(f[0]);
-      r.seed = static_cast<unsigned>(std::stoul(f[1]));
-      r.terminal_state = f[2];
-      r.success = f[3] == "1";
-      r.false_carry = f[4] == "1";
-      r.reached_grip_pose = f[5] == "1";
-      r.width_error_mm = std::stod(f[6]);
-      r.height_error_mm = std::stod(f[7]);
-      r.observation_p_error_mm = std::stod(f[8]);
-      r.observation_q_error_mm = std::stod(f[9]);
-      r.grip_position_error_mm = std::stod(f[10]);
-      r.lift_clearance_mm = std::stod(f[11]);
-      r.squeeze_force_n = std::stod(f[12]);
-      r.compute_ms = std::stod(f[13]);
-      for (size_t k = 0; k < 9; ++k) {
-        const std::string& e = f[14 + k];
-        r.plane_centre_error_mm[k / 3][k % 3] = e.empty() ? std::nan("") : std::stod(e);
-      }
-      records.push_back(r);
-    } catch (const std::exception&) {
-      throw InputError(path + ": line " + std::to_string(number) +
-                       " has a field that is not a number");
+    const auto bad = [&](size_t k, const std::string& what) {
+      return InputError(where + ": " + names[k] + " '" + f[k].substr(0, 40) + "' " + what);
+    };
+    mission::TrialRecord r;
+    long long integer = 0;
+    if (!ParseInt(f[0], 0, 999999999, &integer)) throw bad(0, "is not a run number >= 0");
+    r.run = static_cast<int>(integer);
+    if (!ParseInt(f[1], 0, 4294967295LL, &integer)) throw bad(1, "is not a seed (0 to 2^32 - 1)");
+    r.seed = static_cast<unsigned>(integer);
+    mission::MissionState state;
+    if (!mission::MissionStateFromString(f[2], &state)) throw bad(2, "is not a mission state");
+    r.terminal_state = f[2];
+    bool* const flags[3] = {&r.success, &r.false_carry, &r.reached_grip_pose};
+    for (size_t k = 3; k < 6; ++k) {
+      if (f[k] != "0" && f[k] != "1") throw bad(k, "must be 0 or 1");
+      *flags[k - 3] = f[k] == "1";
     }
+    // A carried state is a success or a false carry (the judge saw no carry), never both;
+    // any other state is neither.
+    const bool carried = state == mission::MissionState::kCarried;
+    if (r.success && !carried) throw bad(3, "disagrees with the terminal state " + f[2]);
+    if (r.false_carry && (!carried || r.success)) {
+      throw bad(4, "disagrees with the terminal state and success");
+    }
+    if (carried && !r.success && !r.false_carry) {
+      throw bad(3, "is 0, but a carried run is a success or a false carry");
+    }
+    double* const numbers[8] = {&r.width_error_mm,         &r.height_error_mm,
+                                &r.observation_p_error_mm, &r.observation_q_error_mm,
+                                &r.grip_position_error_mm, &r.lift_clearance_mm,
+                                &r.squeeze_force_n,        &r.compute_ms};
+    for (size_t k = 6; k < 14; ++k) {
+      if (!ParseNumber(f[k], numbers[k - 6])) throw bad(k, "is not a number");
+    }
+    for (size_t k = 0; k < 9; ++k) {
+      const std::string& e = f[14 + k];
+      double& centre = r.plane_centre_error_mm[k / 3][k % 3];
+      centre = std::nan("");
+      if (!e.empty() && !ParseNumber(e, &centre)) throw bad(14 + k, "is not a number or empty");
+    }
+    records.push_back(r);
   }
   return records;
 }

@@ -38,6 +38,16 @@ std::string to_string(MissionState state) {
   return "unknown";
 }
 
+bool MissionStateFromString(const std::string& name, MissionState* state) {
+  for (int i = 0; i <= static_cast<int>(MissionState::kCarried); ++i) {
+    if (to_string(static_cast<MissionState>(i)) == name) {
+      *state = static_cast<MissionState>(i);
+      return true;
+    }
+  }
+  return false;
+}
+
 MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
                          const sensor::PinholeCamera& camera, double depth_scale_m,
                          const MissionConfig& config) {

@@ -45,6 +45,13 @@ void ValidateCamera(const PinholeCamera& camera, const char* what) {
   if (!(std::isfinite(camera.cx_px) && std::isfinite(camera.cy_px))) {
     throw InputError(prefix + "principal point cx, cy must be finite");
   }
+  if (!(camera.cx_px >= 0.0 && camera.cx_px <= camera.width_px && camera.cy_px >= 0.0 &&
+        camera.cy_px <= camera.height_px)) {
+    throw InputError(prefix + "principal point (" + std::to_string(camera.cx_px) + ", " +
+                     std::to_string(camera.cy_px) + ") px is outside the " +
+                     std::to_string(camera.width_px) + " x " + std::to_string(camera.height_px) +
+                     " image");
+  }
 }
 
 }  // namespace planegrip::sensor

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -137,11 +138,18 @@ TEST(PlanegripDetect, BadInputExitsNonZeroWithAMessageNamingIt) {
       {"detect " + frame + " --intrinsics 200,200,112,85 --preset fancy" + out, "fancy"},
       {"detect " + frame + " --intrinsics 200,200,112,85 --repeat 0" + out, "repeat"},
       {"detect " + frame + " --intrinsics 200,200,112,85", "--out"},
+      {"detect " + frame + " --intrinsics 200,200,1e9,85" + out, "principal point"},
+      {"detect " + frame + " --intrinsics 200,200,112,-1" + out, "outside the 224 x 171 image"},
+      {"detect " + frame + " --intrinsics 200,200,112,85 --depth-scale nan" + out,
+       "--depth-scale: 'nan' is not a finite number in (0, 1]"},
+      {"detect " + frame + " --intrinsics 200,200,112,85 --depth-scale inf" + out, "--depth-scale"},
+      {"detect " + frame + " --intrinsics 200,200,112,85 --depth-scale 0" + out, "--depth-scale"},
+      {"eval-segcomp " + dir.path().string() + " --tolerance nan", "--tolerance"},
       {"frobnicate", "frobnicate"},
   };
   for (const Case& c : cases) {
     const Outcome run = RunPlanegrip(c.arguments, dir);
-    EXPECT_NE(run.exit_code, 0) << c.arguments;
+    EXPECT_EQ(run.exit_code, 2) << c.arguments;
     EXPECT_NE(run.output.find(c.expected), std::string::npos)
         << c.arguments << "\n  printed: " << run.output;
   }
@@ -186,8 +194,16 @@ TEST(PlanegripEvalSegComp, PrintsTheHooverTableAndWritesJson) {
 TEST(PlanegripEvalSegComp, ADirectoryWithoutImagesIsAnError) {
   testing::TempDir dir;
   const Outcome run = RunPlanegrip("eval-segcomp " + dir.path().string(), dir);
-  EXPECT_NE(run.exit_code, 0);
+  EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("no abw.test.N.range"), std::string::npos) << run.output;
+  // An image number too large for any SegComp set is named, not an internal error.
+  dir.Write("abw.test.99999999999999999999.range", "");
+  dir.Write("abw.test.99999999999999999999.gt-seg", "");
+  const Outcome huge = RunPlanegrip("eval-segcomp " + dir.path().string(), dir);
+  EXPECT_EQ(huge.exit_code, 2);
+  EXPECT_NE(huge.output.find("abw.test.99999999999999999999.range: image number 999999999999..."),
+            std::string::npos)
+      << huge.output;
 }
 
 TEST(PlanegripPlanViews, ReproducesThePapersObservationPositions) {
@@ -442,14 +458,89 @@ TEST(PlanegripTrials, ShardsMergeIntoTheSameRunsAsOneSeries) {
   for (const char* file : {"m/fig13_plane_centres.png", "m/fig14_positions.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir.File(file))) << file;
   }
-  // The same shard twice is refused; a bad shard too.
-  const Outcome twice = RunPlanegrip(
-      "trials merge " + dir.File("a") + " " + dir.File("a") + " --out " + dir.File("x"), dir);
-  EXPECT_EQ(twice.exit_code, 2);
-  EXPECT_NE(twice.output.find("more than one shard"), std::string::npos);
-  const Outcome bad = RunPlanegrip(common + dir.File("c") + " --shard 2/2", dir);
-  EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.output.find("--shard"), std::string::npos);
+  // Shard specs are parsed strictly, before anything runs.
+  for (const char* spec : {"2/2", "0/4/2", "0/4x", "-1/2", " 0/2", "0/0", "1/1000001"}) {
+    const Outcome bad = RunPlanegrip(common + dir.File("c") + " --shard '" + spec + "'", dir);
+    EXPECT_EQ(bad.exit_code, 2) << spec;
+    EXPECT_NE(bad.output.find("--shard: expected i/n"), std::string::npos) << bad.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.File("c/runs.csv")));
+}
+
+// trials merge takes only the shards of one series, whole, with valid rows: anything else is a
+// named error (exit 2) and no merged output.
+TEST(PlanegripTrials, MergeRefusesShardsThatAreNotOneWholeSeries) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  const std::string common = "trials --scene " + scene + " --runs 4 --seed 11 --out ";
+  ASSERT_EQ(RunPlanegrip(common + dir.File("a") + " --shard 0/2", dir).exit_code, 0);
+  ASSERT_EQ(RunPlanegrip(common + dir.File("b") + " --shard 1/2", dir).exit_code, 0);
+  namespace fs = std::filesystem;
+  // A copy of shard b with one file changed by `edit` (its text in, the new text out).
+  int copies = 0;
+  const auto changed = [&](const std::string& file,
+                           const std::function<std::string(std::string)>& edit) {
+    const std::string copy = dir.File("b" + std::to_string(++copies));
+    fs::copy(dir.File("b"), copy, fs::copy_options::recursive);
+    const std::string text = ReadText(copy + "/" + file);
+    std::ofstream(copy + "/" + file, std::ios::trunc) << edit(text);
+    return copy;
+  };
+  const auto replace = [](const std::string& from, const std::string& to) {
+    return [from, to](std::string text) {
+      const size_t at = text.find(from);
+      return at == std::string::npos ? text : text.replace(at, from.size(), to);
+    };
+  };
+  const auto last_row = [](std::string text) {  // drop the last run
+    text.pop_back();
+    return text.substr(0, text.rfind('\n') + 1);
+  };
+  const auto row_field = [](int field, const std::string& value) {
+    return [field, value](std::string text) {  // in the first data row
+      size_t at = text.find('\n') + 1;
+      for (int k = 0; k < field; ++k) at = text.find(',', at) + 1;
+      const size_t end = text.find_first_of(",\n", at);
+      return text.replace(at, end - at, value);
+    };
+  };
+  const struct {
+    std::string second, expected;
+  } cases[] = {
+      {dir.File("a"), "is also"},  // the same shard twice
+      {changed("series.json", replace("\"seed\": 11", "\"seed\": 12")), "seed '12' differs"},
+      {changed("series.json", replace("\"runs\": 4", "\"runs\": 6")), "runs '6' differs"},
+      {changed("series.json", replace("\"scene_fnv1a\": \"", "\"scene_fnv1a\": \"0")),
+       "scene contents"},
+      {changed("series.json", replace("1/2", "1/3")), "number of shards '3' differs"},
+      {changed("runs.csv", last_row), "holds 1 of its 2 runs"},
+      {changed("runs.csv", row_field(0, "-1")), "run '-1' is not a run number"},
+      {changed("runs.csv", row_field(0, "0")), "run 0 is not one of shard 1/2's runs"},
+      {changed("runs.csv", row_field(1, "5")), "has seed 5"},
+      {changed("runs.csv", row_field(2, "teleported")), "'teleported' is not a mission state"},
+      {changed("runs.csv", row_field(3, "yes")), "success 'yes' must be 0 or 1"},
+      {changed("runs.csv", row_field(3, "0")), "a carried run is a success or a false carry"},
+      {changed("runs.csv", row_field(6, "12abc")), "'12abc' is not a number"},
+      {changed("series.json", [](std::string) { return std::string("{"); }), "not a series.json"},
+  };
+  for (const auto& c : cases) {
+    const Outcome run = RunPlanegrip(
+        "trials merge " + dir.File("a") + " " + c.second + " --out " + dir.File("m"), dir);
+    EXPECT_EQ(run.exit_code, 2) << c.expected << "\n" << run.output;
+    EXPECT_NE(run.output.find(c.expected), std::string::npos) << c.expected << "\n" << run.output;
+  }
+  const Outcome missing =
+      RunPlanegrip("trials merge " + dir.File("a") + " --out " + dir.File("m"), dir);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("shard 1/2 is missing"), std::string::npos) << missing.output;
+  EXPECT_FALSE(fs::exists(dir.File("m/runs.csv")));
+  // And the two true shards merge.
+  EXPECT_EQ(
+      RunPlanegrip(
+          "trials merge " + dir.File("a") + " " + dir.File("b") + " --out " + dir.File("m"), dir)
+          .exit_code,
+      0);
+  EXPECT_EQ(io::ReadRunsCsv(dir.File("m/runs.csv")).size(), 4u);
 }
 
 TEST(PlanegripConfigDump, PrintsAPresetThatLoadsBack) {

@@ -32,7 +32,8 @@ struct SegCompCalibration {
 /// second calibration, all others the first.
 SegCompCalibration SegCompCalibrationForImage(int number);
 
-/// The N of a file named like "abw.test.N.range", or -1.
+/// The N of a file named like "abw.test.N.range", or -1; InputError naming the file for an N
+/// of more than 6 digits.
 int SegCompImageNumber(const std::string& path);
 
 /// Converts an ABW range raster to an organized cloud in the scanner frame, in metres;

@@ -62,6 +62,8 @@ enum class MissionState {
   kCarried,          ///< gripped, lifted and carried: the mission's success
 };
 std::string to_string(MissionState state);
+/// The state named `name` (as to_string gives it); false for no state of that name.
+bool MissionStateFromString(const std::string& name, MissionState* state);
 
 struct ViewRecord {
   std::string name;                    ///< "O", "P", "Q"
