@@ -32,6 +32,7 @@
 #include "planegrip/perception/segmentation_score.hpp"
 #include "planegrip/planning/grip_planner.hpp"
 #include "planegrip/planning/observation_planner.hpp"
+#include "planegrip/sim/grip_physics.hpp"
 #include "planegrip/sim/scene.hpp"
 #include "planegrip/sim/sim_robot.hpp"
 
@@ -380,13 +381,20 @@ int RunPlanGrip(const PlanGripOptions& options) {
     std::vector<std::string> wanted;
     std::stringstream list(options.faces);
     for (std::string name; std::getline(list, name, ',');) wanted.push_back(name);
+    std::vector<std::string> taken;
     for (const std::string& name : wanted) {
       const bool every = name == "all";
+      if (std::find(taken.begin(), taken.end(), name) != taken.end()) {
+        throw InputError("--faces: '" + name + "' is listed twice");
+      }
+      taken.push_back(name);
       bool found = false;
       for (const sim::SceneFace& f : all) {
         if (!every && f.name != name) continue;
-        faces.push_back(io::ToGripFace(f));
         found = true;
+        if (std::any_of(faces.begin(), faces.end(), [&](const auto& g) { return g.id == f.name; }))
+          continue;  // "all" and a name
+        faces.push_back(io::ToGripFace(f));
       }
       if (!found) {
         std::string names;
@@ -400,6 +408,11 @@ int RunPlanGrip(const PlanGripOptions& options) {
     const Eigen::Isometry3d X_WC = kinematics::CameraPoseInWorld(robot, X_WB);  // the planes' frame
     std::vector<Eigen::Vector2d> outline;
     const std::vector<io::DetectedPlaneRecord> planes = io::ReadPlanesJson(options.planes_file);
+    if (planes.size() > planning::kMaxGripFaces) {
+      throw InputError(options.planes_file + ": " + std::to_string(planes.size()) +
+                       " planes; plan-grip takes at most " +
+                       std::to_string(planning::kMaxGripFaces) + " (the object's planes)");
+    }
     for (size_t i = 0; i < planes.size(); ++i) {
       planning::GripFace face;
       face.id = std::to_string(i + 1);                   // the plane's label in labels.png
@@ -424,7 +437,16 @@ int RunPlanGrip(const PlanGripOptions& options) {
   std::printf("%zu faces, %zu poses considered; status: %s%s%s\n", faces.size(),
               plan.candidates.size(), planning::to_string(plan.status).c_str(),
               plan.message.empty() ? "" : ": ", plan.message.c_str());
-  for (const std::string& why : plan.pairs_rejected) std::printf("  left out: %s\n", why.c_str());
+  // The reasons for the first few pairs left out, and how many more (all in --json): the
+  // output stays short however many planes came in.
+  constexpr size_t kReasonsShown = 10;
+  for (size_t i = 0; i < plan.pairs_rejected.size() && i < kReasonsShown; ++i) {
+    std::printf("  left out: %s\n", plan.pairs_rejected[i].c_str());
+  }
+  if (plan.pairs_rejected.size() > kReasonsShown) {
+    std::printf("  ... and %zu more left out%s\n", plan.pairs_rejected.size() - kReasonsShown,
+                options.json_file.empty() ? " (all in --json)" : "");
+  }
   if (plan.status == planning::GripStatus::kOk) {
     int feasible = 0;
     for (const auto& c : plan.candidates) feasible += c.feasible;
@@ -457,6 +479,16 @@ RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_fi
   if (robot.empty()) robot = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
   setup.model = io::LoadRobotModel(robot);
   sim::CheckSceneAgainstRobot(setup.settings.scene, setup.model, scene_file);
+  // The physics model, built once before anything runs: what MuJoCo refuses is found now,
+  // with the scene named, not after the mission's views and planning.
+  try {
+    const sim::GripPhysics check(setup.settings.scene.object, setup.model,
+                                 setup.settings.scene.robot_start, kinematics::StowedPosture(),
+                                 setup.settings.physics);
+  } catch (const InputError& e) {
+    throw InputError(scene_file + " with " + robot +
+                     ": the simulator cannot model this object and robot: " + e.what());
+  }
   const std::string sensor = setup.settings.sensor_file.empty()
                                  ? std::string(PLANEGRIP_CONFIG_DIR) + "/sensors/pico_flex.yaml"
                                  : setup.settings.sensor_file;

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "planegrip/core/error.hpp"
+#include "planegrip/io/file_bytes.hpp"
 
 namespace planegrip::io {
 namespace {
@@ -79,11 +80,12 @@ nlohmann::json GripPlanToJson(const planning::GripPlan& plan,
 }
 
 std::vector<DetectedPlaneRecord> ReadPlanesJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open");
+  // detect writes at most 65535 planes (its label image is 16-bit) of a few hundred bytes
+  // each: 16 MiB is room enough, and a bound.
+  const std::vector<uint8_t> bytes = ReadFileBytes(path, 16u << 20);
   nlohmann::json json;
   try {
-    json = nlohmann::json::parse(in);
+    json = nlohmann::json::parse(bytes.begin(), bytes.end());
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": not valid JSON: " + e.what());
   }

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "planegrip/core/error.hpp"
+#include "planegrip/io/file_bytes.hpp"
 
 namespace planegrip::io {
 namespace {
@@ -168,15 +170,61 @@ kinematics::LegModel LoadLeg(const std::string& path, const urdf::ModelInterface
   return leg;
 }
 
+// What urdfdom lets through: a link that is the child of two joints (the model keeps one of
+// them), joint limits upside down or not finite, boxes of no or negative size, negative or
+// non-finite masses. Each named, with the joint or link.
+void CheckTreeAndValues(const std::string& path, const urdf::ModelInterface& model) {
+  std::map<std::string, std::string> parent_joint;  // child link: the joint that holds it
+  for (const auto& [name, joint] : model.joints_) {
+    const auto [at, inserted] = parent_joint.emplace(joint->child_link_name, name);
+    if (!inserted) {
+      throw InputError(path + ": link '" + joint->child_link_name + "' has two parents (joints '" +
+                       at->second + "' and '" + name + "'): a URDF must be a tree");
+    }
+    const auto finite = [](double v) { return std::isfinite(v); };
+    const urdf::Pose& o = joint->parent_to_joint_origin_transform;
+    if (!(finite(o.position.x) && finite(o.position.y) && finite(o.position.z) &&
+          finite(o.rotation.x) && finite(o.rotation.y) && finite(o.rotation.z) &&
+          finite(o.rotation.w))) {
+      throw InputError(path + ": joint '" + name + "': origin must be finite");
+    }
+    if (joint->limits &&
+        (joint->type == urdf::Joint::REVOLUTE || joint->type == urdf::Joint::PRISMATIC)) {
+      const urdf::JointLimits& l = *joint->limits;
+      if (!(finite(l.lower) && finite(l.upper) && l.lower < l.upper)) {
+        throw InputError(path + ": joint '" + name + "': limit lower " + std::to_string(l.lower) +
+                         " must be below upper " + std::to_string(l.upper) + " (both finite)");
+      }
+      if (!(finite(l.effort) && l.effort > 0.0 && finite(l.velocity) && l.velocity > 0.0)) {
+        throw InputError(path + ": joint '" + name + "': effort and velocity limits must be " +
+                         "positive and finite");
+      }
+    }
+  }
+  for (const auto& [name, link] : model.links_) {
+    if (link->inertial && !(std::isfinite(link->inertial->mass) && link->inertial->mass >= 0.0)) {
+      throw InputError(path + ": link '" + name + "': mass must be finite and >= 0");
+    }
+    for (const auto& collision : link->collision_array) {
+      if (!collision || !collision->geometry || collision->geometry->type != urdf::Geometry::BOX) {
+        continue;
+      }
+      const urdf::Vector3& d = static_cast<const urdf::Box*>(collision->geometry.get())->dim;
+      if (!(d.x > 0.0 && d.y > 0.0 && d.z > 0.0 && d.x < 100.0 && d.y < 100.0 && d.z < 100.0)) {
+        throw InputError(path + ": link '" + name +
+                         "': a collision box's size must be in (0, 100) m");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 kinematics::RobotModel LoadRobotModel(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  const std::vector<uint8_t> bytes = ReadFileBytes(path, 4u << 20);  // a robot is kilobytes
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(std::string(bytes.begin(), bytes.end()));
   if (!model) throw InputError(path + ": not a valid URDF (urdfdom could not parse it)");
+  CheckTreeAndValues(path, *model);
   kinematics::RobotModel robot;
   robot.name = model->getName();
   if (!model->getLink("base_link")) throw InputError(path + ": no link 'base_link' (frame B)");

@@ -1,7 +1,9 @@
 #include "planegrip/io/scene_loader.hpp"
 
 #include <filesystem>
+#include <limits>
 
+#include "planegrip/sim/depth_sensor.hpp"
 #include "yaml_section.hpp"
 
 namespace planegrip::io {
@@ -14,6 +16,7 @@ constexpr double kDeg = M_PI / 180.0;
 // vertices, placed (as the robot) within 100 m of the origin.
 constexpr double kMaxObjectM = 5.0, kMaxPlaceM = 100.0;
 constexpr size_t kMaxVertices = 200;
+constexpr double kMinThicknessM = 0.005;  // 5 mm: a sheet of cardboard, not of paper
 
 std::vector<double> Numbers(const Section& section, const std::string& key, size_t count) {
   const std::vector<double> values = section.Get<std::vector<double>>(key);
@@ -208,6 +211,29 @@ SceneSettings LoadSceneSettings(const std::string& path) {
                          Section::Number(kMaxObjectM) + " m, z >= 0");
       }
       spec.vertices_m.emplace_back(p[0], p[1], p[2]);
+      for (size_t j = 0; j < i; ++j) {
+        if (spec.vertices_m[j] == spec.vertices_m[i]) {
+          throw InputError(path + ": key 'object.vertices_m' point " + std::to_string(i) +
+                           " repeats point " + std::to_string(j));
+        }
+      }
+    }
+    // A solid, not a sheet or a stick: its hull has faces, and is at least kMinThicknessM
+    // thick across each (the widths along the faces' normals).
+    const sim::ConvexSolid solid = sim::ObjectSolid(spec);
+    double thinnest = solid.planes.size() >= 4 ? std::numeric_limits<double>::infinity() : 0.0;
+    for (const Eigen::Vector4d& plane : solid.planes) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const Eigen::Vector3d& v : spec.vertices_m) {
+        const double along = plane.head<3>().dot(v);
+        lo = std::min(lo, along), hi = std::max(hi, along);
+      }
+      thinnest = std::min(thinnest, hi - lo);
+    }
+    if (!(thinnest >= kMinThicknessM)) {
+      throw InputError(path + ": key 'object.vertices_m' spans no solid: its hull is " +
+                       Section::Number(1e3 * thinnest) + " mm thick (coplanar or collinear " +
+                       "points?), at least " + Section::Number(1e3 * kMinThicknessM) + " mm");
     }
   } else {
     throw InputError(path + ": key 'object.shape' must be box, prism or polyhedron, not '" + shape +
@@ -222,8 +248,9 @@ SceneSettings LoadSceneSettings(const std::string& path) {
     spec.X_WO.position_m = {p[0], p[1]};
   }
   if (object.Has("yaw_deg")) spec.X_WO.yaw_rad = object.Within("yaw_deg", -360.0, 360.0) * kDeg;
-  if (object.Has("mass_kg")) spec.mass_kg = object.Positive("mass_kg");
-  if (object.Has("friction")) spec.friction = object.Positive("friction");
+  // From a sheet of paper to far more than two hands lift; from ice to rubber on rubber.
+  if (object.Has("mass_kg")) spec.mass_kg = object.Within("mass_kg", 0.001, 100.0);
+  if (object.Has("friction")) spec.friction = object.Within("friction", 0.01, 5.0);
 
   if (top.Has("robot")) {
     const Section robot(path, "robot", top.Child("robot"), {"start", "description"});

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
+
+#include "planegrip/core/error.hpp"
 
 namespace planegrip::mission {
 namespace {
@@ -32,6 +35,8 @@ std::string to_string(MissionState state) {
       return "robot_stopped";
     case MissionState::kLinkLost:
       return "link_lost";
+    case MissionState::kError:
+      return "error";
     case MissionState::kCarried:
       return "carried";
   }
@@ -48,10 +53,12 @@ bool MissionStateFromString(const std::string& name, MissionState* state) {
   return false;
 }
 
-MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
-                         const sensor::PinholeCamera& camera, double depth_scale_m,
-                         const MissionConfig& config) {
-  MissionReport report;
+namespace {
+
+// The mission's steps, filling `report` as they go: every failure a named state.
+void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
+                     const sensor::PinholeCamera& camera, double depth_scale_m,
+                     const MissionConfig& config, MissionReport& report) {
   GripController controller(robot, model, config.controller);
   perception::PlaneDetector detector(config.detector);
   mapping::PlaneMap map(config.map);
@@ -66,12 +73,11 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     if (config.on_phase) config.on_phase(report.phases.back());
   };
   // Every failure: a named state, the arms stowed.
-  const auto fail = [&](MissionState state, const std::string& message) -> MissionReport& {
+  const auto fail = [&](MissionState state, const std::string& message) {
     report.state = state;
     report.message = message;
     report.final_pose_believed = believed();
     report.arms_stowed = controller.Stow();
-    return report;
   };
 
   // A robot that stopped (an emergency stop, a lost link) is not moved again: the mission
@@ -120,7 +126,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   // unknown (only a lower bound): with `max_back_offs`, back off along the heading and look
   // again, the earlier view discarded.
   observe("O");
-  if (halted()) return report;
+  if (halted()) return;
   auto start = Clock::now();
   report.first_estimate = perception::EstimateObject(report.views[0].planes,
                                                      report.views[0].pose_believed, config.object);
@@ -152,9 +158,9 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
     map = mapping::PlaneMap(config.map);
     move_to({here.position_m - back * heading, here.yaw_rad});
     add_phase({"back off", 0.0, ""});
-    if (halted()) return report;
+    if (halted()) return;
     observe("O");
-    if (halted()) return report;
+    if (halted()) return;
     start = Clock::now();
     report.first_estimate = perception::EstimateObject(
         report.views[0].planes, report.views[0].pose_believed, config.object);
@@ -181,9 +187,9 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
                           : std::vector<std::pair<std::string, Pose2>>{{"Q", left}, {"P", right}}) {
     move_to(pose);
     add_phase({"move to " + name, 0.0, ""});
-    if (halted()) return report;
+    if (halted()) return;
     observe(name);
-    if (halted()) return report;
+    if (halted()) return;
   }
 
   start = Clock::now();
@@ -227,7 +233,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   }
   move_to(report.grip.X_WR);
   add_phase({"move to R", 0.0, ""});
-  if (halted()) return report;
+  if (halted()) return;
   report.final_pose_believed = believed();
   report.manipulation = controller.Run(report.motion);
   report.arms_stowed = controller.ArmsStowed();
@@ -243,7 +249,7 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
         return fail(MissionState::kGripUnreachable, message);
       case GripFailure::kStopped:
         if (!halted()) report.state = MissionState::kRobotStopped, report.message = message;
-        return report;
+        return;
       default:
         return fail(MissionState::kObjectSlipped, message);
     }
@@ -252,6 +258,30 @@ MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
   report.message =
       "gripped, lifted and carried " +
       std::to_string(static_cast<int>(std::lround(report.motion.config.carry_m * 100))) + " cm";
+  return;
+}
+
+}  // namespace
+
+MissionReport RunMission(Robot* robot, const kinematics::RobotModel& model,
+                         const sensor::PinholeCamera& camera, double depth_scale_m,
+                         const MissionConfig& config) {
+  MissionReport report;
+  try {
+    RunMissionSteps(robot, model, camera, depth_scale_m, config, report);
+  } catch (const InputError&) {
+    throw;  // bad settings, found before the robot moves: the caller's error to report
+  } catch (const std::exception& e) {
+    // Anything else that fails half-way still ends in a named state, with the arms stowed if
+    // the robot still answers.
+    report.state = MissionState::kError;
+    report.message = std::string("the mission failed: ") + e.what();
+    try {
+      report.arms_stowed = GripController(robot, model, config.controller).Stow();
+    } catch (const std::exception&) {
+      report.arms_stowed = false;
+    }
+  }
   return report;
 }
 

@@ -175,6 +175,10 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
                   const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& X_WB,
                   const kinematics::RobotModel& robot, const GripPlannerConfig& config) {
   ValidateConfig(config);
+  if (faces.size() > kMaxGripFaces) {
+    throw InputError("grip planner: " + std::to_string(faces.size()) + " faces, at most " +
+                     std::to_string(kMaxGripFaces) + " (one object's faces are far fewer)");
+  }
   GripPlan plan;
   if (robot.left_hand < 0 || robot.right_hand < 0) {
     throw InputError("grip planner: the robot model has no left and right hands");

@@ -330,6 +330,42 @@ TEST(PlanegripPlanGrip, PlansFromDetectedPlanesInTheCameraFrame) {
   EXPECT_NEAR(json["movement_m"].get<double>(), 0.457, 0.010);
 }
 
+// However many planes come in, the output stays short, and too many are refused by name.
+TEST(PlanegripPlanGrip, BoundsItsInputAndItsOutput) {
+  testing::TempDir dir;
+  // n vertical planes facing the sensor, all parallel: n (n - 1) / 2 pairs, none grippable.
+  const auto planes = [&](int n) {
+    nlohmann::json list = nlohmann::json::array();
+    for (int i = 0; i < n; ++i) {
+      const double z = 0.3 + 0.01 * i;
+      list.push_back({{"normal", {0, 0, -1}},
+                      {"offset_m", z},
+                      {"centroid_m", {0, 0, z}},
+                      {"area_m2", 0.01},
+                      {"hull_m", {{-0.05, -0.05, z}, {0.05, -0.05, z}, {0.05, 0.05, z}}}});
+    }
+    return dir.Write("p" + std::to_string(n) + ".json", nlohmann::json{{"planes", list}}.dump());
+  };
+  const Outcome many = RunPlanegrip("plan-grip --planes " + planes(65) + " --pose 0,0,0", dir);
+  EXPECT_EQ(many.exit_code, 2);
+  EXPECT_NE(many.output.find("p65.json: 65 planes; plan-grip takes at most 64"), std::string::npos)
+      << many.output;
+  const Outcome most = RunPlanegrip("plan-grip --planes " + planes(64) + " --pose 0,0,0", dir);
+  EXPECT_EQ(most.exit_code, 1) << most.output;
+  EXPECT_LE(std::count(most.output.begin(), most.output.end(), '\n'), 13) << most.output;
+  EXPECT_NE(most.output.find("more left out (all in --json)"), std::string::npos) << most.output;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  const Outcome twice =
+      RunPlanegrip("plan-grip --scene " + scene + " --faces left,right,left --from 0,0,0", dir);
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.output.find("--faces: 'left' is listed twice"), std::string::npos)
+      << twice.output;
+  const Outcome overlap =
+      RunPlanegrip("plan-grip --scene " + scene + " --faces all,left --from 0,0,0", dir);
+  EXPECT_EQ(overlap.exit_code, 0) << overlap.output;
+  EXPECT_NE(overlap.output.find("5 faces"), std::string::npos) << overlap.output;
+}
+
 TEST(PlanegripPlanGrip, FailuresAreStatusesAndBadInputIsAnError) {
   testing::TempDir dir;
   const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
@@ -358,6 +394,35 @@ TEST(PlanegripPlanGrip, FailuresAreStatusesAndBadInputIsAnError) {
                    dir);
   EXPECT_EQ(robot.exit_code, 2);
   EXPECT_NE(robot.output.find("r.urdf"), std::string::npos);
+}
+
+// A robot the simulator cannot model (hands with collision boxes of a nanometre: MuJoCo
+// refuses bodies that light) is found before the mission or the series begins, with the scene
+// and the robot named; nothing is written.
+TEST(PlanegripMission, APhysicsModelMuJoCoRefusesIsFoundBeforeAnythingRuns) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  std::string urdf =
+      ReadText(std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+  const std::string hand = "<geometry><box size=\"0.10 0.050 0.040\"/></geometry></collision>";
+  for (size_t at = urdf.find(hand); at != std::string::npos; at = urdf.find(hand, at)) {
+    urdf.replace(at, hand.size(),
+                 "<geometry><box size=\"1e-9 1e-9 1e-9\"/></geometry></collision>");
+  }
+  const std::string robot = dir.Write("tiny_hands.urdf", urdf);
+  for (const std::string& command :
+       {"mission --scene " + scene + " --robot " + robot + " --out " + dir.File("m"),
+        "trials --scene " + scene + " --robot " + robot + " --runs 3 --out " + dir.File("t")}) {
+    const Outcome run = RunPlanegrip(command, dir);
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find("paper_box.yaml with " + robot +
+                              ": the simulator cannot model this object and robot"),
+              std::string::npos)
+        << run.output;
+    EXPECT_EQ(run.output.find("observe O"), std::string::npos) << run.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.File("m/report.json")));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("t/runs.csv")));
 }
 
 TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {

@@ -77,5 +77,45 @@ TEST(LoadRobotModel, RejectsRobotsItCannotModelByName) {
             std::string::npos);
 }
 
+// What urdfdom accepts but a robot cannot be: each named, with its joint or link.
+TEST(LoadRobotModel, RejectsWhatIsNotATreeOrNotPhysical) {
+  testing::TempDir dir;
+  const auto error = [&](const std::string& text) {
+    return testing::InputErrorOf([&] { LoadRobotModel(dir.Write("r.urdf", text)); });
+  };
+  const auto with = [](const std::string& pattern, const std::string& replacement) {
+    const std::string text = std::regex_replace(Text(), std::regex(pattern), replacement,
+                                                std::regex_constants::format_first_only);
+    EXPECT_NE(text, Text()) << pattern;  // the pattern matched
+    return text;
+  };
+  const std::string second_parent =
+      "<joint name=\"again\" type=\"fixed\"><parent link=\"left_track\"/>"
+      "<child link=\"body\"/></joint></robot>";
+  const struct {
+    std::string text, expected;
+  } cases[] = {
+      {with("</robot>", second_parent),
+       "link 'body' has two parents (joints 'again' and 'body_mount')"},
+      {with("lower=\"-([0-9.]+)\" upper=\"([0-9.]+)\"", "lower=\"$2\" upper=\"-$1\""),
+       "limit lower 1.570800 must be below upper -1.570800"},
+      // urdfdom itself refuses numbers it cannot read, NaN and infinity among them.
+      {with("lower=\"-[0-9.]+\"", "lower=\"nan\""), "not a valid URDF"},
+      {with("effort=\"20\"", "effort=\"-1\""), "effort and velocity limits"},
+      {with("<collision><geometry><box size=\"0.390 0.420 0.170\"/>",
+            "<collision><geometry><box size=\"0.390 -0.420 0.170\"/>"),
+       "link 'body': a collision box's size must be in (0, 100) m"},
+      {with("<origin xyz=\"0 0 0.110\"", "<origin xyz=\"0 0 nan\""), "not a valid URDF"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = error(c.text);
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.expected << ": " << message;
+    EXPECT_NE(message.find("r.urdf"), std::string::npos) << c.expected << ": " << message;
+  }
+  EXPECT_NE(
+      testing::InputErrorOf([&] { LoadRobotModel(dir.path().string()); }).find("is a directory"),
+      std::string::npos);
+}
+
 }  // namespace
 }  // namespace planegrip::io

@@ -96,6 +96,17 @@ TEST(LoadScene, RefusesNonFiniteAndOutOfRangeNumbersByKey) {
       {"object: {shape: box}\nrobot: {start: {yaw_deg: -.inf}}", "'robot.start.yaw_deg'"},
       {"object: {shape: polyhedron, vertices_m: [[0,0,0],[1,0,0],[0,1,0],[0,0,1e9]]}",
        "each within 5 m"},
+      {"object: {shape: box, mass_kg: 1e-30}", "'object.mass_kg' must be in [0.001, 100]"},
+      {"object: {shape: box, friction: 1e-9}", "'object.friction' must be in [0.01, 5]"},
+      // Degenerate solids: a sheet, a stick, a repeated point, a sliver of a micrometre.
+      {"object: {shape: polyhedron, vertices_m: [[0,0,0],[0.1,0,0],[0,0.1,0],[0.1,0.1,0]]}",
+       "spans no solid: its hull is 0 mm thick"},
+      {"object: {shape: polyhedron, vertices_m: [[0,0,0],[0,0,0.05],[0,0,0.1],[0,0,0.15]]}",
+       "spans no solid"},
+      {"object: {shape: polyhedron, vertices_m: [[0,0,0],[0.1,0,0],[0,0.1,0],[0.1,0,0]]}",
+       "point 3 repeats point 1"},
+      {"object: {shape: polyhedron, vertices_m: [[0,0,0],[0.1,0,0],[0,0.1,0],[0,0,0.004]]}",
+       "mm thick (coplanar or collinear points?), at least 5 mm"},
   };
   for (const auto& [text, expected] : cases) {
     EXPECT_NE(error(text).find(expected), std::string::npos) << text << ": " << error(text);

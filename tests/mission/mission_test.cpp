@@ -271,5 +271,31 @@ TEST(RunMission, TheLeftViewFirstOrderVisitsQBeforeP) {
   EXPECT_GT(run.targets[0].position_m.y(), 0.3);  // Q is on the left (+Y)
 }
 
+// A failure the mission does not expect (here the robot's driver throwing on the way to P)
+// still ends in a named state, with the message, the arms stowed and the views so far kept.
+TEST(RunMission, AnUnexpectedFailureHalfWayIsTheErrorState) {
+  class FailingRobot : public RecordingRobot {
+   public:
+    using RecordingRobot::RecordingRobot;
+    Pose2 MoveTo(const Pose2& target) override {
+      if (++moves == 2) throw std::runtime_error("driver fault: track controller not responding");
+      return RecordingRobot::MoveTo(target);
+    }
+    int moves = 0;
+  };
+  sim::Scene scene;
+  const kinematics::RobotModel model = Model();
+  const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
+  sim::SimRobot sim(scene, model, camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
+  FailingRobot robot(&sim);
+  const MissionReport r = RunMission(&robot, model, camera, 0.001, {});
+  EXPECT_EQ(r.state, MissionState::kError);
+  EXPECT_EQ(to_string(r.state), "error");
+  EXPECT_NE(r.message.find("driver fault: track controller not responding"), std::string::npos)
+      << r.message;
+  EXPECT_TRUE(r.arms_stowed);
+  EXPECT_EQ(r.views.size(), 2u);  // O and P were seen; the move to Q failed
+}
+
 }  // namespace
 }  // namespace planegrip::mission

@@ -106,6 +106,9 @@ struct GripPlan {
 /// lands inside its face with the margin. The nearest feasible R to `X_WB` wins (movement =
 /// translation; the smaller turn breaks ties), refined by bisection to the edge of the feasible
 /// stretch.
+/// The most faces PlanGrip takes: every pair is tried, with a few hundred poses each (64 faces
+/// are 2016 pairs, under a second; 256 took 8 s and 1.5 GB). InputError above it.
+constexpr size_t kMaxGripFaces = 64;
 GripPlan PlanGrip(const std::vector<GripFace>& faces,
                   const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& X_WB,
                   const kinematics::RobotModel& robot, const GripPlannerConfig& config);
