@@ -44,7 +44,8 @@ debug:
 fresh-check:
 	@scripts/fresh-check.sh
 
-# The link's frame decoder under libFuzzer (clang, ASan, UBSan) for FUZZ_SECONDS (default 60).
+# Every libFuzzer target (the link's frame decoder and each file reader; clang, ASan, UBSan)
+# for FUZZ_SECONDS each (default 60; CI runs 15).
 FUZZ_SECONDS ?= 60
 fuzz:
 	@scripts/install-deps.sh --only clang libclang-rt-14-dev

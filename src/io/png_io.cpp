@@ -60,7 +60,10 @@ bool DecodeGray16(const std::vector<uint8_t>& bytes, PngHeader* header,
     return false;
   }
   MemoryReader reader{bytes.data(), bytes.size(), 0};
-  png_bytep* rows = nullptr;
+  // volatile: it is set after setjmp, and a local changed between setjmp and longjmp has no
+  // defined value after the jump unless it is (without it the rows leaked on a truncated
+  // image: found by the PNG fuzzer).
+  png_bytep* volatile rows = nullptr;
   if (setjmp(png_jmpbuf(png))) {
     png_free(png, rows);
     png_destroy_read_struct(&png, &info, nullptr);

@@ -62,10 +62,6 @@ inline V4f Load4(const float* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-inline void Add4(float* p, V4f v) {
-  v += Load4(p);
-  std::memcpy(p, &v, sizeof v);
-}
 inline V4f Keep4(V4f v, V4i mask) { return reinterpret_cast<V4f>(reinterpret_cast<V4i>(v) & mask); }
 inline V4f Abs4(V4f v) {
   return reinterpret_cast<V4f>(reinterpret_cast<V4i>(v) &
@@ -353,7 +349,8 @@ void PlaneDetector::FitStrip(const sensor::OrganizedCloud& cloud, int cy) {
       sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
       syy += dy * dy, syz += dy * dz, szz += dz * dz;
       // The pixel to the left (for the first block, lane 0 has none: `inside` is 0 there).
-      const V4f left = u > 0 ? Load4(zs + row - 1) : __builtin_shuffle(z, V4i{0, 0, 1, 2});
+      // (Lanes by subscript, which GCC and clang both take; __builtin_shuffle is GCC's only.)
+      const V4f left = u > 0 ? Load4(zs + row - 1) : V4f{z[0], z[0], z[1], z[2]};
       jumps += Keep4(inside, Abs4(z - left) > limit);
       if (r > 0) jumps += Keep4(one, Abs4(z - above) > limit);
       above = z;

@@ -31,7 +31,7 @@ void ValidateFaults(const LinkFaults& f) {
 // The controller's Hardware on the simulated robot: the hands' joints are the simulated
 // arms, the hind legs stay stowed, a MOVE is the tracked base's move (with its slip), taking
 // as long as the motion would.
-class Emulator::Hardware : public controller::Hardware {
+class Emulator::Hardware final : public controller::Hardware {
  public:
   Hardware(SimRobot* robot, const kinematics::RobotModel& model) : robot_(robot), model_(model) {
     const std::array<int, 4> legs = kinematics::LegsInProtocolOrder(model);
