@@ -72,3 +72,9 @@ planegrip_add_test(link_test
 planegrip_add_test(controller_test
   SOURCES controller/controller_test.cpp
   DEPENDS planegrip::controller)
+# The hostile-input suite (tests/hostile/make_cases.sh): several hundred bad inputs across
+# every command, run as a user would run them.
+planegrip_add_test(hostile_test
+  SOURCES hostile/hostile_test.cpp
+  DEPENDS planegrip::core)
+add_dependencies(hostile_test planegrip)

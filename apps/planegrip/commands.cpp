@@ -77,6 +77,11 @@ sensor::PinholeCamera ParseIntrinsics(const std::string& text, int width, int he
 // "x_m,y_m,yaw_deg" as a pose.
 Pose2 ParsePose(const std::string& text, const std::string& option) {
   const std::vector<double> v = ParseNumbers(text, option, 3, "x_m,y_m,yaw_deg (three numbers)");
+  // The same bounds as a scene's robot start (docs/scenes.md).
+  if (std::abs(v[0]) > 100.0 || std::abs(v[1]) > 100.0 || std::abs(v[2]) > 360.0) {
+    throw InputError(option + ": '" + text +
+                     "' must be within 100 m of the origin and 360 deg of yaw");
+  }
   return {{v[0], v[1]}, v[2] * M_PI / 180.0};
 }
 
@@ -381,6 +386,11 @@ int RunPlanGrip(const PlanGripOptions& options) {
     std::vector<std::string> wanted;
     std::stringstream list(options.faces);
     for (std::string name; std::getline(list, name, ',');) wanted.push_back(name);
+    if (wanted.empty() || std::find(wanted.begin(), wanted.end(), "") != wanted.end() ||
+        options.faces.back() == ',') {
+      throw InputError("--faces: '" + options.faces +
+                       "' must list face names separated by commas (or all)");
+    }
     std::vector<std::string> taken;
     for (const std::string& name : wanted) {
       const bool every = name == "all";

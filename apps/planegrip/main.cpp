@@ -190,6 +190,15 @@ int main(int argc, char** argv) {
   const bool known = argc < 2 || argv[1][0] == '-' ||
                      std::any_of(commands.begin(), commands.end(),
                                  [&](CLI::App* c) { return c->get_name() == argv[1]; });
+  // An option before any command ("planegrip --bogus"): CLI11 would only ask for a command.
+  const std::string first = argc >= 2 ? argv[1] : "";
+  if (argc >= 2 && first[0] == '-' && first != "-h" && first != "--help" && first != "--version") {
+    std::fprintf(stderr,
+                 "planegrip: error: unknown option '%s' before the command (run "
+                 "planegrip --help)\n",
+                 argv[1]);
+    return 2;
+  }
   if (!known) {
     std::fprintf(stderr,
                  "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, "

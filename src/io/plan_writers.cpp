@@ -80,6 +80,7 @@ nlohmann::json GripPlanToJson(const planning::GripPlan& plan,
 }
 
 std::vector<DetectedPlaneRecord> ReadPlanesJson(const std::string& path) {
+  constexpr double kMaxCoordinateM = 1000.0;
   // detect writes at most 65535 planes (its label image is 16-bit) of a few hundred bytes
   // each: 16 MiB is room enough, and a bound.
   const std::vector<uint8_t> bytes = ReadFileBytes(path, 16u << 20);
@@ -97,8 +98,16 @@ std::vector<DetectedPlaneRecord> ReadPlanesJson(const std::string& path) {
         !v[2].is_number()) {
       throw InputError(path + ": " + where + " must be [x, y, z]");
     }
-    return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    const Eigen::Vector3d p(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxCoordinateM) {
+      throw InputError(path + ": " + where + " must be finite and within 1000 m");
+    }
+    return p;
   };
+  if (json["planes"].size() > 65535) {  // detect's label image is 16-bit
+    throw InputError(path + ": " + std::to_string(json["planes"].size()) +
+                     " planes, at most 65535");
+  }
   std::vector<DetectedPlaneRecord> planes;
   for (size_t i = 0; i < json["planes"].size(); ++i) {
     const nlohmann::json& p = json["planes"][i];
@@ -116,6 +125,15 @@ std::vector<DetectedPlaneRecord> ReadPlanesJson(const std::string& path) {
     }
     record.offset_m = p["offset_m"].get<double>();
     record.area_m2 = p["area_m2"].get<double>();
+    if (!(std::abs(record.offset_m) <= kMaxCoordinateM)) {
+      throw InputError(path + ": " + where + ".offset_m must be finite and within 1000 m");
+    }
+    if (!(record.area_m2 >= 0.0 && record.area_m2 <= 1e6)) {
+      throw InputError(path + ": " + where + ".area_m2 must be in [0, 1e6] m^2");
+    }
+    if (p["hull_m"].is_array() && p["hull_m"].size() > 100000) {
+      throw InputError(path + ": " + where + ".hull_m has more than 100000 points");
+    }
     record.centroid_m = vec3(p["centroid_m"], where + ".centroid_m");
     if (!p["hull_m"].is_array()) throw InputError(path + ": " + where + ".hull_m must be a list");
     for (size_t k = 0; k < p["hull_m"].size(); ++k) {

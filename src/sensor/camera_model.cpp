@@ -10,16 +10,16 @@ namespace planegrip::sensor {
 PinholeCamera CameraFromFov(int width_px, int height_px, double horizontal_fov_rad,
                             double vertical_fov_rad) {
   if (width_px <= 0 || height_px <= 0) {
-    throw InputError("camera: resolution must be positive, got " + std::to_string(width_px) +
-                     " x " + std::to_string(height_px));
+    throw InputError("camera: width_px and height_px must be positive, got " +
+                     std::to_string(width_px) + " x " + std::to_string(height_px));
   }
   const auto check_fov = [](double fov, const char* name) {
     if (!(fov > 0.0 && fov < M_PI)) {
-      throw InputError(std::string("camera: ") + name + " field of view must be in (0, 180) deg");
+      throw InputError(std::string("camera: ") + name + " must be in (0, 180) deg");
     }
   };
-  check_fov(horizontal_fov_rad, "horizontal");
-  check_fov(vertical_fov_rad, "vertical");
+  check_fov(horizontal_fov_rad, "horizontal_fov_deg");
+  check_fov(vertical_fov_rad, "vertical_fov_deg");
   PinholeCamera camera;
   camera.width_px = width_px;
   camera.height_px = height_px;
