@@ -48,8 +48,9 @@ ConvexSolid ObjectSolid(const ObjectSpec& object, int id) {
         if (normal.norm() < 1e-9 * scale * scale) continue;
         normal.normalize();
         if (normal.dot(centre - points[i]) > 0.0) normal = -normal;
-        bool face = true;
-        for (const auto& p : points) face = face && normal.dot(p - points[i]) <= 1e-9 * scale;
+        bool face = true;  // until a point lies outside (most triples fail at once)
+        for (size_t m = 0; m < n && face; ++m)
+          face = normal.dot(points[m] - points[i]) <= 1e-9 * scale;
         if (!face) continue;
         const Eigen::Vector4d plane(normal.x(), normal.y(), normal.z(), -normal.dot(points[i]));
         bool seen = false;
