@@ -11,6 +11,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libcairo2-dev
   liburdfdom-dev liborocos-kdl-dev libmujoco-dev libgl-dev libqhull-dev
+  libcivetweb-dev
   libgtest-dev libbenchmark-dev
 )
 if [[ ${1:-} == --only ]]; then

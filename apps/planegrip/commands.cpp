@@ -506,29 +506,14 @@ RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_fi
   return setup;
 }
 
-int RunMissionCommand(const MissionOptions& options) {
-  if (!options.link.empty()) return RunMissionOverLink(options);
-  if (options.scene_file.empty() || options.out_dir.empty()) {
-    throw InputError("mission needs --scene FILE (or --link PATH) and --out DIR");
-  }
-  const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
-  sim::Scene scene = setup.settings.scene;
-  if (options.seed >= 0) scene.seed = static_cast<unsigned>(options.seed);
-  const kinematics::RobotModel& model = setup.model;
-  const sensor::DepthSensorConfig& sensor = setup.sensor;
-  MakeDirectory(options.out_dir);
-  sim::SimRobot robot(scene, model, sensor.camera, setup.settings.noise, setup.settings.slip,
-                      setup.settings.physics);
-  mission::MissionConfig config = setup.settings.mission;
-  if (options.left_first) config.right_first = false;
-  if (options.no_pose_correction) config.correct_poses = false;
-  std::printf("mission: scene %s, seed %u\n", scene.name.c_str(), scene.seed);
-  config.on_phase = [](const mission::PhaseRecord& phase) {
-    std::printf("  %-18s %7.2f ms  %s\n", phase.name.c_str(), phase.compute_ms, phase.note.c_str());
-    std::fflush(stdout);
-  };
-  const mission::MissionReport report =
-      mission::RunMission(&robot, model, sensor.camera, sensor.depth_scale_m, config);
+// Everything a simulated mission writes into `out_dir` (report.json, the views, figures,
+// fused planes, physics trace); returns the simulator's truth beside it.
+io::MissionTruth WriteSimMissionOutputs(const std::string& out_dir,
+                                        const mission::MissionReport& report,
+                                        const sim::Scene& scene, const sim::SimRobot& robot,
+                                        const kinematics::RobotModel& model,
+                                        const sensor::DepthSensorConfig& sensor,
+                                        const mission::MissionConfig& config) {
   // The simulator's truth beside the estimates.
   io::MissionTruth truth;
   const sim::FrontExtent front = sim::TrueFrontExtent(scene.object, scene.robot_start);
@@ -537,7 +522,7 @@ int RunMissionCommand(const MissionOptions& options) {
   truth.view_poses = robot.observed_from();
   truth.final_pose = robot.truth_after_move();
   truth.physics = &robot.physics();
-  const fs::path out(options.out_dir);
+  const fs::path out(out_dir);
   io::WriteWorldPlanesPly((out / "fused_planes.ply").string(), report.fused_planes);
   io::WriteJson((out / "report.json").string(), io::MissionReportToJson(report, truth));
   for (size_t i = 0; i < report.views.size(); ++i) {
@@ -575,6 +560,37 @@ int RunMissionCommand(const MissionOptions& options) {
   for (const auto& sample : robot.physics().trace)
     run_figure.object_path_W.push_back(sample.object_W.head<2>());
   io::DrawMissionFigure((out / "run").string(), run_figure, model);
+  if (!robot.physics().trace.empty()) {
+    io::WritePhysicsTraceCsv((out / "physics.csv").string(), robot.physics());
+  }
+  return truth;
+}
+
+int RunMissionCommand(const MissionOptions& options) {
+  if (!options.link.empty()) return RunMissionOverLink(options);
+  if (options.scene_file.empty() || options.out_dir.empty()) {
+    throw InputError("mission needs --scene FILE (or --link PATH) and --out DIR");
+  }
+  const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
+  sim::Scene scene = setup.settings.scene;
+  if (options.seed >= 0) scene.seed = static_cast<unsigned>(options.seed);
+  const kinematics::RobotModel& model = setup.model;
+  const sensor::DepthSensorConfig& sensor = setup.sensor;
+  MakeDirectory(options.out_dir);
+  sim::SimRobot robot(scene, model, sensor.camera, setup.settings.noise, setup.settings.slip,
+                      setup.settings.physics);
+  mission::MissionConfig config = setup.settings.mission;
+  if (options.left_first) config.right_first = false;
+  if (options.no_pose_correction) config.correct_poses = false;
+  std::printf("mission: scene %s, seed %u\n", scene.name.c_str(), scene.seed);
+  config.on_phase = [](const mission::PhaseRecord& phase) {
+    std::printf("  %-18s %7.2f ms  %s\n", phase.name.c_str(), phase.compute_ms, phase.note.c_str());
+    std::fflush(stdout);
+  };
+  const mission::MissionReport report =
+      mission::RunMission(&robot, model, sensor.camera, sensor.depth_scale_m, config);
+  const io::MissionTruth truth =
+      WriteSimMissionOutputs(options.out_dir, report, scene, robot, model, sensor, config);
   std::printf(
       "object: %.1f x %.1f mm from the first view (fused views: %.1f x %.1f), true "
       "%.1f x %.1f mm\n",
@@ -599,7 +615,6 @@ int RunMissionCommand(const MissionOptions& options) {
         physics.squeeze_force_left_n, physics.squeeze_force_right_n,
         1e3 * physics.clearance_after_lift_m, physics.carried_m,
         1e3 * physics.min_clearance_carry_m, 1e3 * physics.max_slip_m);
-    io::WritePhysicsTraceCsv((out / "physics.csv").string(), physics);
   }
   std::printf("arms: %s\n", report.arms_stowed ? "stowed" : "holding the object");
   // Only what this run wrote: no grip figure without a grip plan, no trace without physics.

@@ -4,11 +4,13 @@
 #include <vector>
 
 #include "planegrip/hw/link_robot.hpp"
+#include "planegrip/io/mission_writers.hpp"
 #include "planegrip/io/scene_loader.hpp"
 #include "planegrip/io/yaml_config.hpp"
 #include "planegrip/kinematics/robot_model.hpp"
 #include "planegrip/mission/mission.hpp"
 #include "planegrip/sim/emulator.hpp"
+#include "planegrip/sim/sim_robot.hpp"
 
 namespace planegrip::app {
 
@@ -20,6 +22,15 @@ struct RunSetup {
   sensor::DepthSensorConfig sensor;
 };
 RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_file);
+
+/// Everything a simulated mission writes into `out_dir` (report.json, the views, figures,
+/// fused planes, physics trace); returns the simulator's truth beside it.
+io::MissionTruth WriteSimMissionOutputs(const std::string& out_dir,
+                                        const mission::MissionReport& report,
+                                        const sim::Scene& scene, const sim::SimRobot& robot,
+                                        const kinematics::RobotModel& model,
+                                        const sensor::DepthSensorConfig& sensor,
+                                        const mission::MissionConfig& config);
 
 /// "corrupt=R,drop=R,latency_ms=T,cut_after_s=T" (any subset); InputError naming the part.
 sim::LinkFaults ParseLinkFaults(const std::string& text);
@@ -101,6 +112,16 @@ struct TrialsMergeOptions {
   std::string out_dir;
 };
 
+struct ServeOptions {
+  std::string scene_file;
+  std::string robot_file;
+  std::string bind = "127.0.0.1:8080";
+  std::string token_file;                    ///< empty: a random token, printed with the URL
+  std::string web_root = PLANEGRIP_WEB_DIR;  ///< the page's files
+  std::string out_dir = "out/serve";         ///< each mission's outputs, in run-N/
+  double pace = 1.0;  ///< the simulated robot's speed against real time (0: as fast as it runs)
+};
+
 struct ConfigDumpOptions {
   std::string preset = "paper";
 };
@@ -109,6 +130,7 @@ struct ConfigDumpOptions {
 int RunDetect(const DetectOptions& options);
 int RunEvalSegComp(const EvalSegCompOptions& options);
 int RunConfigDump(const ConfigDumpOptions& options);
+int RunServe(const ServeOptions& options);
 int RunPlanViews(const PlanViewsOptions& options);
 int RunPlanGrip(const PlanGripOptions& options);
 int RunMissionCommand(const MissionOptions& options);

@@ -185,6 +185,22 @@ int main(int argc, char** argv) {
   config_cmd->require_subcommand(1);
   dump_cmd->add_option("--preset", dump.preset, "Detector preset");
 
+  planegrip::app::ServeOptions serve;
+  CLI::App* serve_cmd = app.add_subcommand(
+      "serve", "The operator's console: a web page to drive, start, watch and stop the robot");
+  serve_cmd->add_option("--scene", serve.scene_file, "Scene YAML file")->required();
+  serve_cmd->add_option("--robot", serve.robot_file, "Robot URDF (default: the scene's)");
+  serve_cmd->add_option("--bind", serve.bind,
+                        "HOST:PORT to listen on (default 127.0.0.1:8080; port 0: any free)");
+  serve_cmd->add_option("--token-file", serve.token_file,
+                        "Read the access token from this file (default: a random one)");
+  serve_cmd->add_option("--web-root", serve.web_root, "The page's files (default: the shipped)");
+  serve_cmd->add_option("--out", serve.out_dir, "Each mission's outputs, in run-N/");
+  serve_cmd
+      ->add_option("--pace", serve.pace,
+                   "The simulated robot's speed against real time (default 1; 0: flat out)")
+      ->check(FiniteIn(0.0, 100.0));
+
   // CLI11 reports a mistyped command only as "a subcommand is required"; name it instead.
   const auto commands = app.get_subcommands([](CLI::App*) { return true; });
   const bool known = argc < 2 || argv[1][0] == '-' ||
@@ -202,7 +218,7 @@ int main(int argc, char** argv) {
   if (!known) {
     std::fprintf(stderr,
                  "planegrip: error: unknown command '%s' (detect, eval-segcomp, plan-views, "
-                 "plan-grip, mission, trials, emulator, config)\n",
+                 "plan-grip, mission, trials, emulator, serve, config)\n",
                  argv[1]);
     return 2;
   }
@@ -223,6 +239,7 @@ int main(int argc, char** argv) {
     if (merge_cmd->parsed()) return RunTrialsMerge(merge);
     if (trials_cmd->parsed()) return RunTrials(trials);
     if (emulator_cmd->parsed()) return RunEmulator(emulator);
+    if (serve_cmd->parsed()) return RunServe(serve);
   } catch (const planegrip::InputError& e) {
     std::fprintf(stderr, "planegrip: error: %s\n", e.what());
     return 2;

@@ -185,14 +185,20 @@ void WriteGray16Png(const std::string& path, int width, int height,
   WriteFileBytes(path, encoded.data(), encoded.size());
 }
 
-void WriteRgbPng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb) {
-  CheckSize(path, width, height, rgb.size(), 3);
+std::vector<uint8_t> EncodeRgbPng(int width, int height, const std::vector<uint8_t>& rgb) {
+  CheckSize("RGB image", width, height, rgb.size(), 3);
   std::vector<uint8_t> encoded;
   char error[256] = {0};
   if (!Encode(width, height, 8, PNG_COLOR_TYPE_RGB, rgb.data(), 3 * static_cast<size_t>(width),
               &encoded, error)) {
-    throw InputError(path + ": cannot encode PNG: " + error);
+    throw InputError(std::string("cannot encode PNG: ") + error);
   }
+  return encoded;
+}
+
+void WriteRgbPng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb) {
+  CheckSize(path, width, height, rgb.size(), 3);
+  const std::vector<uint8_t> encoded = EncodeRgbPng(width, height, rgb);
   WriteFileBytes(path, encoded.data(), encoded.size());
 }
 

@@ -35,6 +35,8 @@ std::string to_string(MissionState state) {
       return "robot_stopped";
     case MissionState::kLinkLost:
       return "link_lost";
+    case MissionState::kAborted:
+      return "aborted";
     case MissionState::kError:
       return "error";
     case MissionState::kCarried:
@@ -85,6 +87,10 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
   const auto halted = [&]() -> bool {
     const RobotStop stop = robot->StopReason();
     if (stop == RobotStop::kNone) return false;
+    if (stop == RobotStop::kAborted) {
+      fail(MissionState::kAborted, "aborted by the operator");
+      return true;
+    }
     report.state =
         stop == RobotStop::kLinkLost ? MissionState::kLinkLost : MissionState::kRobotStopped;
     report.message = stop == RobotStop::kLinkLost ? "the link to the robot's controller was lost"

@@ -17,6 +17,9 @@ sensor::DepthImage ReadDepthPng(const std::string& path);
 void WriteGray16Png(const std::string& path, int width, int height,
                     const std::vector<uint16_t>& pixels);
 
+/// An 8-bit RGB PNG of width * height * 3 bytes, in memory. Throws InputError on failure.
+std::vector<uint8_t> EncodeRgbPng(int width, int height, const std::vector<uint8_t>& rgb);
+
 /// Writes an 8-bit RGB PNG from width * height * 3 bytes. Throws InputError on failure.
 void WriteRgbPng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
 

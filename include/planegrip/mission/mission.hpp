@@ -59,6 +59,7 @@ enum class MissionState {
   kObjectSlipped,    ///< gripped, but the object was not lifted or not held in the carry
   kRobotStopped,     ///< the robot stopped (an emergency stop, or its controller's watchdog)
   kLinkLost,         ///< the link to the robot's controller was lost
+  kAborted,          ///< the operator aborted the mission (the arms stowed)
   kError,            ///< something failed half-way (the message says what): a bug, or the robot
   kCarried,          ///< gripped, lifted and carried: the mission's success
 };

@@ -21,6 +21,9 @@ enum class RobotStop {
   kEmergencyStop,      ///< an emergency stop (EmergencyStop(), or the operator's)
   kLinkLost,           ///< its controller out of reach: no telemetry within the link's timeout
   kControllerStopped,  ///< its controller stopped itself (its watchdog tripped)
+  /// The operator ended the mission (the robot still answers: the arms are stowed). Its
+  /// Cycle() returns false once, when the request arrives, then runs again for the stow.
+  kAborted,
 };
 
 /// What the mission drives, at the level a robot's motor controller offers: the simulator

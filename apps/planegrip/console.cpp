@@ -1,0 +1,685 @@
+// planegrip serve: the operator's station, a web page served by the program (CivetWeb).
+// The operator faces the robot to the object (drive commands, the camera's view), starts the
+// autonomous mission, watches it (phases, views, poses, the estimate, the end), and can abort
+// it or stop the robot at once. Every request needs the token; commands are POST with JSON
+// bodies. docs/console.md has the API.
+#include <civetweb.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "commands.hpp"
+#include "planegrip/core/error.hpp"
+#include "planegrip/io/file_bytes.hpp"
+#include "planegrip/io/mission_writers.hpp"
+#include "planegrip/io/plane_writers.hpp"
+#include "planegrip/io/png_io.hpp"
+#include "planegrip/mission/mission.hpp"
+#include "planegrip/perception/plane_detector.hpp"
+#include "planegrip/sim/scene.hpp"
+#include "planegrip/sim/sim_robot.hpp"
+
+namespace planegrip::app {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr size_t kMaxBodyBytes = 4096;  // every command is a small JSON object
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::atomic<bool> g_serve_stop{false};
+void OnServeSignal(int) { g_serve_stop = true; }
+
+nlohmann::json PoseJson(const Pose2& p) {
+  return {{"x_m", p.position_m.x()}, {"y_m", p.position_m.y()}, {"yaw_deg", p.yaw_rad * kRadToDeg}};
+}
+
+nlohmann::json OutlineJson(const std::vector<Eigen::Vector2d>& outline) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto& p : outline) points.push_back({p.x(), p.y()});
+  return points;
+}
+
+// The token compared in time independent of where it differs.
+bool SameToken(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+std::string RandomToken() {
+  std::random_device device;  // the kernel's random source
+  std::string token;
+  const char* hex = "0123456789abcdef";
+  for (int i = 0; i < 32; ++i) token += hex[device() % 16];
+  return token;
+}
+
+class Console;
+
+// The simulated robot as the console drives it: the operator's abort and emergency stop
+// reach the mission through it, from the mission's own thread (the simulator moves only
+// inside these calls, so the next call is "at once"), and each view is shown as it arrives.
+class ConsoleRobot : public mission::Robot {
+ public:
+  ConsoleRobot(sim::SimRobot* sim, Console* console) : sim_(sim), console_(console) {}
+  sensor::DepthImage Observe() override;
+  Pose2 MoveTo(const Pose2& target) override;
+  Pose2 Odometry() const override { return sim_->Odometry(); }
+  void SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) override {
+    Apply();
+    sim_->SetBaseVelocity(forward_m_s, yaw_rate_rad_s);
+  }
+  bool SetArmTargets(const kinematics::ArmPosture& q) override {
+    Apply();
+    return sim_->SetArmTargets(q);
+  }
+  mission::ArmState ReadArms() const override { return sim_->ReadArms(); }
+  double ControlPeriod() const override { return sim_->ControlPeriod(); }
+  bool Cycle() override {
+    Apply();
+    if (abort.load() && !abort_told_) {
+      abort_told_ = true;  // once: the controller stops its motion, then may stow
+      return false;
+    }
+    Pace(ControlPeriod());
+    return sim_->Cycle();
+  }
+  void EmergencyStop() override { sim_->EmergencyStop(); }
+  mission::RobotStop StopReason() const override {
+    if (sim_->StopReason() != mission::RobotStop::kNone) return sim_->StopReason();
+    return abort.load() ? mission::RobotStop::kAborted : mission::RobotStop::kNone;
+  }
+
+  std::atomic<bool> abort{false}, estop{false};
+
+ private:
+  void Apply() {
+    if (estop.load() && !sim_->emergency_stopped()) sim_->EmergencyStop();
+  }
+  // The simulator runs as fast as it can; for an operator to watch, each control cycle and
+  // move takes its time divided by the pace (0: no waiting), cut short by an abort or stop.
+  void Pace(double seconds) {
+    if (!(pace_ > 0.0)) return;
+    next_ += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(seconds / pace_));
+    const auto now = std::chrono::steady_clock::now();
+    if (next_ < now) next_ = now;  // after a pause (a view, planning): no catching up
+    while (std::chrono::steady_clock::now() < next_ && !abort.load() && !estop.load()) {
+      std::this_thread::sleep_until(
+          std::min(next_, std::chrono::steady_clock::now() + std::chrono::milliseconds(20)));
+    }
+  }
+  sim::SimRobot* sim_;
+  Console* console_;
+  bool abort_told_ = false;
+
+ public:
+  double pace_ = 1.0;
+
+ private:
+  std::chrono::steady_clock::time_point next_ = std::chrono::steady_clock::now();
+};
+
+// The server: its settings, the robot's start (moved by the drive commands), the mission
+// running or last run, and the events the pages are sent.
+class Console {
+ public:
+  Console(const ServeOptions& options, RunSetup setup, std::string token)
+      : options_(options), setup_(std::move(setup)), token_(std::move(token)) {
+    start_pose_ = setup_.settings.scene.robot_start;
+    detector_ = std::make_unique<perception::PlaneDetector>(setup_.settings.mission.detector);
+  }
+  ~Console() { JoinMission(); }
+
+  int Handle(mg_connection* conn);
+  void JoinMission() {
+    if (auto* r = robot_.load()) r->abort = true;
+    if (mission_.joinable()) mission_.join();
+  }
+  // Called from the mission's thread.
+  void ViewArrived(const sensor::DepthImage& depth, const Pose2& odometry, const Pose2& truth);
+  void Moved(const Pose2& target, const Pose2& odometry, const Pose2& truth);
+  void Event(nlohmann::json event);
+
+ private:
+  struct Request {
+    std::string method, path, query, body;
+  };
+  int Reply(mg_connection* conn, int status, const nlohmann::json& body);
+  int ReplyBytes(mg_connection* conn, const std::string& type, const std::vector<uint8_t>& bytes);
+  bool Authorised(mg_connection* conn, const Request& request) const;
+  int Static(mg_connection* conn, const std::string& name);
+  int Events(mg_connection* conn, const Request& request);
+  int Command(mg_connection* conn, const Request& request, const nlohmann::json& body);
+  nlohmann::json State() const;  // with mutex_ held
+  std::vector<uint8_t> Preview();
+  void RunMission(unsigned seed);
+
+  const ServeOptions options_;
+  const RunSetup setup_;
+  const std::string token_;
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  std::string status_ = "idle";  // idle, running, finished, stopped
+  Pose2 start_pose_;
+  std::vector<nlohmann::json> events_;  // of the current or last mission
+  std::vector<std::vector<uint8_t>> view_pngs_;
+  std::string run_dir_;  // the last mission's outputs
+  int runs_ = 0;
+  std::thread mission_;
+  std::atomic<ConsoleRobot*> robot_{nullptr};
+  std::unique_ptr<perception::PlaneDetector> detector_;  // for the views shown (mutex_)
+  std::atomic<bool> stopping_{false};
+
+ public:
+  void Stop() {
+    stopping_ = true;
+    changed_.notify_all();
+  }
+};
+
+sensor::DepthImage ConsoleRobot::Observe() {
+  Apply();
+  sensor::DepthImage depth = sim_->Observe();
+  console_->ViewArrived(depth, sim_->Odometry(), sim_->truth());
+  return depth;
+}
+
+Pose2 ConsoleRobot::MoveTo(const Pose2& target) {
+  Apply();
+  // At 0.2 m/s and 45 deg/s, as the tracks would (the simulator moves at once).
+  const Pose2 from = sim_->Odometry();
+  Pace((target.position_m - from.position_m).norm() / 0.2 +
+       std::abs(WrapAngle(target.yaw_rad - from.yaw_rad)) / (M_PI / 4));
+  if (abort.load() || estop.load()) {
+    Apply();
+    return from;  // stopped where it stood
+  }
+  const Pose2 reached = sim_->MoveTo(target);
+  console_->Moved(target, sim_->Odometry(), sim_->truth());
+  return reached;
+}
+
+void Console::Event(nlohmann::json event) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  event["seq"] = static_cast<int>(events_.size());
+  events_.push_back(std::move(event));
+  changed_.notify_all();
+}
+
+void Console::ViewArrived(const sensor::DepthImage& depth, const Pose2& odometry,
+                          const Pose2& truth) {
+  sensor::OrganizedCloud cloud;
+  sensor::BackProject(depth, setup_.sensor.camera, setup_.sensor.depth_scale_m, &cloud);
+  perception::PlaneDetection detection;
+  std::vector<uint8_t> png;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    detector_->Detect(cloud, &detection);
+  }
+  png = io::EncodeRgbPng(depth.width, depth.height, io::RenderOverlay(cloud, detection));
+  int index = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    index = static_cast<int>(view_pngs_.size());
+    view_pngs_.push_back(std::move(png));
+  }
+  Event({{"type", "view"},
+         {"index", index},
+         {"planes", detection.planes.size()},
+         {"odometry", PoseJson(odometry)},
+         {"truth", PoseJson(truth)}});
+}
+
+void Console::Moved(const Pose2& target, const Pose2& odometry, const Pose2& truth) {
+  Event({{"type", "move"},
+         {"target", PoseJson(target)},
+         {"odometry", PoseJson(odometry)},
+         {"truth", PoseJson(truth)}});
+}
+
+nlohmann::json Console::State() const {
+  const sim::Scene& scene = setup_.settings.scene;
+  return {{"status", status_},
+          {"scene", scene.name},
+          {"start", PoseJson(start_pose_)},
+          {"object_footprint", OutlineJson(sim::ObjectFootprint(scene.object))},
+          {"runs", runs_},
+          {"events", events_.size()},
+          {"result", events_.empty() || events_.back()["type"] != "done" ? nlohmann::json()
+                                                                         : events_.back()}};
+}
+
+int Console::Reply(mg_connection* conn, int status, const nlohmann::json& body) {
+  const std::string text = body.dump();
+  mg_response_header_start(conn, status);
+  mg_response_header_add(conn, "Content-Type", "application/json", -1);
+  mg_response_header_add(conn, "Cache-Control", "no-store", -1);
+  mg_response_header_add(conn, "Content-Length", std::to_string(text.size()).c_str(), -1);
+  mg_response_header_send(conn);
+  mg_write(conn, text.data(), text.size());
+  return status;
+}
+
+int Console::ReplyBytes(mg_connection* conn, const std::string& type,
+                        const std::vector<uint8_t>& bytes) {
+  mg_response_header_start(conn, 200);
+  mg_response_header_add(conn, "Content-Type", type.c_str(), -1);
+  mg_response_header_add(conn, "Cache-Control", "no-store", -1);
+  mg_response_header_add(conn, "Content-Length", std::to_string(bytes.size()).c_str(), -1);
+  mg_response_header_send(conn);
+  mg_write(conn, bytes.data(), bytes.size());
+  return 200;
+}
+
+bool Console::Authorised(mg_connection* conn, const Request& request) const {
+  const char* header = mg_get_header(conn, "Authorization");
+  if (header != nullptr && std::strncmp(header, "Bearer ", 7) == 0) {
+    return SameToken(header + 7, token_);
+  }
+  char given[128] = "";
+  if (mg_get_var(request.query.c_str(), request.query.size(), "token", given, sizeof given) > 0) {
+    return SameToken(given, token_);
+  }
+  return false;
+}
+
+// A file of the page: one name, letters, digits, '-', '_' and one extension, from the web
+// folder only (a path that could leave it is no file of ours: 404).
+int Console::Static(mg_connection* conn, const std::string& name) {
+  static const std::regex kName(R"([A-Za-z0-9_-]{1,64}\.(html|js|css|png|svg))");
+  if (!std::regex_match(name, kName)) return Reply(conn, 404, {{"error", "no such page"}});
+  const fs::path path = fs::path(options_.web_root) / name;
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) return Reply(conn, 404, {{"error", "no such page"}});
+  const std::string ext = path.extension().string();
+  const std::string type = ext == ".html"  ? "text/html; charset=utf-8"
+                           : ext == ".js"  ? "text/javascript; charset=utf-8"
+                           : ext == ".css" ? "text/css; charset=utf-8"
+                           : ext == ".png" ? "image/png"
+                                           : "image/svg+xml";
+  return ReplyBytes(conn, type, io::ReadFileBytes(path.string(), 8u << 20));
+}
+
+// Server-sent events: every event of the mission from `since` on, as each arrives, until the
+// client goes or the server stops; a comment every second keeps the connection alive.
+int Console::Events(mg_connection* conn, const Request& request) {
+  char since_text[16] = "0";
+  mg_get_var(request.query.c_str(), request.query.size(), "since", since_text, sizeof since_text);
+  size_t next = static_cast<size_t>(std::max(0L, std::strtol(since_text, nullptr, 10)));
+  mg_response_header_start(conn, 200);
+  mg_response_header_add(conn, "Content-Type", "text/event-stream", -1);
+  mg_response_header_add(conn, "Cache-Control", "no-store", -1);
+  mg_response_header_send(conn);
+  int generation = -1;
+  for (;;) {
+    std::vector<std::string> out;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (generation < 0) generation = runs_;
+      changed_.wait_for(lock, std::chrono::seconds(1), [&] {
+        return stopping_.load() || events_.size() > next || runs_ != generation;
+      });
+      if (stopping_) return 200;
+      if (runs_ != generation) {  // a new mission: start its events from the first
+        generation = runs_;
+        next = 0;
+        out.push_back("event: reset\ndata: {}\n\n");
+      }
+      for (; next < events_.size(); ++next) out.push_back("data: " + events_[next].dump() + "\n\n");
+    }
+    if (out.empty()) out.push_back(": alive\n\n");
+    for (const std::string& chunk : out) {
+      if (mg_write(conn, chunk.data(), chunk.size()) <= 0) return 200;  // the client went
+    }
+  }
+}
+
+std::vector<uint8_t> Console::Preview() {
+  sim::Scene scene = setup_.settings.scene;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    scene.robot_start = start_pose_;
+  }
+  sim::SimRobot sim(scene, setup_.model, setup_.sensor.camera, setup_.settings.noise,
+                    setup_.settings.slip, setup_.settings.physics);
+  const sensor::DepthImage depth = sim.Observe();
+  sensor::OrganizedCloud cloud;
+  sensor::BackProject(depth, setup_.sensor.camera, setup_.sensor.depth_scale_m, &cloud);
+  perception::PlaneDetection detection;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    detector_->Detect(cloud, &detection);
+  }
+  return io::EncodeRgbPng(depth.width, depth.height, io::RenderOverlay(cloud, detection));
+}
+
+void Console::RunMission(unsigned seed) {
+  sim::Scene scene = setup_.settings.scene;
+  std::string out_dir;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    scene.robot_start = start_pose_;
+    out_dir = (fs::path(options_.out_dir) / ("run-" + std::to_string(runs_))).string();
+  }
+  scene.seed = seed;
+  nlohmann::json done = {{"type", "done"}};
+  try {
+    fs::create_directories(out_dir);
+    sim::SimRobot sim(scene, setup_.model, setup_.sensor.camera, setup_.settings.noise,
+                      setup_.settings.slip, setup_.settings.physics);
+    ConsoleRobot robot(&sim, this);
+    robot.pace_ = options_.pace;
+    robot_ = &robot;
+    mission::MissionConfig config = setup_.settings.mission;
+    config.on_phase = [this](const mission::PhaseRecord& phase) {
+      Event({{"type", "phase"},
+             {"name", phase.name},
+             {"ms", phase.compute_ms},
+             {"note", phase.note}});
+    };
+    const mission::MissionReport report = mission::RunMission(
+        &robot, setup_.model, setup_.sensor.camera, setup_.sensor.depth_scale_m, config);
+    robot_ = nullptr;
+    const io::MissionTruth truth =
+        WriteSimMissionOutputs(out_dir, report, scene, sim, setup_.model, setup_.sensor, config);
+    done["state"] = mission::to_string(report.state);
+    done["message"] = report.message;
+    done["arms_stowed"] = report.arms_stowed;
+    done["compute_ms"] = report.compute_ms;
+    // The paper's W and H: from the first view (the fused map's are beside them).
+    done["estimate"] = {{"width_m", report.first_estimate.width_m},
+                        {"height_m", report.first_estimate.height_m},
+                        {"fused_width_m", report.fused_estimate.width_m},
+                        {"fused_height_m", report.fused_estimate.height_m}};
+    nlohmann::json faces = nlohmann::json::array();
+    for (int face : report.fused_estimate.faces) {
+      std::vector<Eigen::Vector2d> outline;
+      for (const auto& h : report.fused_planes[face].hull_W) outline.push_back(h.head<2>());
+      faces.push_back(OutlineJson(outline));
+    }
+    done["fused_faces"] = faces;
+    done["grip_pose"] = report.grip.status == planning::GripStatus::kOk ? PoseJson(report.grip.X_WR)
+                                                                        : nlohmann::json();
+    nlohmann::json files = nlohmann::json::array();
+    for (const auto& entry : fs::directory_iterator(out_dir)) {
+      files.push_back(entry.path().filename().string());
+    }
+    std::sort(files.begin(), files.end());
+    done["files"] = files;
+  } catch (const std::exception& e) {  // a mission's failure never takes the server down
+    robot_ = nullptr;
+    done["state"] = "error";
+    done["message"] = std::string("the mission failed: ") + e.what();
+  }
+  std::string status = "finished";
+  if (done["state"] == "robot_stopped" && done["message"] == "emergency stop") status = "stopped";
+  // The end, the status and the outputs at once: a start that sees the status sees the end.
+  std::lock_guard<std::mutex> lock(mutex_);
+  run_dir_ = out_dir;
+  status_ = status;
+  done["seq"] = static_cast<int>(events_.size());
+  events_.push_back(std::move(done));
+  changed_.notify_all();
+}
+
+int Console::Command(mg_connection* conn, const Request& request, const nlohmann::json& body) {
+  const std::string& path = request.path;
+  std::unique_lock<std::mutex> lock(mutex_);
+  const bool running = status_ == "running";
+  if (path == "/api/start") {
+    if (running) return Reply(conn, 409, {{"error", "a mission is running"}});
+    if (status_ == "stopped") {
+      return Reply(conn, 409, {{"error", "emergency-stopped: reset first (POST /api/reset)"}});
+    }
+    unsigned seed = setup_.settings.scene.seed;
+    if (body.contains("seed")) {
+      if (!body["seed"].is_number_unsigned() || body["seed"].get<uint64_t>() > 4294967295ull) {
+        return Reply(conn, 400, {{"error", "seed must be an integer in [0, 2^32)"}});
+      }
+      seed = body["seed"].get<unsigned>();
+    }
+    status_ = "running";
+    ++runs_;
+    events_.clear();
+    view_pngs_.clear();
+    changed_.notify_all();
+    lock.unlock();
+    if (mission_.joinable()) mission_.join();
+    mission_ = std::thread(&Console::RunMission, this, seed);
+    return Reply(conn, 202, {{"status", "running"}, {"run", runs_}});
+  }
+  if (path == "/api/abort") {
+    if (!running) return Reply(conn, 409, {{"error", "no mission is running"}});
+    if (auto* r = robot_.load()) r->abort = true;
+    return Reply(conn, 202, {{"status", "aborting"}});
+  }
+  if (path == "/api/estop") {
+    if (auto* r = robot_.load()) r->estop = true;
+    if (!running) status_ = "stopped";  // the robot stands: it stays stopped until a reset
+    return Reply(conn, 200, {{"status", "stopped"}});
+  }
+  if (path == "/api/reset") {
+    if (running) return Reply(conn, 409, {{"error", "a mission is running"}});
+    status_ = "idle";
+    return Reply(conn, 200, {{"status", "idle"}});
+  }
+  if (path == "/api/drive") {
+    if (running) return Reply(conn, 409, {{"error", "a mission is running"}});
+    if (status_ == "stopped")
+      return Reply(conn, 409, {{"error", "emergency-stopped: reset first"}});
+    // {"forward_m": d} or {"turn_deg": a}: one of them, small steps.
+    const bool forward = body.contains("forward_m"), turn = body.contains("turn_deg");
+    const char* key = forward ? "forward_m" : "turn_deg";
+    if (forward == turn || !body[key].is_number() || !std::isfinite(body[key].get<double>()) ||
+        std::abs(body[key].get<double>()) > (forward ? 0.5 : 90.0)) {
+      return Reply(conn, 400,
+                   {{"error", "give forward_m in [-0.5, 0.5] or turn_deg in [-90, 90]"}});
+    }
+    Pose2 moved = start_pose_;
+    if (forward) {
+      moved.position_m += body[key].get<double>() *
+                          Eigen::Vector2d(std::cos(moved.yaw_rad), std::sin(moved.yaw_rad));
+    } else {
+      moved.yaw_rad = WrapAngle(moved.yaw_rad + body[key].get<double>() / kRadToDeg);
+    }
+    sim::Scene check = setup_.settings.scene;
+    check.robot_start = moved;
+    try {
+      sim::CheckSceneAgainstRobot(check, setup_.model, "drive");
+    } catch (const InputError&) {
+      return Reply(conn, 409, {{"error", "the robot would run into the object"}});
+    }
+    start_pose_ = moved;
+    return Reply(conn, 200, {{"start", PoseJson(start_pose_)}});
+  }
+  return Reply(conn, 404, {{"error", "no such command"}});
+}
+
+int Console::Handle(mg_connection* conn) {
+  const mg_request_info* info = mg_get_request_info(conn);
+  Request request;
+  request.method = info->request_method ? info->request_method : "";
+  request.path = info->local_uri ? info->local_uri : "";
+  request.query = info->query_string ? info->query_string : "";
+  if (!Authorised(conn, request)) {
+    if (request.method == "GET" && (request.path == "/" || request.path == "/index.html")) {
+      // The page itself says so, for a browser opened without the token.
+      static const std::string page =
+          "<!doctype html><title>planegrip: access refused</title><h1>Access refused</h1>"
+          "<p id=refused>This console needs its token: open the URL that <code>planegrip "
+          "serve</code> printed (it ends in <code>?token=...</code>).</p>";
+      mg_response_header_start(conn, 401);
+      mg_response_header_add(conn, "Content-Type", "text/html; charset=utf-8", -1);
+      mg_response_header_add(conn, "Content-Length", std::to_string(page.size()).c_str(), -1);
+      mg_response_header_send(conn);
+      mg_write(conn, page.data(), page.size());
+      return 401;
+    }
+    return Reply(conn, 401, {{"error", "a missing or wrong token"}});
+  }
+  if (request.method == "GET") {
+    if (request.path == "/" || request.path == "/index.html") return Static(conn, "index.html");
+    if (request.path.rfind("/static/", 0) == 0) return Static(conn, request.path.substr(8));
+    if (request.path == "/api/state") {
+      std::lock_guard<std::mutex> lock(mutex_);
+      return Reply(conn, 200, State());
+    }
+    if (request.path == "/api/events") return Events(conn, request);
+    if (request.path == "/api/preview.png") {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (status_ == "running") return Reply(conn, 409, {{"error", "a mission is running"}});
+      }
+      return ReplyBytes(conn, "image/png", Preview());
+    }
+    static const std::regex kView(R"(/api/views/([0-9]{1,3})\.png)");
+    std::smatch m;
+    if (std::regex_match(request.path, m, kView)) {
+      std::vector<uint8_t> png;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        const size_t k = std::stoul(m[1]);
+        if (k < view_pngs_.size()) png = view_pngs_[k];
+      }
+      if (png.empty()) return Reply(conn, 404, {{"error", "no such view"}});
+      return ReplyBytes(conn, "image/png", png);
+    }
+    static const std::regex kFile(R"(/api/files/([A-Za-z0-9_-]{1,64}\.(json|png|svg|ply|csv)))");
+    if (std::regex_match(request.path, m, kFile)) {
+      std::string dir;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (status_ != "running") dir = run_dir_;
+      }
+      const fs::path path = fs::path(dir) / m[1].str();
+      std::error_code error;
+      if (dir.empty() || !fs::is_regular_file(path, error)) {
+        return Reply(conn, 404, {{"error", "no such file of the last mission"}});
+      }
+      const std::string ext = m[2];
+      const std::string type = ext == "json"  ? "application/json"
+                               : ext == "png" ? "image/png"
+                               : ext == "svg" ? "image/svg+xml"
+                                              : "text/plain";
+      return ReplyBytes(conn, type, io::ReadFileBytes(path.string(), 64u << 20));
+    }
+    return Reply(conn, 404, {{"error", "no such path"}});
+  }
+  if (request.method != "POST") return Reply(conn, 405, {{"error", "GET or POST only"}});
+  if (request.path.rfind("/api/", 0) != 0) return Reply(conn, 404, {{"error", "no such command"}});
+  if (info->content_length > static_cast<long long>(kMaxBodyBytes)) {
+    return Reply(conn, 413, {{"error", "a command's body is at most 4096 bytes"}});
+  }
+  std::string body(kMaxBodyBytes + 1, '\0');
+  size_t have = 0;
+  for (int n; have < body.size() && (n = mg_read(conn, &body[have], body.size() - have)) > 0;) {
+    have += static_cast<size_t>(n);
+  }
+  if (have > kMaxBodyBytes)
+    return Reply(conn, 413, {{"error", "a command's body is at most 4096 bytes"}});
+  body.resize(have);
+  const nlohmann::json json =
+      body.empty() ? nlohmann::json::object() : nlohmann::json::parse(body, nullptr, false);
+  if (json.is_discarded() || !json.is_object()) {
+    return Reply(conn, 400, {{"error", "the body must be a JSON object"}});
+  }
+  return Command(conn, request, json);
+}
+
+int HandleRequest(mg_connection* conn, void* console) {
+  try {
+    return static_cast<Console*>(console)->Handle(conn);
+  } catch (const std::exception& e) {  // never out of CivetWeb's thread
+    std::fprintf(stderr, "planegrip serve: request failed: %s\n", e.what());
+    mg_send_http_error(conn, 500, "%s", "internal error");
+    return 500;
+  }
+}
+
+}  // namespace
+
+int RunServe(const ServeOptions& options) {
+  const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
+  // host:port; anything but the loopback is said out loud.
+  static const std::regex kBind(R"(([0-9.]{7,15}|localhost):([0-9]{1,5}))");
+  std::smatch bind;
+  if (!std::regex_match(options.bind, bind, kBind) || std::stoi(bind[2]) > 65535) {
+    throw InputError("--bind: expected HOST:PORT (an IPv4 address), not '" + options.bind + "'");
+  }
+  const std::string host = bind[1] == "localhost" ? "127.0.0.1" : bind[1].str();
+  std::string token;
+  if (!options.token_file.empty()) {
+    const std::vector<uint8_t> bytes = io::ReadFileBytes(options.token_file, 4096);
+    token.assign(bytes.begin(), bytes.end());
+    while (!token.empty() && std::isspace(static_cast<unsigned char>(token.back())))
+      token.pop_back();
+    if (token.size() < 16 || token.size() > 100 ||
+        !std::all_of(token.begin(), token.end(), [](char c) {
+          return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+        })) {
+      throw InputError(options.token_file +
+                       ": a token of 16 to 100 letters, digits, '-' or '_' on one line");
+    }
+  } else {
+    token = RandomToken();
+  }
+  std::error_code error;
+  if (!fs::is_regular_file(fs::path(options.web_root) / "index.html", error)) {
+    throw InputError("--web-root: " + options.web_root + " holds no index.html");
+  }
+  fs::create_directories(options.out_dir, error);
+  if (error) throw InputError(options.out_dir + ": cannot create (" + error.message() + ")");
+
+  Console console(options, setup, token);
+  mg_init_library(0);
+  const std::string ports = host + ":" + bind[2].str();
+  const char* civet_options[] = {
+      "listening_ports",   ports.c_str(), "num_threads", "64", "request_timeout_ms", "10000",
+      "max_request_size",  "16384",  // headers
+      "enable_keep_alive", "no",          nullptr};
+  mg_callbacks callbacks{};
+  mg_context* ctx = mg_start(&callbacks, nullptr, civet_options);
+  if (ctx == nullptr) {
+    mg_exit_library();
+    throw InputError("--bind: cannot listen on " + ports + " (in use, or not this machine's)");
+  }
+  mg_set_request_handler(ctx, "/", HandleRequest, &console);
+  mg_server_port port{};
+  mg_get_server_ports(ctx, 1, &port);
+  if (host != "127.0.0.1") {
+    std::fprintf(stderr,
+                 "planegrip serve: warning: listening on %s, not only this machine: anyone "
+                 "who reaches it with the token can drive the robot\n",
+                 host.c_str());
+  }
+  std::printf("planegrip console for %s: http://%s:%d/?token=%s\n",
+              setup.settings.scene.name.c_str(), host == "0.0.0.0" ? "127.0.0.1" : host.c_str(),
+              port.port, token.c_str());
+  std::fflush(stdout);
+  g_serve_stop = false;
+  std::signal(SIGINT, OnServeSignal);
+  std::signal(SIGTERM, OnServeSignal);
+  while (!g_serve_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  console.Stop();
+  console.JoinMission();
+  mg_stop(ctx);
+  mg_exit_library();
+  std::printf("planegrip serve: stopped\n");
+  return 0;
+}
+
+}  // namespace planegrip::app
