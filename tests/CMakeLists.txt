@@ -78,3 +78,9 @@ planegrip_add_test(hostile_test
   SOURCES hostile/hostile_test.cpp
   DEPENDS planegrip::core)
 add_dependencies(hostile_test planegrip)
+# planegrip serve's HTTP API, from a C++ client.
+planegrip_add_test(console_test
+  SOURCES apps/console_test.cpp
+  DEPENDS planegrip::core)
+add_dependencies(console_test planegrip)
+target_link_libraries(console_test PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,370 @@
+// planegrip serve's HTTP API from a C++ client: every status code it promises, the mission
+// started, watched, aborted and emergency-stopped through it, twenty watchers at once, and a
+// thousand malformed requests that must leave it serving.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support/temp_dir.hpp"
+
+namespace planegrip {
+namespace {
+
+struct Http {
+  int status = 0;
+  std::string head, body;
+};
+
+int Connect(int port) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  timeval timeout{10, 0};  // a bound: the server must answer within it
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  if (connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// Sends `raw` as it is and reads the whole answer (the server closes each connection).
+Http Raw(int port, const std::string& raw) {
+  Http r;
+  const int fd = Connect(port);
+  if (fd < 0) return r;
+  for (size_t sent = 0; sent < raw.size();) {
+    const ssize_t n = send(fd, raw.data() + sent, raw.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;
+    sent += static_cast<size_t>(n);
+  }
+  shutdown(fd, SHUT_WR);  // all of it: a body shorter than it said ends here
+  std::string answer;
+  char buffer[4096];
+  for (ssize_t n; (n = recv(fd, buffer, sizeof buffer, 0)) > 0;) answer.append(buffer, n);
+  close(fd);
+  const size_t end = answer.find("\r\n\r\n");
+  r.head = answer.substr(0, end);
+  r.body = end == std::string::npos ? "" : answer.substr(end + 4);
+  if (answer.rfind("HTTP/1.", 0) == 0 && answer.size() > 12)
+    r.status = std::stoi(answer.substr(9, 3));
+  return r;
+}
+
+Http Request(int port, const std::string& method, const std::string& path, const std::string& token,
+             const std::string& body = "") {
+  std::string raw = method + " " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\n";
+  if (!token.empty()) raw += "Authorization: Bearer " + token + "\r\n";
+  if (method == "POST" || !body.empty()) {
+    raw +=
+        "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) + "\r\n";
+  }
+  return Raw(port, raw + "Connection: close\r\n\r\n" + body);
+}
+
+nlohmann::json Json(const Http& r) { return nlohmann::json::parse(r.body, nullptr, false); }
+
+// `planegrip serve` on a free port of 127.0.0.1, with a known token; stopped by SIGTERM.
+class Server {
+ public:
+  explicit Server(const testing::TempDir& dir, const std::string& extra = "") : dir_(dir) {
+    std::ofstream(dir.File("token")) << token << "\n";
+    const std::string command = "exec " PLANEGRIP_BINARY " serve --scene " PLANEGRIP_SOURCE_DIR
+                                "/config/scenes/paper_box.yaml --bind 127.0.0.1:0 --token-file " +
+                                dir.File("token") + " --out " + dir.File("out") + " " + extra +
+                                " >" + dir.File("serve.log") + " 2>&1";
+    pid_ = fork();
+    if (pid_ == 0) {
+      execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    for (int i = 0; i < 400 && port == 0; ++i) {  // up to 20 s for it to listen
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      std::ifstream log(dir.File("serve.log"));
+      std::string line;
+      while (std::getline(log, line)) {
+        const size_t at = line.find("http://127.0.0.1:");
+        if (at != std::string::npos) port = std::stoi(line.substr(at + 17));
+        url = line.substr(at);
+      }
+    }
+  }
+  ~Server() {
+    kill(pid_, SIGTERM);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+  }
+  std::string Log() const {
+    std::ifstream in(dir_.File("serve.log"));
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+  // Polls the state until the mission has ended (a bound of 120 s, not a timing goal).
+  nlohmann::json WaitForEnd() const {
+    for (int i = 0; i < 1200; ++i) {
+      const nlohmann::json state = Json(Request(port, "GET", "/api/state", token));
+      if (state.is_object() && state["status"] != "running" && !state["result"].is_null()) {
+        return state;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return {};
+  }
+
+  const std::string token = "test-token-0123456789abcdef";
+  int port = 0;
+  std::string url;
+
+ private:
+  const testing::TempDir& dir_;
+  pid_t pid_ = -1;
+};
+
+TEST(Console, EveryRequestNeedsTheToken) {
+  testing::TempDir dir;
+  Server server(dir);
+  ASSERT_GT(server.port, 0) << server.Log();
+  EXPECT_NE(server.url.find("?token=" + server.token), std::string::npos) << server.url;
+  EXPECT_EQ(Request(server.port, "GET", "/api/state", "").status, 401);
+  EXPECT_EQ(Request(server.port, "GET", "/api/state", "wrong-token-0123456789abcd").status, 401);
+  EXPECT_EQ(Request(server.port, "GET", "/api/state?token=nope", "").status, 401);
+  EXPECT_EQ(Request(server.port, "POST", "/api/start", "", "{}").status, 401);
+  EXPECT_EQ(Request(server.port, "POST", "/api/estop", "", "{}").status, 401);
+  const Http page = Request(server.port, "GET", "/", "");
+  EXPECT_EQ(page.status, 401);
+  EXPECT_NE(page.body.find("Access refused"), std::string::npos) << page.body;
+  EXPECT_EQ(Request(server.port, "GET", "/api/state?token=" + server.token, "").status, 200);
+  const Http state = Request(server.port, "GET", "/api/state", server.token);
+  ASSERT_EQ(state.status, 200);
+  EXPECT_EQ(Json(state)["status"], "idle");
+  EXPECT_EQ(Json(state)["scene"], "paper_box");
+}
+
+TEST(Console, AnswersEveryBadRequestWithItsStatus) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 0");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  const int port = server.port;
+  EXPECT_EQ(Request(port, "GET", "/api/nothing", t).status, 404);
+  EXPECT_EQ(Request(port, "POST", "/api/nothing", t, "{}").status, 404);
+  EXPECT_EQ(Request(port, "POST", "/elsewhere", t, "{}").status, 404);
+  EXPECT_EQ(Request(port, "PUT", "/api/start", t, "{}").status, 405);
+  EXPECT_EQ(Request(port, "DELETE", "/api/state", t).status, 405);
+  EXPECT_EQ(Request(port, "POST", "/api/start", t, "{not json").status, 400);
+  EXPECT_EQ(Request(port, "POST", "/api/start", t, "[1, 2]").status, 400);
+  EXPECT_EQ(Request(port, "POST", "/api/start", t, R"({"seed": -1})").status, 400);
+  EXPECT_EQ(Request(port, "POST", "/api/drive", t, R"({"forward_m": 7})").status, 400);
+  EXPECT_EQ(Request(port, "POST", "/api/drive", t, R"({"turn_deg": "left"})").status, 400);
+  EXPECT_EQ(Request(port, "POST", "/api/drive", t, R"({"forward_m": 0.1, "turn_deg": 5})").status,
+            400);
+  EXPECT_EQ(Request(port, "POST", "/api/start", t, std::string(5000, ' ')).status, 413);
+  EXPECT_EQ(Request(port, "POST", "/api/abort", t, "{}").status, 409);  // nothing runs
+  // Static files by name only: nothing outside the page's folder.
+  EXPECT_EQ(Request(port, "GET", "/static/console.js", t).status, 200);
+  for (const char* path :
+       {"/static/../../../../etc/passwd", "/static/%2e%2e/%2e%2e/etc/passwd",
+        "/static/..%2f..%2fetc%2fpasswd", "/static/.hidden.js", "/static/console.js/..",
+        "/api/files/../../token", "/api/files/%2e%2e%2ftoken", "/api/views/../1.png"}) {
+    const Http r = Request(port, "GET", path, t);
+    EXPECT_TRUE(r.status == 404 || r.status == 400) << path << ": " << r.status;
+    EXPECT_EQ(r.body.find("root:"), std::string::npos) << path;
+    EXPECT_EQ(r.body.find("test-token"), std::string::npos) << path;
+  }
+  // Headers beyond the server's limit are refused, and it goes on serving.
+  const Http huge = Raw(port, "GET /api/state HTTP/1.1\r\nX-Big: " + std::string(20000, 'a') +
+                                  "\r\nAuthorization: Bearer " + t + "\r\n\r\n");
+  EXPECT_NE(huge.status, 200);
+  EXPECT_EQ(Request(port, "GET", "/api/state", t).status, 200);
+}
+
+TEST(Console, CarriesThePaperBoxAndOffersItsOutputs) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 0");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  EXPECT_EQ(Request(server.port, "POST", "/api/drive", t, R"({"turn_deg": 2})").status, 200);
+  EXPECT_EQ(Request(server.port, "POST", "/api/drive", t, R"({"turn_deg": -2})").status, 200);
+  const Http preview = Request(server.port, "GET", "/api/preview.png", t);
+  ASSERT_EQ(preview.status, 200);
+  EXPECT_EQ(preview.body.substr(1, 3), "PNG");
+  const Http start = Request(server.port, "POST", "/api/start", t, R"({"seed": 3})");
+  EXPECT_EQ(start.status, 202) << start.body;
+  const nlohmann::json end = server.WaitForEnd();
+  ASSERT_TRUE(end.is_object()) << server.Log();
+  EXPECT_EQ(end["status"], "finished");
+  EXPECT_EQ(end["result"]["state"], "carried") << end["result"]["message"];
+  EXPECT_NEAR(end["result"]["estimate"]["width_m"].get<double>(), 0.270, 0.020);
+  EXPECT_FALSE(end["result"]["grip_pose"].is_null());
+  const Http report = Request(server.port, "GET", "/api/files/report.json", t);
+  ASSERT_EQ(report.status, 200);
+  EXPECT_EQ(Json(report)["terminal_state"], "carried");
+  EXPECT_EQ(Json(report)["views"].size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    const Http view = Request(server.port, "GET", "/api/views/" + std::to_string(k) + ".png", t);
+    EXPECT_EQ(view.status, 200);
+    EXPECT_EQ(view.body.substr(1, 3), "PNG");
+  }
+  EXPECT_EQ(Request(server.port, "GET", "/api/views/3.png", t).status, 404);
+  EXPECT_EQ(Request(server.port, "GET", "/api/files/run.png", t).status, 200);
+  EXPECT_EQ(Request(server.port, "GET", "/api/files/nothing.json", t).status, 404);
+}
+
+TEST(Console, AbortEndsTheMissionWithTheArmsStowedAndAStopNeedsAReset) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 1");  // as fast as the robot: the mission runs long enough
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  ASSERT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 202);
+  EXPECT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 409);
+  EXPECT_EQ(Request(server.port, "POST", "/api/drive", t, R"({"forward_m": 0.1})").status, 409);
+  EXPECT_EQ(Request(server.port, "POST", "/api/reset", t, "{}").status, 409);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // on its way to P
+  EXPECT_EQ(Request(server.port, "POST", "/api/abort", t, "{}").status, 202);
+  nlohmann::json end = server.WaitForEnd();
+  ASSERT_TRUE(end.is_object()) << server.Log();
+  EXPECT_EQ(end["result"]["state"], "aborted") << end["result"]["message"];
+  EXPECT_TRUE(end["result"]["arms_stowed"].get<bool>());
+  EXPECT_EQ(Json(Request(server.port, "GET", "/api/files/report.json", t))["terminal_state"],
+            "aborted");
+  // An emergency stop: the robot stops, the mission ends robot_stopped, and nothing starts
+  // again before a reset.
+  ASSERT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 202);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(Request(server.port, "POST", "/api/estop", t, "{}").status, 200);
+  end = server.WaitForEnd();
+  ASSERT_TRUE(end.is_object()) << server.Log();
+  EXPECT_EQ(end["result"]["state"], "robot_stopped");
+  EXPECT_EQ(end["result"]["message"], "emergency stop");
+  EXPECT_EQ(end["status"], "stopped");
+  EXPECT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 409);
+  EXPECT_EQ(Request(server.port, "POST", "/api/drive", t, R"({"turn_deg": 1})").status, 409);
+  EXPECT_EQ(Request(server.port, "POST", "/api/reset", t, "{}").status, 200);
+  EXPECT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 202);
+  EXPECT_EQ(Request(server.port, "POST", "/api/abort", t, "{}").status, 202);
+  EXPECT_TRUE(server.WaitForEnd().is_object());
+}
+
+// Reads server-sent events until the mission's end or 120 s; returns them.
+std::vector<nlohmann::json> Watch(int port, const std::string& token) {
+  std::vector<nlohmann::json> events;
+  const int fd = Connect(port);
+  if (fd < 0) return events;
+  const std::string request = "GET /api/events?token=" + token + " HTTP/1.1\r\nHost: x\r\n\r\n";
+  send(fd, request.data(), request.size(), MSG_NOSIGNAL);
+  std::string text;
+  char buffer[4096];
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    const ssize_t n = recv(fd, buffer, sizeof buffer, 0);
+    if (n <= 0) break;
+    text.append(buffer, n);
+    for (size_t at; (at = text.find("\n\n")) != std::string::npos; text.erase(0, at + 2)) {
+      const std::string chunk = text.substr(0, at);
+      const size_t data = chunk.find("data: ");
+      if (data == std::string::npos || chunk.find("event: reset") != std::string::npos) continue;
+      events.push_back(nlohmann::json::parse(chunk.substr(data + 6), nullptr, false));
+    }
+    if (!events.empty() && events.back().is_object() && events.back()["type"] == "done") break;
+  }
+  close(fd);
+  return events;
+}
+
+TEST(Console, TwentyWatchersEachSeeTheWholeMission) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 4");
+  ASSERT_GT(server.port, 0) << server.Log();
+  std::vector<std::vector<nlohmann::json>> seen(20);
+  std::vector<std::thread> watchers;
+  for (size_t i = 0; i < seen.size(); ++i) {
+    watchers.emplace_back([&, i] { seen[i] = Watch(server.port, server.token); });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // all connected
+  ASSERT_EQ(Request(server.port, "POST", "/api/start", server.token, "{}").status, 202);
+  for (auto& w : watchers) w.join();
+  for (size_t i = 0; i < seen.size(); ++i) {
+    ASSERT_FALSE(seen[i].empty()) << i;
+    EXPECT_EQ(seen[i].back()["type"], "done") << i;
+    EXPECT_EQ(seen[i].back()["state"], "carried") << i;
+    EXPECT_EQ(seen[i].size(), seen[0].size()) << i;  // every event, to each
+    int views = 0, phases = 0;
+    for (const auto& e : seen[i]) views += e["type"] == "view", phases += e["type"] == "phase";
+    EXPECT_EQ(views, 3) << i;
+    EXPECT_GE(phases, 8) << i;
+  }
+}
+
+TEST(Console, AThousandMalformedRequestsLeaveItServing) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 0");
+  ASSERT_GT(server.port, 0) << server.Log();
+  std::mt19937 rng(14);
+  const auto bytes = [&](size_t n) {
+    std::string s(n, '\0');
+    for (char& c : s) c = static_cast<char>(rng() % 256);
+    return s;
+  };
+  const std::vector<std::string> methods = {"GET",   "POST", "PUT", "HEAD", "OPTIONS",
+                                            "PATCH", "BREW", "",    "G\0T", "POST /api/start"};
+  const std::vector<std::string> paths = {"/",
+                                          "/api/start",
+                                          "/api/events",
+                                          "/api/views/999.png",
+                                          "/static/../../x",
+                                          "//////",
+                                          "/api/files/",
+                                          "*",
+                                          ""};
+  for (int i = 0; i < 1000; ++i) {
+    std::string raw;
+    switch (i % 5) {
+      case 0:  // random bytes
+        raw = bytes(rng() % 600);
+        break;
+      case 1:  // a request line of random parts
+        raw = methods[rng() % methods.size()] + " " + paths[rng() % paths.size()] +
+              bytes(rng() % 20) + " HTTP/1.1\r\n\r\n";
+        break;
+      case 2:  // headers of garbage, with and without the token
+        raw = "POST /api/drive HTTP/1.1\r\n" + bytes(rng() % 200) + "\r\nAuthorization: Bearer " +
+              (i % 2 ? server.token : bytes(30)) +
+              "\r\nContent-Length: " + std::to_string(static_cast<int>(rng() % 100) - 20) +
+              "\r\n\r\n" + bytes(rng() % 80);
+        break;
+      case 3:  // a body shorter or longer than it says
+        raw = "POST /api/start HTTP/1.1\r\nAuthorization: Bearer " + server.token +
+              "\r\nContent-Length: 4000\r\n\r\n{\"seed\":";
+        break;
+      default:  // JSON of the wrong shape to each command
+        raw =
+            "POST /api/" + std::string(i % 2 ? "drive" : "start") +
+            " HTTP/1.1\r\nAuthorization: Bearer " + server.token +
+            "\r\nContent-Type: application/json\r\nContent-Length: 19\r\n\r\n{\"turn_deg\":[1,2]}x";
+        break;
+    }
+    Raw(server.port, raw);
+  }
+  const Http state = Request(server.port, "GET", "/api/state", server.token);
+  EXPECT_EQ(state.status, 200) << server.Log();
+  EXPECT_TRUE(Json(state).is_object());
+}
+
+}  // namespace
+}  // namespace planegrip
