@@ -14,6 +14,10 @@ packages=(
   libcivetweb-dev
   libgtest-dev libbenchmark-dev
 )
+# The console's browser test: Debian's chromium, and Node.js with npm for puppeteer-core (a
+# machine that has its own Node.js and npm keeps them).
+packages+=(chromium)
+command -v npm >/dev/null || packages+=(nodejs npm)
 if [[ ${1:-} == --only ]]; then
   shift
   packages=()

@@ -84,3 +84,6 @@ planegrip_add_test(console_test
   DEPENDS planegrip::core)
 add_dependencies(console_test planegrip)
 target_link_libraries(console_test PRIVATE nlohmann_json::nlohmann_json)
+# The console in a real browser (chromium and puppeteer-core; skipped, saying why, without them).
+add_test(NAME BrowserConsole COMMAND ${PROJECT_SOURCE_DIR}/scripts/browser-test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(BrowserConsole PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

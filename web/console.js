@@ -41,8 +41,15 @@ async function refresh() {
   state = json;
   $("scene").textContent = "scene " + json.scene;
   setStatus(json.status);
-  if (json.status !== "running") $("camera").src = withToken("/api/preview.png") + "&t=" + Date.now();
+  // Before a mission (or after a drive), the camera's view from where the robot stands;
+  // after one, its last view stays.
+  if (json.status !== "running" && poses.length === 0) showPreview();
   draw();
+}
+
+function showPreview() {
+  $("camera").src = withToken("/api/preview.png") + "&t=" + Date.now();
+  $("camera").dataset.view = "";
 }
 
 function onEvent(event) {
@@ -139,6 +146,7 @@ for (const button of document.querySelectorAll("[data-drive]")) {
   button.onclick = async () => {
     const { status, json } = await api("POST", "/api/drive", JSON.parse(button.dataset.drive));
     $("message").textContent = status === 200 ? "" : json.error;
+    if (status === 200) { clearRun(); showPreview(); }
     refresh();
   };
 }

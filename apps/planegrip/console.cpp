@@ -294,6 +294,11 @@ bool Console::Authorised(mg_connection* conn, const Request& request) const {
   if (mg_get_var(request.query.c_str(), request.query.size(), "token", given, sizeof given) > 0) {
     return SameToken(given, token_);
   }
+  // The page's own files and streams: the browser sends the cookie the page was given.
+  const char* cookie = mg_get_header(conn, "Cookie");
+  if (cookie != nullptr && mg_get_cookie(cookie, "planegrip_token", given, sizeof given) > 0) {
+    return SameToken(given, token_);
+  }
   return false;
 }
 
@@ -311,7 +316,18 @@ int Console::Static(mg_connection* conn, const std::string& name) {
                            : ext == ".css" ? "text/css; charset=utf-8"
                            : ext == ".png" ? "image/png"
                                            : "image/svg+xml";
-  return ReplyBytes(conn, type, io::ReadFileBytes(path.string(), 8u << 20));
+  const std::vector<uint8_t> bytes = io::ReadFileBytes(path.string(), 8u << 20);
+  mg_response_header_start(conn, 200);
+  mg_response_header_add(conn, "Content-Type", type.c_str(), -1);
+  mg_response_header_add(conn, "Cache-Control", "no-store", -1);
+  if (ext == ".html") {  // the page's scripts, styles and streams then carry the token
+    const std::string cookie = "planegrip_token=" + token_ + "; Path=/; HttpOnly; SameSite=Strict";
+    mg_response_header_add(conn, "Set-Cookie", cookie.c_str(), -1);
+  }
+  mg_response_header_add(conn, "Content-Length", std::to_string(bytes.size()).c_str(), -1);
+  mg_response_header_send(conn);
+  mg_write(conn, bytes.data(), bytes.size());
+  return 200;
 }
 
 // Server-sent events: every event of the mission from `since` on, as each arrives, until the

@@ -1,0 +1,96 @@
+// The operator's console in a real browser (Debian's chromium, headless, driven by
+// puppeteer-core): run by scripts/browser-test.sh from the test command.
+//   node console_browser_test.mjs PLANEGRIP SCENE OUT_DIR
+// Without the token the page says access is refused; with it, a mission on the paper scene is
+// started and watched to `carried` (phases and views shown; a screenshot saved), and a second
+// one is aborted half-way, ending `aborted` with the arms stowed.
+import { spawn } from "node:child_process";
+import { mkdirSync, writeFileSync } from "node:fs";
+import path from "node:path";
+import { createRequire } from "node:module";
+
+const require = createRequire(process.env.PUPPETEER_DIR + "/");
+const puppeteer = require("puppeteer-core");
+const [planegrip, scene, out] = process.argv.slice(2);
+mkdirSync(out, { recursive: true });
+const token = "browser-test-token-0123456789";
+writeFileSync(path.join(out, "token"), token + "\n");
+
+const fail = (message) => { console.error("browser test: FAILED: " + message); process.exitCode = 1; };
+const server = spawn(planegrip, ["serve", "--scene", scene, "--bind", "127.0.0.1:0", "--pace", "4",
+  "--token-file", path.join(out, "token"), "--out", path.join(out, "runs")]);
+const url = await new Promise((resolve, reject) => {
+  let text = "";
+  server.stdout.on("data", (d) => {
+    text += d;
+    const m = text.match(/http:\/\/127\.0\.0\.1:\d+\/\?token=\S+/);
+    if (m) resolve(m[0]);
+  });
+  server.on("exit", (code) => reject(new Error("planegrip serve exited " + code)));
+  setTimeout(() => reject(new Error("planegrip serve printed no URL in 30 s")), 30000);
+});
+const base = url.split("?")[0];
+const browser = await puppeteer.launch({
+  executablePath: "/usr/bin/chromium",
+  headless: "new",
+  args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--disable-quic",
+    "--no-first-run", "--disable-background-networking", "--disable-component-update",
+    "--disable-sync"],
+  userDataDir: path.join(out, "chromium-profile"),
+});
+try {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1200, height: 900 });
+  page.on("pageerror", (e) => fail("the page threw: " + e.message));
+
+  // Without the token: refused, and the page says so.
+  const refused = await page.goto(base + "/");
+  if (refused.status() !== 401) fail("without the token the page answered " + refused.status());
+  if (!(await page.content()).includes("Access refused")) fail("the refused page does not say so");
+  const wrong = await page.goto(base + "/?token=wrong-token-012345678901");
+  if (wrong.status() !== 401) fail("a wrong token got " + wrong.status());
+
+  // With it: start, watch to the end.
+  await page.goto(url);
+  await page.waitForFunction(() => document.getElementById("status").textContent === "idle", { timeout: 20000 });
+  await page.click("#start");
+  await page.waitForFunction(() => document.getElementById("status").textContent === "running", { timeout: 20000 });
+  await page.waitForFunction(() => document.getElementById("terminal").dataset.state, { timeout: 180000 });
+  const ended = await page.evaluate(() => ({
+    state: document.getElementById("terminal").dataset.state,
+    text: document.getElementById("terminal").textContent,
+    phases: [...document.querySelectorAll("#phases li")].map((li) => li.dataset.phase),
+    view: document.getElementById("camera").dataset.view,
+    camera: document.getElementById("camera").naturalWidth,
+    estimate: document.getElementById("estimate").textContent,
+    files: [...document.querySelectorAll("#files a")].map((a) => a.textContent),
+  }));
+  if (ended.state !== "carried") fail("the mission ended " + ended.state + ": " + ended.text);
+  for (const phase of ["observe O", "observe P", "observe Q", "plan grip", "grip, lift, carry"]) {
+    if (!ended.phases.includes(phase)) fail("phase '" + phase + "' not shown: " + ended.phases);
+  }
+  if (ended.view !== "2" || !(ended.camera > 0)) fail("the last view's overlay was not shown");
+  if (!ended.estimate.includes("W ")) fail("no object estimate shown");
+  if (!ended.files.includes("report.json")) fail("report.json not offered: " + ended.files);
+  const report = await page.evaluate(async (t) =>
+    (await fetch("/api/files/report.json", { headers: { Authorization: "Bearer " + t } })).json(), token);
+  if (report.terminal_state !== "carried") fail("report.json says " + report.terminal_state);
+  await page.screenshot({ path: path.join(out, "console.png") });
+
+  // A second mission, aborted half-way.
+  await page.click("#start");
+  await page.waitForFunction(() => document.querySelectorAll("#phases li").length >= 2, { timeout: 60000 });
+  await page.click("#abort");
+  await page.waitForFunction(() => document.getElementById("terminal").dataset.state, { timeout: 60000 });
+  const aborted = await page.evaluate(() => document.getElementById("terminal").textContent);
+  if (!aborted.startsWith("aborted") || !aborted.includes("arms stowed")) fail("the abort ended: " + aborted);
+  if (!process.exitCode) {
+    console.log("browser test: passed: refused without the token; carried (" + ended.phases.length +
+      " phases, 3 views); aborted with the arms stowed; screenshot " + path.join(out, "console.png"));
+  }
+} catch (e) {
+  fail(e.message);
+} finally {
+  await browser.close();
+  server.kill("SIGTERM");
+}
