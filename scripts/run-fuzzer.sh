@@ -26,6 +26,7 @@ echo "fuzz: built ${#targets[@]} targets in $(($(date +%s) - started)) s"
 rm -rf "$out/seeds"
 "$out/bin/make_corpus" . "$out/seeds" >/dev/null
 failed=0
+export LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp
 for t in "${targets[@]}"; do
   mkdir -p "$out/corpus/$t" "$out/artifacts/$t"
   status=0
