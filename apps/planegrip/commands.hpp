@@ -120,6 +120,9 @@ struct ServeOptions {
   std::string web_root = PLANEGRIP_WEB_DIR;  ///< the page's files
   std::string out_dir = "out/serve";         ///< each mission's outputs, in run-N/
   double pace = 1.0;  ///< the simulated robot's speed against real time (0: as fast as it runs)
+  std::string link;   ///< the real robot over this serial device, not the simulator
+  int baud = 460800;
+  std::string camera_file;  ///< over the link: the depth sensor's YAML
 };
 
 struct ConfigDumpOptions {

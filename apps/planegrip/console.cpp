@@ -22,10 +22,14 @@
 
 #include "commands.hpp"
 #include "planegrip/core/error.hpp"
+#include "planegrip/hw/link_robot.hpp"
+#include "planegrip/hw/serial.hpp"
 #include "planegrip/io/file_bytes.hpp"
 #include "planegrip/io/mission_writers.hpp"
 #include "planegrip/io/plane_writers.hpp"
 #include "planegrip/io/png_io.hpp"
+#include "planegrip/io/robot_loader.hpp"
+#include "planegrip/io/yaml_config.hpp"
 #include "planegrip/mission/mission.hpp"
 #include "planegrip/perception/plane_detector.hpp"
 #include "planegrip/sim/scene.hpp"
@@ -69,52 +73,60 @@ std::string RandomToken() {
 
 class Console;
 
-// The simulated robot as the console drives it: the operator's abort and emergency stop
-// reach the mission through it, from the mission's own thread (the simulator moves only
-// inside these calls, so the next call is "at once"), and each view is shown as it arrives.
+// The robot as the console drives it (the simulator, or the real one over the serial link):
+// the operator's abort and emergency stop reach the mission through it, from the mission's
+// own thread (the simulator moves only inside these calls, and the link's controller is sent
+// the stop at once), and each view is shown as it arrives.
 class ConsoleRobot : public mission::Robot {
  public:
-  ConsoleRobot(sim::SimRobot* sim, Console* console) : sim_(sim), console_(console) {}
+  ConsoleRobot(mission::Robot* robot, const sim::SimRobot* sim, Console* console)
+      : robot_(robot), sim_(sim), console_(console) {}
   sensor::DepthImage Observe() override;
   Pose2 MoveTo(const Pose2& target) override;
-  Pose2 Odometry() const override { return sim_->Odometry(); }
+  Pose2 Odometry() const override { return robot_->Odometry(); }
   void SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) override {
     Apply();
-    sim_->SetBaseVelocity(forward_m_s, yaw_rate_rad_s);
+    robot_->SetBaseVelocity(forward_m_s, yaw_rate_rad_s);
   }
   bool SetArmTargets(const kinematics::ArmPosture& q) override {
     Apply();
-    return sim_->SetArmTargets(q);
+    return robot_->SetArmTargets(q);
   }
-  mission::ArmState ReadArms() const override { return sim_->ReadArms(); }
-  double ControlPeriod() const override { return sim_->ControlPeriod(); }
+  mission::ArmState ReadArms() const override { return robot_->ReadArms(); }
+  double ControlPeriod() const override { return robot_->ControlPeriod(); }
   bool Cycle() override {
     Apply();
     if (abort.load() && !abort_told_) {
       abort_told_ = true;  // once: the controller stops its motion, then may stow
       return false;
     }
-    Pace(ControlPeriod());
-    return sim_->Cycle();
+    if (sim_ != nullptr) Pace(ControlPeriod());  // the link's robot keeps its own time
+    return robot_->Cycle();
   }
-  void EmergencyStop() override { sim_->EmergencyStop(); }
+  void EmergencyStop() override { robot_->EmergencyStop(); }
   mission::RobotStop StopReason() const override {
-    if (sim_->StopReason() != mission::RobotStop::kNone) return sim_->StopReason();
+    if (robot_->StopReason() != mission::RobotStop::kNone) return robot_->StopReason();
     return abort.load() ? mission::RobotStop::kAborted : mission::RobotStop::kNone;
   }
+  /// Where the robot truly is: the simulator knows; over the link, the odometry.
+  Pose2 Truth() const { return sim_ != nullptr ? sim_->truth() : robot_->Odometry(); }
 
   std::atomic<bool> abort{false}, estop{false};
+  double pace = 1.0;
 
  private:
   void Apply() {
-    if (estop.load() && !sim_->emergency_stopped()) sim_->EmergencyStop();
+    if (estop.load() && !estop_sent_) {
+      estop_sent_ = true;
+      robot_->EmergencyStop();
+    }
   }
   // The simulator runs as fast as it can; for an operator to watch, each control cycle and
   // move takes its time divided by the pace (0: no waiting), cut short by an abort or stop.
   void Pace(double seconds) {
-    if (!(pace_ > 0.0)) return;
+    if (!(pace > 0.0)) return;
     next_ += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(seconds / pace_));
+        std::chrono::duration<double>(seconds / pace));
     const auto now = std::chrono::steady_clock::now();
     if (next_ < now) next_ = now;  // after a pause (a view, planning): no catching up
     while (std::chrono::steady_clock::now() < next_ && !abort.load() && !estop.load()) {
@@ -122,15 +134,21 @@ class ConsoleRobot : public mission::Robot {
           std::min(next_, std::chrono::steady_clock::now() + std::chrono::milliseconds(20)));
     }
   }
-  sim::SimRobot* sim_;
+  mission::Robot* robot_;
+  const sim::SimRobot* sim_;
   Console* console_;
-  bool abort_told_ = false;
-
- public:
-  double pace_ = 1.0;
-
- private:
+  bool abort_told_ = false, estop_sent_ = false;
   std::chrono::steady_clock::time_point next_ = std::chrono::steady_clock::now();
+};
+
+// The robot of one mission (or one preview or drive): the simulator at the operator's start,
+// or the real robot through a fresh connection to its controller.
+struct RobotSession {
+  std::unique_ptr<sim::SimRobot> sim;
+  std::unique_ptr<hw::LinkRobot> link;
+  mission::Robot* robot() const {
+    return sim ? static_cast<mission::Robot*>(sim.get()) : link.get();
+  }
 };
 
 // The server: its settings, the robot's start (moved by the drive commands), the mission
@@ -167,6 +185,10 @@ class Console {
   nlohmann::json State() const;  // with mutex_ held
   std::vector<uint8_t> Preview();
   void RunMission(unsigned seed);
+  bool OverLink() const { return !options_.link.empty(); }
+  // The simulator at the operator's start (with `seed`), or a connected LinkRobot; throws
+  // std::runtime_error with the link's message when its controller does not answer.
+  RobotSession OpenRobot(const Pose2& start, unsigned seed) const;
 
   const ServeOptions options_;
   const RunSetup setup_;
@@ -193,23 +215,24 @@ class Console {
 
 sensor::DepthImage ConsoleRobot::Observe() {
   Apply();
-  sensor::DepthImage depth = sim_->Observe();
-  console_->ViewArrived(depth, sim_->Odometry(), sim_->truth());
+  sensor::DepthImage depth = robot_->Observe();
+  console_->ViewArrived(depth, robot_->Odometry(), Truth());
   return depth;
 }
 
 Pose2 ConsoleRobot::MoveTo(const Pose2& target) {
   Apply();
-  // At 0.2 m/s and 45 deg/s, as the tracks would (the simulator moves at once).
-  const Pose2 from = sim_->Odometry();
-  Pace((target.position_m - from.position_m).norm() / 0.2 +
-       std::abs(WrapAngle(target.yaw_rad - from.yaw_rad)) / (M_PI / 4));
+  const Pose2 from = robot_->Odometry();
+  if (sim_ != nullptr) {  // at 0.2 m/s and 45 deg/s, as the tracks would (it moves at once)
+    Pace((target.position_m - from.position_m).norm() / 0.2 +
+         std::abs(WrapAngle(target.yaw_rad - from.yaw_rad)) / (M_PI / 4));
+  }
   if (abort.load() || estop.load()) {
     Apply();
     return from;  // stopped where it stood
   }
-  const Pose2 reached = sim_->MoveTo(target);
-  console_->Moved(target, sim_->Odometry(), sim_->truth());
+  const Pose2 reached = robot_->MoveTo(target);
+  console_->Moved(target, robot_->Odometry(), Truth());
   return reached;
 }
 
@@ -254,9 +277,11 @@ void Console::Moved(const Pose2& target, const Pose2& odometry, const Pose2& tru
 nlohmann::json Console::State() const {
   const sim::Scene& scene = setup_.settings.scene;
   return {{"status", status_},
-          {"scene", scene.name},
+          {"scene", OverLink() ? "the robot over " + options_.link : scene.name},
+          {"over_link", OverLink()},
           {"start", PoseJson(start_pose_)},
-          {"object_footprint", OutlineJson(sim::ObjectFootprint(scene.object))},
+          {"object_footprint",
+           OverLink() ? nlohmann::json::array() : OutlineJson(sim::ObjectFootprint(scene.object))},
           {"runs", runs_},
           {"events", events_.size()},
           {"result", events_.empty() || events_.back()["type"] != "done" ? nlohmann::json()
@@ -364,15 +389,34 @@ int Console::Events(mg_connection* conn, const Request& request) {
   }
 }
 
+RobotSession Console::OpenRobot(const Pose2& start, unsigned seed) const {
+  RobotSession session;
+  if (!OverLink()) {
+    sim::Scene scene = setup_.settings.scene;
+    scene.robot_start = start;
+    scene.seed = seed;
+    session.sim = std::make_unique<sim::SimRobot>(scene, setup_.model, setup_.sensor.camera,
+                                                  setup_.settings.noise, setup_.settings.slip,
+                                                  setup_.settings.physics);
+    return session;
+  }
+  auto port = std::make_unique<hw::SerialPort>(options_.link, options_.baud);
+  session.link = std::make_unique<hw::LinkRobot>(
+      std::move(port), hw::SocketCamera(options_.link + ".camera"), setup_.model);
+  if (!session.link->Connect()) {
+    throw std::runtime_error("the robot's controller did not answer: " + session.link->message());
+  }
+  return session;
+}
+
 std::vector<uint8_t> Console::Preview() {
-  sim::Scene scene = setup_.settings.scene;
+  Pose2 start;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    scene.robot_start = start_pose_;
+    start = start_pose_;
   }
-  sim::SimRobot sim(scene, setup_.model, setup_.sensor.camera, setup_.settings.noise,
-                    setup_.settings.slip, setup_.settings.physics);
-  const sensor::DepthImage depth = sim.Observe();
+  const RobotSession session = OpenRobot(start, setup_.settings.scene.seed);
+  const sensor::DepthImage depth = session.robot()->Observe();
   sensor::OrganizedCloud cloud;
   sensor::BackProject(depth, setup_.sensor.camera, setup_.sensor.depth_scale_m, &cloud);
   perception::PlaneDetection detection;
@@ -395,10 +439,9 @@ void Console::RunMission(unsigned seed) {
   nlohmann::json done = {{"type", "done"}};
   try {
     fs::create_directories(out_dir);
-    sim::SimRobot sim(scene, setup_.model, setup_.sensor.camera, setup_.settings.noise,
-                      setup_.settings.slip, setup_.settings.physics);
-    ConsoleRobot robot(&sim, this);
-    robot.pace_ = options_.pace;
+    const RobotSession session = OpenRobot(scene.robot_start, seed);
+    ConsoleRobot robot(session.robot(), session.sim.get(), this);
+    robot.pace = options_.pace;
     robot_ = &robot;
     mission::MissionConfig config = setup_.settings.mission;
     config.on_phase = [this](const mission::PhaseRecord& phase) {
@@ -410,8 +453,18 @@ void Console::RunMission(unsigned seed) {
     const mission::MissionReport report = mission::RunMission(
         &robot, setup_.model, setup_.sensor.camera, setup_.sensor.depth_scale_m, config);
     robot_ = nullptr;
-    const io::MissionTruth truth =
-        WriteSimMissionOutputs(out_dir, report, scene, sim, setup_.model, setup_.sensor, config);
+    if (session.sim) {
+      WriteSimMissionOutputs(out_dir, report, scene, *session.sim, setup_.model, setup_.sensor,
+                             config);
+    } else {  // the host knows no truth: the report and the views, as mission --link writes
+      nlohmann::json json = io::MissionReportToJson(report, io::MissionTruth{});
+      json.erase("object_truth");
+      io::WriteJson((fs::path(out_dir) / "report.json").string(), json);
+      for (const auto& view : report.views) {
+        io::WriteGray16Png((fs::path(out_dir) / ("view_" + view.name + "_depth.png")).string(),
+                           view.depth.width, view.depth.height, view.depth.data);
+      }
+    }
     done["state"] = mission::to_string(report.state);
     done["message"] = report.message;
     done["arms_stowed"] = report.arms_stowed;
@@ -505,6 +558,19 @@ int Console::Command(mg_connection* conn, const Request& request, const nlohmann
       return Reply(conn, 400,
                    {{"error", "give forward_m in [-0.5, 0.5] or turn_deg in [-90, 90]"}});
     }
+    if (OverLink()) {  // the real robot moves: its odometry is the next mission's frame
+      const double step = body[key].get<double>();
+      lock.unlock();
+      try {
+        const RobotSession session = OpenRobot(Pose2{}, 0);
+        const Pose2 at = session.robot()->Odometry();
+        const Pose2 to =
+            forward ? at * Pose2{{step, 0.0}, 0.0} : at * Pose2{{0, 0}, step / kRadToDeg};
+        return Reply(conn, 200, {{"moved_to", PoseJson(session.robot()->MoveTo(to))}});
+      } catch (const std::exception& e) {
+        return Reply(conn, 503, {{"error", e.what()}});
+      }
+    }
     Pose2 moved = start_pose_;
     if (forward) {
       moved.position_m += body[key].get<double>() *
@@ -560,7 +626,11 @@ int Console::Handle(mg_connection* conn) {
         std::lock_guard<std::mutex> lock(mutex_);
         if (status_ == "running") return Reply(conn, 409, {{"error", "a mission is running"}});
       }
-      return ReplyBytes(conn, "image/png", Preview());
+      try {
+        return ReplyBytes(conn, "image/png", Preview());
+      } catch (const std::runtime_error& e) {  // the link's robot did not answer
+        return Reply(conn, 503, {{"error", e.what()}});
+      }
     }
     static const std::regex kView(R"(/api/views/([0-9]{1,3})\.png)");
     std::smatch m;
@@ -629,7 +699,23 @@ int HandleRequest(mg_connection* conn, void* console) {
 }  // namespace
 
 int RunServe(const ServeOptions& options) {
-  const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
+  RunSetup setup;
+  if (options.link.empty()) {
+    if (options.scene_file.empty()) throw InputError("serve needs --scene FILE or --link PATH");
+    setup = LoadRunSetup(options.scene_file, options.robot_file);
+  } else {  // the host knows no scene: the robot and its sensor
+    if (!options.scene_file.empty()) {
+      throw InputError("serve --link: the host knows no scene; give --link PATH without --scene");
+    }
+    setup.model = io::LoadRobotModel(options.robot_file.empty() ? PLANEGRIP_CONFIG_DIR
+                                         "/robot/planegrip_quadruped.urdf"
+                                                                : options.robot_file);
+    setup.sensor = io::LoadDepthSensorConfig(options.camera_file.empty() ? PLANEGRIP_CONFIG_DIR
+                                                 "/sensors/pico_flex.yaml"
+                                                                         : options.camera_file);
+    setup.settings.scene.name = "link";
+    hw::SerialPort check(options.link, options.baud);  // the device's errors name it, now
+  }
   // host:port; anything but the loopback is said out loud.
   static const std::regex kBind(R"(([0-9.]{7,15}|localhost):([0-9]{1,5}))");
   std::smatch bind;
@@ -683,8 +769,8 @@ int RunServe(const ServeOptions& options) {
                  host.c_str());
   }
   std::printf("planegrip console for %s: http://%s:%d/?token=%s\n",
-              setup.settings.scene.name.c_str(), host == "0.0.0.0" ? "127.0.0.1" : host.c_str(),
-              port.port, token.c_str());
+              options.link.empty() ? setup.settings.scene.name.c_str() : options.link.c_str(),
+              host == "0.0.0.0" ? "127.0.0.1" : host.c_str(), port.port, token.c_str());
   std::fflush(stdout);
   g_serve_stop = false;
   std::signal(SIGINT, OnServeSignal);

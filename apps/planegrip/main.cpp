@@ -188,7 +188,15 @@ int main(int argc, char** argv) {
   planegrip::app::ServeOptions serve;
   CLI::App* serve_cmd = app.add_subcommand(
       "serve", "The operator's console: a web page to drive, start, watch and stop the robot");
-  serve_cmd->add_option("--scene", serve.scene_file, "Scene YAML file")->required();
+  auto* serve_scene =
+      serve_cmd->add_option("--scene", serve.scene_file, "Scene YAML file (the simulator)");
+  auto* serve_link = serve_cmd->add_option("--link", serve.link,
+                                           "The robot over this serial device (not a scene)");
+  serve_scene->excludes(serve_link);
+  serve_cmd->add_option("--baud", serve.baud, "The link's baud rate (default 460800)")
+      ->needs(serve_link);
+  serve_cmd->add_option("--camera", serve.camera_file, "Over the link: the depth sensor's YAML")
+      ->needs(serve_link);
   serve_cmd->add_option("--robot", serve.robot_file, "Robot URDF (default: the scene's)");
   serve_cmd->add_option("--bind", serve.bind,
                         "HOST:PORT to listen on (default 127.0.0.1:8080; port 0: any free)");

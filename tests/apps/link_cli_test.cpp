@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "support/http_client.hpp"
 #include "support/temp_dir.hpp"
 
 namespace planegrip {
@@ -111,6 +112,52 @@ TEST(MissionOverTheLink, ALinkCutDuringTheCarryStopsTheRobotAndEndsInLinkLost) {
   EXPECT_LE(after, 250.0);
   // Stopped short of the full carry.
   EXPECT_LT(truth["physics"]["carried_m"].get<double>(), 0.9);
+}
+
+// The console driving the robot over the link: the same page and API, the emulator's robot
+// behind the protocol.
+TEST(ConsoleOverTheLink, CarriesThePaperBox) {
+  testing::TempDir dir;
+  Emulator emulator(dir, "");
+  testing::Server server(dir, "", "--link " + emulator.Pty());
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  const nlohmann::json idle = testing::Json(testing::Request(server.port, "GET", "/api/state", t));
+  EXPECT_TRUE(idle["over_link"].get<bool>());
+  const testing::Http preview = testing::Request(server.port, "GET", "/api/preview.png", t);
+  EXPECT_EQ(preview.status, 200) << preview.body;
+  ASSERT_EQ(testing::Request(server.port, "POST", "/api/start", t, "{}").status, 202);
+  const nlohmann::json end = server.WaitForEnd(180);
+  ASSERT_TRUE(end.is_object()) << server.Log();
+  EXPECT_EQ(end["result"]["state"], "carried") << end["result"]["message"];
+  const testing::Http report = testing::Request(server.port, "GET", "/api/files/report.json", t);
+  EXPECT_EQ(testing::Json(report)["terminal_state"], "carried");
+  EXPECT_EQ(testing::Json(report).count("object_truth"), 0u);  // the host knows no scene
+  const nlohmann::json truth = emulator.Stop();
+  ASSERT_TRUE(truth.is_object()) << Read(dir.File("emulator.log"));
+  EXPECT_TRUE(truth["physics"]["carried"].get<bool>()) << truth["physics"]["failure"];
+}
+
+// The operator's emergency stop reaches the controller as the protocol's STOP, the mission
+// ends robot_stopped, and nothing starts before a reset.
+TEST(ConsoleOverTheLink, ItsEmergencyStopReachesTheController) {
+  testing::TempDir dir;
+  Emulator emulator(dir, "");
+  testing::Server server(dir, "", "--link " + emulator.Pty());
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  ASSERT_EQ(testing::Request(server.port, "POST", "/api/start", t, "{}").status, 202);
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // on the way to P
+  EXPECT_EQ(testing::Request(server.port, "POST", "/api/estop", t, "{}").status, 200);
+  const nlohmann::json end = server.WaitForEnd(60);
+  ASSERT_TRUE(end.is_object()) << server.Log();
+  EXPECT_EQ(end["result"]["state"], "robot_stopped") << end["result"]["message"];
+  EXPECT_EQ(end["status"], "stopped");
+  EXPECT_EQ(testing::Request(server.port, "POST", "/api/start", t, "{}").status, 409);
+  const nlohmann::json truth = emulator.Stop();
+  ASSERT_TRUE(truth.is_object()) << Read(dir.File("emulator.log"));
+  EXPECT_TRUE(truth["emergency_stopped"].get<bool>()) << truth.dump();
+  EXPECT_FALSE(truth["physics"]["carried"].get<bool>());
 }
 
 }  // namespace
