@@ -15,3 +15,6 @@ for spec in plane_detection_bench:20 planning_bench:20 mission_bench:3; do
   "${runner[@]}" "$build/bench/${spec%%:*}" --benchmark_repetitions="${spec##*:}" \
     --benchmark_report_aggregates_only=true "${@:2}"
 done
+# The console: the mission's computation alone and with 20 event watchers (whole missions, on
+# both cores: the watchers are the server's threads).
+"$build/bench/console_load_bench" 10

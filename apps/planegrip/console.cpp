@@ -4,6 +4,9 @@
 // it or stop the robot at once. Every request needs the token; commands are POST with JSON
 // bodies. docs/console.md has the API.
 #include <civetweb.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
@@ -197,7 +200,8 @@ class Console {
   std::condition_variable changed_;
   std::string status_ = "idle";  // idle, running, finished, stopped
   Pose2 start_pose_;
-  std::vector<nlohmann::json> events_;  // of the current or last mission
+  std::vector<nlohmann::json> events_;     // of the current or last mission
+  std::vector<std::string> event_chunks_;  // each as sent: serialised once, not per watcher
   std::vector<std::vector<uint8_t>> view_pngs_;
   std::string run_dir_;  // the last mission's outputs
   int runs_ = 0;
@@ -239,6 +243,7 @@ Pose2 ConsoleRobot::MoveTo(const Pose2& target) {
 void Console::Event(nlohmann::json event) {
   std::lock_guard<std::mutex> lock(mutex_);
   event["seq"] = static_cast<int>(events_.size());
+  event_chunks_.push_back("data: " + event.dump() + "\n\n");
   events_.push_back(std::move(event));
   changed_.notify_all();
 }
@@ -358,6 +363,17 @@ int Console::Static(mg_connection* conn, const std::string& name) {
 // Server-sent events: every event of the mission from `since` on, as each arrives, until the
 // client goes or the server stops; a comment every second keeps the connection alive.
 int Console::Events(mg_connection* conn, const Request& request) {
+  // Watching yields to the mission: this thread runs at a lower priority (nice 10) while it
+  // streams, so twenty watchers waking at each event do not hold the mission's thread off the
+  // cores (docs/BENCHMARK.md: console_load_bench). Back to its own after, where allowed.
+  const pid_t thread = static_cast<pid_t>(syscall(SYS_gettid));
+  const int own_nice = getpriority(PRIO_PROCESS, thread);
+  setpriority(PRIO_PROCESS, thread, 10);
+  struct Restore {
+    pid_t thread;
+    int nice;
+    ~Restore() { setpriority(PRIO_PROCESS, thread, nice); }
+  } restore{thread, own_nice};
   char since_text[16] = "0";
   mg_get_var(request.query.c_str(), request.query.size(), "since", since_text, sizeof since_text);
   size_t next = static_cast<size_t>(std::max(0L, std::strtol(since_text, nullptr, 10)));
@@ -380,7 +396,7 @@ int Console::Events(mg_connection* conn, const Request& request) {
         next = 0;
         out.push_back("event: reset\ndata: {}\n\n");
       }
-      for (; next < events_.size(); ++next) out.push_back("data: " + events_[next].dump() + "\n\n");
+      for (; next < event_chunks_.size(); ++next) out.push_back(event_chunks_[next]);
     }
     if (out.empty()) out.push_back(": alive\n\n");
     for (const std::string& chunk : out) {
@@ -501,6 +517,7 @@ void Console::RunMission(unsigned seed) {
   run_dir_ = out_dir;
   status_ = status;
   done["seq"] = static_cast<int>(events_.size());
+  event_chunks_.push_back("data: " + done.dump() + "\n\n");
   events_.push_back(std::move(done));
   changed_.notify_all();
 }
@@ -524,6 +541,7 @@ int Console::Command(mg_connection* conn, const Request& request, const nlohmann
     status_ = "running";
     ++runs_;
     events_.clear();
+    event_chunks_.clear();
     view_pngs_.clear();
     changed_.notify_all();
     lock.unlock();

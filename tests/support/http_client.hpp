@@ -20,6 +20,9 @@
 
 namespace planegrip::testing {
 
+inline constexpr const char* kPaperScene =
+    "--scene " PLANEGRIP_SOURCE_DIR "/config/scenes/paper_box.yaml";
+
 struct Http {
   int status = 0;
   std::string head, body;
@@ -80,15 +83,14 @@ inline nlohmann::json Json(const Http& r) { return nlohmann::json::parse(r.body,
 // `robot` is "--scene FILE" (by default the paper's) or "--link PATH".
 class Server {
  public:
-  explicit Server(const TempDir& dir, const std::string& extra = "",
-                  const std::string& robot = "--scene " PLANEGRIP_SOURCE_DIR
-                                             "/config/scenes/paper_box.yaml")
+  Server(const TempDir& dir, const std::string& extra = "", const std::string& robot = kPaperScene)
+      : Server(dir.path().string(), extra, robot) {}
+  Server(const std::string& dir, const std::string& extra, const std::string& robot = kPaperScene)
       : dir_(dir) {
-    std::ofstream(dir.File("token")) << token << "\n";
+    std::ofstream(File("token")) << token << "\n";
     const std::string command = "exec " PLANEGRIP_BINARY " serve " + robot +
-                                " --bind 127.0.0.1:0 --token-file " + dir.File("token") +
-                                " --out " + dir.File("out") + " " + extra + " >" +
-                                dir.File("serve.log") + " 2>&1";
+                                " --bind 127.0.0.1:0 --token-file " + File("token") + " --out " +
+                                File("out") + " " + extra + " >" + File("serve.log") + " 2>&1";
     pid_ = fork();
     if (pid_ == 0) {
       execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
@@ -96,11 +98,12 @@ class Server {
     }
     for (int i = 0; i < 400 && port == 0; ++i) {  // up to 20 s for it to listen
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      std::ifstream log(dir.File("serve.log"));
+      std::ifstream log(File("serve.log"));
       std::string line;
       while (std::getline(log, line)) {
         const size_t at = line.find("http://127.0.0.1:");
-        if (at != std::string::npos) port = std::stoi(line.substr(at + 17));
+        if (at == std::string::npos) continue;
+        port = std::stoi(line.substr(at + 17));
         url = line.substr(at);
       }
     }
@@ -111,7 +114,7 @@ class Server {
     waitpid(pid_, &status, 0);
   }
   std::string Log() const {
-    std::ifstream in(dir_.File("serve.log"));
+    std::ifstream in(File("serve.log"));
     std::stringstream text;
     text << in.rdbuf();
     return text.str();
@@ -133,7 +136,8 @@ class Server {
   std::string url;
 
  private:
-  const TempDir& dir_;
+  std::string File(const std::string& name) const { return dir_ + "/" + name; }
+  const std::string dir_;
   pid_t pid_ = -1;
 };
 
