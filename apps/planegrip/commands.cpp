@@ -7,8 +7,11 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <regex>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "planegrip/core/error.hpp"
@@ -640,7 +643,7 @@ std::vector<mission::TrueFace> TrueFaces(const sim::Scene& scene) {
 }
 
 void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord> records,
-                       bool interrupted = false) {
+                       double slip_scale, bool interrupted = false) {
   std::sort(records.begin(), records.end(),
             [](const auto& a, const auto& b) { return a.run < b.run; });
   const fs::path out(dir);
@@ -648,6 +651,7 @@ void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord>
   const mission::TrialSummary summary = mission::Summarize(records);
   nlohmann::json summary_json = io::TrialSummaryToJson(summary);
   summary_json["interrupted"] = interrupted;
+  summary_json["slip_scale"] = slip_scale;
   io::WriteJson((out / "summary.json").string(), summary_json);
   // Figs. 13 and 14: the plane centres' errors per face and view, and the robot's position
   // errors at P, Q and R.
@@ -725,7 +729,8 @@ void WriteSeries(const TrialsOptions& o) {
                  {"shard", o.shard},
                  {"robot", o.robot_file.empty() ? "" : fs::absolute(o.robot_file).string()},
                  {"over_link", o.over_link},
-                 {"link_faults", o.link_faults}});
+                 {"link_faults", o.link_faults},
+                 {"slip_scale", o.slip_scale}});
 }
 
 TrialsOptions ReadSeries(const std::string& dir) {
@@ -742,6 +747,7 @@ TrialsOptions ReadSeries(const std::string& dir) {
     o.over_link = j.at("over_link").get<bool>();
     o.link_faults = j.at("link_faults").get<std::string>();
     o.scene_fingerprint = j.at("scene_fnv1a").get<std::string>();
+    o.slip_scale = j.value("slip_scale", 1.0);  // series begun before the option: 1
   } catch (const std::exception&) {
     throw InputError(path + ": not a series.json of planegrip trials");
   }
@@ -753,7 +759,8 @@ TrialsOptions ReadSeries(const std::string& dir) {
 
 int RunTrials(const TrialsOptions& given) {
   const bool resuming = !given.resume_dir.empty();
-  const TrialsOptions options = resuming ? ReadSeries(given.resume_dir) : given;
+  TrialsOptions options = resuming ? ReadSeries(given.resume_dir) : given;
+  options.jobs = given.jobs;  // how to run the rest is the caller's, not the series
   if (options.scene_file.empty() || options.runs <= 0 || options.out_dir.empty()) {
     throw InputError("trials needs --scene FILE, --runs N and --out DIR (or --resume DIR)");
   }
@@ -763,7 +770,13 @@ int RunTrials(const TrialsOptions& given) {
     throw InputError(options.scene_file + ": changed since the series in " + given.resume_dir +
                      " began; resume needs the same scene");
   }
-  const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
+  RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
+  // --slip-scale: every slip sigma of the scene's (or the default) slip times K.
+  sim::SlipConfig& slip = setup.settings.slip;
+  slip.distance_scale_sigma *= options.slip_scale;
+  slip.turn_scale_sigma *= options.slip_scale;
+  slip.drift_sigma_rad_per_m *= options.slip_scale;
+  slip.turn_offset_sigma_rad *= options.slip_scale;
   const sim::Scene& base = setup.settings.scene;
   const kinematics::RobotModel& model = setup.model;
   const sensor::DepthSensorConfig& sensor = setup.sensor;
@@ -797,28 +810,30 @@ int RunTrials(const TrialsOptions& given) {
   std::signal(SIGINT, OnTrialsSignal);
   std::signal(SIGTERM, OnTrialsSignal);
   uint64_t link_dropped = 0, link_retries = 0, wire_dropped = 0, wire_corrupted = 0;
-  // A signal ends the series after the run under way (which is kept).
-  for (size_t k = 0; k < runs.size() && !g_trials_interrupted; ++k) {
+  // One run: its own scene seed and robot, nothing shared with the others, so that runs in
+  // parallel give what they give one by one.
+  const auto run_one = [&](int run) {
     sim::Scene scene = base;
-    scene.seed = mission::TrialSeed(static_cast<unsigned>(options.seed), runs[k]);
+    scene.seed = mission::TrialSeed(static_cast<unsigned>(options.seed), run);
     mission::MissionReport report;
     mission::TrialTruth truth;
     truth.width_m = true_width;
     truth.height_m = true_height;
     truth.faces = true_faces;
     if (options.over_link) {
-      const OverLinkRun run = RunMissionOverPty(setup, scene, setup.settings.mission, faults);
-      report = run.report;
-      truth.view_poses = run.truth.observed_from;
-      truth.grip_pose = run.truth.truth_after_move;
-      truth.carried = run.truth.physics.carried;
-      truth.lift_clearance_m = run.truth.physics.clearance_after_lift_m;
-      truth.squeeze_force_n =
-          0.5 * (run.truth.physics.squeeze_force_left_n + run.truth.physics.squeeze_force_right_n);
-      link_dropped += run.counters.frames_dropped + run.counters.controller_frames_dropped;
-      link_retries += run.counters.commands_retried;
-      wire_dropped += run.truth.frames_dropped_on_wire;
-      wire_corrupted += run.truth.frames_corrupted_on_wire;
+      const OverLinkRun link_run = RunMissionOverPty(setup, scene, setup.settings.mission, faults);
+      report = link_run.report;
+      truth.view_poses = link_run.truth.observed_from;
+      truth.grip_pose = link_run.truth.truth_after_move;
+      truth.carried = link_run.truth.physics.carried;
+      truth.lift_clearance_m = link_run.truth.physics.clearance_after_lift_m;
+      truth.squeeze_force_n = 0.5 * (link_run.truth.physics.squeeze_force_left_n +
+                                     link_run.truth.physics.squeeze_force_right_n);
+      link_dropped +=
+          link_run.counters.frames_dropped + link_run.counters.controller_frames_dropped;
+      link_retries += link_run.counters.commands_retried;
+      wire_dropped += link_run.truth.frames_dropped_on_wire;
+      wire_corrupted += link_run.truth.frames_corrupted_on_wire;
     } else {
       sim::SimRobot robot(scene, model, sensor.camera, setup.settings.noise, setup.settings.slip,
                           setup.settings.physics);
@@ -831,18 +846,64 @@ int RunTrials(const TrialsOptions& given) {
       truth.lift_clearance_m = judged.clearance_after_lift_m;
       truth.squeeze_force_n = 0.5 * (judged.squeeze_force_left_n + judged.squeeze_force_right_n);
     }
-    records.push_back(mission::MakeTrialRecord(runs[k], scene.seed, report, truth));
-    io::AppendRunsCsv(runs_csv, records.back());
-    // Progress bar.
-    const int width = 40, done = static_cast<int>(width * (k + 1) / runs.size());
-    std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(done, '#').c_str(),
-                 std::string(width - done, ' ').c_str(), k + 1, runs.size());
+    return mission::MakeTrialRecord(run, scene.seed, report, truth);
+  };
+  // --jobs workers take the runs in order; runs.csv gets them in that order too (a run that
+  // ends early waits for those before it), so it is the same file as --jobs 1 writes. The
+  // link's real-time missions run one at a time. A signal: no run starts, those under way end
+  // and are kept.
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const size_t jobs =
+      options.over_link
+          ? 1
+          : std::min(runs.size(), static_cast<size_t>(options.jobs > 0 ? options.jobs : cores));
+  std::mutex mutex;
+  std::map<size_t, mission::TrialRecord> finished;  // ended, waiting for the runs before them
+  size_t next = 0, written = 0, ended = 0;
+  std::string failure;
+  const auto worker = [&] {
+    for (;;) {
+      size_t k = 0;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (g_trials_interrupted || !failure.empty() || next >= runs.size()) return;
+        k = next++;
+      }
+      mission::TrialRecord record;
+      try {
+        record = run_one(runs[k]);
+      } catch (const std::exception& e) {  // kept for the main thread to report
+        std::lock_guard<std::mutex> lock(mutex);
+        if (failure.empty()) failure = e.what();
+        return;
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      finished.emplace(k, record);
+      for (auto at = finished.find(written); at != finished.end(); at = finished.find(written)) {
+        records.push_back(at->second);
+        io::AppendRunsCsv(runs_csv, at->second);
+        finished.erase(at);
+        ++written;
+      }
+      ++ended;  // the progress bar counts every run that ended
+      const int width = 40, done = static_cast<int>(width * ended / runs.size());
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(done, '#').c_str(),
+                   std::string(width - done, ' ').c_str(), ended, runs.size());
+    }
+  };
+  if (jobs <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> workers;
+    for (size_t j = 0; j < jobs; ++j) workers.emplace_back(worker);
+    for (std::thread& w : workers) w.join();
   }
+  if (!failure.empty()) throw std::runtime_error(failure);
   std::fprintf(stderr, "\n");
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   const bool interrupted = g_trials_interrupted;
-  WriteTrialOutputs(options.out_dir, records, interrupted);
+  WriteTrialOutputs(options.out_dir, records, options.slip_scale, interrupted);
   if (interrupted) {
     std::printf(
         "trials: interrupted after %zu of %zu runs; complete them with "
@@ -894,6 +955,7 @@ int RunTrialsMerge(const TrialsMergeOptions& options) {
       differs("runs", std::to_string(series.runs), std::to_string(first.runs));
       differs("over_link", series.over_link ? "true" : "false", first.over_link ? "true" : "false");
       differs("link_faults", series.link_faults, first.link_faults);
+      differs("slip_scale", std::to_string(series.slip_scale), std::to_string(first.slip_scale));
       differs("number of shards", std::to_string(count), std::to_string(shards));
     }
     if (!shard_dirs[index].empty()) {
@@ -932,7 +994,7 @@ int RunTrialsMerge(const TrialsMergeOptions& options) {
     }
   }
   MakeDirectory(options.out_dir);
-  WriteTrialOutputs(options.out_dir, all);
+  WriteTrialOutputs(options.out_dir, all, first.slip_scale);
   return 0;
 }
 

@@ -104,6 +104,8 @@ struct TrialsOptions {
   bool over_link = false;         ///< each mission through the protocol, over a pty pair
   std::string link_faults;        ///< "corrupt=R,drop=R,latency_ms=T"
   std::string resume_dir;         ///< complete the interrupted series in this directory
+  double slip_scale = 1.0;        ///< every slip sigma of the scene times this
+  int jobs = 0;                   ///< missions at once; 0: one per core (over the link: 1)
   std::string scene_fingerprint;  ///< read from a series.json: the scene's bytes when it began
 };
 

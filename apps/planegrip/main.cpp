@@ -133,6 +133,14 @@ int main(int argc, char** argv) {
                    "Complete the interrupted series in this directory (its series.json)")
       ->excludes(trials_out);
   trials_cmd->add_option("--shard", trials.shard, "i/n: run the i-th of n disjoint slices");
+  trials_cmd
+      ->add_option("--slip-scale", trials.slip_scale,
+                   "Scale all four slip sigmas of the scene by K (default 1)")
+      ->check(FiniteIn(0.0, 20.0));
+  trials_cmd
+      ->add_option("--jobs", trials.jobs,
+                   "Missions at once (default 0: one per core; over the link always 1)")
+      ->check(CLI::Range(0, 256));
   trials_cmd->add_option("--robot", trials.robot_file,
                          "Robot URDF (default: the scene's, else the shipped robot)");
   auto* over_link = trials_cmd->add_flag(

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <sstream>
 
 #include "planegrip/core/error.hpp"
@@ -372,7 +373,13 @@ GripPhysics::GripPhysics(const ObjectSpec& object, const kinematics::RobotModel&
   }
   std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], mjcf_.data(), mjcf_.size());
   char error[1024] = "";
-  impl_->model = mj_loadXML(name, vfs.get(), error, sizeof error);
+  {
+    // One model compiled at a time: trials run missions in parallel, and MuJoCo 2.2 does not
+    // promise that its XML parser and compiler may run in two threads at once.
+    static std::mutex compiling;
+    std::lock_guard<std::mutex> lock(compiling);
+    impl_->model = mj_loadXML(name, vfs.get(), error, sizeof error);
+  }
   mj_deleteVFS(vfs.get());
   if (!impl_->model) throw InputError(std::string("physics: MuJoCo rejected the model: ") + error);
   impl_->data = mj_makeData(impl_->model);

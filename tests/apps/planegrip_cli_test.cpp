@@ -733,6 +733,35 @@ TEST(PlanegripTrials, AnInterruptKeepsTheRunsDoneAndResumeCompletesTheSameSeries
   EXPECT_EQ(Rows(dir.File("cut/runs.csv")), 8);
 }
 
+// --jobs runs missions in parallel and writes the same runs.csv as --jobs 1, row for row (but
+// the wall-clock computation time); --slip-scale scales the slip and is recorded.
+TEST(PlanegripTrials, ParallelJobsGiveTheSameRunsAndTheSlipScaleIsRecorded) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  const std::string series = "trials --scene " + scene + " --runs 6 --seed 9 --slip-scale 3 --out ";
+  const Outcome one = RunPlanegrip(series + dir.File("one") + " --jobs 1", dir);
+  ASSERT_TRUE(one.exit_code == 0 || one.exit_code == 1) << one.output;  // 3x slip may drop one
+  const Outcome three = RunPlanegrip(series + dir.File("three") + " --jobs 3", dir);
+  ASSERT_EQ(three.exit_code, one.exit_code) << three.output;
+  EXPECT_NE(three.output.find("6/6"), std::string::npos) << three.output;  // every run counted
+  EXPECT_EQ(ResultsOf(dir.File("three/runs.csv")), ResultsOf(dir.File("one/runs.csv")));
+  const auto rows = io::ReadRunsCsv(dir.File("three/runs.csv"));
+  ASSERT_EQ(rows.size(), 6u);
+  for (size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i].run, static_cast<int>(i));  // in order
+  EXPECT_DOUBLE_EQ(ReadJson(dir.File("three/summary.json"))["slip_scale"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(ReadJson(dir.File("three/series.json"))["slip_scale"].get<double>(), 3.0);
+  // Three times the slip is another series than the default: its runs differ.
+  const Outcome plain =
+      RunPlanegrip("trials --scene " + scene + " --runs 6 --seed 9 --out " + dir.File("x1"), dir);
+  ASSERT_NE(plain.exit_code, 2) << plain.output;
+  EXPECT_NE(ResultsOf(dir.File("x1/runs.csv")), ResultsOf(dir.File("one/runs.csv")));
+  EXPECT_DOUBLE_EQ(ReadJson(dir.File("x1/summary.json"))["slip_scale"].get<double>(), 1.0);
+  const Outcome bad = RunPlanegrip(
+      "trials --scene " + scene + " --runs 1 --slip-scale nan --out " + dir.File("bad"), dir);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--slip-scale"), std::string::npos) << bad.output;
+}
+
 TEST(PlanegripTrials, AnUnwritableOutputStopsBeforeTheFirstRun) {
   testing::TempDir dir;
   const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
