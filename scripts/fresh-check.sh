@@ -121,7 +121,9 @@ unpack_root() {
   mkdir -p "$root/work"
   git clone --quiet --no-local "$top" "$root/work/planegrip"
   git -C "$root/work/planegrip" checkout --quiet --detach "$commit"
-  cp -a "$shared" "$root/work/shared"
+  # -L: ../shared may itself be a symbolic link (a CI checkout's); the root gets the files.
+  mkdir -p "$root/work/shared"
+  cp -aL "$shared/." "$root/work/shared/"
   echo "commit $commit in $root/work/planegrip"
 }
 
