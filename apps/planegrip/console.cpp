@@ -82,8 +82,11 @@ class Console;
 // the stop at once), and each view is shown as it arrives.
 class ConsoleRobot : public mission::Robot {
  public:
-  ConsoleRobot(mission::Robot* robot, const sim::SimRobot* sim, Console* console)
-      : robot_(robot), sim_(sim), console_(console) {}
+  // `abort` and `estop` are the console's requests, which may come before this robot exists
+  // (a request right after the start) and are read at every call.
+  ConsoleRobot(mission::Robot* robot, const sim::SimRobot* sim, Console* console,
+               const std::atomic<bool>& abort, const std::atomic<bool>& estop)
+      : abort(abort), estop(estop), robot_(robot), sim_(sim), console_(console) {}
   sensor::DepthImage Observe() override;
   Pose2 MoveTo(const Pose2& target) override;
   Pose2 Odometry() const override { return robot_->Odometry(); }
@@ -114,7 +117,8 @@ class ConsoleRobot : public mission::Robot {
   /// Where the robot truly is: the simulator knows; over the link, the odometry.
   Pose2 Truth() const { return sim_ != nullptr ? sim_->truth() : robot_->Odometry(); }
 
-  std::atomic<bool> abort{false}, estop{false};
+  const std::atomic<bool>& abort;
+  const std::atomic<bool>& estop;
   double pace = 1.0;
 
  private:
@@ -167,7 +171,7 @@ class Console {
 
   int Handle(mg_connection* conn);
   void JoinMission() {
-    if (auto* r = robot_.load()) r->abort = true;
+    abort_ = true;
     if (mission_.joinable()) mission_.join();
   }
   // Called from the mission's thread.
@@ -206,7 +210,8 @@ class Console {
   std::string run_dir_;  // the last mission's outputs
   int runs_ = 0;
   std::thread mission_;
-  std::atomic<ConsoleRobot*> robot_{nullptr};
+  // The operator's requests to the mission under way (cleared as each one starts).
+  std::atomic<bool> abort_{false}, estop_{false};
   std::unique_ptr<perception::PlaneDetector> detector_;  // for the views shown (mutex_)
   std::atomic<bool> stopping_{false};
 
@@ -456,9 +461,8 @@ void Console::RunMission(unsigned seed) {
   try {
     fs::create_directories(out_dir);
     const RobotSession session = OpenRobot(scene.robot_start, seed);
-    ConsoleRobot robot(session.robot(), session.sim.get(), this);
+    ConsoleRobot robot(session.robot(), session.sim.get(), this, abort_, estop_);
     robot.pace = options_.pace;
-    robot_ = &robot;
     mission::MissionConfig config = setup_.settings.mission;
     config.on_phase = [this](const mission::PhaseRecord& phase) {
       Event({{"type", "phase"},
@@ -468,7 +472,6 @@ void Console::RunMission(unsigned seed) {
     };
     const mission::MissionReport report = mission::RunMission(
         &robot, setup_.model, setup_.sensor.camera, setup_.sensor.depth_scale_m, config);
-    robot_ = nullptr;
     if (session.sim) {
       WriteSimMissionOutputs(out_dir, report, scene, *session.sim, setup_.model, setup_.sensor,
                              config);
@@ -506,7 +509,6 @@ void Console::RunMission(unsigned seed) {
     std::sort(files.begin(), files.end());
     done["files"] = files;
   } catch (const std::exception& e) {  // a mission's failure never takes the server down
-    robot_ = nullptr;
     done["state"] = "error";
     done["message"] = std::string("the mission failed: ") + e.what();
   }
@@ -539,7 +541,9 @@ int Console::Command(mg_connection* conn, const Request& request, const nlohmann
       seed = body["seed"].get<unsigned>();
     }
     status_ = "running";
-    ++runs_;
+    const int run = ++runs_;
+    abort_ = false;
+    estop_ = false;
     events_.clear();
     event_chunks_.clear();
     view_pngs_.clear();
@@ -547,15 +551,15 @@ int Console::Command(mg_connection* conn, const Request& request, const nlohmann
     lock.unlock();
     if (mission_.joinable()) mission_.join();
     mission_ = std::thread(&Console::RunMission, this, seed);
-    return Reply(conn, 202, {{"status", "running"}, {"run", runs_}});
+    return Reply(conn, 202, {{"status", "running"}, {"run", run}});
   }
   if (path == "/api/abort") {
     if (!running) return Reply(conn, 409, {{"error", "no mission is running"}});
-    if (auto* r = robot_.load()) r->abort = true;
+    abort_ = true;
     return Reply(conn, 202, {{"status", "aborting"}});
   }
   if (path == "/api/estop") {
-    if (auto* r = robot_.load()) r->estop = true;
+    estop_ = true;
     if (!running) status_ = "stopped";  // the robot stands: it stays stopped until a reset
     return Reply(conn, 200, {{"status", "stopped"}});
   }

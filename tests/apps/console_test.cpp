@@ -151,9 +151,12 @@ TEST(Console, AbortEndsTheMissionWithTheArmsStowedAndAStopNeedsAReset) {
   EXPECT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 409);
   EXPECT_EQ(Request(server.port, "POST", "/api/drive", t, R"({"turn_deg": 1})").status, 409);
   EXPECT_EQ(Request(server.port, "POST", "/api/reset", t, "{}").status, 200);
+  // An abort right after the start, before the mission has its robot, still ends it.
   EXPECT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 202);
   EXPECT_EQ(Request(server.port, "POST", "/api/abort", t, "{}").status, 202);
-  EXPECT_TRUE(server.WaitForEnd().is_object());
+  end = server.WaitForEnd();
+  ASSERT_TRUE(end.is_object()) << server.Log();
+  EXPECT_EQ(end["result"]["state"], "aborted") << end["result"]["message"];
 }
 
 // Reads server-sent events until the mission's end or 120 s; returns them.
