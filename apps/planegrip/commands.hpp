@@ -32,6 +32,9 @@ io::MissionTruth WriteSimMissionOutputs(const std::string& out_dir,
                                         const sensor::DepthSensorConfig& sensor,
                                         const mission::MissionConfig& config);
 
+/// A pose in W as JSON: {"x_m", "y_m", "yaw_deg"} (the emulator's truth, the console's events).
+nlohmann::json PoseJson(const Pose2& p);
+
 /// "corrupt=R,drop=R,latency_ms=T,cut_after_s=T" (any subset); InputError naming the part.
 sim::LinkFaults ParseLinkFaults(const std::string& text);
 

@@ -48,10 +48,6 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 std::atomic<bool> g_serve_stop{false};
 void OnServeSignal(int) { g_serve_stop = true; }
 
-nlohmann::json PoseJson(const Pose2& p) {
-  return {{"x_m", p.position_m.x()}, {"y_m", p.position_m.y()}, {"yaw_deg", p.yaw_rad * kRadToDeg}};
-}
-
 nlohmann::json OutlineJson(const std::vector<Eigen::Vector2d>& outline) {
   nlohmann::json points = nlohmann::json::array();
   for (const auto& p : outline) points.push_back({p.x(), p.y()});

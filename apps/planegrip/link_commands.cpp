@@ -18,17 +18,18 @@
 #include "planegrip/io/robot_loader.hpp"
 
 namespace planegrip::app {
+
+nlohmann::json PoseJson(const Pose2& p) {
+  return {
+      {"x_m", p.position_m.x()}, {"y_m", p.position_m.y()}, {"yaw_deg", p.yaw_rad * 180 / M_PI}};
+}
+
 namespace {
 
 namespace fs = std::filesystem;
 
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
-
-nlohmann::json PoseJson(const Pose2& p) {
-  return {
-      {"x_m", p.position_m.x()}, {"y_m", p.position_m.y()}, {"yaw_deg", p.yaw_rad * 180 / M_PI}};
-}
 
 nlohmann::json TruthJson(const sim::EmulatorTruth& t) {
   nlohmann::json views = nlohmann::json::array(), trips = nlohmann::json::array();
