@@ -58,6 +58,11 @@ function onEvent(event) {
     li.textContent = `${event.name}  ${event.ms.toFixed(2)} ms  ${event.note || ""}`;
     li.dataset.phase = event.name;
     $("phases").appendChild(li);
+    // "observe X" ends the view just shown: X names it on the map (O, P, Q, G1...).
+    if (event.name.startsWith("observe ")) {
+      const view = [...poses].reverse().find((p) => p.kind === "view");
+      if (view) view.label = event.name.slice("observe ".length);
+    }
   } else if (event.type === "view") {
     $("camera").src = withToken(`/api/views/${event.index}.png`);
     $("camera").dataset.view = event.index;
@@ -133,11 +138,9 @@ function draw() {
   polygon(state.object_footprint, "#c3b", "rgba(204, 51, 187, 0.15)");
   if (result) for (const face of result.fused_faces || []) polygon(face, "#e80");
   pose(state.start, "#555", "start");
-  const names = ["O", "P", "Q", "V4", "V5"];
-  let view = 0;
   for (const p of poses) {
     pose(p.truth, "#888");
-    pose(p.odometry, "#27a", p.kind === "view" ? names[view++] : "");
+    pose(p.odometry, "#27a", p.kind === "view" ? p.label || "" : "");
   }
   if (result && result.grip_pose) pose(result.grip_pose, "#2a7", "R");
 }

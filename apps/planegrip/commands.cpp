@@ -509,6 +509,13 @@ RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_fi
   return setup;
 }
 
+void ScaleSlip(double k, sim::SlipConfig* slip) {
+  slip->distance_scale_sigma *= k;
+  slip->turn_scale_sigma *= k;
+  slip->drift_sigma_rad_per_m *= k;
+  slip->turn_offset_sigma_rad *= k;
+}
+
 // Everything a simulated mission writes into `out_dir` (report.json, the views, figures,
 // fused planes, physics trace); returns the simulator's truth beside it.
 io::MissionTruth WriteSimMissionOutputs(const std::string& out_dir,
@@ -574,7 +581,8 @@ int RunMissionCommand(const MissionOptions& options) {
   if (options.scene_file.empty() || options.out_dir.empty()) {
     throw InputError("mission needs --scene FILE (or --link PATH) and --out DIR");
   }
-  const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
+  RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
+  ScaleSlip(options.slip_scale, &setup.settings.slip);
   sim::Scene scene = setup.settings.scene;
   if (options.seed >= 0) scene.seed = static_cast<unsigned>(options.seed);
   const kinematics::RobotModel& model = setup.model;
@@ -585,6 +593,7 @@ int RunMissionCommand(const MissionOptions& options) {
   mission::MissionConfig config = setup.settings.mission;
   if (options.left_first) config.right_first = false;
   if (options.no_pose_correction) config.correct_poses = false;
+  if (options.no_pregrip_view) config.pregrip.max_views = 0;
   std::printf("mission: scene %s, seed %u\n", scene.name.c_str(), scene.seed);
   config.on_phase = [](const mission::PhaseRecord& phase) {
     std::printf("  %-18s %7.2f ms  %s\n", phase.name.c_str(), phase.compute_ms, phase.note.c_str());
@@ -643,7 +652,7 @@ std::vector<mission::TrueFace> TrueFaces(const sim::Scene& scene) {
 }
 
 void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord> records,
-                       double slip_scale, bool interrupted = false) {
+                       const TrialsOptions& series, bool interrupted = false) {
   std::sort(records.begin(), records.end(),
             [](const auto& a, const auto& b) { return a.run < b.run; });
   const fs::path out(dir);
@@ -651,7 +660,9 @@ void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord>
   const mission::TrialSummary summary = mission::Summarize(records);
   nlohmann::json summary_json = io::TrialSummaryToJson(summary);
   summary_json["interrupted"] = interrupted;
-  summary_json["slip_scale"] = slip_scale;
+  summary_json["slip_scale"] = series.slip_scale;
+  summary_json["pose_correction"] = !series.no_pose_correction;
+  summary_json["pregrip_view"] = !series.no_pregrip_view;
   io::WriteJson((out / "summary.json").string(), summary_json);
   // Figs. 13 and 14: the plane centres' errors per face and view, and the robot's position
   // errors at P, Q and R.
@@ -730,7 +741,9 @@ void WriteSeries(const TrialsOptions& o) {
                  {"robot", o.robot_file.empty() ? "" : fs::absolute(o.robot_file).string()},
                  {"over_link", o.over_link},
                  {"link_faults", o.link_faults},
-                 {"slip_scale", o.slip_scale}});
+                 {"slip_scale", o.slip_scale},
+                 {"pose_correction", !o.no_pose_correction},
+                 {"pregrip_view", !o.no_pregrip_view}});
 }
 
 TrialsOptions ReadSeries(const std::string& dir) {
@@ -748,6 +761,8 @@ TrialsOptions ReadSeries(const std::string& dir) {
     o.link_faults = j.at("link_faults").get<std::string>();
     o.scene_fingerprint = j.at("scene_fnv1a").get<std::string>();
     o.slip_scale = j.value("slip_scale", 1.0);  // series begun before the option: 1
+    o.no_pose_correction = !j.value("pose_correction", true);
+    o.no_pregrip_view = !j.value("pregrip_view", true);
   } catch (const std::exception&) {
     throw InputError(path + ": not a series.json of planegrip trials");
   }
@@ -772,11 +787,9 @@ int RunTrials(const TrialsOptions& given) {
   }
   RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
   // --slip-scale: every slip sigma of the scene's (or the default) slip times K.
-  sim::SlipConfig& slip = setup.settings.slip;
-  slip.distance_scale_sigma *= options.slip_scale;
-  slip.turn_scale_sigma *= options.slip_scale;
-  slip.drift_sigma_rad_per_m *= options.slip_scale;
-  slip.turn_offset_sigma_rad *= options.slip_scale;
+  ScaleSlip(options.slip_scale, &setup.settings.slip);
+  if (options.no_pose_correction) setup.settings.mission.correct_poses = false;
+  if (options.no_pregrip_view) setup.settings.mission.pregrip.max_views = 0;
   const sim::Scene& base = setup.settings.scene;
   const kinematics::RobotModel& model = setup.model;
   const sensor::DepthSensorConfig& sensor = setup.sensor;
@@ -903,7 +916,7 @@ int RunTrials(const TrialsOptions& given) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   const bool interrupted = g_trials_interrupted;
-  WriteTrialOutputs(options.out_dir, records, options.slip_scale, interrupted);
+  WriteTrialOutputs(options.out_dir, records, options, interrupted);
   if (interrupted) {
     std::printf(
         "trials: interrupted after %zu of %zu runs; complete them with "
@@ -956,6 +969,10 @@ int RunTrialsMerge(const TrialsMergeOptions& options) {
       differs("over_link", series.over_link ? "true" : "false", first.over_link ? "true" : "false");
       differs("link_faults", series.link_faults, first.link_faults);
       differs("slip_scale", std::to_string(series.slip_scale), std::to_string(first.slip_scale));
+      differs("pose_correction", series.no_pose_correction ? "false" : "true",
+              first.no_pose_correction ? "false" : "true");
+      differs("pregrip_view", series.no_pregrip_view ? "false" : "true",
+              first.no_pregrip_view ? "false" : "true");
       differs("number of shards", std::to_string(count), std::to_string(shards));
     }
     if (!shard_dirs[index].empty()) {
@@ -994,7 +1011,7 @@ int RunTrialsMerge(const TrialsMergeOptions& options) {
     }
   }
   MakeDirectory(options.out_dir);
-  WriteTrialOutputs(options.out_dir, all, first.slip_scale);
+  WriteTrialOutputs(options.out_dir, all, first);
   return 0;
 }
 

@@ -22,6 +22,8 @@ struct RunSetup {
   sensor::DepthSensorConfig sensor;
 };
 RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_file);
+/// Every slip sigma times k (--slip-scale).
+void ScaleSlip(double k, sim::SlipConfig* slip);
 
 /// Everything a simulated mission writes into `out_dir` (report.json, the views, figures,
 /// fused planes, physics trace); returns the simulator's truth beside it.
@@ -83,6 +85,8 @@ struct MissionOptions {
   std::string robot_file;           ///< empty: the scene's robot.description, else the default URDF
   bool left_first = false;          ///< O-Q-P instead of O-P-Q
   bool no_pose_correction = false;  ///< fuse views on odometry alone
+  bool no_pregrip_view = false;     ///< drive to R blind (no look from the pre-grip pose)
+  double slip_scale = 1.0;          ///< every slip sigma of the scene times this
   std::string link;                 ///< a serial device: the mission over the link, no scene
   int baud = 460800;
   std::string camera_file;  ///< over the link: the sensor YAML (default: pico flex)
@@ -108,6 +112,8 @@ struct TrialsOptions {
   std::string link_faults;        ///< "corrupt=R,drop=R,latency_ms=T"
   std::string resume_dir;         ///< complete the interrupted series in this directory
   double slip_scale = 1.0;        ///< every slip sigma of the scene times this
+  bool no_pose_correction = false;  ///< the missions fuse views on odometry alone
+  bool no_pregrip_view = false;     ///< the missions drive to R blind
   int jobs = 0;                   ///< missions at once; 0: one per core (over the link: 1)
   std::string scene_fingerprint;  ///< read from a series.json: the scene's bytes when it began
 };

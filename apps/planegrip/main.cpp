@@ -119,6 +119,13 @@ int main(int argc, char** argv) {
   mission_cmd->add_flag("--left-first", mission.left_first, "Observe O, Q, P instead of O, P, Q");
   mission_cmd->add_flag("--no-pose-correction", mission.no_pose_correction,
                         "Fuse the views on odometry alone (no plane registration)");
+  mission_cmd->add_flag("--no-pregrip-view", mission.no_pregrip_view,
+                        "Drive to the grip pose blind (no look from the pre-grip pose)");
+  mission_cmd
+      ->add_option("--slip-scale", mission.slip_scale,
+                   "Scale all four slip sigmas of the scene by K (default 1)")
+      ->check(FiniteIn(0.0, 20.0))
+      ->excludes(mission_link);
 
   TrialsOptions trials;
   CLI::App* trials_cmd = app.add_subcommand(
@@ -133,6 +140,10 @@ int main(int argc, char** argv) {
                    "Complete the interrupted series in this directory (its series.json)")
       ->excludes(trials_out);
   trials_cmd->add_option("--shard", trials.shard, "i/n: run the i-th of n disjoint slices");
+  trials_cmd->add_flag("--no-pose-correction", trials.no_pose_correction,
+                       "The missions fuse the views on odometry alone (no plane registration)");
+  trials_cmd->add_flag("--no-pregrip-view", trials.no_pregrip_view,
+                       "The missions drive to the grip pose blind (no pre-grip view)");
   trials_cmd
       ->add_option("--slip-scale", trials.slip_scale,
                    "Scale all four slip sigmas of the scene by K (default 1)")

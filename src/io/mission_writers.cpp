@@ -24,6 +24,27 @@ nlohmann::json Posture(const kinematics::ArmPosture& p) {
 
 }  // namespace
 
+namespace {
+
+// A view's registration to the map: what it changed, what fixed it, and how well.
+nlohmann::json CorrectionToJson(const mapping::PoseCorrection& c) {
+  nlohmann::json j = {{"applied", c.valid},
+                      {"matches", c.matches},
+                      {"edges", c.edges},
+                      {"delta", PoseToJson(c.delta)},
+                      {"fixed_directions", c.fixed_directions}};
+  if (c.matches > 0) {
+    j["std_mm"] = {1e3 * std::sqrt(std::max(c.shift_covariance(0, 0), 0.0)),
+                   1e3 * std::sqrt(std::max(c.shift_covariance(1, 1), 0.0))};
+    j["turn_std_deg"] = c.turn_std_rad * 180.0 / M_PI;
+  }
+  if (c.fixed_directions == 1) j["refused_along"] = {c.refused_along.x(), c.refused_along.y()};
+  if (!c.refusal.empty()) j["refusal"] = c.refusal;
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json MissionReportToJson(const mission::MissionReport& report,
                                    const MissionTruth& truth) {
   nlohmann::json phases = nlohmann::json::array();
@@ -44,10 +65,7 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
         {{"name", v.name},
          {"pose_believed", PoseToJson(v.pose_believed)},
          {"pose_true", i < truth.view_poses.size() ? PoseToJson(truth.view_poses[i]) : nullptr},
-         {"correction",
-          {{"applied", v.correction.valid},
-           {"matches", v.correction.matches},
-           {"delta", PoseToJson(v.correction.delta)}}},
+         {"correction", CorrectionToJson(v.correction)},
          {"planes", planes}});
   }
   // Width and height as the paper measures them: from the first view (Section 6.2); the

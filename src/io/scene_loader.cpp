@@ -97,7 +97,8 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
   if (top.Has("mission")) {
     const Section n(path, "mission", top.Child("mission"),
                     {"order", "pose_correction", "back_offs", "squeeze_force_n",
-                     "approach_clearance_m", "reach_past_m", "lift_m", "carry_m"});
+                     "approach_clearance_m", "reach_past_m", "lift_m", "carry_m", "pregrip_views",
+                     "pregrip_repeat_above_m", "pregrip_repeat_above_deg"});
     if (n.Has("order")) {
       const std::string order = n.Get<std::string>("order");
       if (order != "OPQ" && order != "OQP") {
@@ -115,6 +116,12 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
     n.Read("reach_past_m", &m.grip.reach_past_m);
     n.Read("lift_m", &m.grip.lift_m);
     n.Read("carry_m", &m.motion.carry_m);
+    n.Read("pregrip_views", &m.pregrip.max_views);
+    n.Read("pregrip_repeat_above_m", &m.pregrip.repeat_above_m);
+    if (n.Has("pregrip_repeat_above_deg")) {
+      m.pregrip.repeat_above_rad = n.Get<double>("pregrip_repeat_above_deg") * M_PI / 180.0;
+    }
+    Validate(path, "mission", m.pregrip);
     Validate(path, "mission", m.grip);
     Validate(path, "mission", m.motion);
   }

@@ -44,6 +44,30 @@ perception::WorldPlane Fuse(const perception::WorldPlane& a, const perception::W
   ConvexHull(&points, &hull, 1e-4);
   for (const auto& h : hull) f.hull_W.push_back(f.centroid_W + h.x() * u + h.y() * v);
   f.area_m2 = hull.size() >= 3 ? std::abs(PolygonArea(hull)) : std::max(a.area_m2, b.area_m2);
+  // Each end along the face: the farther-reaching plane's, cut or not; where both end
+  // together (within 5 mm), an edge when either saw one. The measured ends likewise.
+  const Eigen::Vector2d along = perception::AlongFace(f.plane.normal);
+  const Eigen::Vector2d ea = perception::EndsAlong(a, along), eb = perception::EndsAlong(b, along);
+  const bool flipped = b.plane.normal.dot(a.plane.normal) < 0.0;
+  const bool b_cut_lo = flipped ? b.cut_hi : b.cut_lo, b_cut_hi = flipped ? b.cut_lo : b.cut_hi;
+  constexpr double kSameEnd = 0.005;
+  f.cut_lo = ea.x() < eb.x() - kSameEnd   ? a.cut_lo
+             : eb.x() < ea.x() - kSameEnd ? b_cut_lo
+                                          : a.cut_lo && b_cut_lo;
+  f.cut_hi = ea.y() > eb.y() + kSameEnd   ? a.cut_hi
+             : eb.y() > ea.y() + kSameEnd ? b_cut_hi
+                                          : a.cut_hi && b_cut_hi;
+  if (a.has_ends && b.has_ends) {
+    const auto end_at = [&](const perception::WorldPlane& p, bool low) {
+      const Eigen::Vector3d& e1 = p.end_lo_W;
+      const Eigen::Vector3d& e2 = p.end_hi_W;
+      const bool first = (along.dot(e1.head<2>()) < along.dot(e2.head<2>())) == low;
+      return first ? e1 : e2;
+    };
+    f.has_ends = true;
+    f.end_lo_W = ea.x() <= eb.x() ? end_at(a, true) : end_at(b, true);
+    f.end_hi_W = ea.y() >= eb.y() ? end_at(a, false) : end_at(b, false);
+  }
   return f;
 }
 

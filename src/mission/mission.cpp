@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 
 #include "planegrip/core/error.hpp"
@@ -104,13 +105,15 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
   const auto observe = [&](const std::string& name) {
     ViewRecord view;
     view.name = name;
-    view.pose_believed = believed();
+    view.pose_believed = view.pose_odometry = believed();
     view.depth = robot->Observe();
     const auto start = Clock::now();
     sensor::BackProject(view.depth, camera, depth_scale_m, &cloud);
     detector.Detect(cloud, &view.detection);
-    view.planes = perception::PlanesInWorld(
-        view.detection, kinematics::CameraPoseInWorld(model, view.pose_believed));
+    const Eigen::Isometry3d X_WC = kinematics::CameraPoseInWorld(model, view.pose_believed);
+    view.planes = perception::PlanesInWorld(view.detection, X_WC);
+    perception::MeasureFaceEnds(view.detection, cloud, X_WC, config.face_ends_above_m,
+                                &view.planes);
     if (config.correct_poses && !report.views.empty()) {
       // Register to the map: the odometry's slip since the first view, where planes show it.
       view.correction = mapping::RegisterToMap(map, view.planes, view.pose_believed.position_m,
@@ -124,7 +127,18 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
     map.Add(view.planes, static_cast<int>(report.views.size()));
     const double ms = Ms(start);
     report.compute_ms += ms;
-    add_phase({"observe " + name, ms, std::to_string(view.detection.planes.size()) + " planes"});
+    std::string note = std::to_string(view.detection.planes.size()) + " planes";
+    if (view.correction.valid) {
+      const Eigen::Vector2d moved = view.pose_believed.position_m - view.pose_odometry.position_m;
+      char text[96];
+      std::snprintf(text, sizeof text, "; corrected by (%.1f, %.1f) mm, %.2f deg", 1e3 * moved.x(),
+                    1e3 * moved.y(),
+                    WrapAngle(view.pose_believed.yaw_rad - view.pose_odometry.yaw_rad) * 180 / M_PI);
+      note += text;
+    } else if (!view.correction.refusal.empty()) {
+      note += "; not corrected: " + view.correction.refusal;
+    }
+    add_phase({"observe " + name, ms, note});
     report.views.push_back(std::move(view));
   };
 
@@ -236,6 +250,56 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
   add_phase({"plan arm motion", ms, planning::to_string(report.motion.status)});
   if (report.motion.status != planning::GripMotionStatus::kOk) {
     return fail(MissionState::kGripUnreachable, report.motion.message);
+  }
+  // The staged approach: from the pre-grip pose G the camera sees the face towards R whole;
+  // registering that view to the map corrects the pose odometry believes, and the last move
+  // is planned from the corrected pose. While a correction is larger than the bound, go to G
+  // again and look again (the pose it was taken from is now known better).
+  if (config.pregrip.max_views > 0 && config.correct_poses) {
+    start = Clock::now();
+    // Each object face by its measured ends (its outline reaches past them along the floor
+    // crease, which would put G farther back than it needs to be), its top and bottom.
+    std::vector<planning::FaceOutline> outlines;
+    for (int i : report.fused_estimate.faces) {
+      const perception::WorldPlane& p = report.fused_planes[i];
+      planning::FaceOutline face{p.plane.normal, p.hull_W, p.area_m2};
+      if (p.has_ends) {
+        double top = -INFINITY, bottom = INFINITY;
+        for (const auto& h : p.hull_W) top = std::max(top, h.z()), bottom = std::min(bottom, h.z());
+        face.hull_W.clear();
+        for (const Eigen::Vector3d* end : {&p.end_lo_W, &p.end_hi_W}) {
+          for (double z : {bottom, top}) face.hull_W.emplace_back(end->x(), end->y(), z);
+        }
+      }
+      outlines.push_back(std::move(face));
+    }
+    planning::ObservationPlannerConfig sensor = config.observation;
+    sensor.half_horizontal_fov_rad = std::atan(0.5 * camera.width_px / camera.fx_px);
+    report.pregrip = planning::PlanPreGripView(report.grip.X_WR, outlines, sensor, config.pregrip);
+    ms = Ms(start);
+    report.compute_ms += ms;
+    add_phase({"plan pre-grip view", ms,
+               report.pregrip.ok ? std::to_string(static_cast<int>(
+                                       std::lround(1e3 * report.pregrip.back_off_m))) +
+                                       " mm behind R"
+                                 : report.pregrip.message});
+    for (int k = 1; report.pregrip.ok && k <= config.pregrip.max_views; ++k) {
+      const std::string name = "G" + std::to_string(k);
+      move_to(report.pregrip.pose);
+      add_phase({"move to " + name, 0.0, ""});
+      if (halted()) return;
+      observe(name);
+      if (halted()) return;
+      // The correction's size at the robot: how far the believed pose moved.
+      const ViewRecord& seen = report.views.back();
+      if (!seen.correction.valid) break;
+      if ((seen.pose_believed.position_m - seen.pose_odometry.position_m).norm() <=
+              config.pregrip.repeat_above_m &&
+          std::abs(WrapAngle(seen.pose_believed.yaw_rad - seen.pose_odometry.yaw_rad)) <=
+              config.pregrip.repeat_above_rad) {
+        break;
+      }
+    }
   }
   move_to(report.grip.X_WR);
   add_phase({"move to R", 0.0, ""});

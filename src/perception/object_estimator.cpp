@@ -25,7 +25,9 @@ std::string to_string(ObjectStatus status) {
 std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection,
                                       const Eigen::Isometry3d& X_WC) {
   std::vector<WorldPlane> planes;
-  for (const DetectedPlane& p : detection.planes) {
+  const Eigen::Vector3d image_right_W = X_WC.linear().col(0);  // the camera's X: right
+  for (size_t i = 0; i < detection.planes.size(); ++i) {
+    const DetectedPlane& p = detection.planes[i];
     WorldPlane w;
     w.plane.normal = X_WC.linear() * p.plane.normal;
     w.centroid_W = X_WC * p.centroid_m;
@@ -34,9 +36,60 @@ std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection,
     for (int i = 0; i < p.hull_size; ++i) w.hull_W.push_back(X_WC * hull[i]);
     w.area_m2 = p.area_m2;
     w.pixels = p.pixels;
+    // Which of the ends along the face runs towards the image's right side.
+    const ImageSides sides = PlaneReachesImageSides(detection, static_cast<int>(i));
+    const bool hi_is_right = AlongFace(w.plane.normal).dot(image_right_W.head<2>()) > 0.0;
+    w.cut_hi = hi_is_right ? sides.right : sides.left;
+    w.cut_lo = hi_is_right ? sides.left : sides.right;
     planes.push_back(std::move(w));
   }
   return planes;
+}
+
+Eigen::Vector2d AlongFace(const Eigen::Vector3d& normal) {
+  const Eigen::Vector2d along(-normal.y(), normal.x());
+  return along.norm() > 1e-9 ? along.normalized() : Eigen::Vector2d::UnitX();
+}
+
+Eigen::Vector2d ExtentAlong(const WorldPlane& plane, const Eigen::Vector2d& along) {
+  Eigen::Vector2d extent(std::numeric_limits<double>::infinity(),
+                         -std::numeric_limits<double>::infinity());
+  for (const auto& h : plane.hull_W) {
+    const double s = along.dot(h.head<2>());
+    extent = {std::min(extent.x(), s), std::max(extent.y(), s)};
+  }
+  return extent;
+}
+
+Eigen::Vector2d EndsAlong(const WorldPlane& plane, const Eigen::Vector2d& along) {
+  if (!plane.has_ends) return ExtentAlong(plane, along);
+  const double a = along.dot(plane.end_lo_W.head<2>()), b = along.dot(plane.end_hi_W.head<2>());
+  return {std::min(a, b), std::max(a, b)};
+}
+
+void MeasureFaceEnds(const PlaneDetection& detection, const sensor::OrganizedCloud& cloud,
+                     const Eigen::Isometry3d& X_WC, double min_height_m,
+                     std::vector<WorldPlane>* planes) {
+  if (detection.labels.size() != cloud.size() || planes->size() != detection.planes.size()) return;
+  const double sin_upright = std::sin(20.0 * M_PI / 180.0);
+  std::vector<Eigen::Vector2d> along(planes->size());
+  std::vector<Eigen::Vector2d> range(planes->size(), Eigen::Vector2d(INFINITY, -INFINITY));
+  std::vector<bool> upright(planes->size());
+  for (size_t k = 0; k < planes->size(); ++k) {
+    along[k] = AlongFace((*planes)[k].plane.normal);
+    upright[k] = std::abs((*planes)[k].plane.normal.z()) < sin_upright;
+  }
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const int k = detection.labels[i] - 1;
+    if (k < 0 || !upright[k] || !cloud.IsValid(i)) continue;
+    const Eigen::Vector3d p = X_WC * cloud.Point(i).cast<double>();
+    if (p.z() < min_height_m) continue;
+    const double s = along[k].dot(p.head<2>());
+    WorldPlane& w = (*planes)[k];
+    if (s < range[k].x()) range[k].x() = s, w.end_lo_W = p - w.plane.SignedDistance(p) * w.plane.normal;
+    if (s > range[k].y()) range[k].y() = s, w.end_hi_W = p - w.plane.SignedDistance(p) * w.plane.normal;
+  }
+  for (size_t k = 0; k < planes->size(); ++k) (*planes)[k].has_ends = range[k].x() < range[k].y();
 }
 
 double OutlineGap(const WorldPlane& a, const WorldPlane& b) {

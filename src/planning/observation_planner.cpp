@@ -147,4 +147,72 @@ ObservationPlan PlanObservations(const ObjectExtent& extent,
   return plan;
 }
 
+void ValidateConfig(const PreGripConfig& c) {
+  const auto fail = [](const std::string& field, const std::string& range) {
+    throw InputError("pre-grip view: " + field + " must be " + range);
+  };
+  if (c.max_views < 0 || c.max_views > 10) fail("max_views", "in [0, 10]");
+  if (!(c.repeat_above_m >= 0.0 && std::isfinite(c.repeat_above_m))) fail("repeat_above_m", ">= 0");
+  if (!(c.repeat_above_rad >= 0.0 && std::isfinite(c.repeat_above_rad))) {
+    fail("repeat_above_deg", ">= 0");
+  }
+  if (!(c.fov_margin_rad >= 0.0 && c.fov_margin_rad < 0.5)) fail("fov_margin_deg", "in [0, 28)");
+  if (!(c.min_range_m >= 0.0 && c.min_range_m < 2.0)) fail("min_range_m", "in [0, 2)");
+  if (!(c.max_back_off_m > 0.0 && c.max_back_off_m <= 5.0)) fail("max_back_off_m", "in (0, 5]");
+}
+
+PreGripView PlanPreGripView(const Pose2& X_WR, const std::vector<FaceOutline>& faces,
+                            const ObservationPlannerConfig& sensor, const PreGripConfig& config) {
+  ValidateConfig(config);
+  PreGripView view;
+  const Eigen::Vector2d heading = X_WR.Heading();
+  // The largest face turned towards R (its normal within 60 deg of R's backward direction).
+  double best_area = 0.0;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const Eigen::Vector2d n = faces[i].normal_W.head<2>();
+    if (faces[i].hull_W.size() < 3 || n.norm() < 0.5 || -n.normalized().dot(heading) < 0.5) continue;
+    if (faces[i].area_m2 > best_area) best_area = faces[i].area_m2, view.face = static_cast<int>(i);
+  }
+  if (view.face < 0) {
+    view.message = "no face of the object faces the grip pose's heading";
+    return view;
+  }
+  // The face as the view check takes it: its two ends along the face, its top and bottom.
+  const FaceOutline& face = faces[view.face];
+  const Eigen::Vector2d n = face.normal_W.head<2>().normalized();
+  const Eigen::Vector2d along(-n.y(), n.x());
+  ObjectExtent extent;
+  double lo = INFINITY, hi = -INFINITY;
+  extent.top_z_m = -INFINITY, extent.bottom_z_m = INFINITY;
+  for (const auto& h : face.hull_W) {
+    const double s = along.dot(h.head<2>());
+    if (s < lo) lo = s, extent.l_W = h.head<2>();
+    if (s > hi) hi = s, extent.r_W = h.head<2>();
+    extent.top_z_m = std::max(extent.top_z_m, h.z());
+    extent.bottom_z_m = std::min(extent.bottom_z_m, h.z());
+  }
+  // Project both ends onto the face's line, so that the check sees the face's front edge.
+  const Eigen::Vector2d centre = 0.5 * (extent.l_W + extent.r_W);
+  extent.l_W = centre + (lo - along.dot(centre)) * along;
+  extent.r_W = centre + (hi - along.dot(centre)) * along;
+  ObservationPlannerConfig narrowed = sensor;
+  narrowed.half_horizontal_fov_rad = sensor.half_horizontal_fov_rad - config.fov_margin_rad;
+  constexpr double kStep = 0.005;
+  for (double back = 0.0; back <= config.max_back_off_m + 1e-9; back += kStep) {
+    const Pose2 G{X_WR.position_m - back * heading, X_WR.yaw_rad};
+    const Eigen::Vector2d sensor_W = G.position_m + sensor.sensor_forward_m * heading;
+    const double range = std::min(heading.dot(extent.l_W - sensor_W), heading.dot(extent.r_W - sensor_W));
+    if (range < config.min_range_m) continue;
+    view.check = CheckView(extent, G, narrowed);
+    if (!view.check.ok()) continue;
+    view.ok = true;
+    view.pose = G;
+    view.back_off_m = back;
+    return view;
+  }
+  view.message = "no pose within " + std::to_string(config.max_back_off_m) +
+                 " m behind the grip pose sees its front face whole";
+  return view;
+}
+
 }  // namespace planegrip::planning

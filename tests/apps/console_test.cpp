@@ -110,13 +110,13 @@ TEST(Console, CarriesThePaperBoxAndOffersItsOutputs) {
   const Http report = Request(server.port, "GET", "/api/files/report.json", t);
   ASSERT_EQ(report.status, 200);
   EXPECT_EQ(Json(report)["terminal_state"], "carried");
-  EXPECT_EQ(Json(report)["views"].size(), 3u);
-  for (int k = 0; k < 3; ++k) {
+  EXPECT_EQ(Json(report)["views"].size(), 4u);  // O, P, Q and the pre-grip view G1
+  for (int k = 0; k < 4; ++k) {
     const Http view = Request(server.port, "GET", "/api/views/" + std::to_string(k) + ".png", t);
     EXPECT_EQ(view.status, 200);
     EXPECT_EQ(view.body.substr(1, 3), "PNG");
   }
-  EXPECT_EQ(Request(server.port, "GET", "/api/views/3.png", t).status, 404);
+  EXPECT_EQ(Request(server.port, "GET", "/api/views/4.png", t).status, 404);
   EXPECT_EQ(Request(server.port, "GET", "/api/files/run.png", t).status, 200);
   EXPECT_EQ(Request(server.port, "GET", "/api/files/nothing.json", t).status, 404);
 }
@@ -204,7 +204,7 @@ TEST(Console, TwentyWatchersEachSeeTheWholeMission) {
     EXPECT_EQ(seen[i].size(), seen[0].size()) << i;  // every event, to each
     int views = 0, phases = 0;
     for (const auto& e : seen[i]) views += e["type"] == "view", phases += e["type"] == "phase";
-    EXPECT_EQ(views, 3) << i;
+    EXPECT_EQ(views, 4) << i;
     EXPECT_GE(phases, 8) << i;
   }
 }

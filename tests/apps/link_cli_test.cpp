@@ -89,7 +89,7 @@ TEST(MissionOverTheLink, CarriesThePaperBoxThroughTheProtocol) {
   ASSERT_TRUE(truth.is_object()) << Read(dir.File("emulator.log"));
   EXPECT_TRUE(truth["physics"]["carried"].get<bool>()) << truth["physics"]["failure"];
   EXPECT_TRUE(truth["watchdog_trips"].empty());
-  EXPECT_EQ(truth["view_poses_true"].size(), 3u);
+  EXPECT_EQ(truth["view_poses_true"].size(), 4u);  // O, P, Q and the pre-grip view G1
 }
 
 TEST(MissionOverTheLink, ALinkCutDuringTheCarryStopsTheRobotAndEndsInLinkLost) {

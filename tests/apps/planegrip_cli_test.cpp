@@ -459,7 +459,10 @@ TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
   EXPECT_NEAR(report["physics"]["carried_m"].get<double>(), 1.0, 1e-3);
   EXPECT_FALSE(report["arms_stowed"].get<bool>());  // holding the box
   EXPECT_EQ(report["motion"]["status"], "ok");
-  EXPECT_EQ(report["views"].size(), 3u);
+  ASSERT_EQ(report["views"].size(), 4u);  // O, P, Q and the pre-grip view G1
+  EXPECT_EQ(report["views"][3]["name"], "G1");
+  EXPECT_TRUE(report["views"][3]["correction"]["applied"].get<bool>());
+  EXPECT_EQ(report["views"][3]["correction"]["fixed_directions"], 2);
   EXPECT_NEAR(report["object_estimate"]["width_m"].get<double>(), 0.270, 0.020);
   EXPECT_NEAR(report["object_estimate"]["grip_faces_apart_m"].get<double>(), 0.270, 0.030);
   EXPECT_DOUBLE_EQ(report["object_truth"]["width_m"].get<double>(), 0.270);

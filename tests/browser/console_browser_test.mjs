@@ -69,12 +69,17 @@ try {
   for (const phase of ["observe O", "observe P", "observe Q", "plan grip", "grip, lift, carry"]) {
     if (!ended.phases.includes(phase)) fail("phase '" + phase + "' not shown: " + ended.phases);
   }
-  if (ended.view !== "2" || !(ended.camera > 0)) fail("the last view's overlay was not shown");
   if (!ended.estimate.includes("W ")) fail("no object estimate shown");
   if (!ended.files.includes("report.json")) fail("report.json not offered: " + ended.files);
   const report = await page.evaluate(async (t) =>
     (await fetch("/api/files/report.json", { headers: { Authorization: "Bearer " + t } })).json(), token);
   if (report.terminal_state !== "carried") fail("report.json says " + report.terminal_state);
+  // The last view shown is the mission's last (O, P, Q and the pre-grip views).
+  if (ended.view !== String(report.views.length - 1) || !(ended.camera > 0)) {
+    fail("the last view's overlay was not shown: view " + ended.view + " of " + report.views.length);
+  }
+  if (report.views.length < 4 || report.views[3].name !== "G1") fail("no pre-grip view G1 in report.json");
+  if (!ended.phases.includes("observe G1")) fail("phase 'observe G1' not shown: " + ended.phases);
   await page.screenshot({ path: path.join(out, "console.png") });
 
   // A second mission, aborted half-way.

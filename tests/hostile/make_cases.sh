@@ -137,6 +137,10 @@ bad_scene APPEND "noise: {depth_sigma_m: -0.01}" "noise"
 bad_scene APPEND "physics: {timestep_s: 0}" "timestep_s"
 bad_scene APPEND "physics: {servo_stiffness_nm_per_rad: .inf}" "physics.servo_stiffness_nm_per_rad"
 bad_scene APPEND "mission: {bogus: 1}" "bogus"
+bad_scene APPEND "mission: {pregrip_views: -1}" "max_views"
+bad_scene APPEND "mission: {pregrip_views: many}" "mission.pregrip_views"
+bad_scene APPEND "mission: {pregrip_repeat_above_m: .nan}" "mission.pregrip_repeat_above_m"
+bad_scene APPEND "mission: {pregrip_repeat_above_deg: -2}" "repeat_above_deg"
 poly() {  # vertices expected-text
   n=$((n + 1))
   local f=in/scene_$n.yaml
@@ -282,6 +286,10 @@ done
 for seed in -1 x 4294967296 1e3; do
   add usage 2 "--seed" "trials --scene $scene --runs 1 --seed $seed --out out/t"
   add usage 2 "--seed" "mission --scene $scene --seed $seed --out out/m"
+done
+for k in nan inf -1 21 x; do
+  add usage 2 "--slip-scale" "mission --scene $scene --slip-scale $k --out out/m"
+  add usage 2 "--slip-scale" "trials --scene $scene --runs 1 --slip-scale $k --out out/t"
 done
 for shard in "2/2" "0/4/2" "0/4x" "-1/2" " 0/2" "0/0" "a/b" "1/1000001"; do
   add usage 2 "--shard" "trials --scene $scene --runs 2 --shard '$shard' --out out/t"

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace planegrip::mapping {
 namespace {
 
@@ -40,7 +42,7 @@ TEST(RegisterToMap, RecoversTurnAndShiftFromTwoUprightFaces) {
   const PoseCorrection dut = RegisterToMap(map, Seen(truth, error), {0.15, -0.45}, {});
   ASSERT_TRUE(dut.valid);
   EXPECT_EQ(dut.matches, 2);
-  EXPECT_TRUE(dut.constrained_x && dut.constrained_y);
+  EXPECT_EQ(dut.fixed_directions, 2);
   // Applying the correction to the seen planes gives the truth back.
   const auto fixed = Apply(dut, Seen(truth, error));
   for (size_t i = 0; i < truth.size(); ++i) {
@@ -49,17 +51,132 @@ TEST(RegisterToMap, RecoversTurnAndShiftFromTwoUprightFaces) {
   }
 }
 
-TEST(RegisterToMap, OneFaceFixesOnlyWhatItObserves) {
-  const std::vector<perception::WorldPlane> truth = {Upright({0.47, 0.0}, M_PI)};  // normal -X
+// A face whose ends both ran out of the view: the planes fix only the motion along its normal.
+perception::WorldPlane Cut(perception::WorldPlane p) {
+  p.cut_lo = p.cut_hi = true;
+  return p;
+}
+
+TEST(RegisterToMap, OneFaceSeenAloneFixesOnlyItsNormal) {
+  const std::vector<perception::WorldPlane> truth = {Cut(Upright({0.47, 0.0}, M_PI))};  // -X
   PlaneMap map;
   map.Add(truth, 0);
   const Pose2 error{{0.010, 0.020}, 0.0};
   const PoseCorrection dut = RegisterToMap(map, Seen(truth, error), {0.0, 0.0}, {});
   ASSERT_TRUE(dut.valid);
-  EXPECT_TRUE(dut.constrained_x);
-  EXPECT_FALSE(dut.constrained_y);
-  EXPECT_NEAR(dut.delta.position_m.x(), 0.010, 1e-4);   // undone along the normal
-  EXPECT_NEAR(dut.delta.position_m.y(), 0.0, 1e-3);     // left alone across it
+  EXPECT_EQ(dut.fixed_directions, 1);
+  EXPECT_EQ(dut.edges, 0);
+  EXPECT_NEAR(std::abs(dut.refused_along.y()), 1.0, 1e-9);  // along the face: refused
+  EXPECT_NEAR(dut.delta.position_m.x(), 0.010, 1e-4);      // undone along the normal
+  EXPECT_NEAR(dut.delta.position_m.y(), 0.0, 1e-9);        // left to odometry across it
+  // Its uncertainty: the plane's sigma along the normal, none claimed along the face.
+  EXPECT_NEAR(std::sqrt(dut.shift_covariance(0, 0)), RegistrationConfig{}.plane_sigma_m, 1e-6);
+  EXPECT_NEAR(dut.shift_covariance(1, 1), 0.0, 1e-12);
+}
+
+TEST(RegisterToMap, AFaceWithBothEdgesSeenFixesBothDirections) {
+  const std::vector<perception::WorldPlane> truth = {Upright({0.47, 0.0}, M_PI)};
+  PlaneMap map;
+  map.Add(truth, 0);
+  const Pose2 error{{0.010, 0.020}, 0.0};
+  const PoseCorrection dut = RegisterToMap(map, Seen(truth, error), {0.0, 0.0}, {});
+  ASSERT_TRUE(dut.valid);
+  EXPECT_EQ(dut.fixed_directions, 2);
+  EXPECT_EQ(dut.edges, 2);
+  EXPECT_NEAR(dut.delta.position_m.x(), 0.010, 1e-6);
+  EXPECT_NEAR(dut.delta.position_m.y(), 0.020, 1e-6);
+  // Two edges of sigma 6 mm: 6 / sqrt(2) mm along the face.
+  EXPECT_NEAR(std::sqrt(dut.shift_covariance(1, 1)), 0.006 / std::sqrt(2.0), 1e-6);
+}
+
+TEST(RegisterToMap, OneEdgeCutStillFixesTheFaceByTheOther) {
+  perception::WorldPlane face = Upright({0.47, 0.0}, M_PI);
+  face.cut_hi = true;
+  PlaneMap map;
+  map.Add({face}, 0);
+  const PoseCorrection dut =
+      RegisterToMap(map, Seen({face}, Pose2{{0.0, -0.015}, 0.0}), {0.0, 0.0}, {});
+  ASSERT_TRUE(dut.valid);
+  EXPECT_EQ(dut.edges, 1);
+  EXPECT_NEAR(dut.delta.position_m.y(), -0.015, 1e-6);
+}
+
+TEST(RegisterToMap, TwoParallelFacesFixOnlyTheirNormal) {
+  // The front and the back of a box, their ends cut: both say where x is, nothing says y.
+  const std::vector<perception::WorldPlane> truth = {Cut(Upright({0.47, 0.0}, M_PI)),
+                                                     Cut(Upright({0.675, 0.0}, 0.0))};
+  PlaneMap map;
+  map.Add(truth, 0);
+  const PoseCorrection dut =
+      RegisterToMap(map, Seen(truth, Pose2{{-0.012, 0.03}, 0.0}), {0.0, 0.0}, {});
+  ASSERT_TRUE(dut.valid);
+  EXPECT_EQ(dut.matches, 2);
+  EXPECT_EQ(dut.fixed_directions, 1);
+  EXPECT_NEAR(dut.delta.position_m.x(), -0.012, 1e-6);
+  EXPECT_NEAR(dut.delta.position_m.y(), 0.0, 1e-9);
+  // Two planes: the sigma over sqrt(2) along x.
+  EXPECT_NEAR(std::sqrt(dut.shift_covariance(0, 0)), 0.003 / std::sqrt(2.0), 1e-6);
+}
+
+TEST(RegisterToMap, AFaceAndTheFloorAreOneFace) {
+  // The floor is level: it is no match (it fixes nothing of a planar pose).
+  perception::WorldPlane floor;
+  floor.plane.normal = Eigen::Vector3d::UnitZ();
+  floor.plane.offset_m = 0.0;
+  floor.centroid_W = Eigen::Vector3d(0.4, 0.0, 0.0);
+  for (const auto& [x, y] : {std::pair{0.2, -0.5}, {0.9, -0.5}, {0.9, 0.5}, {0.2, 0.5}}) {
+    floor.hull_W.emplace_back(x, y, 0.0);
+  }
+  floor.area_m2 = 0.7;
+  const std::vector<perception::WorldPlane> truth = {Cut(Upright({0.47, 0.0}, M_PI)), floor};
+  PlaneMap map;
+  map.Add(truth, 0);
+  const PoseCorrection dut =
+      RegisterToMap(map, Seen(truth, Pose2{{0.01, 0.02}, 1.0 * kDeg}), {0.0, 0.0}, {});
+  ASSERT_TRUE(dut.valid);
+  EXPECT_EQ(dut.matches, 1);
+  EXPECT_EQ(dut.fixed_directions, 1);
+  EXPECT_NEAR(dut.delta.yaw_rad, 1.0 * kDeg, 1e-6);
+  // Only the floor: nothing to register.
+  const PoseCorrection floor_only = RegisterToMap(map, {floor}, {0.0, 0.0}, {});
+  EXPECT_FALSE(floor_only.valid);
+  EXPECT_EQ(floor_only.matches, 0);
+  EXPECT_FALSE(floor_only.refusal.empty());
+}
+
+// The upright face at x = 0.47 (normal -X: along it is -Y) seen with its ends at y_lo and
+// y_hi, measured (has_ends).
+perception::WorldPlane WithEnds(perception::WorldPlane p, double y_a, double y_b) {
+  p.has_ends = true;
+  p.end_lo_W = Eigen::Vector3d(0.47, y_a, 0.1);
+  p.end_hi_W = Eigen::Vector3d(0.47, y_b, 0.1);
+  return p;
+}
+
+TEST(RegisterToMap, AnEdgeFarFromTheMapsIsNotUsed) {
+  // The map's face spans y in [-0.1, 0.1]. Seen 10 mm to -Y, but with one end 100 mm past
+  // the corner (floor pixels along the crease, say): that end is beyond the edge tolerance,
+  // and the other end decides.
+  PlaneMap map;
+  map.Add({Upright({0.47, 0.0}, M_PI)}, 0);
+  const perception::WorldPlane seen = WithEnds(Upright({0.47, -0.01}, M_PI), 0.09, -0.21);
+  const PoseCorrection dut = RegisterToMap(map, {seen}, {0.0, 0.0}, {});
+  ASSERT_TRUE(dut.valid);
+  EXPECT_EQ(dut.edges, 1);
+  EXPECT_NEAR(dut.delta.position_m.y(), 0.01, 1e-6);
+}
+
+TEST(RegisterToMap, EdgesThatDisagreeAreNotUsed) {
+  // Both ends within the tolerance, but the face 40 mm wider than the map's: one end is no
+  // edge, and nothing says which. Neither is used: the shift along the face is refused.
+  PlaneMap map;
+  map.Add({Upright({0.47, 0.0}, M_PI)}, 0);
+  const perception::WorldPlane seen = WithEnds(Upright({0.47, -0.01}, M_PI), 0.09, -0.15);
+  const PoseCorrection dut = RegisterToMap(map, {seen}, {0.0, 0.0}, {});
+  ASSERT_TRUE(dut.valid);
+  EXPECT_EQ(dut.edges, 0);
+  EXPECT_EQ(dut.fixed_directions, 1);
+  EXPECT_NEAR(dut.delta.position_m.y(), 0.0, 1e-9);
 }
 
 TEST(RegisterToMap, NoMatchOrATooLargeCorrectionIsNotApplied) {

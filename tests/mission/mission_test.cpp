@@ -72,10 +72,21 @@ kinematics::RobotModel Model() {
                             "/config/robot/planegrip_quadruped.urdf");
 }
 
-Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {}) {
+// The default slip times k (trials --slip-scale k).
+sim::SlipConfig Slip(double k) {
+  sim::SlipConfig slip;
+  slip.distance_scale_sigma *= k;
+  slip.turn_scale_sigma *= k;
+  slip.drift_sigma_rad_per_m *= k;
+  slip.turn_offset_sigma_rad *= k;
+  return slip;
+}
+
+Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {},
+                 const sim::SlipConfig& slip = {}) {
   const kinematics::RobotModel model = Model();
   const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
-  sim::SimRobot robot(scene, model, camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
+  sim::SimRobot robot(scene, model, camera, sim::TofNoiseConfig{}, slip);
   RecordingRobot recording(&robot);
   Outcome run;
   run.report = RunMission(&recording, model, camera, 0.001, config);
@@ -88,7 +99,9 @@ Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {}) {
 }
 
 using Calls = std::vector<std::string>;
-const Calls kToTheGrip = {"observe", "move", "observe", "move", "observe", "move", "arms"};
+// O, P, Q, the pre-grip view G1, then R and the arms.
+const Calls kToTheGrip = {"observe", "move", "observe", "move", "observe",
+                          "move",    "observe", "move", "arms"};
 // The arms never move: they were stowed all along.
 const Calls kFusedButNoGrip = {"observe", "move", "observe", "move", "observe"};
 
@@ -109,8 +122,9 @@ TEST(RunMission, ThePaperSceneGripsLiftsAndCarriesTheBox) {
   EXPECT_NEAR(run.physics.clearance_after_lift_m, r.motion.lift_m - sag, 0.001);
   EXPECT_NEAR(run.physics.min_clearance_carry_m, run.physics.clearance_after_lift_m, 0.001);
   EXPECT_NEAR(run.physics.carried_m, 1.0, 1e-3);
-  ASSERT_EQ(r.views.size(), 3u);
+  ASSERT_EQ(r.views.size(), 4u);
   EXPECT_EQ(r.views[1].name, "P");
+  EXPECT_EQ(r.views[3].name, "G1");
   // The first view's estimate drives P and Q (paper: 260.1 x 148.0 mm of 270 x 150).
   EXPECT_NEAR(r.first_estimate.width_m, 0.270, 0.020);
   EXPECT_NEAR(r.first_estimate.height_m, 0.150, 0.010);
@@ -264,7 +278,7 @@ TEST(RunMission, TheLeftViewFirstOrderVisitsQBeforeP) {
   config.right_first = false;
   const Outcome run = RunScene(scene, config);
   EXPECT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
-  ASSERT_EQ(run.report.views.size(), 3u);
+  ASSERT_EQ(run.report.views.size(), 4u);
   EXPECT_EQ(run.report.views[1].name, "Q");
   EXPECT_EQ(run.report.views[2].name, "P");
   ASSERT_GE(run.targets.size(), 1u);
@@ -295,6 +309,69 @@ TEST(RunMission, AnUnexpectedFailureHalfWayIsTheErrorState) {
       << r.message;
   EXPECT_TRUE(r.arms_stowed);
   EXPECT_EQ(r.views.size(), 2u);  // O and P were seen; the move to Q failed
+}
+
+// The staged approach (issue 16): after planning R, the robot stops at the pre-grip pose G on
+// R's heading behind it, looks, registers the view to the map and corrects the pose it
+// believes, then drives the rest. At three times the default slip.
+TEST(RunMission, LooksFromThePreGripPoseAndCorrectsBeforeTheLastMove) {
+  sim::Scene scene;
+  scene.seed = 504448451;  // TrialSeed(2, 0): 36 mm off at Q
+  const Outcome run = RunScene(scene, {}, Slip(3.0));
+  const MissionReport& r = run.report;
+  ASSERT_EQ(r.state, MissionState::kCarried) << r.message;
+  ASSERT_TRUE(r.pregrip.ok) << r.pregrip.message;
+  ASSERT_GE(r.views.size(), 4u);
+  // The robot went to G, looked from there, and only then to R.
+  ASSERT_GE(run.targets.size(), 4u);
+  const Pose2& G = r.pregrip.pose;
+  const Pose2& R = r.grip.X_WR;
+  EXPECT_EQ(run.calls[5], "move");
+  EXPECT_EQ(run.calls[6], "observe");
+  EXPECT_EQ(run.calls[run.calls.size() - 2], "move");
+  EXPECT_EQ(run.calls.back(), "arms");
+  EXPECT_LT((run.targets.back().position_m - R.position_m).norm(), 0.25);  // in odometry's frame
+  // G lies on R's heading, behind it, facing the same way.
+  const Eigen::Vector2d back = R.position_m - G.position_m;
+  EXPECT_NEAR(back.dot(R.Heading()), r.pregrip.back_off_m, 1e-9);
+  EXPECT_NEAR(back.dot(Eigen::Vector2d(-R.Heading().y(), R.Heading().x())), 0.0, 1e-9);
+  EXPECT_GT(r.pregrip.back_off_m, 0.1);
+  EXPECT_DOUBLE_EQ(G.yaw_rad, R.yaw_rad);
+  // From G the front face is seen whole: the view's correction fixes both directions, by
+  // the face and its two edges, and brings the believed pose nearer the truth.
+  const ViewRecord& g1 = r.views[3];
+  EXPECT_EQ(g1.name, "G1");
+  ASSERT_TRUE(g1.correction.valid) << g1.correction.refusal;
+  EXPECT_EQ(g1.correction.fixed_directions, 2);
+  EXPECT_GE(g1.correction.edges, 2);
+  const Pose2& truth = run.observed_from[3];
+  const double before = (g1.pose_odometry.position_m - truth.position_m).norm();
+  const double after = (g1.pose_believed.position_m - truth.position_m).norm();
+  EXPECT_GT(before, 0.01);
+  EXPECT_LT(after, 0.5 * before);
+  EXPECT_LT(after, 0.01);
+  // Hence R is reached: the last move, short and straight, adds little.
+  EXPECT_LT((run.final_truth.position_m - R.position_m).norm(), 0.02);
+  // Each correction is reported with its uncertainty.
+  EXPECT_GT(g1.correction.shift_covariance.trace(), 0.0);
+  EXPECT_GT(g1.correction.turn_std_rad, 0.0);
+}
+
+// A seeded mission at three times the default slip (trials --seed 2 --slip-scale 3, run 20)
+// that ends in no_contact driving to R blind, as the paper does (the robot 45 mm from R, a
+// hand finding no face), and is carried with the pre-grip view.
+TEST(RunMission, AThreeTimesSlipMissionThatMissedTheFaceIsCarried) {
+  sim::Scene scene;
+  scene.seed = 4134441318u;  // TrialSeed(2, 20)
+  const Outcome staged = RunScene(scene, {}, Slip(3.0));
+  EXPECT_EQ(staged.report.state, MissionState::kCarried) << staged.report.message;
+  EXPECT_LT((staged.report.final_pose_believed.position_m - staged.final_truth.position_m).norm(),
+            0.02);
+  MissionConfig blind;
+  blind.pregrip.max_views = 0;
+  const Outcome unstaged = RunScene(scene, blind, Slip(3.0));
+  EXPECT_EQ(unstaged.report.state, MissionState::kNoContact) << unstaged.report.message;
+  EXPECT_EQ(unstaged.report.views.size(), 3u);
 }
 
 }  // namespace

@@ -32,10 +32,16 @@ struct MissionConfig {
   mapping::PlaneMapConfig map;
   mapping::RegistrationConfig registration;
   bool correct_poses = true;  ///< register each later view's planes to the map
+  /// A face's ends (for registration) from its pixels this far above the floor, clear of
+  /// the floor pixels that join it along the crease.
+  double face_ends_above_m = 0.03;
   planning::ObservationPlannerConfig observation;
   planning::GripPlannerConfig grip;
   planning::GripMotionConfig motion;
   GripControllerConfig controller;
+  /// The staged approach: look again from a pre-grip pose G behind R, correct the believed
+  /// pose by the view, then close the rest (max_views 0: drive to R blind, as the paper does).
+  planning::PreGripConfig pregrip;
   bool right_first = true;  ///< O-P-Q (true) or O-Q-P
   /// When the object's front face reaches the side of the first view, back off this many
   /// times at most (each far enough for the front seen so far, stretched by a quarter on the
@@ -68,8 +74,9 @@ std::string to_string(MissionState state);
 bool MissionStateFromString(const std::string& name, MissionState* state);
 
 struct ViewRecord {
-  std::string name;                    ///< "O", "P", "Q"
+  std::string name;                    ///< "O", "P", "Q", and "G1", "G2"... from the pre-grip pose
   Pose2 pose_believed;                 ///< odometry when it was taken, in W (after corrections)
+  Pose2 pose_odometry;                 ///< the same before this view's own correction
   mapping::PoseCorrection correction;  ///< what registration to the map changed
   sensor::DepthImage depth;
   perception::PlaneDetection detection;
@@ -88,6 +95,7 @@ struct MissionReport {
   std::vector<planning::GripFace> grip_faces;
   planning::GripPlan grip;
   planning::GripMotion motion;
+  planning::PreGripView pregrip;  ///< the pre-grip pose planned (not ok: none was used)
   GripOutcome manipulation;  ///< what the grip controller sensed
   bool arms_stowed = false;  ///< the arms ended stowed, as measured (every failure but a stop)
   Pose2 final_pose_believed;

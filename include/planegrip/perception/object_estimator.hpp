@@ -7,6 +7,7 @@
 #include "planegrip/core/plane.hpp"
 #include "planegrip/core/pose.hpp"
 #include "planegrip/perception/plane_detector.hpp"
+#include "planegrip/sensor/organized_cloud.hpp"
 
 namespace planegrip::perception {
 
@@ -17,7 +18,32 @@ struct WorldPlane {
   std::vector<Eigen::Vector3d> hull_W;
   double area_m2 = 0.0;
   int pixels = 0;
+  /// Whether the outline's ends along AlongFace() (lo: its smallest coordinate, hi: its
+  /// largest) were cut by the image's sides: there the surface may go on beyond the view,
+  /// and the end is not the face's edge.
+  bool cut_lo = false, cut_hi = false;
+  /// The face's ends along AlongFace() measured from its pixels clear of the floor (see
+  /// MeasureFaceEnds); without them (has_ends false) the outline's ends stand for them.
+  bool has_ends = false;
+  Eigen::Vector3d end_lo_W = Eigen::Vector3d::Zero(), end_hi_W = Eigen::Vector3d::Zero();
 };
+
+/// The horizontal direction in a plane, (-n_y, n_x) normalised (any unit vector for a level
+/// plane): an upright face's ends lie along it.
+Eigen::Vector2d AlongFace(const Eigen::Vector3d& normal);
+/// The smallest and largest coordinate of `plane`'s outline along `along` (in the floor plane).
+Eigen::Vector2d ExtentAlong(const WorldPlane& plane, const Eigen::Vector2d& along);
+/// The same for the face's measured ends where it has them, else its outline's.
+Eigen::Vector2d EndsAlong(const WorldPlane& plane, const Eigen::Vector2d& along);
+
+/// The ends of each upright plane (normal within 20 deg of level) along AlongFace(), from its
+/// labelled pixels at least `min_height_m` above the floor (z = 0 in W). An upright face's
+/// outline reaches past its ends at the bottom, where floor pixels along the crease join it
+/// (from an oblique view, tens of millimetres past the corner): its ends above the crease
+/// are where its edges are. `planes` are PlanesInWorld(detection, X_WC), in that order.
+void MeasureFaceEnds(const PlaneDetection& detection, const sensor::OrganizedCloud& cloud,
+                     const Eigen::Isometry3d& X_WC, double min_height_m,
+                     std::vector<WorldPlane>* planes);
 
 /// The planes of `detection` (camera frame C) in W, for a camera at X_WC.
 std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection, const Eigen::Isometry3d& X_WC);

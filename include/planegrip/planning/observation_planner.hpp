@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "planegrip/core/pose.hpp"
 
@@ -82,5 +83,47 @@ ObservationPlan PlanObservations(const ObjectExtent& extent,
 /// a robot at X_WB and says whether it is seen whole.
 ViewCheck CheckView(const ObjectExtent& extent, const Pose2& X_WB,
                     const ObservationPlannerConfig& config);
+
+/// Settings of the staged approach to the grip pose R (a pre-grip view G on the way).
+struct PreGripConfig {
+  int max_views = 2;  ///< views from G at most (0: drive to R blind, as the paper does)
+  /// Go to G again and look again while a view's correction is larger than these: the robot
+  /// was far from G, and may have seen the face only in part. Not for small corrections: the
+  /// base turns on the spot towards any target, and a hop of a few centimetres sideways is
+  /// two quarter turns, whose slip costs more than the hop gains (at 5 times the default slip,
+  /// 30 runs: 26 carried repeating above 10 mm or 30 mm, 27 above 50 mm or with one view).
+  double repeat_above_m = 0.050;
+  double repeat_above_rad = 5.0 * M_PI / 180.0;
+  double fov_margin_rad = 3.0 * M_PI / 180.0;  ///< the face's ends this far inside the image
+  double min_range_m = 0.15;                   ///< the face at least this far from the sensor
+  double max_back_off_m = 0.8;                 ///< G at most this far behind R
+};
+/// Throws InputError naming the field when a setting is out of range.
+void ValidateConfig(const PreGripConfig& config);
+
+/// A pre-grip pose: R moved back along its heading until the face it looks at is seen whole.
+struct PreGripView {
+  bool ok = false;
+  Pose2 pose;              ///< G
+  double back_off_m = 0.0; ///< from R
+  int face = -1;           ///< the face seen (index into the faces given)
+  ViewCheck check;
+  std::string message;  ///< when not ok, why
+};
+
+/// An upright face by its outline: normal (unit, out of the object) and corners in W.
+struct FaceOutline {
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitX();
+  std::vector<Eigen::Vector3d> hull_W;
+  double area_m2 = 0.0;
+};
+
+/// The pre-grip pose for a grip pose X_WR: on R's heading, behind it, the nearest (in 5 mm
+/// steps) from which the sensor sees the largest face that turns towards R's heading (within
+/// 60 deg) whole: both its ends within the horizontal field of view less the margin, top and
+/// bottom in the vertical one, and at least min_range_m away. Not ok when no face faces R, or
+/// no pose within max_back_off_m sees it.
+PreGripView PlanPreGripView(const Pose2& X_WR, const std::vector<FaceOutline>& faces,
+                            const ObservationPlannerConfig& sensor, const PreGripConfig& config);
 
 }  // namespace planegrip::planning
