@@ -11,28 +11,40 @@
 namespace planegrip {
 namespace {
 
+// The mission on the paper scene at `slip_scale` times the default slip (more corrections, and
+// up to two pre-grip views).
 void BM_MissionCompute_PaperScene(benchmark::State& state) {
   const kinematics::RobotModel model = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
                                                           "/config/robot/planegrip_quadruped.urdf");
   const sensor::PinholeCamera camera =
       sensor::CameraFromFov(224, 171, 60 * M_PI / 180, 45 * M_PI / 180);
+  const double k = static_cast<double>(state.range(0));
+  sim::SlipConfig slip;
+  slip.distance_scale_sigma *= k;
+  slip.turn_scale_sigma *= k;
+  slip.drift_sigma_rad_per_m *= k;
+  slip.turn_offset_sigma_rad *= k;
   unsigned seed = 1;
-  double last = 0.0;
+  double last = 0.0, views = 0.0;
   for (auto _ : state) {
     sim::Scene scene;
     scene.seed = seed++;
-    sim::SimRobot robot(scene, model, camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
+    sim::SimRobot robot(scene, model, camera, sim::TofNoiseConfig{}, slip);
     const mission::MissionReport report =
         mission::RunMission(&robot, model, camera, 0.001, mission::MissionConfig{});
     state.SetIterationTime(report.compute_ms * 1e-3);
     last = report.compute_ms;
+    views += static_cast<double>(report.views.size());
   }
   state.counters["last_ms"] = last;
+  state.counters["views"] = views / static_cast<double>(state.iterations());
 }
 // A fixed ten missions (seeds 1-10) per repetition: with manual time, the library would
 // otherwise run missions until their 3 ms of computation add up to its minimum time, some
-// 170 missions of about a second of simulation each.
+// 170 missions of about a second of simulation each. The argument: the slip's scale.
 BENCHMARK(BM_MissionCompute_PaperScene)
+    ->Arg(1)
+    ->Arg(3)
     ->UseManualTime()
     ->Iterations(10)
     ->Unit(benchmark::kMillisecond);

@@ -64,6 +64,7 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
     views.push_back(
         {{"name", v.name},
          {"pose_believed", PoseToJson(v.pose_believed)},
+         {"pose_odometry", PoseToJson(v.pose_odometry)},
          {"pose_true", i < truth.view_poses.size() ? PoseToJson(truth.view_poses[i]) : nullptr},
          {"correction", CorrectionToJson(v.correction)},
          {"planes", planes}});
@@ -137,6 +138,11 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
       {"observation", ObservationPlanToJson(report.observation)},
       {"grip", GripPlanToJson(report.grip, report.grip_faces)},
       {"motion", motion},
+      {"pregrip",
+       report.pregrip.ok
+           ? nlohmann::json{{"pose", PoseToJson(report.pregrip.pose)},
+                            {"back_off_m", report.pregrip.back_off_m}}
+           : nlohmann::json{{"pose", nullptr}, {"message", report.pregrip.message}}},
       {"manipulation", manipulation},
       {"physics", physics},
       {"arms_stowed", report.arms_stowed},

@@ -463,6 +463,8 @@ TEST(PlanegripMission, RunsThePaperSceneAndWritesItsReport) {
   EXPECT_EQ(report["views"][3]["name"], "G1");
   EXPECT_TRUE(report["views"][3]["correction"]["applied"].get<bool>());
   EXPECT_EQ(report["views"][3]["correction"]["fixed_directions"], 2);
+  EXPECT_EQ(report["views"][3]["correction"]["std_mm"].size(), 2u);
+  EXPECT_GT(report["pregrip"]["back_off_m"].get<double>(), 0.1);
   EXPECT_NEAR(report["object_estimate"]["width_m"].get<double>(), 0.270, 0.020);
   EXPECT_NEAR(report["object_estimate"]["grip_faces_apart_m"].get<double>(), 0.270, 0.030);
   EXPECT_DOUBLE_EQ(report["object_truth"]["width_m"].get<double>(), 0.270);

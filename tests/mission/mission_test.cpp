@@ -374,5 +374,27 @@ TEST(RunMission, AThreeTimesSlipMissionThatMissedTheFaceIsCarried) {
   EXPECT_EQ(unstaged.report.views.size(), 3u);
 }
 
+// The pre-grip view is repeated while its correction is larger than the bound, at most
+// max_views times; a bound no correction stays under repeats them all.
+TEST(RunMission, LooksAgainFromThePreGripPoseWhileTheCorrectionIsLarge) {
+  sim::Scene scene;
+  scene.seed = 504448451;
+  MissionConfig always;
+  always.pregrip.max_views = 3;
+  always.pregrip.repeat_above_m = 0.0;
+  always.pregrip.repeat_above_rad = 0.0;
+  const Outcome run = RunScene(scene, always, Slip(3.0));
+  ASSERT_EQ(run.report.views.size(), 6u) << run.report.message;
+  for (int k = 1; k <= 3; ++k) EXPECT_EQ(run.report.views[2 + k].name, "G" + std::to_string(k));
+  // Each look from the same G: the targets of moves 4 to 6 are one pose.
+  ASSERT_GE(run.targets.size(), 6u);
+  EXPECT_LT((run.targets[3].position_m - run.targets[4].position_m).norm(), 0.03);
+  // The default bound (50 mm, 5 deg): one look was enough for this run.
+  const Outcome once = RunScene(scene, {}, Slip(3.0));
+  EXPECT_EQ(once.report.views.size(), 4u);
+  const auto& g1 = once.report.views[3];
+  EXPECT_LE((g1.pose_believed.position_m - g1.pose_odometry.position_m).norm(), 0.05);
+}
+
 }  // namespace
 }  // namespace planegrip::mission
