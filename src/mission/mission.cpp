@@ -112,8 +112,8 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
     detector.Detect(cloud, &view.detection);
     const Eigen::Isometry3d X_WC = kinematics::CameraPoseInWorld(model, view.pose_believed);
     view.planes = perception::PlanesInWorld(view.detection, X_WC);
-    perception::MeasureFaceEnds(view.detection, cloud, X_WC, config.face_ends_above_m,
-                                &view.planes);
+    perception::MeasureFaceEnds(view.detection, cloud, X_WC, config.detector,
+                                config.face_ends_above_m, &view.planes);
     if (config.correct_poses && !report.views.empty()) {
       // Register to the map: the odometry's slip since the first view, where planes show it.
       view.correction = mapping::RegisterToMap(map, view.planes, view.pose_believed.position_m,

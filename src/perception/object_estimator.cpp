@@ -68,28 +68,91 @@ Eigen::Vector2d EndsAlong(const WorldPlane& plane, const Eigen::Vector2d& along)
 }
 
 void MeasureFaceEnds(const PlaneDetection& detection, const sensor::OrganizedCloud& cloud,
-                     const Eigen::Isometry3d& X_WC, double min_height_m,
-                     std::vector<WorldPlane>* planes) {
-  if (detection.labels.size() != cloud.size() || planes->size() != detection.planes.size()) return;
+                     const Eigen::Isometry3d& X_WC, const PlaneDetectorConfig& detector,
+                     double min_height_m, std::vector<WorldPlane>* planes) {
+  if (detection.labels.size() != cloud.size() || planes->size() != detection.planes.size() ||
+      cloud.width <= 0) {
+    return;
+  }
   const double sin_upright = std::sin(20.0 * M_PI / 180.0);
-  std::vector<Eigen::Vector2d> along(planes->size());
-  std::vector<Eigen::Vector2d> range(planes->size(), Eigen::Vector2d(INFINITY, -INFINITY));
-  std::vector<bool> upright(planes->size());
-  for (size_t k = 0; k < planes->size(); ++k) {
+  const size_t count = planes->size();
+  std::vector<Eigen::Vector2d> along(count);
+  std::vector<bool> upright(count);
+  for (size_t k = 0; k < count; ++k) {
     along[k] = AlongFace((*planes)[k].plane.normal);
     upright[k] = std::abs((*planes)[k].plane.normal.z()) < sin_upright;
   }
-  for (size_t i = 0; i < cloud.size(); ++i) {
-    const int k = detection.labels[i] - 1;
-    if (k < 0 || !upright[k] || !cloud.IsValid(i)) continue;
-    const Eigen::Vector3d p = X_WC * cloud.Point(i).cast<double>();
-    if (p.z() < min_height_m) continue;
-    const double s = along[k].dot(p.head<2>());
-    WorldPlane& w = (*planes)[k];
-    if (s < range[k].x()) range[k].x() = s, w.end_lo_W = p - w.plane.SignedDistance(p) * w.plane.normal;
-    if (s > range[k].y()) range[k].y() = s, w.end_hi_W = p - w.plane.SignedDistance(p) * w.plane.normal;
+  // Per image row, each face's outermost pixels both ways; the face's end is the outer
+  // quartile of the rows'. Not the extreme pixel: at a depth edge a pixel mixes the face's
+  // depth with the background's, and one mixed little enough to stay on the plane lies along
+  // its ray, outside the face. Nor the median row: in about half the rows the face's own last
+  // pixel is the mixed one, off the plane and lost, and the median row ends a pixel short.
+  // The outer quartile is a row whose last pixel survived. On the paper scene (trials, 100
+  // runs, seed 1) the first view's width error from the labelled pixels: extremes +6.7 +- 1.1
+  // mm, median -3.3 +- 3.6, outer quartile +0.1 +- 1.0; followed over the face's unlabelled
+  // pixels, +0.3 +- 0.7 (the outline's extremes, before: +3.5 +- 5.7).
+  constexpr double kOuterQuartile = 0.25;
+  struct End {
+    double s;
+    Eigen::Vector3d p;
+  };
+  std::vector<std::vector<End>> lows(count), highs(count);
+  std::vector<int> first(count), last(count);
+  const int width = cloud.width;
+  // A pixel on plane k's surface: valid, not another plane's, above the crease, and within
+  // the detector's pixel distance of the plane (in the camera frame).
+  const auto on_face = [&](int k, size_t i, Eigen::Vector3d* p_W) {
+    const int label = detection.labels[i];
+    if (!cloud.IsValid(i) || (label != 0 && label != k + 1)) return false;
+    const Eigen::Vector3d p = cloud.Point(i).cast<double>();
+    const Plane& plane = detection.planes[k].plane;
+    if (std::abs(plane.SignedDistance(p)) >
+        detector.pixel_distance_sigmas * detector.noise.Sigma(p.z())) {
+      return false;
+    }
+    *p_W = X_WC * p;
+    return p_W->z() >= min_height_m;
+  };
+  for (int v = 0; v < cloud.height; ++v) {
+    std::fill(first.begin(), first.end(), -1);
+    const size_t row = static_cast<size_t>(v) * width;
+    Eigen::Vector3d p_W;
+    for (int u = 0; u < width; ++u) {
+      const int k = detection.labels[row + u] - 1;
+      if (k < 0 || !upright[k] || !on_face(k, row + u, &p_W)) continue;
+      if (first[k] < 0) first[k] = u;
+      last[k] = u;
+    }
+    for (size_t k = 0; k < count; ++k) {
+      if (first[k] < 0) continue;
+      // From the row's outermost labelled pixels outwards while the depth stays on the
+      // face: the detector leaves parts of a face unlabelled, and the face goes on there.
+      int a = first[k], b = last[k];
+      while (a > 0 && on_face(static_cast<int>(k), row + a - 1, &p_W)) --a;
+      while (b + 1 < width && on_face(static_cast<int>(k), row + b + 1, &p_W)) ++b;
+      on_face(static_cast<int>(k), row + a, &p_W);
+      const End ea{along[k].dot(p_W.head<2>()), p_W};
+      on_face(static_cast<int>(k), row + b, &p_W);
+      const End eb{along[k].dot(p_W.head<2>()), p_W};
+      lows[k].push_back(ea.s <= eb.s ? ea : eb);
+      highs[k].push_back(ea.s <= eb.s ? eb : ea);
+    }
   }
-  for (size_t k = 0; k < planes->size(); ++k) (*planes)[k].has_ends = range[k].x() < range[k].y();
+  const auto quantile = [](std::vector<End>& ends, double q) {
+    auto mid = ends.begin() + static_cast<long>(q * (ends.size() - 1) + 0.5);
+    std::nth_element(ends.begin(), mid, ends.end(),
+                     [](const End& a, const End& b) { return a.s < b.s; });
+    return mid->p;
+  };
+  for (size_t k = 0; k < count; ++k) {
+    WorldPlane& w = (*planes)[k];
+    w.has_ends = lows[k].size() >= 3;
+    if (!w.has_ends) continue;
+    const Eigen::Vector3d lo = quantile(lows[k], kOuterQuartile),
+                          hi = quantile(highs[k], 1.0 - kOuterQuartile);
+    w.end_lo_W = lo - w.plane.SignedDistance(lo) * w.plane.normal;
+    w.end_hi_W = hi - w.plane.SignedDistance(hi) * w.plane.normal;
+  }
 }
 
 double OutlineGap(const WorldPlane& a, const WorldPlane& b) {
@@ -206,6 +269,20 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
   centre /= std::max<double>(1.0, static_cast<double>(estimate.footprint_W.size()));
   const Eigen::Vector2d sight = (centre - X_WB.position_m).normalized();
   const Eigen::Vector2d across(-sight.y(), sight.x());  // to the observer's left
+  // An upright face's ends where they were measured (MeasureFaceEnds: its pixels above the
+  // floor crease) stand for its outline: along the crease floor pixels join the face, and its
+  // outline reaches past the corners at the bottom.
+  std::vector<Eigen::Vector2d> ends;
+  for (int i : estimate.faces) {
+    const WorldPlane& p = planes[i];
+    if (p.has_ends && std::abs(p.plane.normal.z()) <= sin_vertical) {
+      ends.push_back(p.end_lo_W.head<2>());
+      ends.push_back(p.end_hi_W.head<2>());
+    } else {
+      for (const auto& h : p.hull_W) ends.push_back(h.head<2>());
+    }
+  }
+  outline = std::move(ends);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto& p : outline) {
     const double s = (p - X_WB.position_m).dot(across);

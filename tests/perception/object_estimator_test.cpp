@@ -13,7 +13,7 @@ constexpr double kDeg = M_PI / 180.0;
 // The planes the robot at X_WB sees of `object`, through the URDF's camera and the
 // simulated sensor (faults off, or the default time-of-flight faults).
 std::vector<WorldPlane> View(const sim::ObjectSpec& object, const Pose2& X_WB, bool faults,
-                             unsigned seed = 1) {
+                             unsigned seed = 1, bool measure_ends = false) {
   const kinematics::RobotModel robot = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
                                                           "/config/robot/planegrip_quadruped.urdf");
   const Eigen::Isometry3d X_WC = kinematics::CameraPoseInWorld(robot, X_WB);
@@ -27,7 +27,97 @@ std::vector<WorldPlane> View(const sim::ObjectSpec& object, const Pose2& X_WB, b
   sensor::BackProject(depth, camera, 0.001, &cloud);
   PlaneDetection detection;
   PlaneDetector(DetectorPreset("paper")).Detect(cloud, &detection);
-  return PlanesInWorld(detection, X_WC);
+  std::vector<WorldPlane> planes = PlanesInWorld(detection, X_WC);
+  if (measure_ends) MeasureFaceEnds(detection, cloud, X_WC, DetectorPreset("paper"), 0.03, &planes);
+  return planes;
+}
+
+// The front face (normal -X) of `planes`.
+const WorldPlane* Front(const std::vector<WorldPlane>& planes) {
+  const WorldPlane* front = nullptr;
+  for (const WorldPlane& p : planes) {
+    if (p.plane.normal.x() < -0.95 && (front == nullptr || p.area_m2 > front->area_m2)) front = &p;
+  }
+  return front;
+}
+
+TEST(MeasureFaceEnds, AnObliqueFrontEndsAtItsCornersNotAlongTheFloorCrease) {
+  // From the left view Q of the paper (157.9, 447.4) mm at -45.1 deg: the front face's far end
+  // is its corner with the right face, at y = -0.135; floor pixels along the crease join the
+  // face's outline past it. Its near end is the corner with the left face, y = 0.135.
+  double outline_error = 0.0, ends_error = 0.0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const std::vector<WorldPlane> planes =
+        View(sim::ObjectSpec{}, Pose2{{0.1579, 0.4474}, -45.1 * kDeg}, true, seed, true);
+    const WorldPlane* front = Front(planes);
+    ASSERT_NE(front, nullptr) << seed;
+    ASSERT_TRUE(front->has_ends) << seed;
+    const Eigen::Vector2d along = AlongFace(front->plane.normal);  // -Y for a normal -X
+    const Eigen::Vector2d ends = EndsAlong(*front, along), outline = ExtentAlong(*front, along);
+    // Along -Y: the corner at y = 0.135 is at -0.135, the one at y = -0.135 at +0.135.
+    EXPECT_NEAR(ends.x(), -0.135, 0.006) << seed;
+    EXPECT_NEAR(ends.y(), 0.135, 0.006) << seed;
+    ends_error += std::abs(ends.x() + 0.135) + std::abs(ends.y() - 0.135);
+    outline_error += std::abs(outline.x() + 0.135) + std::abs(outline.y() - 0.135);
+    EXPECT_GT(front->end_lo_W.z(), 0.03) << seed;  // above the crease
+  }
+  EXPECT_LT(ends_error, 0.5 * outline_error);
+}
+
+TEST(MeasureFaceEnds, AFacePartlyLeftUnlabelledEndsWhereItsDepthDoes) {
+  // The detector leaves parts of a face unlabelled (the offset box seen from O: a third of
+  // its front). Here the front's labels are taken off its right third in the upper rows: the
+  // face still ends where its depth leaves the plane, at y = -0.135.
+  const kinematics::RobotModel robot = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
+  const Eigen::Isometry3d X_WC = kinematics::CameraPoseInWorld(robot, Pose2{});
+  const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
+  std::mt19937 rng(4);
+  const sensor::DepthImage depth = sim::SimulatedDepthSensor(camera, sim::TofNoiseConfig{})
+                                       .Render({sim::ObjectSolid(sim::ObjectSpec{})}, X_WC, &rng);
+  sensor::OrganizedCloud cloud;
+  sensor::BackProject(depth, camera, 0.001, &cloud);
+  PlaneDetection detection;
+  const PlaneDetectorConfig config = DetectorPreset("paper");
+  PlaneDetector(config).Detect(cloud, &detection);
+  std::vector<WorldPlane> planes = PlanesInWorld(detection, X_WC);
+  const WorldPlane* front = Front(planes);
+  ASSERT_NE(front, nullptr);
+  const uint16_t label = static_cast<uint16_t>(front - planes.data() + 1);
+  int first = camera.width_px, last = -1, top = camera.height_px, bottom = -1;
+  for (int v = 0; v < camera.height_px; ++v) {
+    for (int u = 0; u < camera.width_px; ++u) {
+      if (detection.labels[v * camera.width_px + u] != label) continue;
+      first = std::min(first, u), last = std::max(last, u);
+      top = std::min(top, v), bottom = std::max(bottom, v);
+    }
+  }
+  const int cut_from = last - (last - first) / 3, cut_rows = top + 8 * (bottom - top) / 10;
+  for (int v = top; v < cut_rows; ++v) {
+    for (int u = cut_from; u <= last; ++u) {
+      uint16_t& l = detection.labels[v * camera.width_px + u];
+      if (l == label) l = 0;
+    }
+  }
+  MeasureFaceEnds(detection, cloud, X_WC, config, 0.03, &planes);
+  ASSERT_TRUE(front->has_ends);
+  const Eigen::Vector2d ends = EndsAlong(*front, AlongFace(front->plane.normal));  // along -Y
+  EXPECT_NEAR(ends.x(), -0.135, 0.005);
+  EXPECT_NEAR(ends.y(), 0.135, 0.005);
+}
+
+TEST(MeasureFaceEnds, ThePaperBoxWidthFromO) {
+  // Square on, with the sensor's faults: the front's measured ends give the width within a
+  // pixel or two (1.6 mm each at 0.3 m), not biased by the mixed pixels at its sides.
+  double sum = 0.0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const ObjectEstimate dut =
+        EstimateObject(View(sim::ObjectSpec{}, Pose2{}, true, seed, true), Pose2{}, {});
+    ASSERT_EQ(dut.status, ObjectStatus::kOk) << seed;
+    EXPECT_NEAR(dut.width_m, 0.270, 0.005) << seed;
+    sum += dut.width_m - 0.270;
+  }
+  EXPECT_NEAR(sum / 10, 0.0, 0.002);
 }
 
 TEST(EstimateObject, ThePaperBoxFromO) {

@@ -37,13 +37,17 @@ Eigen::Vector2d ExtentAlong(const WorldPlane& plane, const Eigen::Vector2d& alon
 Eigen::Vector2d EndsAlong(const WorldPlane& plane, const Eigen::Vector2d& along);
 
 /// The ends of each upright plane (normal within 20 deg of level) along AlongFace(), from its
-/// labelled pixels at least `min_height_m` above the floor (z = 0 in W). An upright face's
-/// outline reaches past its ends at the bottom, where floor pixels along the crease join it
-/// (from an oblique view, tens of millimetres past the corner): its ends above the crease
-/// are where its edges are. `planes` are PlanesInWorld(detection, X_WC), in that order.
+/// pixels at least `min_height_m` above the floor (z = 0 in W): per image row its outermost
+/// labelled pixels, followed outwards over pixels that lie on its plane (within the detector's
+/// pixel distance; the detector leaves parts of a face unlabelled), and of those the rows'
+/// outer quartile. An upright face's outline reaches
+/// past its ends at the bottom, where floor pixels along the crease join it (from an oblique
+/// view, tens of millimetres past the corner), and single pixels mixed with the background
+/// stray outside its sides: its ends so measured are where its edges are. `planes` are
+/// PlanesInWorld(detection, X_WC), in that order.
 void MeasureFaceEnds(const PlaneDetection& detection, const sensor::OrganizedCloud& cloud,
-                     const Eigen::Isometry3d& X_WC, double min_height_m,
-                     std::vector<WorldPlane>* planes);
+                     const Eigen::Isometry3d& X_WC, const PlaneDetectorConfig& detector,
+                     double min_height_m, std::vector<WorldPlane>* planes);
 
 /// The planes of `detection` (camera frame C) in W, for a camera at X_WC.
 std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection, const Eigen::Isometry3d& X_WC);
