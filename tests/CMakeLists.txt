@@ -41,6 +41,7 @@ planegrip_add_test(io_test
   DEPENDS planegrip::io PkgConfig::Cairo)
 planegrip_add_test(planning_test
   SOURCES planning/observation_planner_test.cpp planning/grip_planner_test.cpp planning/pregrip_view_test.cpp
+          planning/friction_grip_test.cpp
   DEPENDS planegrip::planning planegrip::sim planegrip::io)
 find_package(orocos_kdl REQUIRED)
 planegrip_add_test(kinematics_test

@@ -287,6 +287,20 @@ FigureLayout DrawGripFigure(const std::string& prefix, const planning::GripPlan&
     const Eigen::Vector2d c = 0.5 * (a + b), along = Rotation2(M_PI / 2) * (b - a).normalized();
     Line(cr, f, c - 1.2 * along, c + 1.2 * along);  // f
     cairo_set_dash(cr, nullptr, 0, 0);
+    // Each face's friction cone about its inward normal, 60 mm deep: the squeeze line AB
+    // must run inside both (half-angle atan(mu / safety), as the planner had it).
+    const double half = plan.friction.margin_rad + plan.friction.deviation_rad;
+    if (half > 0.0 && half < M_PI / 2) {
+      for (int face : {plan.face_left, plan.face_right}) {
+        const Eigen::Vector2d apex = faces[face].centre_W.head<2>();
+        const Eigen::Vector2d in = -faces[face].normal_W.head<2>().normalized();
+        const std::vector<Eigen::Vector2d> cone = {apex, apex + 0.06 * (Rotation2(half) * in),
+                                                   apex + 0.06 * (Rotation2(-half) * in)};
+        Colour(cr, kPlanned, 0.25);
+        Polygon(cr, f, cone);
+        cairo_fill(cr);
+      }
+    }
     Label(cr, f, a, "A"), Label(cr, f, b, "B");
     DrawRobot(cr, f, robot, plan.X_WR, kPlanned, "R");
     // The arms' postures: hip, elbow, wrist, tip, from the chain's forward kinematics.

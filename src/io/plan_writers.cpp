@@ -65,9 +65,24 @@ nlohmann::json GripPlanToJson(const planning::GripPlan& plan,
                           {"feasible", c.feasible},
                           {"rejected_because", c.rejected_because}});
   }
+  // Each pair within the span: the angle left inside the friction cones and each hand's
+  // push that holds the believed weight (null where the cones leave no line).
+  const auto friction_json = [](const planning::FrictionGrip& f) {
+    return nlohmann::json{
+        {"holds", f.holds},
+        {"friction_margin_deg", f.margin_rad * kRadToDeg},
+        {"squeeze_needed_n", f.holds ? nlohmann::json(f.squeeze_n) : nlohmann::json(nullptr)}};
+  };
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const auto& p : plan.pairs) {
+    nlohmann::json j = friction_json(p.friction);
+    j["pair"] = {id(p.face_a), id(p.face_b)};
+    pairs.push_back(j);
+  }
   nlohmann::json json = {{"status", planning::to_string(plan.status)},
                          {"message", plan.message},
                          {"candidates", candidates},
+                         {"pairs", pairs},
                          {"pairs_rejected", plan.pairs_rejected}};
   if (plan.status == planning::GripStatus::kOk) {
     json["pair"] = {id(plan.face_left), id(plan.face_right)};
@@ -75,6 +90,7 @@ nlohmann::json GripPlanToJson(const planning::GripPlan& plan,
     json["movement_m"] = plan.movement_m;
     json["turn_deg"] = plan.turn_rad * kRadToDeg;
     json["joints_deg"] = {{"left", degrees(plan.q_left)}, {"right", degrees(plan.q_right)}};
+    json["friction"] = friction_json(plan.friction);
   }
   return json;
 }

@@ -98,7 +98,8 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
     const Section n(path, "mission", top.Child("mission"),
                     {"order", "pose_correction", "back_offs", "squeeze_force_n",
                      "approach_clearance_m", "reach_past_m", "lift_m", "carry_m", "pregrip_views",
-                     "pregrip_repeat_above_m", "pregrip_repeat_above_deg"});
+                     "pregrip_repeat_above_m", "pregrip_repeat_above_deg", "believed_friction",
+                     "friction_safety", "believed_mass_kg"});
     if (n.Has("order")) {
       const std::string order = n.Get<std::string>("order");
       if (order != "OPQ" && order != "OQP") {
@@ -116,6 +117,9 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
     n.Read("reach_past_m", &m.grip.reach_past_m);
     n.Read("lift_m", &m.grip.lift_m);
     n.Read("carry_m", &m.motion.carry_m);
+    n.Read("believed_friction", &m.grip.friction);
+    n.Read("friction_safety", &m.grip.friction_safety);
+    n.Read("believed_mass_kg", &m.grip.believed_mass_kg);
     n.Read("pregrip_views", &m.pregrip.max_views);
     n.Read("pregrip_repeat_above_m", &m.pregrip.repeat_above_m);
     if (n.Has("pregrip_repeat_above_deg")) {

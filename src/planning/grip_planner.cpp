@@ -102,6 +102,8 @@ std::string to_string(GripStatus status) {
       return "too_wide";
     case GripStatus::kHandOffFace:
       return "hand_off_face";
+    case GripStatus::kOutsideFrictionCones:
+      return "outside_friction_cones";
     case GripStatus::kNoFeasiblePose:
       return "no_feasible_pose";
     case GripStatus::kOk:
@@ -140,6 +142,37 @@ void ValidateConfig(const GripPlannerConfig& c) {
   if (!(c.reach_past_m >= 0.0 && c.reach_past_m <= 0.2)) fail("reach_past_m", "in [0, 0.2]");
   if (!(c.arm_clearance_m >= 0.0 && c.arm_clearance_m <= 0.2))
     fail("arm_clearance_m", "in [0, 0.2]");
+  if (!(c.friction >= 0.01 && c.friction <= 5.0)) fail("friction", "in [0.01, 5]");
+  if (!(c.friction_safety >= 1.0 && c.friction_safety <= 10.0)) {
+    fail("friction_safety", "in [1, 10]");
+  }
+  if (!(c.believed_mass_kg > 0.0 && c.believed_mass_kg <= 100.0)) {
+    fail("believed_mass_kg", "in (0, 100]");
+  }
+}
+
+FrictionGrip FrictionGripOf(const Eigen::Vector3d& normal_a, const Eigen::Vector3d& normal_b,
+                            const GripPlannerConfig& config) {
+  constexpr double kGravity = 9.81;
+  FrictionGrip grip;
+  const Eigen::Vector3d na = normal_a.normalized(), nb = normal_b.normalized();
+  Eigen::Vector2d line = nb.head<2>() - na.head<2>();
+  if (line.norm() < 1e-9) {  // the two face the same way: no line squeezes between them
+    grip.deviation_rad = M_PI / 2;
+  } else {
+    grip.line = line.normalized();
+    const Eigen::Vector3d d(grip.line.x(), grip.line.y(), 0.0);
+    grip.deviation_rad = std::max(std::acos(std::clamp(d.dot(-na), -1.0, 1.0)),
+                                  std::acos(std::clamp(d.dot(nb), -1.0, 1.0)));
+  }
+  const double mu = config.friction / config.friction_safety;
+  grip.margin_rad = std::atan(mu) - grip.deviation_rad;
+  const double tan_beta = std::tan(std::min(grip.deviation_rad, M_PI / 2 - 1e-9));
+  grip.holds = grip.margin_rad > 0.0;
+  grip.squeeze_n = grip.holds ? 0.5 * config.believed_mass_kg * kGravity /
+                                    std::sqrt(mu * mu - tan_beta * tan_beta)
+                              : std::numeric_limits<double>::infinity();
+  return grip;
 }
 
 bool ArmHitsObject(const kinematics::LegModel& leg, const std::array<double, 4>& q,
@@ -200,7 +233,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
   }
   // Parallel pairs within the span, each hand on its face with the margin.
   std::vector<PairGeometry> pairs;
-  bool any_parallel = false, any_in_span = false;
+  bool any_parallel = false, any_in_span = false, any_outside_cones = false;
   const double cos_parallel = std::cos(config.parallel_tolerance_rad);
   for (size_t a = 0; a < usable.size(); ++a) {
     for (size_t b = a + 1; b < usable.size(); ++b) {
@@ -235,6 +268,13 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
         plan.pairs_rejected.push_back(name + ": a hand would not land inside its face");
         continue;
       }
+      const FrictionGrip friction = FrictionGripOf(fa.normal_W, fb.normal_W, config);
+      plan.pairs.push_back({usable[a], usable[b], friction});
+      if (!friction.holds) {
+        plan.pairs_rejected.push_back(name + ": the line between them leaves the friction cones");
+        any_outside_cones = true;
+        continue;
+      }
       PairGeometry pair;
       pair.c = 0.5 * (A + B);
       const Eigen::Vector2d ab = (B - A).normalized();
@@ -245,12 +285,17 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     }
   }
   if (pairs.empty()) {
-    plan.status = !any_parallel  ? GripStatus::kNoParallelPair
-                  : !any_in_span ? GripStatus::kTooWide
-                                 : GripStatus::kHandOffFace;
-    plan.message = !any_parallel  ? "no two grippable faces are parallel"
+    plan.status = !any_parallel        ? GripStatus::kNoParallelPair
+                  : !any_in_span       ? GripStatus::kTooWide
+                  : any_outside_cones  ? GripStatus::kOutsideFrictionCones
+                                       : GripStatus::kHandOffFace;
+    plan.message = !any_parallel ? "no two grippable faces are parallel"
                    : !any_in_span ? "every parallel pair is wider than the hands' span"
-                                  : "no pair lets both hands land inside their faces";
+                   : any_outside_cones
+                       ? "no pair's squeeze line stays inside both faces' friction cones "
+                         "(friction " + std::to_string(config.friction) + ", safety factor " +
+                             std::to_string(config.friction_safety) + ")"
+                       : "no pair lets both hands land inside their faces";
     return plan;
   }
 
@@ -414,6 +459,12 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
   plan.turn_rad = WrapAngle(chosen.X_WR.yaw_rad - X_WB.yaw_rad);
   plan.q_left = chosen.q_left;
   plan.q_right = chosen.q_right;
+  for (const PairQuality& q : plan.pairs) {
+    if ((q.face_a == plan.face_left && q.face_b == plan.face_right) ||
+        (q.face_b == plan.face_left && q.face_a == plan.face_right)) {
+      plan.friction = q.friction;
+    }
+  }
   return plan;
 }
 

@@ -338,12 +338,13 @@ TEST(RunMission, LooksFromThePreGripPoseAndCorrectsBeforeTheLastMove) {
   EXPECT_GT(r.pregrip.back_off_m, 0.1);
   EXPECT_DOUBLE_EQ(G.yaw_rad, R.yaw_rad);
   // From G the front face is seen whole: the view's correction fixes both directions, by
-  // the face and its two edges, and brings the believed pose nearer the truth.
+  // the face and its edges (one at least: an edge four sigmas off the others is dropped), and
+  // brings the believed pose nearer the truth.
   const ViewRecord& g1 = r.views[3];
   EXPECT_EQ(g1.name, "G1");
   ASSERT_TRUE(g1.correction.valid) << g1.correction.refusal;
   EXPECT_EQ(g1.correction.fixed_directions, 2);
-  EXPECT_GE(g1.correction.edges, 2);
+  EXPECT_GE(g1.correction.edges, 1);
   const Pose2& truth = run.observed_from[3];
   const double before = (g1.pose_odometry.position_m - truth.position_m).norm();
   const double after = (g1.pose_believed.position_m - truth.position_m).norm();

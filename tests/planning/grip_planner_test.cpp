@@ -48,6 +48,12 @@ TEST(PlanGrip, ReproducesSection61) {
   EXPECT_NEAR(dut.X_WR.position_m.y(), 0.0, 1e-9);    // on the X axis
   EXPECT_NEAR(dut.X_WR.yaw_rad, 0.0, 1e-9);           // facing +X
   EXPECT_NEAR(dut.movement_m, 0.457, 0.010);          // paper: 457.2 mm from Q
+  // Parallel faces: the whole friction cone is margin, atan(0.5 / 1.5) with the defaults,
+  // and each hand holds half of the believed 0.5 kg by friction 1/3: 7.36 N.
+  ASSERT_EQ(dut.pairs.size(), 1u);
+  EXPECT_TRUE(dut.friction.holds);
+  EXPECT_NEAR(dut.friction.margin_rad, std::atan(0.5 / 1.5), 1e-9);
+  EXPECT_NEAR(dut.friction.squeeze_n, 0.5 * 0.5 * 9.81 * 3.0, 1e-9);
   EXPECT_LT(dut.X_WR.position_m.x() + 0.195, 0.470);  // the body clears the box
   // The pose it picks is the feasible one nearest to Q (Section 3.1: minimum movement), and
   // further feasible poses lie along f (the paper shows R1..R4).
@@ -197,6 +203,32 @@ TEST(PlanGrip, HandsPointAlongABAndLandOnTheFaceCentres) {
     // Along AB: the hand points across the box, +-Y of the robot here.
     EXPECT_NEAR(std::abs(X_RT.linear().col(0).y()), 1.0, 1e-9);
   }
+}
+
+TEST(PlanGrip, APairOutsideTheFrictionConesIsLeftOut) {
+  // The paper box's side faces, one turned by 8 deg (parallel within the 10 deg tolerance):
+  // the squeeze line leans 4 deg on each, and with friction 0.05 believed (cones of 2.9 deg)
+  // it leaves them.
+  const sim::ObjectSpec box;
+  std::vector<GripFace> faces = Faces(box, {"left", "right"});
+  ASSERT_EQ(faces.size(), 2u);
+  const double turn = 8.0 * M_PI / 180.0;
+  faces[0].normal_W = Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()) * faces[0].normal_W;
+  GripPlannerConfig slippery;
+  slippery.friction = 0.05;
+  slippery.friction_safety = 1.0;
+  const GripPlan dut = PlanGrip(faces, sim::ObjectFootprint(box), kQ, Robot(), slippery);
+  EXPECT_EQ(dut.status, GripStatus::kOutsideFrictionCones) << dut.message;
+  EXPECT_EQ(to_string(dut.status), "outside_friction_cones");
+  EXPECT_NE(dut.message.find("friction 0.05"), std::string::npos) << dut.message;
+  ASSERT_EQ(dut.pairs.size(), 1u);
+  EXPECT_FALSE(dut.pairs[0].friction.holds);
+  EXPECT_NEAR(dut.pairs[0].friction.deviation_rad, 0.5 * turn, 1e-9);
+  bool named = false;
+  for (const std::string& why : dut.pairs_rejected) named |= why.find("friction cones") != std::string::npos;
+  EXPECT_TRUE(named);
+  // With the default belief (0.5, safety 1.5) the same pair holds.
+  EXPECT_EQ(PlanGrip(faces, sim::ObjectFootprint(box), kQ, Robot(), {}).status, GripStatus::kOk);
 }
 
 }  // namespace

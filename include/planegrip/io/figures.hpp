@@ -34,8 +34,9 @@ FigureLayout DrawObservationFigure(const std::string& prefix, const planning::Ob
                                    const planning::ObservationPlannerConfig& config);
 
 /// Top view in the manner of Figs. 9 and 10: the footprint, the gripped faces' centres and
-/// the line f, every candidate pose (feasible green, rejected grey), the chosen pose with
-/// the body and both arms' postures, and the robot where it was. `prefix`.png and .svg.
+/// the line f, each gripped face's friction cone, every candidate pose (feasible green,
+/// rejected grey), the chosen pose with the body and both arms' postures, and the robot
+/// where it was. `prefix`.png and .svg.
 FigureLayout DrawGripFigure(const std::string& prefix, const planning::GripPlan& plan,
                             const std::vector<planning::GripFace>& faces,
                             const std::vector<Eigen::Vector2d>& footprint_W, const Pose2& current,

@@ -52,6 +52,37 @@ struct GripPlannerConfig {
   /// saw: (R - C).(v - C) > 0 for some v. Behind the object the map has no faces, so a body
   /// there could stand in the object.
   std::vector<Eigen::Vector2d> seen_from_W;
+  /// The friction coefficient the robot believes its pads have on the object, the safety
+  /// factor it grips with (the cones' half-angle is atan(friction / friction_safety)), and
+  /// the object's mass it plans the squeeze for: what the robot is told, not the scene's truth.
+  double friction = 0.5;
+  double friction_safety = 1.5;
+  double believed_mass_kg = 0.5;
+};
+
+/// Two flat hands squeezing an object between two faces hold it by friction when the line
+/// between the contacts lies inside both faces' friction cones.
+struct FrictionGrip {
+  bool holds = false;         ///< inside both cones (with the safety factor)
+  double deviation_rad = 0.0; ///< beta: the larger angle between the line and a face's inward normal
+  double margin_rad = 0.0;    ///< atan(mu / safety) - beta: the angle left inside the cones
+  /// Each hand's push (normal force, N) that holds the weight: with the pushes along the
+  /// inward normals and the line at beta to each, friction must carry the half weight and
+  /// the push's part along the other face, N tan(beta): (m g / 2) / sqrt(mu'^2 - tan^2 beta),
+  /// mu' = mu / safety. Infinite when it does not hold.
+  double squeeze_n = 0.0;
+  Eigen::Vector2d line = Eigen::Vector2d::UnitX();  ///< the squeeze line, from a to b (floor plane)
+};
+/// For faces with outward normals `normal_a` and `normal_b`: the horizontal squeeze line
+/// that leans equally on both (along n_b - n_a), and what it holds by (`config`'s friction,
+/// safety factor and believed mass). Parallel faces: beta 0, the whole cone is margin.
+FrictionGrip FrictionGripOf(const Eigen::Vector3d& normal_a, const Eigen::Vector3d& normal_b,
+                            const GripPlannerConfig& config);
+
+/// A pair of faces the planner considered, with what a grip on it would hold by.
+struct PairQuality {
+  int face_a = -1, face_b = -1;
+  FrictionGrip friction;
 };
 
 /// Throws InputError naming the setting when one is out of range.
@@ -68,6 +99,7 @@ enum class GripStatus {
   kNoParallelPair,  ///< no two grippable faces are parallel
   kTooWide,         ///< parallel pairs exist, but all are wider than the hands' span
   kHandOffFace,     ///< every pair within the span leaves a hand off its face
+  kOutsideFrictionCones,  ///< or its squeeze line leaves the faces' friction cones
   kNoFeasiblePose,  ///< no pose R on any pair's line f passes reach, limits and clearance
   kOk,
 };
@@ -94,6 +126,8 @@ struct GripPlan {
   std::array<double, 4> q_left{}, q_right{};
   std::vector<GripCandidate> candidates;    ///< every pose considered, in order
   std::vector<std::string> pairs_rejected;  ///< pairs left out before sampling, and why
+  std::vector<PairQuality> pairs;           ///< each pair within the span, and its friction grip
+  FrictionGrip friction;                    ///< the chosen pair's
 };
 
 /// Plans the grip: candidate pairs of parallel faces (horizontal and small faces left out,
