@@ -694,6 +694,11 @@ void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord>
       summary.width_error_mm.mean, summary.width_error_mm.std, summary.height_error_mm.mean,
       summary.height_error_mm.std, summary.grip_position_error_mm.mean,
       summary.grip_position_error_mm.std, summary.compute_ms.mean);
+  if (summary.friction_margin_deg.count > 0) {
+    std::printf("friction margin of the chosen pairs %.1f +- %.1f deg (%d grip plans)\n",
+                summary.friction_margin_deg.mean, summary.friction_margin_deg.std,
+                summary.friction_margin_deg.count);
+  }
   std::printf(
       "wrote %s/{runs.csv, summary.json, fig13_plane_centres.png/svg, fig14_positions.png/svg}\n",
       dir.c_str());

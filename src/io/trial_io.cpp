@@ -18,8 +18,8 @@ namespace {
 constexpr const char* kHeaderStart =
     "run,seed,terminal_state,success,false_carry,reached_grip_pose,width_error_mm,"
     "height_error_mm,observation_p_error_mm,observation_q_error_mm,grip_position_error_mm,"
-    "lift_clearance_mm,squeeze_force_n,compute_ms";
-constexpr size_t kFields = 14 + 9;
+    "lift_clearance_mm,squeeze_force_n,compute_ms,friction_margin_deg";
+constexpr size_t kFields = 15 + 9;
 
 // The header: the fixed columns, then centre_error_mm_<face>_<view> for the nine pairs.
 std::string Header() {
@@ -45,7 +45,8 @@ std::string RunsCsvRow(const mission::TrialRecord& r) {
       << r.false_carry << ',' << r.reached_grip_pose << ',' << r.width_error_mm << ','
       << r.height_error_mm << ',' << r.observation_p_error_mm << ',' << r.observation_q_error_mm
       << ',' << r.grip_position_error_mm << ',' << r.lift_clearance_mm << ',' << r.squeeze_force_n
-      << ',' << r.compute_ms;
+      << ',' << r.compute_ms << ',';
+  if (std::isfinite(r.friction_margin_deg)) out << r.friction_margin_deg;  // empty: no grip plan
   for (const auto& row : r.plane_centre_error_mm) {
     for (double e : row) {
       out << ',';
@@ -156,11 +157,15 @@ std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {
     for (size_t k = 6; k < 14; ++k) {
       if (!ParseNumber(f[k], numbers[k - 6])) throw bad(k, "is not a number");
     }
+    r.friction_margin_deg = std::nan("");
+    if (!f[14].empty() && !ParseNumber(f[14], &r.friction_margin_deg)) {
+      throw bad(14, "is not a number or empty");
+    }
     for (size_t k = 0; k < 9; ++k) {
-      const std::string& e = f[14 + k];
+      const std::string& e = f[15 + k];
       double& centre = r.plane_centre_error_mm[k / 3][k % 3];
       centre = std::nan("");
-      if (!e.empty() && !ParseNumber(e, &centre)) throw bad(14 + k, "is not a number or empty");
+      if (!e.empty() && !ParseNumber(e, &centre)) throw bad(15 + k, "is not a number or empty");
     }
     records.push_back(r);
   }
@@ -191,7 +196,8 @@ nlohmann::json TrialSummaryToJson(const mission::TrialSummary& s) {
           {"grip_position_error_mm", Json(s.grip_position_error_mm)},
           {"lift_clearance_mm", Json(s.lift_clearance_mm)},
           {"squeeze_force_n", Json(s.squeeze_force_n)},
-          {"compute_ms", Json(s.compute_ms)}};
+          {"compute_ms", Json(s.compute_ms)},
+          {"friction_margin_deg", Json(s.friction_margin_deg)}};
 }
 
 }  // namespace planegrip::io

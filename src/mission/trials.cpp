@@ -56,6 +56,9 @@ TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
     }
   }
   r.compute_ms = report.compute_ms;
+  if (report.grip.status == planning::GripStatus::kOk) {
+    r.friction_margin_deg = report.grip.friction.margin_rad * 180.0 / M_PI;
+  }
   return r;
 }
 
@@ -88,13 +91,14 @@ MeanStd Stats(const std::vector<double>& values) {
 TrialSummary Summarize(const std::vector<TrialRecord>& records) {
   TrialSummary summary;
   summary.runs = static_cast<int>(records.size());
-  std::vector<double> width, height, p, q, grip, lift, force, compute;
+  std::vector<double> width, height, p, q, grip, lift, force, compute, margin;
   std::array<std::array<std::vector<double>, 3>, 3> centres;
   for (const TrialRecord& r : records) {
     summary.successes += r.success;
     summary.reached_grip_pose += r.reached_grip_pose;
     summary.false_carries += r.false_carry;
     compute.push_back(r.compute_ms);
+    if (std::isfinite(r.friction_margin_deg)) margin.push_back(r.friction_margin_deg);
     auto state = std::find_if(summary.terminal_states.begin(), summary.terminal_states.end(),
                               [&](const auto& s) { return s.first == r.terminal_state; });
     if (state == summary.terminal_states.end()) {
@@ -130,6 +134,7 @@ TrialSummary Summarize(const std::vector<TrialRecord>& records) {
   summary.observation_q_error_mm = Stats(q);
   summary.grip_position_error_mm = Stats(grip);
   summary.compute_ms = Stats(compute);
+  summary.friction_margin_deg = Stats(margin);
   return summary;
 }
 

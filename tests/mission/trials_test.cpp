@@ -77,6 +77,7 @@ TEST(RunsCsv, RoundTripsAndRejectsOtherFiles) {
   records[0].observation_p_error_mm = 5.125;
   records[0].lift_clearance_mm = 52.5;
   records[0].plane_centre_error_mm[0][0] = 3.5;
+  records[0].friction_margin_deg = 18.25;
   io::WriteRunsCsv(dir.File("runs.csv"), records);
   const std::vector<TrialRecord> back = io::ReadRunsCsv(dir.File("runs.csv"));
   ASSERT_EQ(back.size(), 1u);
@@ -89,6 +90,12 @@ TEST(RunsCsv, RoundTripsAndRejectsOtherFiles) {
   EXPECT_DOUBLE_EQ(back[0].lift_clearance_mm, 52.5);
   EXPECT_DOUBLE_EQ(back[0].compute_ms, 1.75);
   EXPECT_DOUBLE_EQ(back[0].plane_centre_error_mm[0][0], 3.5);
+  EXPECT_DOUBLE_EQ(back[0].friction_margin_deg, 18.25);
+  // The summary takes the margin over the runs with a grip plan only.
+  std::vector<TrialRecord> two = back;
+  two.push_back(Record(5, "no_grippable_pair", false, 1.0, 0.0, 1.0));
+  EXPECT_EQ(Summarize(two).friction_margin_deg.count, 1);
+  EXPECT_DOUBLE_EQ(Summarize(two).friction_margin_deg.mean, 18.25);
   EXPECT_TRUE(std::isnan(back[0].plane_centre_error_mm[2][2]));  // not detected stays so
   EXPECT_THROW(io::ReadRunsCsv(dir.Write("other.csv", "a,b\n1,2\n")), InputError);
   std::string text =

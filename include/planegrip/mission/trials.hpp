@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -43,6 +45,9 @@ struct TrialRecord {
   /// centre, [face][view] in kTrialFaces x kTrialViews order; NaN where not detected.
   std::array<std::array<double, 3>, 3> plane_centre_error_mm{};
   double compute_ms = 0.0;
+  /// The chosen pair's friction margin (the angle left inside the cones, deg); NaN without
+  /// a grip plan.
+  double friction_margin_deg = std::nan("");
 };
 
 /// What the simulator knows of one run.
@@ -80,7 +85,8 @@ struct TrialSummary {
   int false_carries = 0;  ///< runs the mission believed carried that the judge did not
   int reached_grip_pose = 0;
   MeanStd width_error_mm, height_error_mm, observation_p_error_mm, observation_q_error_mm,
-      grip_position_error_mm, lift_clearance_mm, squeeze_force_n, compute_ms;
+      grip_position_error_mm, lift_clearance_mm, squeeze_force_n, compute_ms,
+      friction_margin_deg;  ///< over the runs with a grip plan
   std::array<std::array<MeanStd, 3>, 3> plane_centre_error_mm;  ///< [face][view]
   std::vector<std::pair<std::string, int>> terminal_states;     ///< each state and its count
 };
