@@ -240,10 +240,26 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       const GripFace& fa = faces[usable[a]];
       const GripFace& fb = faces[usable[b]];
       const std::string name = "(" + fa.id + ", " + fb.id + ")";
-      if (std::abs(fa.normal_W.normalized().dot(fb.normal_W.normalized())) < cos_parallel) continue;
+      // Parallel faces (the paper's case), or two that lean on a squeeze line inside both
+      // friction cones (a wedge's): the line is then the one the pair squeezes along.
+      const bool parallel =
+          std::abs(fa.normal_W.normalized().dot(fb.normal_W.normalized())) >= cos_parallel;
+      const FrictionGrip cones = FrictionGripOf(fa.normal_W, fb.normal_W, config);
+      if (!parallel && !cones.holds) {
+        // Faces that oppose each other (normals over 120 deg apart) but lean too far for the
+        // friction: a pair the cones refuse. Others (a front and its side) are no pair at all.
+        if (fa.normal_W.normalized().dot(fb.normal_W.normalized()) < -0.5) {
+          plan.pairs.push_back({usable[a], usable[b], cones});
+          plan.pairs_rejected.push_back(name + ": the line between them leaves the friction cones");
+          any_outside_cones = true;
+        }
+        continue;
+      }
       // Parallel is not enough: the two must face away from each other across the object,
       // with the line between their centres along the normals (where the hands press).
-      const Eigen::Vector3d n = fa.normal_W.normalized();
+      const Eigen::Vector3d n =
+          parallel ? fa.normal_W.normalized()
+                   : Eigen::Vector3d(-cones.line.x(), -cones.line.y(), 0.0);
       const Eigen::Vector2d A = fa.centre_W.head<2>(), B = fb.centre_W.head<2>();
       const double span = std::abs(n.dot(fb.centre_W - fa.centre_W));  // the grip's width
       if (span < config.min_separation_m) {
@@ -268,7 +284,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
         plan.pairs_rejected.push_back(name + ": a hand would not land inside its face");
         continue;
       }
-      const FrictionGrip friction = FrictionGripOf(fa.normal_W, fb.normal_W, config);
+      const FrictionGrip& friction = cones;
       plan.pairs.push_back({usable[a], usable[b], friction});
       if (!friction.holds) {
         plan.pairs_rejected.push_back(name + ": the line between them leaves the friction cones");
@@ -285,17 +301,26 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     }
   }
   if (pairs.empty()) {
-    plan.status = !any_parallel        ? GripStatus::kNoParallelPair
-                  : !any_in_span       ? GripStatus::kTooWide
-                  : any_outside_cones  ? GripStatus::kOutsideFrictionCones
-                                       : GripStatus::kHandOffFace;
-    plan.message = !any_parallel ? "no two grippable faces are parallel"
-                   : !any_in_span ? "every parallel pair is wider than the hands' span"
-                   : any_outside_cones
-                       ? "no pair's squeeze line stays inside both faces' friction cones "
-                         "(friction " + std::to_string(config.friction) + ", safety factor " +
-                             std::to_string(config.friction_safety) + ")"
-                       : "no pair lets both hands land inside their faces";
+    // Why none: no pair at all; only pairs too wide; pairs whose squeeze line leaves the
+    // friction cones; or pairs that leave a hand off its face.
+    const std::string cones_message =
+        "no pair's squeeze line stays inside both faces' friction cones (friction " +
+        std::to_string(config.friction) + ", safety factor " +
+        std::to_string(config.friction_safety) + ")";
+    if (any_outside_cones && !any_in_span) {
+      plan.status = GripStatus::kOutsideFrictionCones, plan.message = cones_message;
+    } else if (!any_parallel) {
+      plan.status = GripStatus::kNoParallelPair;
+      plan.message = "no two grippable faces are parallel";
+    } else if (!any_in_span) {
+      plan.status = GripStatus::kTooWide;
+      plan.message = "every parallel pair is wider than the hands' span";
+    } else if (any_outside_cones) {
+      plan.status = GripStatus::kOutsideFrictionCones, plan.message = cones_message;
+    } else {
+      plan.status = GripStatus::kHandOffFace;
+      plan.message = "no pair lets both hands land inside their faces";
+    }
     return plan;
   }
 

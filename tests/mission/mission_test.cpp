@@ -165,7 +165,7 @@ sim::Scene Shipped(const std::string& name) {
 }
 
 TEST(RunMission, TheShippedScenesAreCarriedOrTheTooWideBoxRefused) {
-  for (const char* name : {"rotated_box", "offset_box", "wide_box", "hex_prism"}) {
+  for (const char* name : {"rotated_box", "offset_box", "wide_box", "hex_prism", "wedge"}) {
     const Outcome run = RunScene(Shipped(name));
     EXPECT_EQ(run.report.state, MissionState::kCarried) << name << ": " << run.report.message;
   }
@@ -395,6 +395,38 @@ TEST(RunMission, LooksAgainFromThePreGripPoseWhileTheCorrectionIsLarge) {
   EXPECT_EQ(once.report.views.size(), 4u);
   const auto& g1 = once.report.views[3];
   EXPECT_LE((g1.pose_believed.position_m - g1.pose_odometry.position_m).norm(), 0.05);
+}
+
+// A wedge has no parallel faces: its sides lean 9.9 deg each off the squeeze line. Inside the
+// friction cones the robot believes in (atan(0.5 / 1.5) = 18.4 deg) it is gripped, lifted
+// and held over the carry; with the true friction below the cones' need (0.15: atan 0.15 =
+// 8.5 deg) the planner that knows it refuses the pair, and one that believes the default
+// fails, never carries.
+TEST(RunMission, AWedgeIsHeldByFrictionInsideTheCones) {
+  sim::Scene wedge = Shipped("wedge");
+  const Outcome held = RunScene(wedge);
+  ASSERT_EQ(held.report.state, MissionState::kCarried) << held.report.message;
+  EXPECT_TRUE(held.physics.carried);
+  EXPECT_LT(held.physics.max_slip_m, 0.01);  // held in the hands over the carry
+  // The pair gripped is the two sides, leaning 9.9 deg: the margin is what the cones leave.
+  const planning::FrictionGrip& f = held.report.grip.friction;
+  ASSERT_TRUE(f.holds);
+  EXPECT_NEAR(f.deviation_rad, std::atan(0.035 / 0.2), 1.5 * kDeg);
+  EXPECT_NEAR(f.margin_rad, std::atan(0.5 / 1.5) - std::atan(0.035 / 0.2), 1.5 * kDeg);
+  EXPECT_GT(held.report.motion.config.squeeze_force_n, f.squeeze_n);
+
+  sim::Scene slippery = wedge;
+  slippery.object.friction = 0.15;
+  MissionConfig knows;
+  knows.grip.friction = 0.15;
+  knows.grip.friction_safety = 1.0;
+  const Outcome refused = RunScene(slippery, knows);
+  EXPECT_EQ(refused.report.state, MissionState::kNoGrippablePair) << refused.report.message;
+  EXPECT_EQ(refused.report.grip.status, planning::GripStatus::kOutsideFrictionCones);
+  EXPECT_EQ(refused.calls, kFusedButNoGrip);  // never a grip attempt
+  const Outcome believes = RunScene(slippery);
+  EXPECT_NE(believes.report.state, MissionState::kCarried) << believes.report.message;
+  EXPECT_FALSE(believes.physics.carried);
 }
 
 }  // namespace
