@@ -19,11 +19,7 @@ void BM_MissionCompute_PaperScene(benchmark::State& state) {
   const sensor::PinholeCamera camera =
       sensor::CameraFromFov(224, 171, 60 * M_PI / 180, 45 * M_PI / 180);
   const double k = static_cast<double>(state.range(0));
-  sim::SlipConfig slip;
-  slip.distance_scale_sigma *= k;
-  slip.turn_scale_sigma *= k;
-  slip.drift_sigma_rad_per_m *= k;
-  slip.turn_offset_sigma_rad *= k;
+  const sim::SlipConfig slip = sim::ScaledSlip(sim::SlipConfig{}, k);
   unsigned seed = 1;
   double last = 0.0, views = 0.0;
   for (auto _ : state) {

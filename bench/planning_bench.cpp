@@ -38,6 +38,34 @@ void BM_PlanGrip_Section61(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanGrip_Section61)->Unit(benchmark::kMicrosecond);
 
+// Every candidate pair of a regular prism's sides (issue 15: at most 2 ms for 16 sides): its
+// N upright faces, N (N - 1) / 2 pairs tried by the friction cones, the parallel and opposed
+// ones sampled.
+void BM_PlanGrip_Prism(benchmark::State& state) {
+  const kinematics::RobotModel robot = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
+  sim::ObjectSpec prism;
+  prism.shape = sim::ObjectShape::kPrism;
+  prism.sides = static_cast<int>(state.range(0));
+  prism.circumradius_m = 0.13;
+  prism.height_m = 0.15;
+  prism.X_WO.position_m = {0.60, 0.0};
+  std::vector<planning::GripFace> faces;
+  for (const auto& f : sim::ObjectFaces(prism, Pose2{})) {
+    if (f.name != "top") faces.push_back(io::ToGripFace(f));
+  }
+  const std::vector<Eigen::Vector2d> footprint = sim::ObjectFootprint(prism);
+  int pairs = 0;
+  for (auto _ : state) {
+    const planning::GripPlan plan = planning::PlanGrip(faces, footprint, Pose2{}, robot, {});
+    pairs = static_cast<int>(plan.pairs.size());
+    benchmark::DoNotOptimize(plan);
+  }
+  state.counters["faces"] = static_cast<double>(faces.size());
+  state.counters["pairs_sampled"] = pairs;
+}
+BENCHMARK(BM_PlanGrip_Prism)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace planegrip
 

@@ -509,13 +509,6 @@ RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_fi
   return setup;
 }
 
-void ScaleSlip(double k, sim::SlipConfig* slip) {
-  slip->distance_scale_sigma *= k;
-  slip->turn_scale_sigma *= k;
-  slip->drift_sigma_rad_per_m *= k;
-  slip->turn_offset_sigma_rad *= k;
-}
-
 // Everything a simulated mission writes into `out_dir` (report.json, the views, figures,
 // fused planes, physics trace); returns the simulator's truth beside it.
 io::MissionTruth WriteSimMissionOutputs(const std::string& out_dir,
@@ -582,7 +575,7 @@ int RunMissionCommand(const MissionOptions& options) {
     throw InputError("mission needs --scene FILE (or --link PATH) and --out DIR");
   }
   RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
-  ScaleSlip(options.slip_scale, &setup.settings.slip);
+  setup.settings.slip = sim::ScaledSlip(setup.settings.slip, options.slip_scale);
   sim::Scene scene = setup.settings.scene;
   if (options.seed >= 0) scene.seed = static_cast<unsigned>(options.seed);
   const kinematics::RobotModel& model = setup.model;
@@ -792,7 +785,7 @@ int RunTrials(const TrialsOptions& given) {
   }
   RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
   // --slip-scale: every slip sigma of the scene's (or the default) slip times K.
-  ScaleSlip(options.slip_scale, &setup.settings.slip);
+  setup.settings.slip = sim::ScaledSlip(setup.settings.slip, options.slip_scale);
   if (options.no_pose_correction) setup.settings.mission.correct_poses = false;
   if (options.no_pregrip_view) setup.settings.mission.pregrip.max_views = 0;
   const sim::Scene& base = setup.settings.scene;

@@ -22,8 +22,6 @@ struct RunSetup {
   sensor::DepthSensorConfig sensor;
 };
 RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_file);
-/// Every slip sigma times k (--slip-scale).
-void ScaleSlip(double k, sim::SlipConfig* slip);
 
 /// Everything a simulated mission writes into `out_dir` (report.json, the views, figures,
 /// fused planes, physics trace); returns the simulator's truth beside it.

@@ -18,6 +18,15 @@ void ValidateConfig(const SlipConfig& c) {
   }
 }
 
+SlipConfig ScaledSlip(const SlipConfig& slip, double k) {
+  SlipConfig scaled = slip;
+  scaled.distance_scale_sigma *= k;
+  scaled.turn_scale_sigma *= k;
+  scaled.drift_sigma_rad_per_m *= k;
+  scaled.turn_offset_sigma_rad *= k;
+  return scaled;
+}
+
 TrackedBase::TrackedBase(const Pose2& start, const SlipConfig& slip, unsigned seed)
     : slip_(slip), rng_(seed), believed_(start), true_(start) {
   ValidateConfig(slip_);

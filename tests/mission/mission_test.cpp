@@ -73,14 +73,7 @@ kinematics::RobotModel Model() {
 }
 
 // The default slip times k (trials --slip-scale k).
-sim::SlipConfig Slip(double k) {
-  sim::SlipConfig slip;
-  slip.distance_scale_sigma *= k;
-  slip.turn_scale_sigma *= k;
-  slip.drift_sigma_rad_per_m *= k;
-  slip.turn_offset_sigma_rad *= k;
-  return slip;
-}
+sim::SlipConfig Slip(double k) { return sim::ScaledSlip(sim::SlipConfig{}, k); }
 
 Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {},
                  const sim::SlipConfig& slip = {}) {

@@ -65,5 +65,18 @@ TEST(TrackedBase, TheSameSeedSlipsTheSameWay) {
   EXPECT_THROW(TrackedBase(Pose2{}, SlipConfig{-1, 0, 0, 0}, 1), InputError);
 }
 
+TEST(ScaledSlip, ScalesEachOfTheFourSigmas) {
+  SlipConfig slip{0.01, 0.02, 0.03, 0.04};
+  const SlipConfig three = ScaledSlip(slip, 3.0);
+  EXPECT_DOUBLE_EQ(three.distance_scale_sigma, 0.03);
+  EXPECT_DOUBLE_EQ(three.turn_scale_sigma, 0.06);
+  EXPECT_DOUBLE_EQ(three.drift_sigma_rad_per_m, 0.09);
+  EXPECT_DOUBLE_EQ(three.turn_offset_sigma_rad, 0.12);
+  const SlipConfig none = ScaledSlip(slip, 0.0);
+  EXPECT_EQ(none.distance_scale_sigma + none.turn_scale_sigma + none.drift_sigma_rad_per_m +
+                none.turn_offset_sigma_rad,
+            0.0);
+}
+
 }  // namespace
 }  // namespace planegrip::sim

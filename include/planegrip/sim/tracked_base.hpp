@@ -20,6 +20,9 @@ struct SlipConfig {
 /// Throws InputError naming the field for a negative or non-finite sigma.
 void ValidateConfig(const SlipConfig& config);
 
+/// Every sigma of `slip` times k (trials --slip-scale k).
+SlipConfig ScaledSlip(const SlipConfig& slip, double k);
+
 /// What one move did: the commanded motion (the odometry's belief) and the true one.
 struct MoveRecord {
   Pose2 commanded_from, commanded_to;  ///< believed, in W
