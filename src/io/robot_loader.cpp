@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "planegrip/core/error.hpp"
@@ -200,6 +201,22 @@ void CheckTreeAndValues(const std::string& path, const urdf::ModelInterface& mod
                          "positive and finite");
       }
     }
+  }
+  // urdfdom finds the one root but not a loop that hangs off no root: links that are each
+  // other's parents (every walk up the tree must end, or the chain walks below never would).
+  // Each link is walked over once: a walk stops at a link an earlier walk finished.
+  std::set<std::string> ends_at_root;
+  for (const auto& [start, unused] : parent_joint) {
+    std::set<std::string> path_up;
+    std::string link = start;
+    while (parent_joint.count(link) != 0 && ends_at_root.count(link) == 0) {
+      if (!path_up.insert(link).second) {
+        throw InputError(path + ": link '" + link + "' is its own ancestor (joint '" +
+                         parent_joint.at(link) + "' closes a loop): a URDF must be a tree");
+      }
+      link = model.joints_.at(parent_joint.at(link))->parent_link_name;
+    }
+    ends_at_root.insert(path_up.begin(), path_up.end());
   }
   for (const auto& [name, link] : model.links_) {
     if (link->inertial && !(std::isfinite(link->inertial->mass) && link->inertial->mass >= 0.0)) {

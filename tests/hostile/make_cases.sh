@@ -193,6 +193,7 @@ bad_urdf() {  # sed-expression expected-text [physics-only]
 bad_urdf '0,/lower="-1.5708" upper="1.5708"/s//lower="1.5708" upper="-1.5708"/' "must be below upper"
 bad_urdf '0,/effort="20"/s//effort="-20"/' "effort and velocity"
 bad_urdf 's|</robot>|<joint name="again" type="fixed"><parent link="left_track"/><child link="body"/></joint></robot>|' "two parents"
+bad_urdf 's|</robot>|<link name="a"/><link name="b"/><joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint><joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint></robot>|' "its own ancestor"
 bad_urdf 's|<collision><geometry><box size="0.390 0.420 0.170"/>|<collision><geometry><box size="0.390 -0.420 0.170"/>|' "collision box"
 bad_urdf 's|<collision><origin xyz="0.05 0 0"/><geometry><box size="0.10 0.050 0.040"/>|<collision><origin xyz="0.05 0 0"/><geometry><box size="1e-9 1e-9 1e-9"/>|' "cannot model" physics-only
 bad_urdf 's|depth_camera_optical|depth_cam|g' "depth_camera_optical"

@@ -92,11 +92,18 @@ TEST(LoadRobotModel, RejectsWhatIsNotATreeOrNotPhysical) {
   const std::string second_parent =
       "<joint name=\"again\" type=\"fixed\"><parent link=\"left_track\"/>"
       "<child link=\"body\"/></joint></robot>";
+  // Two links that hold each other, off the tree: urdfdom finds base_link the only root.
+  const std::string loop =
+      "<link name=\"a\"/><link name=\"b\"/>"
+      "<joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>"
+      "<joint name=\"ba\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>"
+      "</robot>";
   const struct {
     std::string text, expected;
   } cases[] = {
       {with("</robot>", second_parent),
        "link 'body' has two parents (joints 'again' and 'body_mount')"},
+      {with("</robot>", loop), "is its own ancestor"},
       {with("lower=\"-([0-9.]+)\" upper=\"([0-9.]+)\"", "lower=\"$2\" upper=\"-$1\""),
        "limit lower 1.570800 must be below upper -1.570800"},
       // urdfdom itself refuses numbers it cannot read, NaN and infinity among them.
