@@ -40,7 +40,7 @@ planegrip_add_test(io_test
           io/scene_loader_test.cpp io/robot_loader_test.cpp io/figures_test.cpp
   DEPENDS planegrip::io PkgConfig::Cairo)
 planegrip_add_test(planning_test
-  SOURCES planning/observation_planner_test.cpp planning/grip_planner_test.cpp planning/pregrip_view_test.cpp
+  SOURCES planning/observation_planner_test.cpp planning/grip_planner_test.cpp planning/pregrip_view_test.cpp planning/further_view_test.cpp
           planning/friction_grip_test.cpp
   DEPENDS planegrip::planning planegrip::sim planegrip::io)
 find_package(orocos_kdl REQUIRED)

@@ -542,7 +542,7 @@ io::MissionTruth WriteSimMissionOutputs(const std::string& out_dir,
                             config.observation);
   if (report.grip.status == planning::GripStatus::kOk) {
     io::DrawGripFigure((out / "grip").string(), report.grip, report.grip_faces,
-                       report.fused_estimate.footprint_W, report.views.back().pose_believed, model);
+                       report.footprint.bound_W, report.views.back().pose_believed, model);
   }
   // The run from above (Figs. 11 and 12): believed against true poses, fused planes, carry.
   io::MissionFigure run_figure;
@@ -553,6 +553,7 @@ io::MissionTruth WriteSimMissionOutputs(const std::string& out_dir,
     ConvexHull(&outline, &hull);
     run_figure.fused_outlines_W.push_back(hull);
   }
+  run_figure.footprint_bound_W = report.footprint.bound_W;
   for (size_t i = 0; i < report.views.size() && i < truth.view_poses.size(); ++i) {
     run_figure.poses.push_back(
         {report.views[i].name, report.views[i].pose_believed, truth.view_poses[i]});

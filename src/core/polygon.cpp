@@ -59,6 +59,37 @@ double PolygonArea(const std::vector<Eigen::Vector2d>& polygon) {
   return 0.5 * twice_area;
 }
 
+std::vector<Eigen::Vector2d> ClipToHalfPlane(const std::vector<Eigen::Vector2d>& poly,
+                                             const Eigen::Vector2d& n, double limit) {
+  std::vector<Eigen::Vector2d> clipped;
+  for (size_t k = 0, m = poly.size(); k < m; ++k) {
+    const Eigen::Vector2d& a = poly[k];
+    const Eigen::Vector2d& b = poly[(k + 1) % m];
+    const double da = n.dot(a) - limit, db = n.dot(b) - limit;
+    if (da <= 0.0) clipped.push_back(a);
+    if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) {
+      clipped.push_back(a + (b - a) * (da / (da - db)));
+    }
+  }
+  return clipped;
+}
+
+double DistanceToPolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
+  if (poly.empty()) return std::numeric_limits<double>::infinity();
+  bool inside = poly.size() >= 3;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t k = 0, m = poly.size(); k < m; ++k) {
+    const Eigen::Vector2d& a = poly[k];
+    const Eigen::Vector2d& b = poly[(k + 1) % m];
+    const Eigen::Vector2d ab = b - a;
+    const double t = ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
+                                            : 0.0;
+    best = std::min(best, (a + t * ab - p).norm());
+    if (ab.x() * (p - a).y() - ab.y() * (p - a).x() < 0.0) inside = false;  // right of an edge
+  }
+  return inside ? 0.0 : best;
+}
+
 Rectangle2 MinAreaRectangle(const std::vector<Eigen::Vector2d>& convex_polygon) {
   Rectangle2 best;
   const size_t n = convex_polygon.size();

@@ -341,6 +341,14 @@ FigureLayout DrawMissionFigure(const std::string& prefix, const MissionFigure& f
       Polygon(cr, f, outline);
       cairo_stroke(cr);
     }
+    if (figure.footprint_bound_W.size() >= 3) {  // where the unseen part can be, dashed
+      const double dashes[] = {6.0, 4.0};
+      cairo_set_line_width(cr, 1.0);
+      cairo_set_dash(cr, dashes, 2, 0);
+      Polygon(cr, f, figure.footprint_bound_W);
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+    }
     for (const auto& pose : figure.poses) {
       // The truth filled, the belief outlined, and the error between them.
       Colour(cr, kRobot, 0.25);
@@ -366,7 +374,8 @@ FigureLayout DrawMissionFigure(const std::string& prefix, const MissionFigure& f
     }
     Colour(cr, kInk);
     Text(cr, 12, 22,
-         "object (magenta), fused planes (green), robot believed (outline) and true (filled)");
+         "object (magenta), fused planes (green) and the footprint's bound (dashed), robot "
+         "believed (outline) and true (filled)");
   });
 }
 

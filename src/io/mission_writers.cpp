@@ -127,6 +127,21 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
                {"squeeze_force_n", {p.squeeze_force_left_n, p.squeeze_force_right_n}},
                {"sim_time_s", p.sim_time_s}};
   }
+  nlohmann::json further = nlohmann::json::array();
+  for (const planning::FurtherView& f : report.further_views) {
+    nlohmann::json waypoints = nlohmann::json::array();
+    for (const Pose2& w : f.waypoints) waypoints.push_back(PoseToJson(w));
+    further.push_back(f.ok ? nlohmann::json{{"pose", PoseToJson(f.pose)},
+                                            {"waypoints", waypoints},
+                                            {"looks_along", {f.looks_along_W.x(), f.looks_along_W.y()}},
+                                            {"for_face", f.for_face}}
+                           : nlohmann::json{{"pose", nullptr}, {"message", f.message}});
+  }
+  const auto polygon = [](const std::vector<Eigen::Vector2d>& points) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& p : points) out.push_back({p.x(), p.y()});
+    return out;
+  };
   nlohmann::json json = {
       {"success", report.state == mission::MissionState::kCarried},
       {"terminal_state", mission::to_string(report.state)},
@@ -143,6 +158,12 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
            ? nlohmann::json{{"pose", PoseToJson(report.pregrip.pose)},
                             {"back_off_m", report.pregrip.back_off_m}}
            : nlohmann::json{{"pose", nullptr}, {"message", report.pregrip.message}}},
+      {"further_views", further},
+      {"footprint",
+       {{"seen", polygon(report.footprint.seen_W)},
+        {"bound", polygon(report.footprint.bound_W)},
+        {"closed", report.footprint.closed},
+        {"unseen_area_m2", report.footprint.unseen_area_m2}}},
       {"manipulation", manipulation},
       {"physics", physics},
       {"arms_stowed", report.arms_stowed},

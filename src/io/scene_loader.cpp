@@ -99,7 +99,7 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
                     {"order", "pose_correction", "back_offs", "squeeze_force_n",
                      "approach_clearance_m", "reach_past_m", "lift_m", "carry_m", "pregrip_views",
                      "pregrip_repeat_above_m", "pregrip_repeat_above_deg", "believed_friction",
-                     "friction_safety", "believed_mass_kg"});
+                     "friction_safety", "believed_mass_kg", "further_views"});
     if (n.Has("order")) {
       const std::string order = n.Get<std::string>("order");
       if (order != "OPQ" && order != "OQP") {
@@ -125,7 +125,9 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
     if (n.Has("pregrip_repeat_above_deg")) {
       m.pregrip.repeat_above_rad = n.Get<double>("pregrip_repeat_above_deg") * M_PI / 180.0;
     }
+    n.Read("further_views", &m.further.max_views);
     Validate(path, "mission", m.pregrip);
+    Validate(path, "mission", m.further);
     Validate(path, "mission", m.grip);
     Validate(path, "mission", m.motion);
   }

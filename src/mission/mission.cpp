@@ -212,30 +212,77 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
     if (halted()) return;
   }
 
-  start = Clock::now();
-  report.fused_planes = map.WorldPlanes();
-  report.fused_estimate =
-      perception::EstimateObject(report.fused_planes, report.views[0].pose_believed, config.object);
-  ms = Ms(start);
-  report.compute_ms += ms;
-  add_phase({"fuse views", ms, std::to_string(report.fused_planes.size()) + " planes"});
+  // Fuse and plan the grip; while no pair is grippable, look from a further view at a side a
+  // partner would face, and fuse and plan again.
+  planning::FurtherViewConfig further = config.further;
+  {
+    const std::vector<Eigen::Vector2d> body = kinematics::BodyOutline(model, Pose2{});
+    further.body_radius_m = 0.0;
+    for (const auto& corner : body) further.body_radius_m = std::max(further.body_radius_m, corner.norm());
+  }
+  for (int k = 0;; ++k) {
+    start = Clock::now();
+    report.fused_planes = map.WorldPlanes();
+    report.fused_estimate = perception::EstimateObject(report.fused_planes,
+                                                       report.views[0].pose_believed, config.object);
+    std::vector<Eigen::Vector2d> sensors_W;
+    for (const ViewRecord& view : report.views) {
+      sensors_W.push_back(
+          kinematics::CameraPoseInWorld(model, view.pose_believed).translation().head<2>());
+    }
+    report.footprint = perception::BoundFootprint(report.fused_planes, report.fused_estimate,
+                                                  sensors_W, config.footprint);
+    ms = Ms(start);
+    report.compute_ms += ms;
+    add_phase({"fuse views", ms, std::to_string(report.fused_planes.size()) + " planes"});
 
-  start = Clock::now();
-  for (int i : report.fused_estimate.faces) {
-    const perception::WorldPlane& p = report.fused_planes[i];
-    report.grip_faces.push_back(
-        {std::to_string(i), p.plane.normal, p.centroid_W, p.hull_W, p.area_m2});
+    start = Clock::now();
+    report.grip_faces.clear();
+    for (int i : report.fused_estimate.faces) {
+      const perception::WorldPlane& p = report.fused_planes[i];
+      report.grip_faces.push_back(
+          {std::to_string(i), p.plane.normal, p.centroid_W, p.hull_W, p.area_m2});
+    }
+    planning::GripPlannerConfig grip_config = config.grip;
+    for (const ViewRecord& view : report.views) {
+      grip_config.seen_from_W.push_back(view.pose_believed.position_m);
+    }
+    report.grip = planning::PlanGrip(report.grip_faces, report.footprint.bound_W, believed(),
+                                     model, grip_config);
+    ms = Ms(start);
+    report.compute_ms += ms;
+    add_phase({"plan grip", ms, planning::to_string(report.grip.status)});
+    if (report.grip.status == planning::GripStatus::kOk ||
+        report.grip.status == planning::GripStatus::kNoFeasiblePose || k >= further.max_views) {
+      break;
+    }
+    start = Clock::now();
+    std::vector<planning::FaceOutline> outlines;
+    for (const planning::GripFace& face : report.grip_faces) {
+      outlines.push_back({face.normal_W, face.hull_W, face.area_m2});
+    }
+    planning::ObservationPlannerConfig sensor = config.observation;
+    sensor.half_horizontal_fov_rad = std::atan(0.5 * camera.width_px / camera.fx_px);
+    report.further_views.push_back(planning::PlanFurtherView(
+        outlines, report.footprint.bound_W, report.fused_estimate.top_z_m,
+        report.fused_estimate.bottom_z_m, sensors_W, believed(), std::atan(config.grip.friction / config.grip.friction_safety),
+        sensor, further));
+    const planning::FurtherView& plan = report.further_views.back();
+    ms = Ms(start);
+    report.compute_ms += ms;
+    const std::string name = "F" + std::to_string(k + 1);
+    add_phase({"plan further view", ms,
+               plan.ok ? name + " in " + std::to_string(plan.waypoints.size()) + " moves"
+                       : plan.message});
+    if (!plan.ok) break;
+    for (const Pose2& waypoint : plan.waypoints) {
+      move_to(waypoint);
+      if (halted()) return;
+    }
+    add_phase({"move to " + name, 0.0, ""});
+    observe(name);
+    if (halted()) return;
   }
-  const Pose2 here = believed();
-  planning::GripPlannerConfig grip_config = config.grip;
-  for (const ViewRecord& view : report.views) {
-    grip_config.seen_from_W.push_back(view.pose_believed.position_m);
-  }
-  report.grip = planning::PlanGrip(report.grip_faces, report.fused_estimate.footprint_W, here,
-                                   model, grip_config);
-  ms = Ms(start);
-  report.compute_ms += ms;
-  add_phase({"plan grip", ms, planning::to_string(report.grip.status)});
   if (report.grip.status != planning::GripStatus::kOk) {
     return fail(report.grip.status == planning::GripStatus::kNoFeasiblePose
                     ? MissionState::kGripUnreachable

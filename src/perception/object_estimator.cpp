@@ -246,16 +246,7 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
     if (std::abs(p.plane.normal.z()) > sin_vertical) continue;
     const Eigen::Vector2d n = p.plane.normal.head<2>().normalized();
     const double limit = n.dot(p.centroid_W.head<2>()) + kClipTolerance_m;
-    std::vector<Eigen::Vector2d> clipped;
-    const auto& poly = estimate.footprint_W;
-    for (size_t k = 0, m = poly.size(); k < m; ++k) {
-      const Eigen::Vector2d& a = poly[k];
-      const Eigen::Vector2d& b = poly[(k + 1) % m];
-      const double da = n.dot(a) - limit, db = n.dot(b) - limit;
-      if (da <= 0.0) clipped.push_back(a);
-      if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0))
-        clipped.push_back(a + (b - a) * (da / (da - db)));
-    }
+    std::vector<Eigen::Vector2d> clipped = ClipToHalfPlane(estimate.footprint_W, n, limit);
     if (clipped.size() >= 3) estimate.footprint_W = std::move(clipped);
   }
   if (std::isfinite(level_top)) estimate.top_z_m = level_top;
@@ -300,6 +291,64 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
   estimate.height_m = estimate.top_z_m - estimate.bottom_z_m;
   estimate.status = ObjectStatus::kOk;
   return estimate;
+}
+
+FootprintBound BoundFootprint(const std::vector<WorldPlane>& planes,
+                              const ObjectEstimate& estimate,
+                              const std::vector<Eigen::Vector2d>& sensors_W,
+                              const FootprintBoundConfig& config) {
+  FootprintBound bound;
+  bound.seen_W = estimate.footprint_W;
+  if (bound.seen_W.empty()) return bound;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& p : bound.seen_W) centre += p;
+  centre /= static_cast<double>(bound.seen_W.size());
+  const double r = config.max_size_m;
+  std::vector<Eigen::Vector2d> poly = {centre + Eigen::Vector2d(-r, -r),
+                                       centre + Eigen::Vector2d(r, -r),
+                                       centre + Eigen::Vector2d(r, r),
+                                       centre + Eigen::Vector2d(-r, r)};
+  // Each clip keeps n.p <= n.q + margin for a point q on the line; a clip that would leave
+  // nothing (a face or view that contradicts the others) is not applied.
+  const auto clip = [&](const Eigen::Vector2d& n, const Eigen::Vector2d& q, double margin) {
+    std::vector<Eigen::Vector2d> clipped = ClipToHalfPlane(poly, n, n.dot(q) + margin);
+    if (clipped.size() >= 3) poly = std::move(clipped);
+  };
+  const double sin_vertical = std::sin(20.0 * M_PI / 180.0);
+  for (int i : estimate.faces) {
+    const WorldPlane& p = planes[i];
+    if (std::abs(p.plane.normal.z()) > sin_vertical) continue;
+    clip(p.plane.normal.head<2>().normalized(), p.centroid_W.head<2>(), config.face_margin_m);
+  }
+  for (const Eigen::Vector2d& s : sensors_W) {
+    const Eigen::Vector2d sight = centre - s;
+    if (sight.norm() < 1e-6) continue;
+    // The outline's extremes by their angle off the line of sight: the silhouette.
+    double left = -INFINITY, right = INFINITY;
+    Eigen::Vector2d at_left = centre, at_right = centre;
+    for (const auto& p : bound.seen_W) {
+      const Eigen::Vector2d d = p - s;
+      const double angle = std::atan2(sight.x() * d.y() - sight.y() * d.x(), sight.dot(d));
+      if (angle > left) left = angle, at_left = p;
+      if (angle < right) right = angle, at_right = p;
+    }
+    const Eigen::Vector2d dl = (at_left - s).normalized(), dr = (at_right - s).normalized();
+    // Nothing left of the left line, nor right of the right one.
+    clip(Eigen::Vector2d(-dl.y(), dl.x()), s, config.silhouette_margin_m);
+    clip(Eigen::Vector2d(dr.y(), -dr.x()), s, config.silhouette_margin_m);
+  }
+  // Closed: the square's corners were all cut away.
+  bound.closed = true;
+  for (const auto& p : poly) {
+    if ((p - centre).cwiseAbs().maxCoeff() > r - 1e-9) bound.closed = false;
+  }
+  // Every seen point inside (the margins keep them; a contradicting clip was skipped).
+  std::vector<Eigen::Vector2d> points = poly;
+  points.insert(points.end(), bound.seen_W.begin(), bound.seen_W.end());
+  ConvexHull(&points, &bound.bound_W, 1e-6);
+  bound.unseen_area_m2 =
+      std::max(0.0, PolygonArea(bound.bound_W) - std::abs(PolygonArea(bound.seen_W)));
+  return bound;
 }
 
 }  // namespace planegrip::perception

@@ -1,6 +1,7 @@
 #include "planegrip/planning/grip_planner.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 
@@ -303,10 +304,13 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
   if (pairs.empty()) {
     // Why none: no pair at all; only pairs too wide; pairs whose squeeze line leaves the
     // friction cones; or pairs that leave a hand off its face.
-    const std::string cones_message =
-        "no pair's squeeze line stays inside both faces' friction cones (friction " +
-        std::to_string(config.friction) + ", safety factor " +
-        std::to_string(config.friction_safety) + ")";
+    char cones_text[160];
+    std::snprintf(cones_text, sizeof cones_text,
+                  "no pair's squeeze line stays inside both faces' friction cones (friction "
+                  "%.2f, safety factor %.2f: cones of %.1f deg)",
+                  config.friction, config.friction_safety,
+                  std::atan(config.friction / config.friction_safety) * 180.0 / M_PI);
+    const std::string cones_message = cones_text;
     if (any_outside_cones && !any_in_span) {
       plan.status = GripStatus::kOutsideFrictionCones, plan.message = cones_message;
     } else if (!any_parallel) {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "planegrip/core/error.hpp"
+#include "planegrip/core/polygon.hpp"
 
 namespace planegrip::planning {
 
@@ -212,6 +213,152 @@ PreGripView PlanPreGripView(const Pose2& X_WR, const std::vector<FaceOutline>& f
   }
   view.message = "no pose within " + std::to_string(config.max_back_off_m) +
                  " m behind the grip pose sees its front face whole";
+  return view;
+}
+
+void ValidateConfig(const FurtherViewConfig& c) {
+  const auto fail = [](const std::string& field, const std::string& range) {
+    throw InputError("further views: " + field + " must be " + range);
+  };
+  if (c.max_views < 0 || c.max_views > 10) fail("max_views", "in [0, 10]");
+  if (!(c.looked_within_rad >= 0.0 && c.looked_within_rad <= M_PI)) {
+    fail("looked_within_deg", "in [0, 180]");
+  }
+  if (!(c.body_radius_m > 0.0 && c.body_radius_m < 5.0)) fail("body_radius_m", "in (0, 5)");
+  if (!(c.clearance_m >= 0.0 && c.clearance_m < 2.0)) fail("clearance_m", "in [0, 2)");
+  if (!(c.fov_margin_rad >= 0.0 && c.fov_margin_rad < 0.5)) fail("fov_margin_deg", "in [0, 28)");
+  if (!(c.max_range_m > 0.0 && c.max_range_m <= 10.0)) fail("max_range_m", "in (0, 10]");
+  if (!(c.max_step_rad > 0.01 && c.max_step_rad <= M_PI / 2)) fail("max_step_deg", "in (0.6, 90]");
+}
+
+namespace {
+
+double AngleBetween(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0));
+}
+
+// Whether the body's circle, its centre moved from a to b, keeps `clear` off the polygon.
+bool PathClear(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& a,
+               const Eigen::Vector2d& b, double clear) {
+  const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.01)));
+  for (int k = 0; k <= steps; ++k) {
+    if (DistanceToPolygon(polygon, a + (b - a) * (static_cast<double>(k) / steps)) < clear) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+FurtherView PlanFurtherView(const std::vector<FaceOutline>& faces,
+                            const std::vector<Eigen::Vector2d>& bound_W, double top_z_m,
+                            double bottom_z_m, const std::vector<Eigen::Vector2d>& seen_from_W,
+                            const Pose2& robot_W, double partner_within_rad,
+                            const ObservationPlannerConfig& sensor,
+                            const FurtherViewConfig& config) {
+  ValidateConfig(config);
+  FurtherView view;
+  if (bound_W.size() < 3) {
+    view.message = "no footprint to look around";
+    return view;
+  }
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& p : bound_W) centre += p;
+  centre /= static_cast<double>(bound_W.size());
+  // The sides a partner would face that nothing has shown yet.
+  struct Side {
+    Eigen::Vector2d u;
+    int face;
+    double turn;  // around the object from the robot
+  };
+  std::vector<Side> sides;
+  const Eigen::Vector2d robot_dir = robot_W.position_m - centre;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const Eigen::Vector2d n = faces[i].normal_W.head<2>();
+    if (n.norm() < 0.9) continue;  // not upright
+    const Eigen::Vector2d u = -n.normalized();
+    bool partnered = false, looked = false;
+    for (const auto& f : faces) {
+      const Eigen::Vector2d m = f.normal_W.head<2>();
+      if (m.norm() >= 0.9 && AngleBetween(m, u) <= partner_within_rad) partnered = true;
+    }
+    for (const auto& s : seen_from_W) {
+      if (AngleBetween(s - centre, u) <= config.looked_within_rad) looked = true;
+    }
+    if (!partnered && !looked) {
+      sides.push_back({u, static_cast<int>(i), AngleBetween(robot_dir, u)});
+    }
+  }
+  if (sides.empty()) {
+    view.message = "every face's partner side was seen or looked at";
+    return view;
+  }
+  std::sort(sides.begin(), sides.end(),
+            [](const Side& a, const Side& b) { return a.turn < b.turn; });
+  ObservationPlannerConfig narrowed = sensor;
+  narrowed.half_horizontal_fov_rad = sensor.half_horizontal_fov_rad - config.fov_margin_rad;
+  const double clear = config.body_radius_m + config.clearance_m;
+  for (const Side& side : sides) {
+    // The nearest pose on the side's line through the centre that sees the bound whole.
+    const Eigen::Vector2d u = side.u;
+    bool found = false;
+    for (double d = 0.1; d <= config.max_range_m + 1e-9 && !found; d += 0.01) {
+      const Pose2 pose{centre + d * u, std::atan2(-u.y(), -u.x())};
+      if (DistanceToPolygon(bound_W, pose.position_m) < clear) continue;
+      // Every corner of the bound, top and bottom, inside the view (the most oblique need not
+      // be the extreme across the line of sight: a nearer one can be).
+      bool seen_whole = true;
+      for (const auto& p : bound_W) {
+        seen_whole = seen_whole && CheckView({p, p, top_z_m, bottom_z_m}, pose, narrowed).ok();
+      }
+      if (!seen_whole) continue;
+      view.pose = pose;
+      found = true;
+    }
+    if (!found) continue;
+    // Round the object, the shorter way, on a circle through the farther of the robot and
+    // the pose, widened until every move keeps the body clear.
+    const double a0 = std::atan2(robot_dir.y(), robot_dir.x());
+    const double a1 = std::atan2(u.y(), u.x());
+    const double sweep = WrapAngle(a1 - a0);
+    const int moves = std::max(1, static_cast<int>(std::ceil(std::abs(sweep) / config.max_step_rad)));
+    const double d1 = (view.pose.position_m - centre).norm();
+    for (double radius = std::max(robot_dir.norm(), d1); radius <= config.max_range_m + 1e-9;
+         radius += 0.05) {
+      std::vector<Eigen::Vector2d> points;
+      if (std::abs(robot_dir.norm() - radius) > 1e-3) points.push_back(centre + radius * robot_dir.normalized());
+      for (int k = 1; k <= moves; ++k) {
+        const double a = a0 + sweep * k / moves;
+        points.push_back(centre + radius * Eigen::Vector2d(std::cos(a), std::sin(a)));
+      }
+      if (std::abs(d1 - radius) > 1e-3) points.push_back(view.pose.position_m);
+      // The first move may start nearer than `clear` (the bound is wider than the object):
+      // it must not come nearer still.
+      bool clear_all = true;
+      Eigen::Vector2d from = robot_W.position_m;
+      double keep = std::min(clear, DistanceToPolygon(bound_W, from) - 0.005);
+      for (const auto& p : points) {
+        if (!PathClear(bound_W, from, p, keep)) clear_all = false;
+        from = p;
+        keep = clear;
+      }
+      if (!clear_all) continue;
+      // Each stop faces along its next move (the base turns on the spot towards a target).
+      view.waypoints.clear();
+      for (size_t k = 0; k + 1 < points.size(); ++k) {
+        const Eigen::Vector2d next = points[k + 1] - points[k];
+        view.waypoints.push_back({points[k], std::atan2(next.y(), next.x())});
+      }
+      view.waypoints.push_back(view.pose);
+      view.ok = true;
+      view.looks_along_W = u;
+      view.for_face = side.face;
+      return view;
+    }
+  }
+  view.message = "no pose within " + std::to_string(config.max_range_m) +
+                 " m of the object sees a side not yet seen whole, with the body clear of it";
   return view;
 }
 

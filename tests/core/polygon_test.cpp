@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <random>
 
 #include "planegrip/core/polygon.hpp"
@@ -81,6 +83,26 @@ TEST(ConvexHullOfSorted, EqualsConvexHullOnSortedInput) {
     ASSERT_EQ(dut.size(), expected.size());
     for (size_t i = 0; i < dut.size(); ++i) EXPECT_EQ(dut[i], expected[i]);
   }
+}
+
+TEST(ClipToHalfPlane, KeepsThePartBehindTheLineAndNothingOfAPolygonBeyondIt) {
+  const std::vector<Eigen::Vector2d> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  // x <= 0.25: a quarter of it, its corners on the line.
+  const auto left = ClipToHalfPlane(square, {1, 0}, 0.25);
+  EXPECT_NEAR(PolygonArea(left), 0.25, 1e-12);
+  for (const auto& p : left) EXPECT_LE(p.x(), 0.25 + 1e-12);
+  // A diagonal cut keeps a triangle: x + y <= 1.
+  EXPECT_NEAR(PolygonArea(ClipToHalfPlane(square, {1, 1}, 1.0)), 0.5, 1e-12);
+  EXPECT_TRUE(ClipToHalfPlane(square, {1, 0}, -0.1).empty());
+  EXPECT_EQ(ClipToHalfPlane(square, {1, 0}, 2.0).size(), 4u);
+}
+
+TEST(DistanceToPolygon, IsZeroInsideAndTheNearestEdgeOutside) {
+  const std::vector<Eigen::Vector2d> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  EXPECT_EQ(DistanceToPolygon(square, {0.5, 0.5}), 0.0);
+  EXPECT_NEAR(DistanceToPolygon(square, {1.5, 0.5}), 0.5, 1e-12);       // beyond an edge
+  EXPECT_NEAR(DistanceToPolygon(square, {2, 2}), std::sqrt(2.0), 1e-12);  // beyond a corner
+  EXPECT_TRUE(std::isinf(DistanceToPolygon({}, {0, 0})));
 }
 
 }  // namespace

@@ -342,6 +342,7 @@ add output 2 "a_file" "plan-views --scene $scene --json in/a_file/v.json"
 
 # --- statuses, not errors: a plan that cannot be made exits 1 and says why -----------------------
 add status 1 "wider than the hands' span" "plan-grip --scene $src/config/scenes/too_wide_box.yaml --faces all --from 0,0,0"
-add status 1 "no_grippable_pair" "mission --scene $src/config/scenes/too_wide_box.yaml --out out/too_wide"
+add status 1 "grip_unreachable" "mission --scene $src/config/scenes/too_wide_box.yaml --out out/too_wide"
+add status 1 "no_grippable_pair" "mission --scene $src/config/scenes/triangle_prism.yaml --out out/triangle"
 add status 1 "left out" "plan-grip --scene $scene --faces front,top --from 0,0,0"
 printf 'make_cases: %s cases in %s\n' "$(wc -l <"$cases")" "$out/$cases" >&2

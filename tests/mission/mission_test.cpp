@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "planegrip/core/polygon.hpp"
 #include "planegrip/io/robot_loader.hpp"
 #include "planegrip/io/scene_loader.hpp"
 #include "planegrip/sim/sim_robot.hpp"
@@ -158,24 +161,83 @@ sim::Scene Shipped(const std::string& name) {
 }
 
 TEST(RunMission, TheShippedScenesAreCarriedOrTheTooWideBoxRefused) {
-  for (const char* name : {"rotated_box", "offset_box", "wide_box", "hex_prism", "wedge"}) {
-    const Outcome run = RunScene(Shipped(name));
+  for (const char* name : {"rotated_box", "offset_box", "wide_box", "hex_prism", "wedge",
+                           "pentagon_prism", "heptagon_prism", "octagon_prism", "irregular_prism"}) {
+    const sim::Scene scene = Shipped(name);
+    const io::SceneSettings settings = io::LoadSceneSettings(
+        std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/" + name + ".yaml");
+    const Outcome run = RunScene(scene, settings.mission);
     EXPECT_EQ(run.report.state, MissionState::kCarried) << name << ": " << run.report.message;
   }
-  const Outcome too_wide = RunScene(Shipped("too_wide_box"));
+  // The triangle: every pair's squeeze line leans 30 deg off the sides' normals, outside the
+  // cones of 18.4 deg. It is refused, after looking round for a partner side.
+  const Outcome triangle = RunScene(Shipped("triangle_prism"));
+  EXPECT_EQ(triangle.report.state, MissionState::kNoGrippablePair) << triangle.report.message;
+  EXPECT_EQ(triangle.report.grip.status, planning::GripStatus::kOutsideFrictionCones);
+  ASSERT_FALSE(triangle.report.grip.pairs.empty());
+  for (const planning::PairQuality& pair : triangle.report.grip.pairs) {
+    EXPECT_FALSE(pair.friction.holds);
+    EXPECT_NEAR(pair.friction.deviation_rad, 30 * kDeg, 2 * kDeg);
+  }
+  EXPECT_EQ(std::count(triangle.calls.begin(), triangle.calls.end(), "arms"), 0);
+  EXPECT_TRUE(triangle.report.arms_stowed);
+  // The too-wide box: its sides are too far apart; the front's partner, the back, is looked
+  // for from further views, and no pose reaches front and back. Never a grip attempt.
+  MissionConfig three_views;
+  three_views.further.max_views = 0;
+  const Outcome too_wide = RunScene(Shipped("too_wide_box"), three_views);
   EXPECT_EQ(too_wide.report.state, MissionState::kNoGrippablePair);
-  EXPECT_EQ(too_wide.calls, kFusedButNoGrip);  // never a grip attempt; the arms stay stowed
+  EXPECT_EQ(too_wide.calls, kFusedButNoGrip);  // the arms stay stowed
   EXPECT_TRUE(too_wide.report.arms_stowed);
   EXPECT_EQ(too_wide.report.grip.status, planning::GripStatus::kTooWide);
   EXPECT_TRUE(too_wide.report.grip.candidates.empty());
   // Two seeds (from `trials --seed 1`) where the front face came out in two coplanar pieces,
-  // which a planner once took for a pair; and more seeds: never a grip pose.
+  // which a planner once took for a pair; and more seeds: never a grip attempt.
   for (unsigned seed : {2967378388u, 201519891u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u}) {
     sim::Scene scene = Shipped("too_wide_box");
     scene.seed = seed;
     const Outcome run = RunScene(scene);
-    EXPECT_EQ(run.report.state, MissionState::kNoGrippablePair) << seed;
-    EXPECT_TRUE(run.report.grip.candidates.empty()) << seed;
+    EXPECT_TRUE(run.report.state == MissionState::kNoGrippablePair ||
+                run.report.state == MissionState::kGripUnreachable)
+        << seed << ": " << to_string(run.report.state);
+    EXPECT_EQ(std::count(run.calls.begin(), run.calls.end(), "arms"), 0) << seed;
+    EXPECT_TRUE(run.report.arms_stowed) << seed;
+    EXPECT_FALSE(run.physics.carried) << seed;
+  }
+}
+
+TEST(RunMission, AnOctagonWhoseThreeViewsShowNoPairIsCarriedAfterAFurtherView) {
+  // A regular octagonal prism 7 deg off the robot's axis: O, P and Q see its front faces and
+  // its right side, whose partners all face away (seed from `trials --seed 1`, its run 0).
+  sim::Scene scene;
+  scene.object.shape = sim::ObjectShape::kPrism;
+  scene.object.sides = 8;
+  scene.object.circumradius_m = 0.13;
+  scene.object.X_WO = {{0.60, 0.0}, 7.0 * kDeg};
+  scene.seed = 174003225u;
+  MissionConfig three_views;
+  three_views.further.max_views = 0;
+  const Outcome before = RunScene(scene, three_views);
+  EXPECT_EQ(before.report.state, MissionState::kNoGrippablePair) << before.report.message;
+  EXPECT_EQ(before.report.grip.status, planning::GripStatus::kOutsideFrictionCones);
+  EXPECT_EQ(before.calls, kFusedButNoGrip);
+
+  const Outcome run = RunScene(scene);
+  ASSERT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
+  EXPECT_TRUE(run.physics.carried);
+  ASSERT_EQ(run.report.further_views.size(), 1u);
+  const planning::FurtherView& f = run.report.further_views[0];
+  ASSERT_TRUE(f.ok);
+  // It looked for the partner of the face whose normal is at -105.5 deg: the side at 74.5.
+  EXPECT_NEAR(std::atan2(f.looks_along_W.y(), f.looks_along_W.x()), 74.5 * kDeg, 3 * kDeg);
+  ASSERT_GE(run.report.views.size(), 4u);
+  EXPECT_EQ(run.report.views[3].name, "F1");
+  EXPECT_TRUE(run.report.views[3].correction.valid);  // registered to the map
+  // The grip is on the parallel sides: the left one seen from F1 only.
+  EXPECT_NEAR(run.report.grip.friction.deviation_rad, 0.0, 2 * kDeg);
+  // The footprint's bound held the octagon whole.
+  for (const auto& corner : sim::ObjectFootprint(scene.object)) {
+    EXPECT_EQ(DistanceToPolygon(run.report.footprint.bound_W, corner), 0.0) << corner.transpose();
   }
 }
 
@@ -185,8 +247,11 @@ TEST(RunMission, ABoxTooWideToGripEndsWithoutAGripPose) {
   sim::Scene scene;
   scene.object.size_m.y() = 0.70;
   const Outcome run = RunScene(scene);
-  EXPECT_EQ(run.report.state, MissionState::kNoGrippablePair) << run.report.message;
-  EXPECT_TRUE(run.report.grip.candidates.empty());
+  EXPECT_TRUE(run.report.state == MissionState::kNoGrippablePair ||
+              run.report.state == MissionState::kGripUnreachable)
+      << to_string(run.report.state) << ": " << run.report.message;
+  EXPECT_EQ(std::count(run.calls.begin(), run.calls.end(), "arms"), 0);
+  EXPECT_TRUE(run.report.arms_stowed);
 }
 
 TEST(RunMission, NoObjectInViewIsANamedEndWithTheArmsStowed) {
@@ -413,6 +478,7 @@ TEST(RunMission, AWedgeIsHeldByFrictionInsideTheCones) {
   MissionConfig knows;
   knows.grip.friction = 0.15;
   knows.grip.friction_safety = 1.0;
+  knows.further.max_views = 0;  // (further views would look for the back, the front's partner)
   const Outcome refused = RunScene(slippery, knows);
   EXPECT_EQ(refused.report.state, MissionState::kNoGrippablePair) << refused.report.message;
   EXPECT_EQ(refused.report.grip.status, planning::GripStatus::kOutsideFrictionCones);

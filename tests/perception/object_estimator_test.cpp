@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "planegrip/core/polygon.hpp"
 #include "planegrip/io/robot_loader.hpp"
 #include "planegrip/sim/depth_sensor.hpp"
+#include "planegrip/sim/scene.hpp"
 
 namespace planegrip::perception {
 namespace {
@@ -162,6 +164,74 @@ TEST(EstimateObject, StatusesWithoutFloorOrObject) {
   const ObjectEstimate dut = EstimateObject(View(far, Pose2{}, false), Pose2{}, {});
   EXPECT_EQ(dut.status, ObjectStatus::kNoObject);
   EXPECT_GE(dut.floor, 0);
+}
+
+// The planes of O, P and Q (as the paper's views stand: ahead, and 45 deg to each side at
+// the same range), unfused, and the sensors' positions.
+struct ThreeViews {
+  std::vector<WorldPlane> planes;
+  std::vector<Eigen::Vector2d> sensors_W;
+};
+ThreeViews ViewsAround(const sim::ObjectSpec& object, unsigned seed) {
+  const kinematics::RobotModel robot = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                          "/config/robot/planegrip_quadruped.urdf");
+  ThreeViews views;
+  const Eigen::Vector2d c = object.X_WO.position_m;
+  for (double bearing : {180.0, -135.0, 135.0}) {
+    const Eigen::Vector2d u(std::cos(bearing * kDeg), std::sin(bearing * kDeg));
+    const Pose2 X_WB{c + 0.60 * u, std::atan2(-u.y(), -u.x())};
+    const std::vector<WorldPlane> seen = View(object, X_WB, true, seed++, true);
+    views.planes.insert(views.planes.end(), seen.begin(), seen.end());
+    views.sensors_W.push_back(
+        kinematics::CameraPoseInWorld(robot, X_WB).translation().head<2>());
+  }
+  return views;
+}
+
+TEST(BoundFootprint, HoldsTheWholeObjectAndClosesBehindIt) {
+  // A box, and prisms whose backs no view sees, a few degrees off the robot's axis.
+  std::vector<sim::ObjectSpec> objects(4);
+  objects[0].X_WO = {{0.60, 0.0}, 5 * kDeg};
+  for (int k = 1; k < 4; ++k) {
+    objects[k].shape = sim::ObjectShape::kPrism;
+    objects[k].sides = 4 + 2 * k - 1;  // 5, 7, 9
+    objects[k].X_WO = {{0.60, 0.03 * k}, 7.0 * k * kDeg};
+  }
+  for (size_t k = 0; k < objects.size(); ++k) {
+    const ThreeViews views = ViewsAround(objects[k], static_cast<unsigned>(10 * k + 1));
+    const ObjectEstimate estimate = EstimateObject(views.planes, Pose2{}, {});
+    ASSERT_EQ(estimate.status, ObjectStatus::kOk) << k;
+    const FootprintBound dut = BoundFootprint(views.planes, estimate, views.sensors_W, {});
+    EXPECT_TRUE(dut.closed) << k;
+    const std::vector<Eigen::Vector2d> truth = sim::ObjectFootprint(objects[k]);
+    for (const auto& corner : truth) {
+      EXPECT_LT(DistanceToPolygon(dut.bound_W, corner), 1e-3) << k << ": " << corner.transpose();
+    }
+    for (const auto& p : dut.seen_W) EXPECT_LT(DistanceToPolygon(dut.bound_W, p), 1e-9) << k;
+    // Bounded near the object, not by the square (whose area is 1.44 m^2).
+    EXPECT_LT(PolygonArea(dut.bound_W), 2.5 * PolygonArea(truth)) << k;
+    EXPECT_NEAR(dut.unseen_area_m2, PolygonArea(dut.bound_W) - PolygonArea(dut.seen_W), 1e-9);
+  }
+}
+
+TEST(BoundFootprint, AFaceSeenFromOneViewLeavesTheBoundOpenBehindIt) {
+  // One face, x = 0.5, seen from the origin: the object is behind it, inside the sensor's
+  // silhouette lines, and the rest is the square's (not closed).
+  WorldPlane face;
+  face.plane.normal = -Eigen::Vector3d::UnitX();
+  face.plane.offset_m = 0.5;
+  face.centroid_W = {0.5, 0.0, 0.075};
+  face.hull_W = {{0.5, -0.1, 0}, {0.5, 0.1, 0}, {0.5, 0.1, 0.15}, {0.5, -0.1, 0.15}};
+  ObjectEstimate estimate;
+  estimate.faces = {0};
+  estimate.footprint_W = {{0.5, -0.1}, {0.5, 0.1}};
+  const FootprintBound dut = BoundFootprint({face}, estimate, {Eigen::Vector2d::Zero()}, {});
+  EXPECT_FALSE(dut.closed);
+  ASSERT_GE(dut.bound_W.size(), 3u);
+  for (const auto& p : dut.bound_W) {
+    EXPECT_GE(p.x(), 0.5 - 0.01 - 1e-9);                        // behind the face (less its margin)
+    EXPECT_LE(std::abs(p.y()), 0.1 / 0.5 * p.x() + 0.02 * 1.02 + 1e-9);  // inside the lines
+  }
 }
 
 }  // namespace

@@ -21,6 +21,15 @@ void ConvexHullOfSorted(const std::vector<Eigen::Vector2d>& points,
 /// Area of a simple polygon (positive when counter-clockwise).
 double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
 
+/// The part of a convex polygon where n.p <= limit (Sutherland-Hodgman against one line; the
+/// order of the vertices kept). Empty when none of it is.
+std::vector<Eigen::Vector2d> ClipToHalfPlane(const std::vector<Eigen::Vector2d>& convex_polygon,
+                                             const Eigen::Vector2d& n, double limit);
+
+/// Distance from p to a convex polygon (counter-clockwise); 0 inside it, infinity for none.
+double DistanceToPolygon(const std::vector<Eigen::Vector2d>& convex_polygon,
+                         const Eigen::Vector2d& p);
+
 /// A rectangle in the plane: centre, unit direction of its first side, and side lengths.
 struct Rectangle2 {
   Eigen::Vector2d center = Eigen::Vector2d::Zero();

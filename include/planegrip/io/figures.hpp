@@ -48,6 +48,7 @@ FigureLayout DrawGripFigure(const std::string& prefix, const planning::GripPlan&
 struct MissionFigure {
   std::vector<Eigen::Vector2d> true_footprint_W;
   std::vector<std::vector<Eigen::Vector2d>> fused_outlines_W;
+  std::vector<Eigen::Vector2d> footprint_bound_W;  ///< drawn dashed (may be empty)
   struct Pose {
     std::string name;
     Pose2 believed, truth;

@@ -42,6 +42,11 @@ struct MissionConfig {
   /// The staged approach: look again from a pre-grip pose G behind R, correct the believed
   /// pose by the view, then close the rest (max_views 0: drive to R blind, as the paper does).
   planning::PreGripConfig pregrip;
+  /// Where the fused views leave no grippable pair: look from around the object at the sides
+  /// a partner would face (views "F1", "F2"...), then plan the grip again.
+  planning::FurtherViewConfig further;
+  /// The footprint's bound from the views (the grip and further-view planners keep clear of it).
+  perception::FootprintBoundConfig footprint;
   bool right_first = true;  ///< O-P-Q (true) or O-Q-P
   /// When the object's front face reaches the side of the first view, back off this many
   /// times at most (each far enough for the front seen so far, stretched by a quarter on the
@@ -74,7 +79,8 @@ std::string to_string(MissionState state);
 bool MissionStateFromString(const std::string& name, MissionState* state);
 
 struct ViewRecord {
-  std::string name;                    ///< "O", "P", "Q", and "G1", "G2"... from the pre-grip pose
+  /// "O", "P", "Q"; "F1", "F2"... further views; "G1", "G2"... from the pre-grip pose
+  std::string name;
   Pose2 pose_believed;                 ///< odometry when it was taken, in W (after corrections)
   Pose2 pose_odometry;                 ///< the same before this view's own correction
   mapping::PoseCorrection correction;  ///< what registration to the map changed
@@ -96,6 +102,9 @@ struct MissionReport {
   planning::GripPlan grip;
   planning::GripMotion motion;
   planning::PreGripView pregrip;  ///< the pre-grip pose planned (not ok: none was used)
+  /// The further views planned, in order (the last not ok when one was wanted and none found).
+  std::vector<planning::FurtherView> further_views;
+  perception::FootprintBound footprint;  ///< from the fused views the grip was planned on
   GripOutcome manipulation;  ///< what the grip controller sensed
   bool arms_stowed = false;  ///< the arms ended stowed, as measured (every failure but a stop)
   Pose2 final_pose_believed;

@@ -95,4 +95,36 @@ struct ObjectEstimate {
 ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2& X_WB,
                               const ObjectEstimatorConfig& config);
 
+/// Settings of the footprint's bound.
+struct FootprintBoundConfig {
+  /// Each view's silhouette lines are moved out by this much (a face seen at a grazing
+  /// angle and not detected can reach past the seen outline's extreme).
+  double silhouette_margin_m = 0.02;
+  /// Each face's plane, by this (as ObjectEstimate's footprint: a degree of error in the
+  /// normal; the hands go to the faces, so no more).
+  double face_margin_m = 0.01;
+  /// Where no view closes the bound: at most this far from the seen outline's centre.
+  double max_size_m = 0.6;
+};
+
+/// What the views tell of the object's footprint, a convex object's: the part seen, and a
+/// convex polygon the whole of it lies within.
+struct FootprintBound {
+  std::vector<Eigen::Vector2d> seen_W;   ///< the seen faces' outline (ObjectEstimate's footprint)
+  std::vector<Eigen::Vector2d> bound_W;  ///< counter-clockwise; contains seen_W
+  /// Whether the views and faces alone close the bound (else max_size_m's square does, too).
+  bool closed = false;
+  double unseen_area_m2 = 0.0;  ///< bound's area less the seen outline's
+};
+
+/// Bounds the footprint of the object `estimate` found among `planes`: it lies behind every
+/// upright face's plane (the object is convex), and inside every view's silhouette, the two
+/// lines from the sensor at `sensors_W` through the seen outline's extremes as that sensor
+/// sees them (floor was seen beyond them; the views are planned to see the object whole).
+/// What the object hides from every view is inside the bound, outside the seen outline.
+FootprintBound BoundFootprint(const std::vector<WorldPlane>& planes,
+                              const ObjectEstimate& estimate,
+                              const std::vector<Eigen::Vector2d>& sensors_W,
+                              const FootprintBoundConfig& config);
+
 }  // namespace planegrip::perception

@@ -126,4 +126,46 @@ struct FaceOutline {
 PreGripView PlanPreGripView(const Pose2& X_WR, const std::vector<FaceOutline>& faces,
                             const ObservationPlannerConfig& sensor, const PreGripConfig& config);
 
+/// Settings of the further views: where O, P and Q (and earlier further views) leave no
+/// grippable pair, look from around the object at a side none of them saw.
+struct FurtherViewConfig {
+  int max_views = 2;  ///< further views at most (0: end in no_grippable_pair, as the paper does)
+  /// A side counts as looked at when a view was taken from within this angle of it (seen
+  /// from the object's centre): it is not looked at again.
+  double looked_within_rad = 30.0 * M_PI / 180.0;
+  double body_radius_m = 0.29;  ///< the robot's footprint's circumradius, for the path's clearance
+  double clearance_m = 0.10;    ///< kept between the body's circle and the footprint's bound
+  double fov_margin_rad = 3.0 * M_PI / 180.0;  ///< the bound's extremes this far inside the image
+  double max_range_m = 1.5;     ///< the pose at most this far from the object's centre
+  double max_step_rad = 20.0 * M_PI / 180.0;   ///< around the object, in moves of at most this
+};
+/// Throws InputError naming the field when a setting is out of range.
+void ValidateConfig(const FurtherViewConfig& config);
+
+/// A further view: the pose, and the way there around the object.
+struct FurtherView {
+  bool ok = false;
+  Pose2 pose;
+  std::vector<Pose2> waypoints;  ///< in order, the last the pose itself
+  Eigen::Vector2d looks_along_W = Eigen::Vector2d::Zero();  ///< the side looked at (unit, outward)
+  int for_face = -1;  ///< the face whose partner it looks for (index into the faces given)
+  std::string message;  ///< when not ok, why
+};
+
+/// Plans a further view. The sides looked for: for each upright face (by its normal n), the
+/// side a grip partner would face, -n, when no face's normal is within `partner_within_rad`
+/// of it (the friction cone's half angle) and no earlier view (`seen_from_W`, sensor
+/// positions) looked from within looked_within_rad of it. Of those, the nearest to the robot
+/// around the object. The pose looks at the bound's centre along -side, the nearest at which the
+/// bound's extremes and the object's height fit the view (less the margin) and the body's
+/// circle clears the bound; the way there goes round the object on a circle that keeps it clear.
+/// Not ok when every face has its partner or every missing side was looked at, or no pose or
+/// way is clear.
+FurtherView PlanFurtherView(const std::vector<FaceOutline>& faces,
+                            const std::vector<Eigen::Vector2d>& bound_W, double top_z_m,
+                            double bottom_z_m, const std::vector<Eigen::Vector2d>& seen_from_W,
+                            const Pose2& robot_W, double partner_within_rad,
+                            const ObservationPlannerConfig& sensor,
+                            const FurtherViewConfig& config);
+
 }  // namespace planegrip::planning
