@@ -82,8 +82,8 @@ double DistanceToPolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::
     const Eigen::Vector2d& a = poly[k];
     const Eigen::Vector2d& b = poly[(k + 1) % m];
     const Eigen::Vector2d ab = b - a;
-    const double t = ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
-                                            : 0.0;
+    const double t =
+        ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     best = std::min(best, (a + t * ab - p).norm());
     if (ab.x() * (p - a).y() - ab.y() * (p - a).x() < 0.0) inside = false;  // right of an edge
   }

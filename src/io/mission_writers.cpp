@@ -131,11 +131,12 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
   for (const planning::FurtherView& f : report.further_views) {
     nlohmann::json waypoints = nlohmann::json::array();
     for (const Pose2& w : f.waypoints) waypoints.push_back(PoseToJson(w));
-    further.push_back(f.ok ? nlohmann::json{{"pose", PoseToJson(f.pose)},
-                                            {"waypoints", waypoints},
-                                            {"looks_along", {f.looks_along_W.x(), f.looks_along_W.y()}},
-                                            {"for_face", f.for_face}}
-                           : nlohmann::json{{"pose", nullptr}, {"message", f.message}});
+    further.push_back(
+        f.ok ? nlohmann::json{{"pose", PoseToJson(f.pose)},
+                              {"waypoints", waypoints},
+                              {"looks_along", {f.looks_along_W.x(), f.looks_along_W.y()}},
+                              {"for_face", f.for_face}}
+             : nlohmann::json{{"pose", nullptr}, {"message", f.message}});
   }
   const auto polygon = [](const std::vector<Eigen::Vector2d>& points) {
     nlohmann::json out = nlohmann::json::array();
@@ -153,11 +154,10 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
       {"observation", ObservationPlanToJson(report.observation)},
       {"grip", GripPlanToJson(report.grip, report.grip_faces)},
       {"motion", motion},
-      {"pregrip",
-       report.pregrip.ok
-           ? nlohmann::json{{"pose", PoseToJson(report.pregrip.pose)},
-                            {"back_off_m", report.pregrip.back_off_m}}
-           : nlohmann::json{{"pose", nullptr}, {"message", report.pregrip.message}}},
+      {"pregrip", report.pregrip.ok
+                      ? nlohmann::json{{"pose", PoseToJson(report.pregrip.pose)},
+                                       {"back_off_m", report.pregrip.back_off_m}}
+                      : nlohmann::json{{"pose", nullptr}, {"message", report.pregrip.message}}},
       {"further_views", further},
       {"footprint",
        {{"seen", polygon(report.footprint.seen_W)},

@@ -131,9 +131,10 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
     if (view.correction.valid) {
       const Eigen::Vector2d moved = view.pose_believed.position_m - view.pose_odometry.position_m;
       char text[96];
-      std::snprintf(text, sizeof text, "; corrected by (%.1f, %.1f) mm, %.2f deg", 1e3 * moved.x(),
-                    1e3 * moved.y(),
-                    WrapAngle(view.pose_believed.yaw_rad - view.pose_odometry.yaw_rad) * 180 / M_PI);
+      std::snprintf(
+          text, sizeof text, "; corrected by (%.1f, %.1f) mm, %.2f deg", 1e3 * moved.x(),
+          1e3 * moved.y(),
+          WrapAngle(view.pose_believed.yaw_rad - view.pose_odometry.yaw_rad) * 180 / M_PI);
       note += text;
     } else if (!view.correction.refusal.empty()) {
       note += "; not corrected: " + view.correction.refusal;
@@ -218,13 +219,14 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
   {
     const std::vector<Eigen::Vector2d> body = kinematics::BodyOutline(model, Pose2{});
     further.body_radius_m = 0.0;
-    for (const auto& corner : body) further.body_radius_m = std::max(further.body_radius_m, corner.norm());
+    for (const auto& corner : body)
+      further.body_radius_m = std::max(further.body_radius_m, corner.norm());
   }
   for (int k = 0;; ++k) {
     start = Clock::now();
     report.fused_planes = map.WorldPlanes();
-    report.fused_estimate = perception::EstimateObject(report.fused_planes,
-                                                       report.views[0].pose_believed, config.object);
+    report.fused_estimate = perception::EstimateObject(
+        report.fused_planes, report.views[0].pose_believed, config.object);
     std::vector<Eigen::Vector2d> sensors_W;
     for (const ViewRecord& view : report.views) {
       sensors_W.push_back(
@@ -247,8 +249,8 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
     for (const ViewRecord& view : report.views) {
       grip_config.seen_from_W.push_back(view.pose_believed.position_m);
     }
-    report.grip = planning::PlanGrip(report.grip_faces, report.footprint.bound_W, believed(),
-                                     model, grip_config);
+    report.grip = planning::PlanGrip(report.grip_faces, report.footprint.bound_W, believed(), model,
+                                     grip_config);
     ms = Ms(start);
     report.compute_ms += ms;
     add_phase({"plan grip", ms, planning::to_string(report.grip.status)});
@@ -265,8 +267,8 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
     sensor.half_horizontal_fov_rad = std::atan(0.5 * camera.width_px / camera.fx_px);
     report.further_views.push_back(planning::PlanFurtherView(
         outlines, report.footprint.bound_W, report.fused_estimate.top_z_m,
-        report.fused_estimate.bottom_z_m, sensors_W, believed(), std::atan(config.grip.friction / config.grip.friction_safety),
-        sensor, further));
+        report.fused_estimate.bottom_z_m, sensors_W, believed(),
+        std::atan(config.grip.friction / config.grip.friction_safety), sensor, further));
     const planning::FurtherView& plan = report.further_views.back();
     ms = Ms(start);
     report.compute_ms += ms;

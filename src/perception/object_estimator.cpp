@@ -293,8 +293,7 @@ ObjectEstimate EstimateObject(const std::vector<WorldPlane>& planes, const Pose2
   return estimate;
 }
 
-FootprintBound BoundFootprint(const std::vector<WorldPlane>& planes,
-                              const ObjectEstimate& estimate,
+FootprintBound BoundFootprint(const std::vector<WorldPlane>& planes, const ObjectEstimate& estimate,
                               const std::vector<Eigen::Vector2d>& sensors_W,
                               const FootprintBoundConfig& config) {
   FootprintBound bound;
@@ -304,10 +303,9 @@ FootprintBound BoundFootprint(const std::vector<WorldPlane>& planes,
   for (const auto& p : bound.seen_W) centre += p;
   centre /= static_cast<double>(bound.seen_W.size());
   const double r = config.max_size_m;
-  std::vector<Eigen::Vector2d> poly = {centre + Eigen::Vector2d(-r, -r),
-                                       centre + Eigen::Vector2d(r, -r),
-                                       centre + Eigen::Vector2d(r, r),
-                                       centre + Eigen::Vector2d(-r, r)};
+  std::vector<Eigen::Vector2d> poly = {
+      centre + Eigen::Vector2d(-r, -r), centre + Eigen::Vector2d(r, -r),
+      centre + Eigen::Vector2d(r, r), centre + Eigen::Vector2d(-r, r)};
   // Each clip keeps n.p <= n.q + margin for a point q on the line; a clip that would leave
   // nothing (a face or view that contradicts the others) is not applied.
   const auto clip = [&](const Eigen::Vector2d& n, const Eigen::Vector2d& q, double margin) {

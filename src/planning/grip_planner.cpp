@@ -1,8 +1,8 @@
 #include "planegrip/planning/grip_planner.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "planegrip/core/error.hpp"
@@ -258,9 +258,8 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       }
       // Parallel is not enough: the two must face away from each other across the object,
       // with the line between their centres along the normals (where the hands press).
-      const Eigen::Vector3d n =
-          parallel ? fa.normal_W.normalized()
-                   : Eigen::Vector3d(-cones.line.x(), -cones.line.y(), 0.0);
+      const Eigen::Vector3d n = parallel ? fa.normal_W.normalized()
+                                         : Eigen::Vector3d(-cones.line.x(), -cones.line.y(), 0.0);
       const Eigen::Vector2d A = fa.centre_W.head<2>(), B = fb.centre_W.head<2>();
       const double span = std::abs(n.dot(fb.centre_W - fa.centre_W));  // the grip's width
       if (span < config.min_separation_m) {

@@ -171,7 +171,8 @@ PreGripView PlanPreGripView(const Pose2& X_WR, const std::vector<FaceOutline>& f
   double best_area = 0.0;
   for (size_t i = 0; i < faces.size(); ++i) {
     const Eigen::Vector2d n = faces[i].normal_W.head<2>();
-    if (faces[i].hull_W.size() < 3 || n.norm() < 0.5 || -n.normalized().dot(heading) < 0.5) continue;
+    if (faces[i].hull_W.size() < 3 || n.norm() < 0.5 || -n.normalized().dot(heading) < 0.5)
+      continue;
     if (faces[i].area_m2 > best_area) best_area = faces[i].area_m2, view.face = static_cast<int>(i);
   }
   if (view.face < 0) {
@@ -202,7 +203,8 @@ PreGripView PlanPreGripView(const Pose2& X_WR, const std::vector<FaceOutline>& f
   for (double back = 0.0; back <= config.max_back_off_m + 1e-9; back += kStep) {
     const Pose2 G{X_WR.position_m - back * heading, X_WR.yaw_rad};
     const Eigen::Vector2d sensor_W = G.position_m + sensor.sensor_forward_m * heading;
-    const double range = std::min(heading.dot(extent.l_W - sensor_W), heading.dot(extent.r_W - sensor_W));
+    const double range =
+        std::min(heading.dot(extent.l_W - sensor_W), heading.dot(extent.r_W - sensor_W));
     if (range < config.min_range_m) continue;
     view.check = CheckView(extent, G, narrowed);
     if (!view.check.ok()) continue;
@@ -322,12 +324,14 @@ FurtherView PlanFurtherView(const std::vector<FaceOutline>& faces,
     const double a0 = std::atan2(robot_dir.y(), robot_dir.x());
     const double a1 = std::atan2(u.y(), u.x());
     const double sweep = WrapAngle(a1 - a0);
-    const int moves = std::max(1, static_cast<int>(std::ceil(std::abs(sweep) / config.max_step_rad)));
+    const int moves =
+        std::max(1, static_cast<int>(std::ceil(std::abs(sweep) / config.max_step_rad)));
     const double d1 = (view.pose.position_m - centre).norm();
     for (double radius = std::max(robot_dir.norm(), d1); radius <= config.max_range_m + 1e-9;
          radius += 0.05) {
       std::vector<Eigen::Vector2d> points;
-      if (std::abs(robot_dir.norm() - radius) > 1e-3) points.push_back(centre + radius * robot_dir.normalized());
+      if (std::abs(robot_dir.norm() - radius) > 1e-3)
+        points.push_back(centre + radius * robot_dir.normalized());
       for (int k = 1; k <= moves; ++k) {
         const double a = a0 + sweep * k / moves;
         points.push_back(centre + radius * Eigen::Vector2d(std::cos(a), std::sin(a)));

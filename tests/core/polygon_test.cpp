@@ -100,7 +100,7 @@ TEST(ClipToHalfPlane, KeepsThePartBehindTheLineAndNothingOfAPolygonBeyondIt) {
 TEST(DistanceToPolygon, IsZeroInsideAndTheNearestEdgeOutside) {
   const std::vector<Eigen::Vector2d> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   EXPECT_EQ(DistanceToPolygon(square, {0.5, 0.5}), 0.0);
-  EXPECT_NEAR(DistanceToPolygon(square, {1.5, 0.5}), 0.5, 1e-12);       // beyond an edge
+  EXPECT_NEAR(DistanceToPolygon(square, {1.5, 0.5}), 0.5, 1e-12);         // beyond an edge
   EXPECT_NEAR(DistanceToPolygon(square, {2, 2}), std::sqrt(2.0), 1e-12);  // beyond a corner
   EXPECT_TRUE(std::isinf(DistanceToPolygon({}, {0, 0})));
 }

@@ -96,8 +96,8 @@ Outcome RunScene(const sim::Scene& scene, const MissionConfig& config = {},
 
 using Calls = std::vector<std::string>;
 // O, P, Q, the pre-grip view G1, then R and the arms.
-const Calls kToTheGrip = {"observe", "move", "observe", "move", "observe",
-                          "move",    "observe", "move", "arms"};
+const Calls kToTheGrip = {"observe", "move",    "observe", "move", "observe",
+                          "move",    "observe", "move",    "arms"};
 // The arms never move: they were stowed all along.
 const Calls kFusedButNoGrip = {"observe", "move", "observe", "move", "observe"};
 
@@ -161,11 +161,12 @@ sim::Scene Shipped(const std::string& name) {
 }
 
 TEST(RunMission, TheShippedScenesAreCarriedOrTheTooWideBoxRefused) {
-  for (const char* name : {"rotated_box", "offset_box", "wide_box", "hex_prism", "wedge",
-                           "pentagon_prism", "heptagon_prism", "octagon_prism", "irregular_prism"}) {
+  for (const char* name :
+       {"rotated_box", "offset_box", "wide_box", "hex_prism", "wedge", "pentagon_prism",
+        "heptagon_prism", "octagon_prism", "irregular_prism"}) {
     const sim::Scene scene = Shipped(name);
-    const io::SceneSettings settings = io::LoadSceneSettings(
-        std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/" + name + ".yaml");
+    const io::SceneSettings settings = io::LoadSceneSettings(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                             "/config/scenes/" + name + ".yaml");
     const Outcome run = RunScene(scene, settings.mission);
     EXPECT_EQ(run.report.state, MissionState::kCarried) << name << ": " << run.report.message;
   }

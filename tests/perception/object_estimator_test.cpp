@@ -182,8 +182,7 @@ ThreeViews ViewsAround(const sim::ObjectSpec& object, unsigned seed) {
     const Pose2 X_WB{c + 0.60 * u, std::atan2(-u.y(), -u.x())};
     const std::vector<WorldPlane> seen = View(object, X_WB, true, seed++, true);
     views.planes.insert(views.planes.end(), seen.begin(), seen.end());
-    views.sensors_W.push_back(
-        kinematics::CameraPoseInWorld(robot, X_WB).translation().head<2>());
+    views.sensors_W.push_back(kinematics::CameraPoseInWorld(robot, X_WB).translation().head<2>());
   }
   return views;
 }
@@ -229,7 +228,7 @@ TEST(BoundFootprint, AFaceSeenFromOneViewLeavesTheBoundOpenBehindIt) {
   EXPECT_FALSE(dut.closed);
   ASSERT_GE(dut.bound_W.size(), 3u);
   for (const auto& p : dut.bound_W) {
-    EXPECT_GE(p.x(), 0.5 - 0.01 - 1e-9);                        // behind the face (less its margin)
+    EXPECT_GE(p.x(), 0.5 - 0.01 - 1e-9);  // behind the face (less its margin)
     EXPECT_LE(std::abs(p.y()), 0.1 / 0.5 * p.x() + 0.02 * 1.02 + 1e-9);  // inside the lines
   }
 }

@@ -32,8 +32,8 @@ FaceOutline BoxFace(const Eigen::Vector2d& n) {
 }
 
 // The footprint's bound: the box, with 25 mm more behind and to the left (unseen).
-const std::vector<Eigen::Vector2d> kBound = {{0.47, -0.135}, {0.70, -0.135}, {0.70, 0.16},
-                                             {0.47, 0.16}};
+const std::vector<Eigen::Vector2d> kBound = {
+    {0.47, -0.135}, {0.70, -0.135}, {0.70, 0.16}, {0.47, 0.16}};
 
 ObservationPlannerConfig Sensor() {
   ObservationPlannerConfig c;  // the paper's mount: 0.163 m up, 0.170 m ahead, 10 deg down
@@ -107,18 +107,19 @@ TEST(PlanFurtherView, ASideLookedAtIsNotLookedAtAgainAndTheWayGoesTheShortSide) 
 
 TEST(PlanFurtherView, NoneWhenEveryPartnerWasSeenOrNoPoseFits) {
   const FurtherViewConfig config;
-  const FurtherView all = PlanFurtherView(
-      {BoxFace({-1, 0}), BoxFace({1, 0}), BoxFace({0, -1}), BoxFace({0, 1})}, kBound, 0.15, 0.0,
-      kSeenFrom, kAtQ, 18.4 * kDeg, Sensor(), config);
+  const FurtherView all =
+      PlanFurtherView({BoxFace({-1, 0}), BoxFace({1, 0}), BoxFace({0, -1}), BoxFace({0, 1})},
+                      kBound, 0.15, 0.0, kSeenFrom, kAtQ, 18.4 * kDeg, Sensor(), config);
   EXPECT_FALSE(all.ok);
   EXPECT_NE(all.message.find("every face's partner"), std::string::npos) << all.message;
   // A partner within the cone counts: a face 10 deg off the front's opposite.
   const Eigen::Vector2d off(std::cos(10 * kDeg), std::sin(10 * kDeg));
-  EXPECT_FALSE(PlanFurtherView({BoxFace({-1, 0}), BoxFace(off)}, kBound, 0.15, 0.0, kSeenFrom,
-                               kAtQ, 18.4 * kDeg, Sensor(), config)
+  EXPECT_FALSE(PlanFurtherView({BoxFace({-1, 0}), BoxFace(off)}, kBound, 0.15, 0.0, kSeenFrom, kAtQ,
+                               18.4 * kDeg, Sensor(), config)
                    .ok);
   FurtherViewConfig close = config;
-  close.max_range_m = 0.40;  // nowhere within 0.4 m of the centre is the body clear and the box seen
+  close.max_range_m =
+      0.40;  // nowhere within 0.4 m of the centre is the body clear and the box seen
   const FurtherView none = PlanFurtherView({BoxFace({-1, 0})}, kBound, 0.15, 0.0, kSeenFrom, kAtQ,
                                            18.4 * kDeg, Sensor(), close);
   EXPECT_FALSE(none.ok);

@@ -105,7 +105,7 @@ struct MissionReport {
   /// The further views planned, in order (the last not ok when one was wanted and none found).
   std::vector<planning::FurtherView> further_views;
   perception::FootprintBound footprint;  ///< from the fused views the grip was planned on
-  GripOutcome manipulation;  ///< what the grip controller sensed
+  GripOutcome manipulation;              ///< what the grip controller sensed
   bool arms_stowed = false;  ///< the arms ended stowed, as measured (every failure but a stop)
   Pose2 final_pose_believed;
   double compute_ms = 0.0;  ///< perception, fusion and planning, not the robot's motion

@@ -50,7 +50,8 @@ void MeasureFaceEnds(const PlaneDetection& detection, const sensor::OrganizedClo
                      double min_height_m, std::vector<WorldPlane>* planes);
 
 /// The planes of `detection` (camera frame C) in W, for a camera at X_WC.
-std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection, const Eigen::Isometry3d& X_WC);
+std::vector<WorldPlane> PlanesInWorld(const PlaneDetection& detection,
+                                      const Eigen::Isometry3d& X_WC);
 
 /// The smallest distance between the outlines' vertices of two planes, metres.
 double OutlineGap(const WorldPlane& a, const WorldPlane& b);
@@ -85,8 +86,8 @@ struct ObjectEstimate {
   Eigen::Vector2d l_W = Eigen::Vector2d::Zero();
   Eigen::Vector2d r_W = Eigen::Vector2d::Zero();
   double top_z_m = 0.0, bottom_z_m = 0.0;
-  double width_m = 0.0, height_m = 0.0;           ///< W = |l - r|, H_o = top - bottom
-  std::vector<Eigen::Vector2d> footprint_W;       ///< outline of its faces on the floor
+  double width_m = 0.0, height_m = 0.0;      ///< W = |l - r|, H_o = top - bottom
+  std::vector<Eigen::Vector2d> footprint_W;  ///< outline of its faces on the floor
 };
 
 /// Finds the floor (the largest level plane near z = 0), the object's faces (planes above it,
@@ -122,8 +123,7 @@ struct FootprintBound {
 /// lines from the sensor at `sensors_W` through the seen outline's extremes as that sensor
 /// sees them (floor was seen beyond them; the views are planned to see the object whole).
 /// What the object hides from every view is inside the bound, outside the seen outline.
-FootprintBound BoundFootprint(const std::vector<WorldPlane>& planes,
-                              const ObjectEstimate& estimate,
+FootprintBound BoundFootprint(const std::vector<WorldPlane>& planes, const ObjectEstimate& estimate,
                               const std::vector<Eigen::Vector2d>& sensors_W,
                               const FootprintBoundConfig& config);
 

@@ -11,14 +11,14 @@ namespace planegrip::planning {
 /// Settings of the observation planner (paper, Section 4). Defaults are the paper's robot
 /// and sensor (Sections 4.2 and 5.1); the program fills them from the robot and sensor files.
 struct ObservationPlannerConfig {
-  double sensor_height_m = 0.163;   ///< H_s, above the floor
-  double sensor_forward_m = 0.170;  ///< the sensor's offset ahead of the robot centre
-  double sensor_pitch_rad = 10.0 * M_PI / 180.0;       ///< theta_s, downwards
-  double vertical_fov_rad = 45.0 * M_PI / 180.0;       ///< theta_v, the full angle
+  double sensor_height_m = 0.163;                 ///< H_s, above the floor
+  double sensor_forward_m = 0.170;                ///< the sensor's offset ahead of the robot centre
+  double sensor_pitch_rad = 10.0 * M_PI / 180.0;  ///< theta_s, downwards
+  double vertical_fov_rad = 45.0 * M_PI / 180.0;  ///< theta_v, the full angle
   /// theta_h, half the horizontal angle; the paper computes with 31 deg for its 60 deg sensor.
   double half_horizontal_fov_rad = 31.0 * M_PI / 180.0;
-  double margin_m = 0.020;                              ///< m, below the object's bottom
-  double phi_rad = 135.0 * M_PI / 180.0;                ///< phi, sensor axis to front face
+  double margin_m = 0.020;                ///< m, below the object's bottom
+  double phi_rad = 135.0 * M_PI / 180.0;  ///< phi, sensor axis to front face
 };
 
 /// Throws InputError naming the field when a setting is out of range.
@@ -35,17 +35,17 @@ struct ObjectExtent {
 
 /// Whether an object's front face is seen whole from one pose.
 struct ViewCheck {
-  bool front_in_horizontal_fov = false;  ///< both end points within +-theta_h
-  bool height_in_vertical_fov = false;   ///< top and bottom of both ends within +-theta_v / 2
-  double max_horizontal_angle_rad = 0.0; ///< of the front face's corners off the axis
+  bool front_in_horizontal_fov = false;   ///< both end points within +-theta_h
+  bool height_in_vertical_fov = false;    ///< top and bottom of both ends within +-theta_v / 2
+  double max_horizontal_angle_rad = 0.0;  ///< of the front face's corners off the axis
   double max_vertical_angle_rad = 0.0;
   bool ok() const { return front_in_horizontal_fov && height_in_vertical_fov; }
 };
 
 enum class ObservationStatus {
-  kInvalidExtent,   ///< no width or no height: nothing to plan for
-  kTopNeverInView,  ///< the object is taller than the sensor and the view points down
-  kViewCheckFailed, ///< computed, but the object is not seen whole from P or Q (see checks)
+  kInvalidExtent,    ///< no width or no height: nothing to plan for
+  kTopNeverInView,   ///< the object is taller than the sensor and the view points down
+  kViewCheckFailed,  ///< computed, but the object is not seen whole from P or Q (see checks)
   kOk,
 };
 std::string to_string(ObservationStatus status);
@@ -53,14 +53,14 @@ std::string to_string(ObservationStatus status);
 /// The observation positions (paper, Eqs. 1-9). Lengths in metres, angles in radians.
 struct ObservationPlan {
   ObservationStatus status = ObservationStatus::kInvalidExtent;
-  double height_m = 0.0;   ///< H_o, Eq. (1)
-  double width_m = 0.0;    ///< W, Eq. (2)
-  double d_b_m = 0.0;      ///< Eq. (3): nearest distance that sees the bottom (plus m)
-  double d_t_m = 0.0;      ///< Eq. (4): farthest distance that sees the top (infinity: any)
+  double height_m = 0.0;  ///< H_o, Eq. (1)
+  double width_m = 0.0;   ///< W, Eq. (2)
+  double d_b_m = 0.0;     ///< Eq. (3): nearest distance that sees the bottom (plus m)
+  double d_t_m = 0.0;     ///< Eq. (4): farthest distance that sees the top (infinity: any)
   bool d_t_is_lower_bound = false;  ///< the object is taller than the sensor: D >= D_t
-  double d_h_m = 0.0;      ///< Eq. (5): nearest distance that sees the whole front face
-  double d_m = 0.0;        ///< D
-  bool fallback = false;   ///< D = (D_b + D_h) / 2 because max(D_b, D_h) >= D_t
+  double d_h_m = 0.0;               ///< Eq. (5): nearest distance that sees the whole front face
+  double d_m = 0.0;                 ///< D
+  bool fallback = false;            ///< D = (D_b + D_h) / 2 because max(D_b, D_h) >= D_t
   Eigen::Vector2d sensor_right_W = Eigen::Vector2d::Zero();  ///< C_r, Eq. (6)
   Eigen::Vector2d sensor_left_W = Eigen::Vector2d::Zero();   ///< C_l, Eq. (8)
   Pose2 right;  ///< P: the robot centre and heading for the right view
@@ -104,9 +104,9 @@ void ValidateConfig(const PreGripConfig& config);
 /// A pre-grip pose: R moved back along its heading until the face it looks at is seen whole.
 struct PreGripView {
   bool ok = false;
-  Pose2 pose;              ///< G
-  double back_off_m = 0.0; ///< from R
-  int face = -1;           ///< the face seen (index into the faces given)
+  Pose2 pose;               ///< G
+  double back_off_m = 0.0;  ///< from R
+  int face = -1;            ///< the face seen (index into the faces given)
   ViewCheck check;
   std::string message;  ///< when not ok, why
 };
@@ -136,8 +136,8 @@ struct FurtherViewConfig {
   double body_radius_m = 0.29;  ///< the robot's footprint's circumradius, for the path's clearance
   double clearance_m = 0.10;    ///< kept between the body's circle and the footprint's bound
   double fov_margin_rad = 3.0 * M_PI / 180.0;  ///< the bound's extremes this far inside the image
-  double max_range_m = 1.5;     ///< the pose at most this far from the object's centre
-  double max_step_rad = 20.0 * M_PI / 180.0;   ///< around the object, in moves of at most this
+  double max_range_m = 1.5;  ///< the pose at most this far from the object's centre
+  double max_step_rad = 20.0 * M_PI / 180.0;  ///< around the object, in moves of at most this
 };
 /// Throws InputError naming the field when a setting is out of range.
 void ValidateConfig(const FurtherViewConfig& config);
@@ -146,9 +146,9 @@ void ValidateConfig(const FurtherViewConfig& config);
 struct FurtherView {
   bool ok = false;
   Pose2 pose;
-  std::vector<Pose2> waypoints;  ///< in order, the last the pose itself
+  std::vector<Pose2> waypoints;                             ///< in order, the last the pose itself
   Eigen::Vector2d looks_along_W = Eigen::Vector2d::Zero();  ///< the side looked at (unit, outward)
-  int for_face = -1;  ///< the face whose partner it looks for (index into the faces given)
+  int for_face = -1;    ///< the face whose partner it looks for (index into the faces given)
   std::string message;  ///< when not ok, why
 };
 
