@@ -55,16 +55,28 @@ void BM_PlanGrip_Prism(benchmark::State& state) {
     if (f.name != "top") faces.push_back(io::ToGripFace(f));
   }
   const std::vector<Eigen::Vector2d> footprint = sim::ObjectFootprint(prism);
-  int pairs = 0;
+  // Arg 1: the mission's way (poses in score order until none can win); 0: every pose of
+  // every pair evaluated (plan-grip's, for the candidates' figure). The same plan either way.
+  planning::GripPlannerConfig config;
+  config.evaluate_all = state.range(1) == 0;
+  int pairs = 0, poses = 0;
   for (auto _ : state) {
-    const planning::GripPlan plan = planning::PlanGrip(faces, footprint, Pose2{}, robot, {});
+    const planning::GripPlan plan = planning::PlanGrip(faces, footprint, Pose2{}, robot, config);
     pairs = static_cast<int>(plan.pairs.size());
+    poses = static_cast<int>(plan.candidates.size());
     benchmark::DoNotOptimize(plan);
   }
   state.counters["faces"] = static_cast<double>(faces.size());
-  state.counters["pairs_sampled"] = pairs;
+  state.counters["pairs"] = pairs;
+  state.counters["poses_evaluated"] = poses;
 }
-BENCHMARK(BM_PlanGrip_Prism)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanGrip_Prism)
+    ->ArgNames({"sides", "by_score"})
+    ->Args({8, 1})
+    ->Args({16, 1})
+    ->Args({8, 0})
+    ->Args({16, 0})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace planegrip

@@ -103,6 +103,11 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
   motion.stowed = kinematics::StowedPosture();
   motion.contact = {plan.q_left, plan.q_right};
   motion.config = config;
+  // At least the push the chosen pair needs for the believed weight (its squeeze line's lean
+  // and the believed friction): a wedge needs more than a parallel pair.
+  if (plan.friction.holds && plan.friction.squeeze_n > config.squeeze_force_n) {
+    motion.config.squeeze_force_n = plan.friction.squeeze_n;
+  }
   motion.open_clearance_m = grip.approach_clearance_m;
   motion.reach_past_m = grip.reach_past_m;
   motion.lift_m = grip.lift_m;
@@ -143,7 +148,7 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
     }
     // Squeeze: servo targets beyond the face, so that the blocked tip pushes with F.
     const std::array<double, 4> squeeze = SqueezeTargets(
-        leg, q_contact, push, config.squeeze_force_n, config.servo_stiffness_nm_per_rad);
+        leg, q_contact, push, motion.config.squeeze_force_n, config.servo_stiffness_nm_per_rad);
     const auto raised =
         NearestSolution(leg, tip + Eigen::Vector3d(0, 0, grip.lift_m), yaw, q_contact);
     if (!raised) {
@@ -153,8 +158,8 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
                        " mm from its face centre";
       return motion;
     }
-    const std::array<double, 4> lifted = SqueezeTargets(leg, *raised, push, config.squeeze_force_n,
-                                                        config.servo_stiffness_nm_per_rad);
+    const std::array<double, 4> lifted = SqueezeTargets(
+        leg, *raised, push, motion.config.squeeze_force_n, config.servo_stiffness_nm_per_rad);
     (left ? motion.open.left : motion.open.right) = *open;
     (left ? motion.above.left : motion.above.right) = above;
     // Turned: the stowed arm swung about the hip (and the wrist) to the heading of "above".

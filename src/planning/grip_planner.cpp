@@ -91,6 +91,8 @@ struct PairGeometry {
   int left = -1, right = -1;  // face indices as the robot at R sees them
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   Eigen::Vector2d f = Eigen::Vector2d::Zero();  // unit direction of the line f
+  bool parallel = true;
+  double cost_m = 0.0;  // the grip's cost added to the movement (score)
 };
 
 }  // namespace
@@ -136,6 +138,12 @@ void ValidateConfig(const GripPlannerConfig& c) {
   if (!(c.hand_margin_m >= 0.0)) fail("hand_margin_m", ">= 0");
   if (!(c.body_clearance_m >= 0.0)) fail("body_clearance_m", ">= 0");
   if (!(c.tie_tolerance_m >= 0.0)) fail("tie_tolerance_m", ">= 0");
+  if (!(c.margin_weight_m_per_rad >= 0.0 && c.margin_weight_m_per_rad <= 100.0)) {
+    fail("margin_weight_m_per_rad", "in [0, 100]");
+  }
+  if (!(c.squeeze_weight_m_per_n >= 0.0 && c.squeeze_weight_m_per_n <= 10.0)) {
+    fail("squeeze_weight_m_per_n", "in [0, 10]");
+  }
   if (!(c.approach_clearance_m >= 0.0 && c.approach_clearance_m <= 0.2)) {
     fail("approach_clearance_m", "in [0, 0.2]");
   }
@@ -236,6 +244,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
   std::vector<PairGeometry> pairs;
   bool any_parallel = false, any_in_span = false, any_outside_cones = false;
   const double cos_parallel = std::cos(config.parallel_tolerance_rad);
+  const double full_margin = std::atan(config.friction / config.friction_safety);
   for (size_t a = 0; a < usable.size(); ++a) {
     for (size_t b = a + 1; b < usable.size(); ++b) {
       const GripFace& fa = faces[usable[a]];
@@ -297,6 +306,9 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       pair.f = Eigen::Vector2d(-ab.y(), ab.x());
       pair.left = usable[a];  // fixed per pose below
       pair.right = usable[b];
+      pair.parallel = parallel;
+      pair.cost_m = config.margin_weight_m_per_rad * (full_margin - friction.margin_rad) +
+                    config.squeeze_weight_m_per_n * friction.squeeze_n;
       pairs.push_back(pair);
     }
   }
@@ -341,6 +353,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     const Eigen::Vector2d facing = -pair.f * (s >= 0.0 ? 1.0 : -1.0);  // towards C
     candidate.X_WR = {position, std::atan2(facing.y(), facing.x())};
     candidate.movement_m = (position - X_WB.position_m).norm();
+    candidate.score_m = candidate.movement_m + pair.cost_m;
     // Which face is on the robot's left there.
     const Pose2 X_RW = candidate.X_WR.Inverse();
     const Eigen::Vector2d a_R = X_RW * faces[pair.left].centre_W.head<2>();
@@ -358,10 +371,19 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     }
     const double left_z = faces[candidate.face_left].centre_W.z();
     const double right_z = faces[candidate.face_right].centre_W.z();
-    // Hands point along AB: the left one towards the right face and the other way round.
+    // Hands point along AB, the left one towards the right face and the other way round (a
+    // parallel pair, the paper's); or each along its face's inward normal, the pad flat on it.
     const Eigen::Vector2d across = right_R - left_R;
-    const double left_yaw = std::atan2(across.y(), across.x());
-    const double right_yaw = std::atan2(-across.y(), -across.x());
+    double left_yaw = std::atan2(across.y(), across.x());
+    double right_yaw = std::atan2(-across.y(), -across.x());
+    if (!pair.parallel) {
+      const Eigen::Vector2d in_left =
+          Rotation2(X_RW.yaw_rad) * -faces[candidate.face_left].normal_W.head<2>();
+      const Eigen::Vector2d in_right =
+          Rotation2(X_RW.yaw_rad) * -faces[candidate.face_right].normal_W.head<2>();
+      left_yaw = std::atan2(in_left.y(), in_left.x());
+      right_yaw = std::atan2(in_right.y(), in_right.x());
+    }
     // Each arm's IK at its face centre; where the face is reached, also outside it along the
     // hand (the approach), past it, and above it (the lift), each solved once.
     struct ArmIk {
@@ -404,12 +426,28 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       }
       return -1;
     };
+    // A tip farther from its hip than the whole leg is out of reach, as the IK would find
+    // (most poses along f are): said without solving.
+    const auto beyond = [](const kinematics::LegModel& leg, const Eigen::Vector2d& at, double z) {
+      return (Eigen::Vector3d(at.x(), at.y(), z) - leg.p_BH).norm() >
+             leg.upper_arm_m + leg.forearm_m + leg.hand_m + 1e-6;
+    };
+    if (beyond(left_leg, left_R, left_z)) {
+      candidate.rejected_because = "left arm: the target is beyond the leg's reach";
+      return candidate;
+    }
     const ArmIk left = solve(left_leg, left_R, left_z, left_yaw);
-    const ArmIk right = solve(right_leg, right_R, right_z, right_yaw);
-    int l = -1, r = -1;
     if (left.face.status != kinematics::IkStatus::kOk) {
       candidate.rejected_because = "left arm: " + left.face.reason;
-    } else if (right.face.status != kinematics::IkStatus::kOk) {
+      return candidate;
+    }
+    if (beyond(right_leg, right_R, right_z)) {
+      candidate.rejected_because = "right arm: the target is beyond the leg's reach";
+      return candidate;
+    }
+    const ArmIk right = solve(right_leg, right_R, right_z, right_yaw);
+    int l = -1, r = -1;
+    if (right.face.status != kinematics::IkStatus::kOk) {
       candidate.rejected_because = "right arm: " + right.face.reason;
     } else if (!left.reaches_all) {
       candidate.rejected_because = "left arm: cannot reach the approach, past the face or the lift";
@@ -435,24 +473,45 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
   double best_s = 0.0;
   const PairGeometry* best_pair = nullptr;
   const auto better = [&](const GripCandidate& c, const GripCandidate& incumbent) {
-    if (c.movement_m < incumbent.movement_m - config.tie_tolerance_m) return true;
-    if (c.movement_m > incumbent.movement_m + config.tie_tolerance_m) return false;
+    if (c.score_m < incumbent.score_m - config.tie_tolerance_m) return true;
+    if (c.score_m > incumbent.score_m + config.tie_tolerance_m) return false;
     return std::abs(WrapAngle(c.X_WR.yaw_rad - X_WB.yaw_rad)) <
            std::abs(WrapAngle(incumbent.X_WR.yaw_rad - X_WB.yaw_rad));
   };
+  // Every pose of every pair, with its score (known before the pose is evaluated).
+  struct Sample {
+    double score_m;
+    const PairGeometry* pair;
+    double s;
+  };
+  std::vector<Sample> samples;
   const int steps = static_cast<int>(std::floor(config.max_distance_m / config.sample_step_m));
+  samples.reserve(pairs.size() * 2 * static_cast<size_t>(steps));
   for (const PairGeometry& pair : pairs) {
     for (int side : {-1, 1}) {
       for (int i = 1; i <= steps; ++i) {
         const double s = side * i * config.sample_step_m;
-        plan.candidates.push_back(evaluate(pair, s));
-        const GripCandidate& c = plan.candidates.back();
-        if (c.feasible && (best < 0 || better(c, plan.candidates[best]))) {
-          best = static_cast<int>(plan.candidates.size()) - 1;
-          best_s = s;
-          best_pair = &pair;
-        }
+        samples.push_back({(pair.c + s * pair.f - X_WB.position_m).norm() + pair.cost_m, &pair, s});
       }
+    }
+  }
+  // In score order, a pose scoring worse than the best feasible one (beyond the tie
+  // tolerance) cannot win, nor can any after it.
+  if (!config.evaluate_all) {
+    std::stable_sort(samples.begin(), samples.end(),
+                     [](const Sample& a, const Sample& b) { return a.score_m < b.score_m; });
+  }
+  for (const Sample& sample : samples) {
+    if (!config.evaluate_all && best >= 0 &&
+        sample.score_m > plan.candidates[best].score_m + config.tie_tolerance_m) {
+      break;
+    }
+    plan.candidates.push_back(evaluate(*sample.pair, sample.s));
+    const GripCandidate& c = plan.candidates.back();
+    if (c.feasible && (best < 0 || better(c, plan.candidates[best]))) {
+      best = static_cast<int>(plan.candidates.size()) - 1;
+      best_s = sample.s;
+      best_pair = sample.pair;
     }
   }
   if (best < 0) {
@@ -466,7 +525,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
   for (double direction : {-1.0, 1.0}) {
     const double s_next = best_s + direction * config.sample_step_m;
     GripCandidate next = evaluate(*best_pair, s_next);
-    if (next.feasible || !(next.movement_m < chosen.movement_m)) continue;
+    if (next.feasible || !(next.score_m < chosen.score_m)) continue;
     double feasible_s = best_s, infeasible_s = s_next;
     for (int iteration = 0; iteration < 30; ++iteration) {
       const double mid = 0.5 * (feasible_s + infeasible_s);

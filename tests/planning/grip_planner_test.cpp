@@ -45,9 +45,9 @@ TEST(PlanGrip, ReproducesSection61) {
     EXPECT_TRUE((faces[c.face_left].id == "left" && faces[c.face_right].id == "right") ||
                 (faces[c.face_left].id == "right" && faces[c.face_right].id == "left"));
   }
-  EXPECT_NEAR(dut.X_WR.position_m.y(), 0.0, 1e-9);    // on the X axis
-  EXPECT_NEAR(dut.X_WR.yaw_rad, 0.0, 1e-9);           // facing +X
-  EXPECT_NEAR(dut.movement_m, 0.457, 0.010);          // paper: 457.2 mm from Q
+  EXPECT_NEAR(dut.X_WR.position_m.y(), 0.0, 1e-9);  // on the X axis
+  EXPECT_NEAR(dut.X_WR.yaw_rad, 0.0, 1e-9);         // facing +X
+  EXPECT_NEAR(dut.movement_m, 0.457, 0.010);        // paper: 457.2 mm from Q
   // Parallel faces: the whole friction cone is margin, atan(0.5 / 1.5) with the defaults,
   // and each hand holds half of the believed 0.5 kg by friction 1/3: 7.36 N.
   ASSERT_EQ(dut.pairs.size(), 1u);
@@ -225,10 +225,117 @@ TEST(PlanGrip, APairOutsideTheFrictionConesIsLeftOut) {
   EXPECT_FALSE(dut.pairs[0].friction.holds);
   EXPECT_NEAR(dut.pairs[0].friction.deviation_rad, 0.5 * turn, 1e-9);
   bool named = false;
-  for (const std::string& why : dut.pairs_rejected) named |= why.find("friction cones") != std::string::npos;
+  for (const std::string& why : dut.pairs_rejected)
+    named |= why.find("friction cones") != std::string::npos;
   EXPECT_TRUE(named);
   // With the default belief (0.5, safety 1.5) the same pair holds.
   EXPECT_EQ(PlanGrip(faces, sim::ObjectFootprint(box), kQ, Robot(), {}).status, GripStatus::kOk);
+}
+
+// The upright faces of a prism over a convex footprint (counter-clockwise), `height` high.
+std::vector<GripFace> PrismFaces(const std::vector<Eigen::Vector2d>& footprint, double height) {
+  std::vector<GripFace> faces;
+  for (size_t i = 0; i < footprint.size(); ++i) {
+    const Eigen::Vector2d a = footprint[i], b = footprint[(i + 1) % footprint.size()];
+    const Eigen::Vector2d n = Eigen::Vector2d(b.y() - a.y(), a.x() - b.x()).normalized();
+    GripFace f;
+    f.id = std::to_string(i);
+    f.normal_W = {n.x(), n.y(), 0.0};
+    f.centre_W = {0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y()), 0.5 * height};
+    f.hull_W = {
+        {a.x(), a.y(), 0.0}, {b.x(), b.y(), 0.0}, {b.x(), b.y(), height}, {a.x(), a.y(), height}};
+    f.area_m2 = (b - a).norm() * height;
+    faces.push_back(f);
+  }
+  return faces;
+}
+
+sim::ObjectSpec Prism(int sides, double yaw_deg) {
+  sim::ObjectSpec prism;
+  prism.shape = sim::ObjectShape::kPrism;
+  prism.sides = sides;
+  prism.X_WO = {{0.60, 0.02}, yaw_deg * kDeg};
+  return prism;
+}
+
+TEST(PlanGrip, ThePlanInScoreOrderIsTheExhaustiveOneFromFewerPoses) {
+  for (const int sides : {4, 5, 7, 8, 16}) {
+    const sim::ObjectSpec prism = Prism(sides, 7.0);
+    const std::vector<Eigen::Vector2d> footprint = sim::ObjectFootprint(prism);
+    const std::vector<GripFace> faces = PrismFaces(footprint, prism.height_m);
+    for (const Pose2& from : {Pose2{}, kQ}) {
+      const GripPlan all = PlanGrip(faces, footprint, from, Robot(), {});
+      GripPlannerConfig by_score;
+      by_score.evaluate_all = false;
+      const GripPlan dut = PlanGrip(faces, footprint, from, Robot(), by_score);
+      ASSERT_EQ(dut.status, all.status) << sides;
+      if (all.status != GripStatus::kOk) continue;
+      EXPECT_EQ(dut.face_left, all.face_left) << sides;
+      EXPECT_EQ(dut.face_right, all.face_right) << sides;
+      EXPECT_LT((dut.X_WR.position_m - all.X_WR.position_m).norm(), 1e-9) << sides;
+      EXPECT_LT(dut.candidates.size(), all.candidates.size() / 2) << sides;
+    }
+  }
+}
+
+TEST(PlanGrip, PadsLieFlatOnFacesThatAreNotParallel) {
+  // A heptagonal prism has no parallel sides: each hand points along its face's inward
+  // normal (the wrist's yaw), its tip on the face centre.
+  const kinematics::RobotModel robot = Robot();
+  const sim::ObjectSpec prism = Prism(7, 20.0);
+  const std::vector<Eigen::Vector2d> footprint = sim::ObjectFootprint(prism);
+  const std::vector<GripFace> faces = PrismFaces(footprint, prism.height_m);
+  const GripPlan dut = PlanGrip(faces, footprint, Pose2{}, robot, {});
+  ASSERT_EQ(dut.status, GripStatus::kOk) << dut.message;
+  EXPECT_GT(dut.friction.deviation_rad, 10 * kDeg);  // 12.9 deg: not parallel
+  for (const auto& [leg, q, face] :
+       {std::make_tuple(robot.left_hand, dut.q_left, dut.face_left),
+        std::make_tuple(robot.right_hand, dut.q_right, dut.face_right)}) {
+    const Eigen::Isometry3d X_WT =
+        ToIsometry3(dut.X_WR) * kinematics::ForwardKinematics(robot.legs[leg], q);
+    EXPECT_LT((X_WT.translation() - faces[face].centre_W).norm(), 1e-9);
+    const Eigen::Vector3d pointing = X_WT.linear().col(0);
+    EXPECT_NEAR(pointing.dot(-faces[face].normal_W), 1.0, 1e-9);  // flat on the face
+  }
+}
+
+TEST(PlanGrip, TheScoreWeighsAPairsMarginAgainstTheMovement) {
+  // An irregular six-sided prism: its three pairs lean 3.2, 5.9 and 6.9 deg off their normals.
+  std::vector<Eigen::Vector2d> footprint = {{0.073, 0.088},   {-0.082, 0.109}, {-0.133, 0.025},
+                                            {-0.114, -0.074}, {0.031, -0.11},  {0.12, -0.022}};
+  for (auto& p : footprint) p = Pose2{{0.60, 0.0}, 15 * kDeg} * p;
+  const std::vector<GripFace> faces = PrismFaces(footprint, 0.14);
+  const kinematics::RobotModel robot = Robot();
+  GripPlannerConfig movement_only;
+  movement_only.margin_weight_m_per_rad = 0.0;
+  movement_only.squeeze_weight_m_per_n = 0.0;
+  GripPlannerConfig margin_first;
+  margin_first.margin_weight_m_per_rad = 100.0;
+  for (const Pose2& from : {Pose2{}, kQ}) {
+    const GripPlan near = PlanGrip(faces, footprint, from, robot, movement_only);
+    const GripPlan safe = PlanGrip(faces, footprint, from, robot, margin_first);
+    ASSERT_EQ(near.status, GripStatus::kOk) << near.message;
+    ASSERT_EQ(safe.status, GripStatus::kOk) << safe.message;
+    // Movement alone: no feasible pose moves less (beyond the tie tolerance).
+    for (const GripCandidate& c : near.candidates) {
+      if (c.feasible) {
+        EXPECT_GE(c.movement_m, near.movement_m - 0.0011);
+      }
+    }
+    // Margin first: no pair with a feasible pose holds by more.
+    for (const GripCandidate& c : safe.candidates) {
+      if (!c.feasible) continue;
+      for (const PairQuality& q : safe.pairs) {
+        if ((q.face_a == c.face_left && q.face_b == c.face_right) ||
+            (q.face_b == c.face_left && q.face_a == c.face_right)) {
+          EXPECT_LE(q.friction.margin_rad, safe.friction.margin_rad + 1e-12);
+        }
+      }
+      // Each score: the movement and the pair's cost.
+      EXPECT_GE(c.score_m, c.movement_m);
+    }
+    EXPECT_GE(safe.friction.margin_rad, near.friction.margin_rad);
+  }
 }
 
 }  // namespace

@@ -25,7 +25,10 @@ struct PhaseRecord {
 
 /// The settings of every stage the mission runs.
 struct MissionConfig {
-  MissionConfig() { grip.reach_past_m = 0.04; }  // room to close onto a face the map misplaced
+  MissionConfig() {
+    grip.reach_past_m = 0.04;   // room to close onto a face the map misplaced
+    grip.evaluate_all = false;  // the same plan from far fewer poses
+  }
 
   perception::PlaneDetectorConfig detector = perception::DetectorPreset("paper");
   perception::ObjectEstimatorConfig object;

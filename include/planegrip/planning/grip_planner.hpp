@@ -58,14 +58,25 @@ struct GripPlannerConfig {
   double friction = 0.5;
   double friction_safety = 1.5;
   double believed_mass_kg = 0.5;
+  /// A pair's score adds to the robot's movement (m) what its grip costs: each radian of
+  /// friction margin it lacks against a parallel pair's, and each newton of squeeze a hand
+  /// needs for the believed weight. Parallel pairs all cost the same: movement decides, as in
+  /// the paper. The defaults: a degree of margin is worth 8.7 mm of travel, a newton 5 mm.
+  double margin_weight_m_per_rad = 0.5;
+  double squeeze_weight_m_per_n = 0.005;
+  /// Evaluate every pose of every pair (true: the candidates show all of them, as the paper's
+  /// Fig. 10 does), or the poses in the order of their score, stopping once no pose left can
+  /// beat the best feasible one (false: the same plan, far fewer poses; the mission's way).
+  bool evaluate_all = true;
 };
 
 /// Two flat hands squeezing an object between two faces hold it by friction when the line
 /// between the contacts lies inside both faces' friction cones.
 struct FrictionGrip {
-  bool holds = false;         ///< inside both cones (with the safety factor)
-  double deviation_rad = 0.0; ///< beta: the larger angle between the line and a face's inward normal
-  double margin_rad = 0.0;    ///< atan(mu / safety) - beta: the angle left inside the cones
+  bool holds = false;  ///< inside both cones (with the safety factor)
+  double deviation_rad =
+      0.0;                  ///< beta: the larger angle between the line and a face's inward normal
+  double margin_rad = 0.0;  ///< atan(mu / safety) - beta: the angle left inside the cones
   /// Each hand's push (normal force, N) that holds the weight: with the pushes along the
   /// inward normals and the line at beta to each, friction must carry the half weight and
   /// the push's part along the other face, N tan(beta): (m g / 2) / sqrt(mu'^2 - tan^2 beta),
@@ -96,11 +107,11 @@ bool ArmHitsObject(const kinematics::LegModel& leg, const std::array<double, 4>&
                    double top_z_m, double clearance_m);
 
 enum class GripStatus {
-  kNoParallelPair,  ///< no two grippable faces are parallel
-  kTooWide,         ///< parallel pairs exist, but all are wider than the hands' span
-  kHandOffFace,     ///< every pair within the span leaves a hand off its face
+  kNoParallelPair,        ///< no two grippable faces are parallel
+  kTooWide,               ///< parallel pairs exist, but all are wider than the hands' span
+  kHandOffFace,           ///< every pair within the span leaves a hand off its face
   kOutsideFrictionCones,  ///< or its squeeze line leaves the faces' friction cones
-  kNoFeasiblePose,  ///< no pose R on any pair's line f passes reach, limits and clearance
+  kNoFeasiblePose,        ///< no pose R on any pair's line f passes reach, limits and clearance
   kOk,
 };
 std::string to_string(GripStatus status);
@@ -111,6 +122,7 @@ struct GripCandidate {
   int face_right = -1;
   Pose2 X_WR;  ///< the robot's pose on the line f, facing along it
   double movement_m = 0.0;
+  double score_m = 0.0;  ///< movement plus the pair's grip cost (GripPlannerConfig's weights)
   bool feasible = false;
   std::string rejected_because;  ///< empty when feasible
   std::array<double, 4> q_left{}, q_right{};
@@ -130,16 +142,18 @@ struct GripPlan {
   FrictionGrip friction;                    ///< the chosen pair's
 };
 
-/// Plans the grip: candidate pairs of parallel faces (horizontal and small faces left out,
-/// separation within the span); for each, the line AB between the face centres on the floor,
-/// the line f through its midpoint C perpendicular to it, poses R sampled along f on both
-/// sides of C facing C, and inverse kinematics for both hands to their face centres, the
-/// hands pointing along AB. R is feasible when both arms have a solution within limits (at
+/// Plans the grip: candidate pairs of parallel faces, or of faces whose squeeze line lies
+/// inside both friction cones (horizontal and small faces left out, separation within the
+/// span); for each, the line AB between the face centres on the floor, the line f through its
+/// midpoint C perpendicular to it, poses R sampled along f on both sides of C facing C, and
+/// inverse kinematics for both hands to their face centres, the hands pointing along AB for a
+/// parallel pair (the paper's), and each along its face's inward normal, its pad flat on the
+/// face, for one that is not. R is feasible when both arms have a solution within limits (at
 /// the face centres, and at the approach and lift points), the body clears `footprint_W`
 /// (the object's outline on the floor), the arms clear the object's volume, and each tip
-/// lands inside its face with the margin. The nearest feasible R to `X_WB` wins (movement =
-/// translation; the smaller turn breaks ties), refined by bisection to the edge of the feasible
-/// stretch.
+/// lands inside its face with the margin. The feasible R with the lowest score wins (the
+/// movement from `X_WB`, its translation, plus the pair's grip cost; the smaller turn breaks
+/// ties), refined by bisection to the edge of the feasible stretch.
 /// The most faces PlanGrip takes: every pair is tried, with a few hundred poses each (64 faces
 /// are 2016 pairs, under a second; 256 took 8 s and 1.5 GB). InputError above it.
 constexpr size_t kMaxGripFaces = 64;
