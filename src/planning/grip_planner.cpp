@@ -371,19 +371,14 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     }
     const double left_z = faces[candidate.face_left].centre_W.z();
     const double right_z = faces[candidate.face_right].centre_W.z();
-    // Hands point along AB, the left one towards the right face and the other way round (a
-    // parallel pair, the paper's); or each along its face's inward normal, the pad flat on it.
+    // Hands point along AB: the left one towards the right face and the other way round. For
+    // faces that are not parallel too: the two pushes are then on one line, the squeeze line
+    // inside both cones. (Each hand along its own face's inward normal, its pad flat on the
+    // face, pushes off that line: the pushes' sum is sideways and friction must hold it. A
+    // heptagonal prism square to the robot was carried in 5 of 20 runs so, 20 of 20 along AB.)
     const Eigen::Vector2d across = right_R - left_R;
-    double left_yaw = std::atan2(across.y(), across.x());
-    double right_yaw = std::atan2(-across.y(), -across.x());
-    if (!pair.parallel) {
-      const Eigen::Vector2d in_left =
-          Rotation2(X_RW.yaw_rad) * -faces[candidate.face_left].normal_W.head<2>();
-      const Eigen::Vector2d in_right =
-          Rotation2(X_RW.yaw_rad) * -faces[candidate.face_right].normal_W.head<2>();
-      left_yaw = std::atan2(in_left.y(), in_left.x());
-      right_yaw = std::atan2(in_right.y(), in_right.x());
-    }
+    const double left_yaw = std::atan2(across.y(), across.x());
+    const double right_yaw = std::atan2(-across.y(), -across.x());
     // Each arm's IK at its face centre; where the face is reached, also outside it along the
     // hand (the approach), past it, and above it (the lift), each solved once.
     struct ArmIk {

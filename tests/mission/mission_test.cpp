@@ -207,6 +207,29 @@ TEST(RunMission, TheShippedScenesAreCarriedOrTheTooWideBoxRefused) {
   }
 }
 
+TEST(RunMission, RegularPrismsAtOtherYawsAndOffsetsAreCarriedOrRefused) {
+  // Beside the shipped scenes' poses: 33 deg off the axis and 50 mm to the right.
+  for (const int sides : {3, 5, 7, 8}) {
+    sim::Scene scene;
+    scene.object.shape = sim::ObjectShape::kPrism;
+    scene.object.sides = sides;
+    scene.object.circumradius_m = 0.13;
+    scene.object.X_WO = {{0.58, -0.05}, 33.0 * kDeg};
+    scene.object.friction = 0.8;
+    scene.seed = 3;
+    MissionConfig config;
+    config.grip.friction = 0.6;  // the pentagon needs it (as its shipped scene says)
+    const Outcome run = RunScene(scene, config);
+    if (sides == 3) {  // 30 deg off the normals, outside cones of 21.8 deg
+      EXPECT_EQ(run.report.state, MissionState::kNoGrippablePair) << run.report.message;
+      EXPECT_EQ(std::count(run.calls.begin(), run.calls.end(), "arms"), 0);
+    } else {
+      EXPECT_EQ(run.report.state, MissionState::kCarried) << sides << ": " << run.report.message;
+      EXPECT_TRUE(run.physics.carried) << sides;
+    }
+  }
+}
+
 TEST(RunMission, AnOctagonWhoseThreeViewsShowNoPairIsCarriedAfterAFurtherView) {
   // A regular octagonal prism 7 deg off the robot's axis: O, P and Q see its front faces and
   // its right side, whose partners all face away (seed from `trials --seed 1`, its run 0).

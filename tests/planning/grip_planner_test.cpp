@@ -278,9 +278,9 @@ TEST(PlanGrip, ThePlanInScoreOrderIsTheExhaustiveOneFromFewerPoses) {
   }
 }
 
-TEST(PlanGrip, PadsLieFlatOnFacesThatAreNotParallel) {
-  // A heptagonal prism has no parallel sides: each hand points along its face's inward
-  // normal (the wrist's yaw), its tip on the face centre.
+TEST(PlanGrip, OnFacesThatAreNotParallelTheHandsPushOnTheSqueezeLine) {
+  // A heptagonal prism has no parallel sides: the hands point at each other along AB, the line
+  // between the face centres, inside both friction cones; the tips on the face centres.
   const kinematics::RobotModel robot = Robot();
   const sim::ObjectSpec prism = Prism(7, 20.0);
   const std::vector<Eigen::Vector2d> footprint = sim::ObjectFootprint(prism);
@@ -288,14 +288,18 @@ TEST(PlanGrip, PadsLieFlatOnFacesThatAreNotParallel) {
   const GripPlan dut = PlanGrip(faces, footprint, Pose2{}, robot, {});
   ASSERT_EQ(dut.status, GripStatus::kOk) << dut.message;
   EXPECT_GT(dut.friction.deviation_rad, 10 * kDeg);  // 12.9 deg: not parallel
-  for (const auto& [leg, q, face] :
-       {std::make_tuple(robot.left_hand, dut.q_left, dut.face_left),
-        std::make_tuple(robot.right_hand, dut.q_right, dut.face_right)}) {
+  const Eigen::Vector3d a = faces[dut.face_left].centre_W, b = faces[dut.face_right].centre_W;
+  const Eigen::Vector3d ab = Eigen::Vector3d(b.x() - a.x(), b.y() - a.y(), 0.0).normalized();
+  for (const auto& [leg, q, face, towards] :
+       {std::make_tuple(robot.left_hand, dut.q_left, dut.face_left, ab),
+        std::make_tuple(robot.right_hand, dut.q_right, dut.face_right, Eigen::Vector3d(-ab))}) {
     const Eigen::Isometry3d X_WT =
         ToIsometry3(dut.X_WR) * kinematics::ForwardKinematics(robot.legs[leg], q);
     EXPECT_LT((X_WT.translation() - faces[face].centre_W).norm(), 1e-9);
-    const Eigen::Vector3d pointing = X_WT.linear().col(0);
-    EXPECT_NEAR(pointing.dot(-faces[face].normal_W), 1.0, 1e-9);  // flat on the face
+    EXPECT_NEAR(X_WT.linear().col(0).dot(towards), 1.0, 1e-9);
+    // Inside the face's cone: the push leans on the face by the pair's deviation at most.
+    EXPECT_GE(X_WT.linear().col(0).dot(-faces[face].normal_W),
+              std::cos(dut.friction.deviation_rad) - 1e-9);
   }
 }
 

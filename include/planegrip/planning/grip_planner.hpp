@@ -146,13 +146,12 @@ struct GripPlan {
 /// inside both friction cones (horizontal and small faces left out, separation within the
 /// span); for each, the line AB between the face centres on the floor, the line f through its
 /// midpoint C perpendicular to it, poses R sampled along f on both sides of C facing C, and
-/// inverse kinematics for both hands to their face centres, the hands pointing along AB for a
-/// parallel pair (the paper's), and each along its face's inward normal, its pad flat on the
-/// face, for one that is not. R is feasible when both arms have a solution within limits (at
-/// the face centres, and at the approach and lift points), the body clears `footprint_W`
-/// (the object's outline on the floor), the arms clear the object's volume, and each tip
-/// lands inside its face with the margin. The feasible R with the lowest score wins (the
-/// movement from `X_WB`, its translation, plus the pair's grip cost; the smaller turn breaks
+/// inverse kinematics for both hands to their face centres, the hands pointing along AB (for a
+/// pair that is not parallel too: both push on the squeeze line). R is feasible when both arms have
+/// a solution within limits (at the face centres, and at the approach and lift points), the body
+/// clears `footprint_W` (the object's outline on the floor), the arms clear the object's volume,
+/// and each tip lands inside its face with the margin. The feasible R with the lowest score wins
+/// (the movement from `X_WB`, its translation, plus the pair's grip cost; the smaller turn breaks
 /// ties), refined by bisection to the edge of the feasible stretch.
 /// The most faces PlanGrip takes: every pair is tried, with a few hundred poses each (64 faces
 /// are 2016 pairs, under a second; 256 took 8 s and 1.5 GB). InputError above it.
