@@ -375,7 +375,8 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     // faces that are not parallel too: the two pushes are then on one line, the squeeze line
     // inside both cones. (Each hand along its own face's inward normal, its pad flat on the
     // face, pushes off that line: the pushes' sum is sideways and friction must hold it. A
-    // heptagonal prism square to the robot was carried in 5 of 20 runs so, 20 of 20 along AB.)
+    // heptagonal prism square to the robot was carried in 5 of 20 runs so, 20 of 20 along AB.
+    // Pads flat on their faces with both pushes still on AB: 18 of 20, and false carries.)
     const Eigen::Vector2d across = right_R - left_R;
     const double left_yaw = std::atan2(across.y(), across.x());
     const double right_yaw = std::atan2(-across.y(), -across.x());

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "planegrip/io/robot_loader.hpp"
+#include "planegrip/planning/grip_motion.hpp"
 #include "planegrip/sim/scene.hpp"
 
 namespace planegrip::planning {
@@ -340,6 +341,23 @@ TEST(PlanGrip, TheScoreWeighsAPairsMarginAgainstTheMovement) {
     }
     EXPECT_GE(safe.friction.margin_rad, near.friction.margin_rad);
   }
+}
+
+TEST(PlanGripMotion, SqueezesAtLeastWhatThePairNeedsForTheBelievedWeight) {
+  const kinematics::RobotModel robot = Robot();
+  const sim::ObjectSpec box;
+  const std::vector<GripFace> faces = Faces(box, {"left", "right"});
+  GripPlannerConfig config;
+  const GripPlan plan = PlanGrip(faces, sim::ObjectFootprint(box), kQ, robot, config);
+  ASSERT_EQ(plan.status, GripStatus::kOk);
+  GripMotionConfig light;
+  light.squeeze_force_n = 2.0;
+  light.contact_force_n = 0.5;
+  // 0.5 kg believed, friction 1/3 after the safety factor: 7.36 N a hand, above the 2 N asked.
+  const GripMotion raised = PlanGripMotion(plan, 0.15, robot, config, light);
+  EXPECT_NEAR(raised.config.squeeze_force_n, 0.5 * 0.5 * 9.81 * 3.0, 1e-9);
+  // The default 15 N is more than that: kept.
+  EXPECT_EQ(PlanGripMotion(plan, 0.15, robot, config, {}).config.squeeze_force_n, 15.0);
 }
 
 }  // namespace

@@ -25,7 +25,8 @@ struct Planned {
   planning::GripMotion motion;
 };
 Planned PlanFromTruth(const ObjectSpec& object, const kinematics::RobotModel& robot,
-                      const Pose2& X_WB, const planning::GripMotionConfig& motion_config) {
+                      const Pose2& X_WB, const planning::GripMotionConfig& motion_config,
+                      double believed_mass_kg = 0.5) {
   std::vector<planning::GripFace> faces;
   for (const SceneFace& f : ObjectFaces(object, X_WB)) {
     if (f.name != "top") faces.push_back(io::ToGripFace(f));
@@ -33,6 +34,7 @@ Planned PlanFromTruth(const ObjectSpec& object, const kinematics::RobotModel& ro
   Planned p;
   planning::GripPlannerConfig grip;
   grip.reach_past_m = 0.04;  // as the mission plans: room to close past the expected face
+  grip.believed_mass_kg = believed_mass_kg;
   p.plan = planning::PlanGrip(faces, ObjectFootprint(object), X_WB, robot, grip);
   EXPECT_EQ(p.plan.status, planning::GripStatus::kOk) << p.plan.message;
   double top = 0.0;
@@ -51,9 +53,9 @@ struct Gripped {
 };
 Gripped GripAtThePlannedPose(const ObjectSpec& object,
                              const planning::GripMotionConfig& motion_config = {},
-                             const PhysicsConfig& physics = {}) {
+                             const PhysicsConfig& physics = {}, double believed_mass_kg = 0.5) {
   const kinematics::RobotModel robot = Robot();
-  const Planned p = PlanFromTruth(object, robot, Pose2{}, motion_config);
+  const Planned p = PlanFromTruth(object, robot, Pose2{}, motion_config, believed_mass_kg);
   Scene scene;
   scene.object = object;
   scene.robot_start = p.plan.X_WR;
@@ -103,7 +105,9 @@ TEST(GripPhysics, ABoxSqueezedTooLightlySlipsAndTheArmsAreStowed) {
   planning::GripMotionConfig light;
   light.squeeze_force_n = 2.0;  // 2 x 0.6 x 2 N of friction against 3.9 N of weight
   light.contact_force_n = 0.5;
-  const Gripped g = GripAtThePlannedPose(box, light);
+  // Told the box weighs 0.1 kg, the planner asks for no more (1.5 N a hand); told 0.5 kg it
+  // would have raised the squeeze to 7.4 N.
+  const Gripped g = GripAtThePlannedPose(box, light, {}, 0.1);
   EXPECT_EQ(g.outcome.failure, mission::GripFailure::kNotLifted) << g.outcome.message;
   EXPECT_EQ(g.outcome.phase, "lift");
   EXPECT_FALSE(g.judged.lifted);
