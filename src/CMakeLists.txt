@@ -1,5 +1,5 @@
 planegrip_add_library(core
-  SOURCES core/polygon.cpp core/plane_fit.cpp
+  SOURCES core/polygon.cpp core/plane_fit.cpp core/eigen_batch.cpp
   DEPENDS Eigen3::Eigen)
 
 planegrip_add_library(sensor

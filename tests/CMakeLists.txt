@@ -24,7 +24,7 @@ function(planegrip_add_test name)
 endfunction()
 
 planegrip_add_test(core_test
-  SOURCES core/plane_fit_test.cpp core/polygon_test.cpp
+  SOURCES core/plane_fit_test.cpp core/polygon_test.cpp core/eigen_batch_test.cpp
   DEPENDS planegrip::core)
 planegrip_add_test(sensor_test
   SOURCES sensor/camera_model_test.cpp sensor/organized_cloud_test.cpp

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 
+#include "planegrip/core/eigen_batch.hpp"
 #include "planegrip/core/error.hpp"
 
 #if defined(__SSE2__)
@@ -22,20 +23,21 @@ constexpr int kMaxPlanes = 65535;  // labels are 16-bit
 constexpr int kColumnSums = 11;
 constexpr int kRefX = 11, kRefY = 12, kRefZ = 13, kJump = 14, kFirstColumn = 15;
 constexpr int kStripArrays = 16;
-// The fields of the cell batch. In: a cell's matrix (scatter / count: 3 diagonal, 3
-// off-diagonal entries), count, planarity limit squared, noise sigma and grid factor. Out:
-// lambda_0 (NaN: not planar) and the last Newton step, the unit normal (unoriented), the
-// cosine of the cell's normal tolerance and its footprint.
-// clang-format off
+// The fields of the cell batch: the eigen batch's (core/eigen_batch.hpp: a cell's matrix,
+// scatter / count, and its planarity limit squared; lambda_0..2 and the normal, unoriented),
+// then the cell's own. In: count, noise sigma and grid factor. Out: the cosine of the cell's
+// normal tolerance and its footprint.
 enum BatchField {
-  kM00, kM11, kM22, kM01, kM12, kM02, kCount, kLimit2, kSigma, kGrid,  // in
-  kLambda, kStep, kNx, kNy, kNz, kCosTolerance, kFootprint,             // out
+  kCount = kEigenBatchFields,
+  kSigma,
+  kGrid,  // in
+  kCosTolerance,
+  kFootprint,  // out
   kBatchFields
 };
-// clang-format on
-// Newton steps from t = 0 for every cell of a batch. Six settle (to kCellEigenTolerance) all
-// but about 5 % of the noise-dominated cells of the pico frame (five: 11 %, seven: 3 %, no
-// faster); those few go on in ComputeSmallestEigenpair.
+// Newton steps from t = 0 for every cell of a batch before the few not settled (to
+// kCellEigenTolerance) go on in ComputeSmallestEigenpair (the count measured:
+// docs/BENCHMARK.md).
 constexpr int kCellNewtonSteps = 6;
 // A cell's sum of one array over its columns: K of them, or `columns` for K = 0.
 template <int K>
@@ -97,8 +99,8 @@ constexpr double kRayProjectionMinCos = 0.3;  // hull points move along rays ste
 // noise model and its normal is within about 75 deg of the ray to its centroid (|cos| at
 // least 0.25). One seen more nearly edge-on passes close to the viewpoint, which is what a
 // line of pixels or a shadow's edge fits too; it is kept only if its pixels fit it far
-// better than the noise (at most 0.6 sigma: true faces seen at 75-87 deg leave 0.4-0.5 sigma
-// on ABW, the false ones 0.8-1.1 sigma), and never beyond 87 deg (docs/BENCHMARK.md).
+// better than the noise (at most 0.6 sigma), and never beyond 87 deg (what true and false
+// faces leave on ABW: docs/BENCHMARK.md).
 constexpr double kLeftoverMaxRmsSigmas = 1.2;
 constexpr double kLeftoverMinViewCos = 0.25;
 constexpr double kLeftoverGrazingMaxRmsSigmas = 0.6;
@@ -424,11 +426,11 @@ bool PlaneDetector::StartCell(const float* sums, const Eigen::Vector3d& ref, int
   cell->depth = static_cast<float>(depth);
   double* b = cell_batch_.data() + slot;
   const size_t s = batch_stride_;
-  b[kM00 * s] = scatter(0, 0) * inv_n, b[kM11 * s] = scatter(1, 1) * inv_n;
-  b[kM22 * s] = scatter(2, 2) * inv_n, b[kM01 * s] = scatter(0, 1) * inv_n;
-  b[kM12 * s] = scatter(1, 2) * inv_n, b[kM02 * s] = scatter(0, 2) * inv_n;
+  b[kBatchM00 * s] = scatter(0, 0) * inv_n, b[kBatchM11 * s] = scatter(1, 1) * inv_n;
+  b[kBatchM22 * s] = scatter(2, 2) * inv_n, b[kBatchM01 * s] = scatter(0, 1) * inv_n;
+  b[kBatchM12 * s] = scatter(1, 2) * inv_n, b[kBatchM02 * s] = scatter(0, 2) * inv_n;
   b[kCount * s] = n;
-  b[kLimit2 * s] = limit * limit;
+  b[kBatchLimit * s] = limit * limit;
   b[kSigma * s] = Sigma(depth);
   // A regular grid of a x b spacing has in-plane variances a^2 (w^2 - 1) / 12 and
   // b^2 (h^2 - 1) / 12, so the area per pixel follows from the two larger eigenvalues.
@@ -439,88 +441,26 @@ bool PlaneDetector::StartCell(const float* sums, const Eigen::Vector3d& ref, int
   return true;
 }
 
-// The eigen-structure of every cell of the batch, two cells at a time (SSE2, NEON) and
-// without branches: one cell alone is a chain of dependent divisions and square roots, and
-// cells side by side keep the units busy. lambda_0 by kCellNewtonSteps Newton steps on
-// det(M - t I) from t = 0 (ComputeSmallestEigenpair's method), then as there lambda_1 and
-// lambda_2 from the trace and the minors and the normal as the largest cross product of two
-// rows of M - lambda_0 I. A cell whose matrix makes no sense (rank below 2, NaN from an
-// invalid reference) gets lambda_0 = NaN.
+// The eigen-structure of every cell of the batch (SolveEigenBatch), and from it each cell's
+// normal tolerance and footprint, two cells at a time.
 void PlaneDetector::SolveCellBatch(int count) {
   double* b = cell_batch_.data();
   const size_t s = batch_stride_;
-  if (count % 2 == 1) {  // pad with the identity, a harmless matrix
-    for (int f = kM00; f <= kGrid; ++f) b[f * s + count] = f <= kM22 || f >= kCount ? 1.0 : 0.0;
+  if (count % 2 == 1) {  // the padding cell's own fields, harmless
+    for (int f : {kCount, kSigma, kGrid}) b[f * s + count] = 1.0;
   }
+  SolveEigenBatch(b, s, count, kCellNewtonSteps, kCellEigenTolerance);
   const auto load = [&](int field, int i) {
     V2d v;
     std::memcpy(&v, b + field * s + i, sizeof v);
     return v;
   };
   const auto store = [&](int field, int i, V2d v) { std::memcpy(b + field * s + i, &v, sizeof v); };
-  const V2d zero{0.0, 0.0}, nan = zero + std::numeric_limits<double>::quiet_NaN();
-  for (int i = 0; i < count; i += 2) {
-    const V2d a = load(kM00, i), bb = load(kM11, i), c = load(kM22, i);
-    const V2d d = load(kM01, i), e = load(kM12, i), f = load(kM02, i);
-    const V2d trace = a + bb + c;
-    const V2d minors = a * bb + bb * c + a * c - d * d - e * e - f * f;
-    const V2d det = a * (bb * c - e * e) - d * (d * c - e * f) + f * (d * e - bb * f);
-    V2d t = zero, step = zero;
-    for (int iteration = 0; iteration < kCellNewtonSteps; ++iteration) {
-      const V2d p = ((trace - t) * t - minors) * t + det;
-      const V2d slope = (2.0 * trace - 3.0 * t) * t - minors;
-      step = -p / slope;
-      t += step;
-    }
-    const auto rank_two = trace > zero && minors > 1e-12 * trace * trace;
-    store(kLambda, i, rank_two ? t : nan);
-    store(kStep, i, step);
-  }
-  // The few cells that could be planar but have not settled go on one by one.
-  for (int i = 0; i < count; ++i) {
-    double& lambda = b[kLambda * s + i];
-    const double limit2 = b[kLimit2 * s + i];
-    if (!(lambda <= limit2) || std::abs(b[kStep * s + i]) <= kCellEigenTolerance * lambda) continue;
-    Eigen::Matrix3d m;
-    m << b[kM00 * s + i], b[kM01 * s + i], b[kM02 * s + i], b[kM01 * s + i], b[kM11 * s + i],
-        b[kM12 * s + i], b[kM02 * s + i], b[kM12 * s + i], b[kM22 * s + i];
-    const SmallestEigenpair eigen = ComputeSmallestEigenpair(m, limit2, 16, kCellEigenTolerance);
-    lambda = eigen.valid ? eigen.smallest : std::numeric_limits<double>::quiet_NaN();
-  }
+  const V2d zero{0.0, 0.0};
   const double cap = 0.5 * M_PI - config_.normal_tolerance_rad;
   const V2d cos_tolerance = zero + cos_tolerance_, sin_tolerance = zero + sin_tolerance_;
   for (int i = 0; i < count; i += 2) {
-    const V2d a = load(kM00, i), bb = load(kM11, i), c = load(kM22, i);
-    const V2d d = load(kM01, i), e = load(kM12, i), f = load(kM02, i);
-    V2d t = load(kLambda, i);
-    t = t > zero ? t : zero;  // also NaN to 0: those cells are rejected anyway
-    const V2d trace = a + bb + c;
-    const V2d minors = a * bb + bb * c + a * c - d * d - e * e - f * f;
-    // lambda_1 + lambda_2 = trace - lambda_0; lambda_1 lambda_2 = minors - lambda_0 (sum).
-    const V2d sum = trace - t;
-    V2d product = minors - t * sum;
-    product = product > zero ? product : zero;
-    V2d discriminant = 0.25 * sum * sum - product;
-    discriminant = discriminant > zero ? discriminant : zero;
-    const V2d largest = 0.5 * sum + Sqrt2(discriminant);
-    const V2d middle = largest > zero ? product / largest : zero;
-    // The normal: the largest cross product of two rows of M - lambda_0 I.
-    const V2d r00 = a - t, r11 = bb - t, r22 = c - t;
-    const V2d c01x = d * e - f * r11, c01y = f * d - r00 * e, c01z = r00 * r11 - d * d;
-    const V2d c02x = d * r22 - f * e, c02y = f * f - r00 * r22, c02z = r00 * e - d * f;
-    const V2d c12x = r11 * r22 - e * e, c12y = e * f - d * r22, c12z = d * e - r11 * f;
-    const V2d n01 = c01x * c01x + c01y * c01y + c01z * c01z;
-    const V2d n02 = c02x * c02x + c02y * c02y + c02z * c02z;
-    const V2d n12 = c12x * c12x + c12y * c12y + c12z * c12z;
-    const auto pick01 = n01 >= n02 && n01 >= n12, pick02 = !pick01 && n02 >= n12;
-    const V2d nx = pick01 ? c01x : pick02 ? c02x : c12x;
-    const V2d ny = pick01 ? c01y : pick02 ? c02y : c12y;
-    const V2d nz = pick01 ? c01z : pick02 ? c02z : c12z;
-    const V2d norm2 = pick01 ? n01 : pick02 ? n02 : n12;
-    const V2d inv_norm = 1.0 / Sqrt2(norm2);  // inf for a zero vector: rejected as not finite
-    store(kNx, i, nx * inv_norm);
-    store(kNy, i, ny * inv_norm);
-    store(kNz, i, nz * inv_norm);
+    const V2d middle = load(kBatchLambda1, i), largest = load(kBatchLambda2, i);
     // Normal agreement for a cell: the tolerance widened by three times what the sensor
     // noise alone does to the normal of a cell this small (sigma / sqrt(N lambda_1)), up to
     // pi / 2 in all (a noise-dominated normal: any normal joins). cos(tolerance + widening)
@@ -554,8 +494,8 @@ void PlaneDetector::SolveCellBatch(int count) {
 void PlaneDetector::FinishCell(int slot, Cell* cell) const {
   const double* b = cell_batch_.data() + slot;
   const size_t s = batch_stride_;
-  const double lambda = b[kLambda * s], limit2 = b[kLimit2 * s];
-  const Eigen::Vector3d vector(b[kNx * s], b[kNy * s], b[kNz * s]);
+  const double lambda = b[kBatchLambda0 * s], limit2 = b[kBatchLimit * s];
+  const Eigen::Vector3d vector(b[kBatchNx * s], b[kBatchNy * s], b[kBatchNz * s]);
   if (!(lambda <= limit2) || !vector.allFinite()) return;  // NaN lambda fails too
   const Eigen::Vector3d& mean = cell->moments.mean;
   cell->planar = true;

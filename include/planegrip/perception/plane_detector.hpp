@@ -58,8 +58,8 @@ struct PlaneDetectorConfig {
   /// are all in the plane), leaving out the edge pixels, where a range sensor mixes two
   /// surfaces and which growing takes within the noise; a plane with fewer than half its
   /// pixels off its edge is fitted to all of them. Its centroid and RMS are still of all its
-  /// pixels. Costs a pass over the labels (on ABW it lowers the orientation error from 1.40
-  /// to 1.26 deg; on the 640 x 480 Kinect frame it costs about 0.15 ms).
+  /// pixels. Costs a pass over the labels (its effect on ABW's orientation error and its
+  /// cost per Kinect frame: docs/BENCHMARK.md).
   bool fit_interior_pixels = false;
   /// The sensor's depth noise, which sets every distance threshold above.
   sensor::DepthNoiseModel noise;

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The plane detector's outputs on every real frame in DATA_DIR, for checking that a change
+# leaves them byte-identical (issue 17: the detector split into stages): planes.json without
+# its runtime_ms, labels.png, for the Kinect frames (PNG and PCD) and every SegComp ABW image,
+# and the eval-segcomp table. Writes them under OUT; compare two runs with `diff -r`.
+# Usage: scripts/detector-outputs.sh BIN DATA_DIR OUT
+set -euo pipefail
+bin=$1 data=$2 out=$3
+rm -rf "$out"
+mkdir -p "$out"
+run() {  # name, detect arguments...
+  local name=$1
+  shift
+  "$bin" detect "$@" --out "$out/$name.tmp" >/dev/null
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d.pop("runtime_ms",None); print(json.dumps(d, indent=1, sort_keys=True))' \
+    "$out/$name.tmp/planes.json" >"$out/$name.planes.json"
+  cp "$out/$name.tmp/labels.png" "$out/$name.labels.png"
+  rm -rf "$out/$name.tmp"
+}
+for png in "$data"/kinect-box/box_*_depth_mm.png; do
+  run "$(basename "$png" .png)" "$png" --camera config/sensors/kinect_box.yaml --preset kinect
+done
+run milk_png "$data"/kinect-box/milk_cartoon_all_small_clorox_depth_mm.png \
+  --camera config/sensors/kinect_milk.yaml --preset kinect
+for pcd in "$data"/kinect-box/*.pcd; do run "$(basename "$pcd" .pcd)_pcd" "$pcd" --preset kinect; done
+for range in "$data"/segcomp-abw/abw.test.*.range; do run "$(basename "$range" .range)" "$range"; done
+"$bin" eval-segcomp "$data/segcomp-abw" >"$out/eval-segcomp.txt"
+echo "detector-outputs: $(ls "$out" | wc -l) files in $out"
