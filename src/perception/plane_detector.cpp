@@ -70,6 +70,18 @@ inline V4f Abs4(V4f v) {
                                V4i{0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff});
 }
 
+// The pixel stages' bound on a pixel's distance from its plane, in float: `sigmas` times the
+// sensor's noise at the pixel's depth (DepthNoiseModel::Sigma, whose a + d (b + q d) it is).
+struct PixelNoiseBound {
+  PixelNoiseBound(const sensor::DepthNoiseModel& noise, double sigmas)
+      : a(static_cast<float>(noise.constant_m)),
+        b(static_cast<float>(noise.linear)),
+        q(static_cast<float>(noise.quadratic_per_m)),
+        factor(static_cast<float>(sigmas)) {}
+  float operator()(float depth) const { return factor * (a + depth * (b + q * depth)); }
+  float a, b, q, factor;
+};
+
 // Whether the eight labels at p all equal `label`.
 inline bool SameEight(const uint16_t* p, uint16_t label) {
   using V8u = uint16_t __attribute__((vector_size(16)));
@@ -693,10 +705,7 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
   const float* ys = cloud.y.data();
   const float* zs = cloud.z.data();
   const float vz = static_cast<float>(viewpoint_m_.z());
-  const sensor::DepthNoiseModel& noise = config_.noise;
-  const float a = static_cast<float>(noise.constant_m), b = static_cast<float>(noise.linear);
-  const float q = static_cast<float>(noise.quadratic_per_m);
-  const float factor = static_cast<float>(config_.pixel_distance_sigmas);
+  const PixelNoiseBound within(config_.noise, config_.pixel_distance_sigmas);
   const bool pixel_stages = PixelStages();
 
   // The moments of one candidate's pixels in a cell, summed about `ref`, into its plane's.
@@ -798,10 +807,7 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
             if (!(z == z)) continue;
             const float x = xs[i], y = ys[i];
             const float depth = std::abs(z - vz);
-            if (!(std::abs(nx * x + ny * y + nz * z + d) <
-                  factor * (a + depth * (b + q * depth)))) {
-              continue;
-            }
+            if (!(std::abs(nx * x + ny * y + nz * z + d) < within(depth))) continue;
             labels[i] = label;
             if (!have_ref) ref = Eigen::Vector3f(x, y, z), have_ref = true;
             const float dx = x - ref.x(), dy = y - ref.y(), dz = z - ref.z();
@@ -836,7 +842,7 @@ void PlaneDetector::AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetec
           if (!(z == z)) continue;
           const float x = xs[i], y = ys[i];
           const float depth = std::abs(z - vz);
-          float best = factor * (a + depth * (b + q * depth));
+          float best = within(depth);
           int chosen = -1;
           for (int j = 0; j < count; ++j) {
             const float distance = std::abs(nx_[j] * x + ny_[j] * y + nz_[j] * z + d_[j]);
@@ -876,10 +882,7 @@ void PlaneDetector::GrowPixels(const sensor::OrganizedCloud& cloud, PlaneDetecti
   const int w = width_, h = height_;
   const float vz = static_cast<float>(viewpoint_m_.z());
   const float jump_ratio = static_cast<float>(config_.depth_jump_ratio);
-  const sensor::DepthNoiseModel& noise = config_.noise;
-  const float a = static_cast<float>(noise.constant_m), b = static_cast<float>(noise.linear);
-  const float q = static_cast<float>(noise.quadratic_per_m);
-  const float factor = static_cast<float>(config_.pixel_distance_sigmas);
+  const PixelNoiseBound within(config_.noise, config_.pixel_distance_sigmas);
   const auto unlabelled = [&](int i) { return labels[i] == 0 && zs[i] == zs[i]; };
   int tail = 0;
   for (int v = 0; v < h; ++v) {
@@ -909,7 +912,7 @@ void PlaneDetector::GrowPixels(const sensor::OrganizedCloud& cloud, PlaneDetecti
       const float depth = std::abs(z - vz);
       if (std::abs(z - zs[i]) > jump_ratio * depth) continue;
       const float distance = std::abs(nx * xs[j] + ny * ys[j] + nz * z + d);
-      if (distance > factor * (a + depth * (b + q * depth))) continue;
+      if (distance > within(depth)) continue;
       labels[j] = label;
       pixel_queue_[tail++] = j;
     }
