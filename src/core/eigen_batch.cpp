@@ -5,25 +5,10 @@
 #include <cstring>
 #include <limits>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "planegrip/core/plane.hpp"
+#include "planegrip/core/vector_registers.hpp"
 
 namespace planegrip {
-namespace {
-
-using V2d = double __attribute__((vector_size(16)));
-inline V2d Sqrt2(V2d v) {
-#if defined(__SSE2__)
-  return reinterpret_cast<V2d>(_mm_sqrt_pd(reinterpret_cast<__m128d>(v)));
-#else
-  return V2d{std::sqrt(v[0]), std::sqrt(v[1])};
-#endif
-}
-
-}  // namespace
 
 void SolveEigenBatch(double* b, size_t s, int count, int newton_steps, double relative_tolerance) {
   if (count % 2 == 1) {  // pad with the identity, a harmless matrix

@@ -8,10 +8,7 @@
 
 #include "planegrip/core/eigen_batch.hpp"
 #include "planegrip/core/error.hpp"
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include "planegrip/core/vector_registers.hpp"
 
 namespace planegrip::perception {
 
@@ -51,14 +48,6 @@ inline float SumColumns(const float* column, int columns) {
 // masked away, not multiplied by zero).
 using V4f = float __attribute__((vector_size(16)));
 using V4i = int32_t __attribute__((vector_size(16)));
-using V2d = double __attribute__((vector_size(16)));
-inline V2d Sqrt2(V2d v) {
-#if defined(__SSE2__)
-  return reinterpret_cast<V2d>(_mm_sqrt_pd(reinterpret_cast<__m128d>(v)));
-#else
-  return V2d{std::sqrt(v[0]), std::sqrt(v[1])};
-#endif
-}
 inline V4f Load4(const float* p) {
   V4f v;
   std::memcpy(&v, p, sizeof v);
