@@ -231,6 +231,14 @@ void ValidateConfig(const FurtherViewConfig& c) {
   if (!(c.fov_margin_rad >= 0.0 && c.fov_margin_rad < 0.5)) fail("fov_margin_deg", "in [0, 28)");
   if (!(c.max_range_m > 0.0 && c.max_range_m <= 10.0)) fail("max_range_m", "in (0, 10]");
   if (!(c.max_step_rad > 0.01 && c.max_step_rad <= M_PI / 2)) fail("max_step_deg", "in (0.6, 90]");
+  if (!(c.max_turn_to_known_rad >= 0.0 && c.max_turn_to_known_rad <= M_PI / 3)) {
+    fail("max_turn_to_known_deg", "in [0, 60]");
+  }
+  if (!(c.known_within_rad > 0.0 && c.known_within_rad < M_PI / 2)) {
+    fail("known_within_deg", "in (0, 90)");
+  }
+  if (!(c.known_min_area_m2 >= 0.0 && c.known_min_area_m2 < 1.0))
+    fail("known_min_area_m2", "in [0, 1)");
 }
 
 namespace {
@@ -302,8 +310,31 @@ FurtherView PlanFurtherView(const std::vector<FaceOutline>& faces,
   narrowed.half_horizontal_fov_rad = sensor.half_horizontal_fov_rad - config.fov_margin_rad;
   const double clear = config.body_radius_m + config.clearance_m;
   for (const Side& side : sides) {
-    // The nearest pose on the side's line through the centre that sees the bound whole.
-    const Eigen::Vector2d u = side.u;
+    // Look from where a face the map has is in view too (turned from square on towards the
+    // robot first, in 5 deg steps), so that registration has a face to match: square on, a
+    // missing side's neighbours are edge-on. Then the nearest pose on that line through the
+    // centre that sees the bound whole.
+    Eigen::Vector2d u = side.u;
+    const double towards_robot =
+        side.u.x() * robot_dir.y() - side.u.y() * robot_dir.x() >= 0.0 ? 1.0 : -1.0;
+    bool sees_known = false;
+    for (double turn = 0.0; turn <= config.max_turn_to_known_rad + 1e-9 && !sees_known;
+         turn += 5.0 * M_PI / 180.0) {
+      for (const double sign : {towards_robot, -towards_robot}) {
+        const Eigen::Vector2d v = Rotation2(sign * turn) * side.u;
+        for (const auto& f : faces) {
+          const Eigen::Vector2d m = f.normal_W.head<2>();
+          if (m.norm() >= 0.9 && f.area_m2 >= config.known_min_area_m2 &&
+              AngleBetween(m, v) <= config.known_within_rad) {
+            sees_known = true;
+          }
+        }
+        if (sees_known) {
+          u = v;
+          break;
+        }
+      }
+    }
     bool found = false;
     for (double d = 0.1; d <= config.max_range_m + 1e-9 && !found; d += 0.01) {
       const Pose2 pose{centre + d * u, std::atan2(-u.y(), -u.x())};
@@ -356,7 +387,7 @@ FurtherView PlanFurtherView(const std::vector<FaceOutline>& faces,
       }
       view.waypoints.push_back(view.pose);
       view.ok = true;
-      view.looks_along_W = u;
+      view.looks_along_W = side.u;
       view.for_face = side.face;
       return view;
     }

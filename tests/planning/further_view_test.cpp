@@ -65,32 +65,53 @@ void ExpectClearWay(const FurtherView& view, const Pose2& start, const FurtherVi
   }
 }
 
+// Whether the robot at X_WB sees every corner of the bound, top and bottom, with the margin.
+bool SeesTheBound(const Pose2& X_WB, const FurtherViewConfig& config) {
+  ObservationPlannerConfig narrowed = Sensor();
+  narrowed.half_horizontal_fov_rad -= config.fov_margin_rad;
+  for (const auto& p : kBound) {
+    if (!CheckView({p, p, 0.15, 0.0}, X_WB, narrowed).ok()) return false;
+  }
+  return true;
+}
+
+// The angle of a direction, in degrees.
+double Deg(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()) / kDeg; }
+
 TEST(PlanFurtherView, LooksAtTheNearestSideAPartnerWouldFace) {
   // Seen: the front (-X) and the right (-Y). Missing: the back (their front's partner) and
-  // the left (the right's); from Q the left is nearer round the object.
+  // the left (the right's); from Q the left is nearer round the object. Square on, the front
+  // would be edge-on: the view turns towards the robot until the front is within 55 deg.
   const FurtherViewConfig config;
   const FurtherView dut = PlanFurtherView({BoxFace({-1, 0}), BoxFace({0, -1})}, kBound, 0.15, 0.0,
                                           kSeenFrom, kAtQ, 18.4 * kDeg, Sensor(), config);
   ASSERT_TRUE(dut.ok) << dut.message;
   EXPECT_EQ(dut.for_face, 1);
   EXPECT_NEAR(dut.looks_along_W.y(), 1.0, 1e-9);
-  EXPECT_NEAR(dut.pose.yaw_rad, -90.0 * kDeg, 1e-9);  // looking back at the box
+  const Eigen::Vector2d view = -dut.pose.Heading();  // from the object to the robot
+  EXPECT_GE(Deg(view), 90.0 + 30.0);                 // the front within 55 deg
+  EXPECT_LE(Deg(view), 90.0 + 45.0);                 // the left within 45 deg
   // The nearest such pose: the bound seen whole with the margin, the body clear of it.
-  ObjectExtent extent{{0.47, 0.16}, {0.70, 0.16}, 0.15, 0.0};
-  ObservationPlannerConfig narrowed = Sensor();
-  narrowed.half_horizontal_fov_rad -= config.fov_margin_rad;
-  EXPECT_TRUE(CheckView(extent, dut.pose, narrowed).ok());
-  EXPECT_GE(DistanceToPolygon(kBound, dut.pose.position_m),
-            config.body_radius_m + config.clearance_m - 1e-9);
-  const Pose2 nearer{dut.pose.position_m - Eigen::Vector2d(0, 0.02), dut.pose.yaw_rad};
-  EXPECT_FALSE(CheckView(extent, nearer, narrowed).ok() &&
-               DistanceToPolygon(kBound, nearer.position_m) >=
-                   config.body_radius_m + config.clearance_m);
+  const double clear = config.body_radius_m + config.clearance_m;
+  EXPECT_TRUE(SeesTheBound(dut.pose, config));
+  EXPECT_GE(DistanceToPolygon(kBound, dut.pose.position_m), clear - 1e-9);
+  const Pose2 nearer{dut.pose.position_m - 0.02 * view, dut.pose.yaw_rad};
+  EXPECT_FALSE(SeesTheBound(nearer, config) &&
+               DistanceToPolygon(kBound, nearer.position_m) >= clear);
   ExpectClearWay(dut, kAtQ, config);
+  // Not turned: square on to the left side.
+  FurtherViewConfig square = config;
+  square.max_turn_to_known_rad = 0.0;
+  const FurtherView on = PlanFurtherView({BoxFace({-1, 0}), BoxFace({0, -1})}, kBound, 0.15, 0.0,
+                                         kSeenFrom, kAtQ, 18.4 * kDeg, Sensor(), square);
+  ASSERT_TRUE(on.ok) << on.message;
+  EXPECT_NEAR(on.pose.yaw_rad, -90.0 * kDeg, 1e-9);
+  EXPECT_TRUE(SeesTheBound(on.pose, square));
 }
 
 TEST(PlanFurtherView, ASideLookedAtIsNotLookedAtAgainAndTheWayGoesTheShortSide) {
-  // A view from the left already: the back is next, round by the left (the shorter way).
+  // A view from the left already: the back is next, looked at from where the right face is
+  // in view too, and reached round by the left (the shorter way), never past the front.
   std::vector<Eigen::Vector2d> seen = kSeenFrom;
   seen.emplace_back(0.5725, 0.60);
   const FurtherViewConfig config;
@@ -99,9 +120,13 @@ TEST(PlanFurtherView, ASideLookedAtIsNotLookedAtAgainAndTheWayGoesTheShortSide) 
   ASSERT_TRUE(dut.ok) << dut.message;
   EXPECT_EQ(dut.for_face, 0);
   EXPECT_NEAR(dut.looks_along_W.x(), 1.0, 1e-9);
+  const Eigen::Vector2d view = -dut.pose.Heading();
+  EXPECT_LE(Deg(view), -90.0 + 55.0 + 1e-6);  // the right face within 55 deg
+  EXPECT_GE(Deg(view), -45.0 - 1e-6);         // the back within 45 deg
   EXPECT_GT(dut.pose.position_m.x(), 0.70);
-  EXPECT_GE(dut.waypoints.size(), 3u);  // 136 deg round, in moves of at most 20 deg
-  for (const Pose2& w : dut.waypoints) EXPECT_GT(w.position_m.y(), -0.05);
+  EXPECT_GE(dut.waypoints.size(), 3u);  // over 130 deg round, in moves of at most 20 deg
+  const Eigen::Vector2d centre(0.585, 0.0125);
+  for (const Pose2& w : dut.waypoints) EXPECT_LT(std::abs(Deg(w.position_m - centre)), 140.0);
   ExpectClearWay(dut, kAtQ, config);
 }
 

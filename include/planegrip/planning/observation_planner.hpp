@@ -138,6 +138,12 @@ struct FurtherViewConfig {
   double fov_margin_rad = 3.0 * M_PI / 180.0;  ///< the bound's extremes this far inside the image
   double max_range_m = 1.5;  ///< the pose at most this far from the object's centre
   double max_step_rad = 20.0 * M_PI / 180.0;  ///< around the object, in moves of at most this
+  /// The view turns from square on to the missing side by up to this, so that a face the map
+  /// has (at least known_min_area_m2, its normal within known_within_rad of the view) is seen
+  /// too and the view can be registered to the map.
+  double max_turn_to_known_rad = 45.0 * M_PI / 180.0;
+  double known_within_rad = 55.0 * M_PI / 180.0;
+  double known_min_area_m2 = 0.01;
 };
 /// Throws InputError naming the field when a setting is out of range.
 void ValidateConfig(const FurtherViewConfig& config);
