@@ -91,7 +91,6 @@ struct PairGeometry {
   int left = -1, right = -1;  // face indices as the robot at R sees them
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   Eigen::Vector2d f = Eigen::Vector2d::Zero();  // unit direction of the line f
-  bool parallel = true;
   double cost_m = 0.0;  // the grip's cost added to the movement (score)
 };
 
@@ -306,7 +305,6 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       pair.f = Eigen::Vector2d(-ab.y(), ab.x());
       pair.left = usable[a];  // fixed per pose below
       pair.right = usable[b];
-      pair.parallel = parallel;
       pair.cost_m = config.margin_weight_m_per_rad * (full_margin - friction.margin_rad) +
                     config.squeeze_weight_m_per_n * friction.squeeze_n;
       pairs.push_back(pair);
