@@ -7,8 +7,10 @@ planegrip_add_library(sensor
   DEPENDS planegrip::core)
 
 planegrip_add_library(perception
-  SOURCES perception/plane_detector.cpp perception/segmentation_score.cpp perception/detector_presets.cpp
-          perception/object_estimator.cpp
+  SOURCES perception/plane_detector.cpp perception/detector/cells.cpp
+          perception/detector/regions.cpp perception/detector/pixels.cpp
+          perception/detector/finish.cpp perception/segmentation_score.cpp
+          perception/detector_presets.cpp perception/object_estimator.cpp
   DEPENDS planegrip::core planegrip::sensor)
 
 planegrip_add_library(mapping
@@ -45,7 +47,9 @@ planegrip_add_library(io
 
 # The detector's per-pixel loops sum floats; letting the compiler reorder those sums is what
 # lets it vectorise them. NaN tests stay valid (no -ffinite-math-only).
-set_source_files_properties(perception/plane_detector.cpp sensor/organized_cloud.cpp
+set_source_files_properties(perception/plane_detector.cpp perception/detector/cells.cpp
+  perception/detector/regions.cpp perception/detector/pixels.cpp perception/detector/finish.cpp
+  sensor/organized_cloud.cpp
   PROPERTIES COMPILE_OPTIONS "-fassociative-math;-fno-signed-zeros;-fno-trapping-math;-fno-math-errno")
 
 # The link and the motor controller's side of it are portable (the firmware builds them too):

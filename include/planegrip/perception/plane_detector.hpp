@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -132,13 +133,17 @@ inline const Eigen::Vector3d* HullBegin(const PlaneDetection& detection,
 /// seeds first, joining a neighbour when both its normal and its distance agree with the
 /// plane; adjacent planes that agree are merged; planes of few cells are dropped; along the
 /// planes' boundaries each pixel goes to the nearest plane within the noise; finally each
-/// plane is refitted to its pixels.
+/// plane is refitted to its pixels. Each of those stages has its own file under
+/// src/perception/detector/, and Detect calls them in order.
 ///
 /// Depth, for the noise model, is a point's distance from the viewpoint along Z.
 class PlaneDetector {
  public:
   /// Throws InputError when the config is invalid.
   explicit PlaneDetector(const PlaneDetectorConfig& config);
+  ~PlaneDetector();
+  PlaneDetector(PlaneDetector&&) noexcept;
+  PlaneDetector& operator=(PlaneDetector&&) noexcept;
 
   /// Detects the planes of `cloud` into `result` (its storage is reused). Throws InputError
   /// when the cloud's arrays do not match its size. Invalid (NaN) points are ignored.
@@ -147,110 +152,11 @@ class PlaneDetector {
   const PlaneDetectorConfig& config() const { return config_; }
 
  private:
-  struct Cell {
-    PointMoments moments;  // valid only when planar
-    Eigen::Vector3f normal = Eigen::Vector3f::Zero();
-    float depth = 0.0f;          // mean depth, for the noise model
-    float footprint_m2 = 0.0f;   // surface area per pixel
-    float cos_tolerance = 1.0f;  // cosine of the normal tolerance for joining this cell
-    uint8_t seed_bucket = 0;     // seed order: residual relative to its limit, 0 best
-    Eigen::Vector3f ref_m = Eigen::Vector3f::Zero();  // a valid point of the cell
-    int valid = 0;
-    bool planar = false;
-  };
-
-  struct Region {
-    PointMoments moments;
-    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-    double offset = 0.0;
-    double mean_square = 0.0;   // mean squared residual at the last refit (lambda_0)
-    double fitted_count = 0.0;  // moments.count at the last refit
-    int cells = 0;
-    int parent = 0;              // union-find for merging
-    double footprint_sum = 0.0;  // sum over planar cells of valid * footprint
-    double footprint_pixels = 0.0;
-  };
-
-  void Prepare(int width, int height);
-  void FitCells(const sensor::OrganizedCloud& cloud);
-  template <int K>
-  void FitStrip(const sensor::OrganizedCloud& cloud, int cy);
-  bool StartCell(const float* sums, const Eigen::Vector3d& ref, int cell_width, int cell_height,
-                 Cell* cell, int slot);
-  void SolveCellBatch(int count);
-  void FinishCell(int slot, Cell* cell) const;
-  void GrowRegions();
-  void MergeRegions();
-  void SelectPlanes();
-  void AssignPixels(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
-  void GrowPixels(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
-  void FindLeftoverPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
-  void ContestBoundaries(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
-  void RecordPlanesNear(const uint16_t* labels, int u, int v);
-  void SumLabelledPixels(const sensor::OrganizedCloud& cloud, const PlaneDetection& result);
-  void ScanPlaneEdges(const sensor::OrganizedCloud& cloud, const uint16_t* labels);
-  void FinishPlanes(const sensor::OrganizedCloud& cloud, PlaneDetection* result);
-  bool MergeCoplanarPlanes(std::vector<DetectedPlane>* out);
-
-  /// How a refitted region is seen and how well it fits: |cos| between its normal and the
-  /// ray to its centroid, and its RMS residual in sigmas of the noise model there.
-  struct FitQuality {
-    double view_cos;
-    double rms_sigmas;
-  };
-  FitQuality Quality(const Region& region) const;
-  /// A region of cells seen nearly edge-on that fits them worse than the noise.
-  bool IsVeil(const Region& region) const;
-  int FindRoot(int region);
-  bool Refit(Region* region) const;
-  /// Whether any stage after the cells labels pixels one by one (grow_pixels, leftover).
-  bool PixelStages() const { return config_.grow_pixels || config_.leftover_min_pixels > 0; }
-  double Sigma(double depth_m) const { return config_.noise.Sigma(depth_m); }
+  /// The stages and what they hand each other (src/perception/detector/stages.hpp).
+  struct Stages;
 
   PlaneDetectorConfig config_;
-  double cos_tolerance_ = 0.0;
-  double sin_tolerance_ = 0.0;
-  double full_cell_grid_ = 0.0;
-  Eigen::Vector3d viewpoint_m_ = Eigen::Vector3d::Zero();
-  int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0;
-
-  std::vector<Cell> cells_;
-  std::vector<float> strip_;  ///< per-column sums and references of one strip of cells
-  /// The candidate planar cells of one strip, field by field (kBatchFields arrays of
-  /// batch_stride_), so their eigenvalues are solved side by side; and their cell indices.
-  std::vector<double> cell_batch_;
-  std::vector<int> batch_cells_;
-  size_t batch_stride_ = 0;
-  std::vector<int> cell_region_;   ///< region index per cell, -1 none
-  std::vector<int> cell_plane_;    ///< kept plane index + 1 per cell, 0 none
-  std::vector<int> padded_plane_;  ///< cell_plane_ with a border of 0, for neighbourhoods
-  std::vector<int> seed_order_;
-  std::vector<int> bucket_start_;
-  std::vector<int> queue_;
-  std::vector<Region> regions_;
-  std::vector<int> plane_regions_;  ///< region index of each kept plane
-  size_t selected_planes_ = 0;      ///< how many of them came from the cells
-  std::vector<uint8_t> cell_boundary_;
-  // Per kept plane: the moments of its pixels in boundary cells, and per row its leftmost
-  // and rightmost pixel for the hull.
-  std::vector<PointMoments> boundary_moments_;
-  std::vector<PointMoments> interior_moments_;  ///< per kept plane, its pixels off its edge
-  /// Planes that meet (in a 3 x 3 cell neighbourhood, or within kMeetRadiusPx pixels of each
-  /// other in the pixel stages): the candidates of the final merge
-  std::vector<std::pair<int, int>> near_pairs_;
-  std::vector<int> plane_parent_;            ///< union-find of the final merge
-  std::vector<int> pixel_queue_;             ///< pixels whose neighbours GrowPixels looks at next
-  std::vector<float> contest_planes_;        ///< per plane (n, d) as floats, for the contest
-  std::vector<double> label_sums_;           ///< per plane moment sums of some of its pixels
-  std::vector<Eigen::Vector3d> label_refs_;  ///< per plane the point those sums are about
-  std::vector<uint8_t> edge_row_;            ///< per pixel of a row, 1 on the edge of its plane
-  std::vector<uint8_t> pixel_tried_;         ///< leftover pixels a failed plane held
-  std::vector<std::pair<float, int>> leftover_seeds_;  ///< (fit score, pixel), best first
-  std::vector<int> row_min_, row_max_;
-  std::vector<int> order_;
-  std::vector<DetectedPlane> sorted_;
-  std::vector<uint16_t> relabel_;
-  std::vector<Eigen::Vector2d> hull_input_, hull_output_;
+  std::unique_ptr<Stages> stages_;
 };
 
 }  // namespace planegrip::perception

@@ -1,0 +1,461 @@
+// Stage 3: pixels. The cells' labels go to their pixels, boundary cells pixel by pixel
+// (PixelAssigner); then, where the preset asks for them, the stages that label pixels one by
+// one: growing, the leftover planes, and the contest along boundaries (PixelStages).
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "planegrip/core/vector_registers.hpp"
+#include "stages.hpp"
+
+namespace planegrip::perception::detector {
+
+namespace {
+// A leftover plane is kept when the RMS of its pixels about it is at most 1.2 sigma of the
+// noise model and its normal is within about 75 deg of the ray to its centroid (|cos| at
+// least 0.25). One seen more nearly edge-on passes close to the viewpoint, which is what a
+// line of pixels or a shadow's edge fits too; it is kept only if its pixels fit it far
+// better than the noise (at most 0.6 sigma), and never beyond 87 deg (what true and false
+// faces leave on ABW: docs/BENCHMARK.md).
+constexpr double kLeftoverMaxRmsSigmas = 1.2;
+constexpr double kLeftoverMinViewCos = 0.25;
+constexpr double kLeftoverGrazingMaxRmsSigmas = 0.6;
+constexpr double kLeftoverGrazingMinViewCos = 0.05;
+}  // namespace
+
+void PixelAssigner::Run(const Frame& frame, const Cells& grid, const Planes& planes,
+                        uint16_t* labels, CellLabels* out) {
+  const std::vector<Cell>& cells = grid.cells;
+  const int k = grid.size_px, cells_x = grid.cells_x, cells_y = grid.cells_y;
+  const int width = frame.width, height = frame.height;
+  const size_t padded = static_cast<size_t>(cells_x + 2) * (cells_y + 2);
+  if (padded_label_.size() != padded) {
+    padded_label_.assign(padded, 0);
+    out->boundary.assign(cells.size(), 0);
+    out->boundary_moments.reserve(cells.size());
+    out->near_pairs.reserve(4 * cells.size());
+  }
+  out->boundary_moments.assign(planes.regions.size(), PointMoments{});
+  out->near_pairs.clear();
+  const sensor::OrganizedCloud& cloud = frame.cloud;
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  const float vz = static_cast<float>(frame.viewpoint_m.z());
+  const PixelNoiseBound within(frame.config.noise, frame.config.pixel_distance_sigmas);
+  const bool pixel_stages = frame.pixel_stages;
+
+  // The moments of one candidate's pixels in a cell, summed about `ref`, into its plane's.
+  const auto merge_sums = [out](int label, const Eigen::Vector3f& ref, const float* m) {
+    out->boundary_moments[label - 1].Merge(MomentsFromSums(m, ref.cast<double>()));
+  };
+  // The cells' labels with a border of no plane (set when the buffer is made, never
+  // written), so neighbourhoods need no bounds checks.
+  const int pw = cells_x + 2;
+  for (int cy = 0; cy < cells_y; ++cy) {
+    std::copy_n(&planes.cell_label[static_cast<size_t>(cy) * cells_x], cells_x,
+                &padded_label_[static_cast<size_t>(cy + 1) * pw + 1]);
+  }
+  for (int cy = 0; cy < cells_y; ++cy) {
+    const int v0 = cy * k, v1 = std::min(v0 + k, height);
+    // Whole valid cells inside one plane, side by side along the strip, are filled as one run.
+    int run_label = 0, run_u0 = 0, run_u1 = 0;
+    const auto fill_run = [&] {
+      if (run_label == 0) return;
+      for (int v = v0; v < v1; ++v) {
+        std::fill_n(labels + static_cast<size_t>(v) * width + run_u0, run_u1 - run_u0,
+                    static_cast<uint16_t>(run_label));
+      }
+      run_label = 0;
+    };
+    for (int cx = 0; cx < cells_x; ++cx) {
+      const int u0 = cx * k, u1 = std::min(u0 + k, width);
+      const int c = cy * cells_x + cx;
+      // Candidate planes from the 3 x 3 neighbourhood; most cells have one plane (or none)
+      // all around.
+      const int* above = &padded_label_[static_cast<size_t>(cy) * pw + cx];
+      const int* here = above + pw;
+      const int* below = here + pw;
+      const int own = here[1];
+      int candidates[9];
+      int count = 0;
+      if (above[0] == own && above[1] == own && above[2] == own && here[0] == own &&
+          here[2] == own && below[0] == own && below[1] == own && below[2] == own) {
+        candidates[0] = own;
+        count = own > 0;
+      } else {
+        for (const int* row : {above, here, below}) {
+          for (int dx = 0; dx < 3; ++dx) {
+            const int p = row[dx];
+            if (p == 0) continue;
+            bool seen = false;
+            for (int i = 0; i < count; ++i) seen = seen || candidates[i] == p;
+            if (!seen) candidates[count++] = p;
+          }
+        }
+      }
+      // Planes that meet here are candidates for the final coplanarity merge.
+      for (int i = 1; i < count; ++i) {
+        for (int j = 0; j < i; ++j) {
+          out->near_pairs.emplace_back(std::min(candidates[i], candidates[j]) - 1,
+                                       std::max(candidates[i], candidates[j]) - 1);
+        }
+      }
+      // Decided pixel by pixel: a cell without a plane next to one, and a cell next to
+      // another plane (some pixels near the crease may be the other's). A planar cell next
+      // only to cells without a plane keeps its pixels: they lie on its plane within the
+      // noise, and the neighbours are decided pixel by pixel themselves.
+      out->boundary[c] = frame.config.refine_boundaries && count > 0 && (own == 0 || count > 1);
+      if (!out->boundary[c]) {  // the labels arrive all 0 (Detect clears them)
+        if (own == 0) continue;
+        const uint16_t label = static_cast<uint16_t>(own);
+        if (cells[c].valid == (v1 - v0) * (u1 - u0)) {  // all valid: one fill per run
+          if (run_label == own && run_u1 == u0) {
+            run_u1 = u1;
+          } else {
+            fill_run();
+            run_label = own, run_u0 = u0, run_u1 = u1;
+          }
+          continue;
+        }
+        for (int v = v0; v < v1; ++v) {
+          const size_t row = static_cast<size_t>(v) * width;
+          for (int u = u0; u < u1; ++u) {
+            if (zs[row + u] == zs[row + u]) labels[row + u] = label;
+          }
+        }
+        continue;
+      }
+      if (count == 1) {  // one candidate (most boundary cells): labels and sums in one pass
+        const Region& region = planes.regions[candidates[0] - 1];
+        const float nx = static_cast<float>(region.normal.x());
+        const float ny = static_cast<float>(region.normal.y());
+        const float nz = static_cast<float>(region.normal.z());
+        const float d = static_cast<float>(region.offset);
+        const uint16_t label = static_cast<uint16_t>(candidates[0]);
+        Eigen::Vector3f ref = cells[c].ref_m;  // or, a cell without one, its first pixel
+        bool have_ref = ref.x() == ref.x();
+        float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+        for (int v = v0; v < v1; ++v) {
+          const size_t row = static_cast<size_t>(v) * width;
+          for (int u = u0; u < u1; ++u) {
+            const size_t i = row + u;
+            const float z = zs[i];
+            if (!(z == z)) continue;
+            const float x = xs[i], y = ys[i];
+            const float depth = std::abs(z - vz);
+            if (!(std::abs(nx * x + ny * y + nz * z + d) < within(depth))) continue;
+            labels[i] = label;
+            if (!have_ref) ref = Eigen::Vector3f(x, y, z), have_ref = true;
+            const float dx = x - ref.x(), dy = y - ref.y(), dz = z - ref.z();
+            n += 1, sx += dx, sy += dy, sz += dz;
+            sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
+            syy += dy * dy, syz += dy * dz, szz += dz * dz;
+          }
+        }
+        const float sums[10] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz};
+        if (n > 0 && !pixel_stages) merge_sums(label, ref, sums);
+        continue;
+      }
+      // Several candidates: each pixel to the nearest within the noise, its moments (about
+      // the cell's reference point, or the first pixel taken) added to that candidate's in
+      // three vectors: (n, x, y, z), (xx, xy, xz, yy), (yz, zz, 0, 0).
+      float nx_[9], ny_[9], nz_[9], d_[9];
+      for (int i = 0; i < count; ++i) {
+        const Region& region = planes.regions[candidates[i] - 1];
+        nx_[i] = static_cast<float>(region.normal.x());
+        ny_[i] = static_cast<float>(region.normal.y());
+        nz_[i] = static_cast<float>(region.normal.z());
+        d_[i] = static_cast<float>(region.offset);
+      }
+      V4f acc[9][3] = {};
+      Eigen::Vector3f ref = cells[c].ref_m;
+      bool have_ref = ref.x() == ref.x();
+      for (int v = v0; v < v1; ++v) {
+        const size_t row = static_cast<size_t>(v) * width;
+        for (int u = u0; u < u1; ++u) {
+          const size_t i = row + u;
+          const float z = zs[i];
+          if (!(z == z)) continue;
+          const float x = xs[i], y = ys[i];
+          const float depth = std::abs(z - vz);
+          float best = within(depth);
+          int chosen = -1;
+          for (int j = 0; j < count; ++j) {
+            const float distance = std::abs(nx_[j] * x + ny_[j] * y + nz_[j] * z + d_[j]);
+            if (distance < best) best = distance, chosen = j;
+          }
+          if (chosen < 0) continue;
+          labels[i] = static_cast<uint16_t>(candidates[chosen]);
+          if (pixel_stages) continue;
+          if (!have_ref) ref = Eigen::Vector3f(x, y, z), have_ref = true;
+          const float dx = x - ref.x(), dy = y - ref.y(), dz = z - ref.z();
+          V4f* sums = acc[chosen];
+          sums[0] += V4f{1.0f, dx, dy, dz};
+          sums[1] += V4f{dx, dx, dx, dy} * V4f{dx, dy, dz, dy};
+          sums[2] += V4f{dy, dz, 0.0f, 0.0f} * V4f{dz, dz, 0.0f, 0.0f};
+        }
+      }
+      if (pixel_stages) continue;
+      for (int j = 0; j < count; ++j) {
+        float sums[12];
+        std::memcpy(sums, acc[j], sizeof sums);
+        if (sums[0] > 0) merge_sums(candidates[j], ref, sums);
+      }
+    }
+    fill_run();
+  }
+}
+
+void PixelStages::Prepare(const Frame& frame) {
+  if (frame.width == width_ && frame.height == height_) return;
+  width_ = frame.width;
+  height_ = frame.height;
+  const size_t pixels = static_cast<size_t>(width_) * height_;
+  queue_.assign(pixels, 0);
+  if (frame.config.leftover_min_pixels > 0) {
+    tried_.assign(pixels, 0);
+    seeds_.reserve(pixels / 9 + 1);
+  }
+}
+
+// Breadth first (so a pixel between two planes goes to the nearer in the image), each pixel
+// joining the plane of the labelled neighbour it was reached from when it lies on that plane
+// within the noise and no depth jump lies between the two.
+void PixelStages::Grow(const Frame& frame, const Planes& planes, uint16_t* labels) {
+  Prepare(frame);
+  const sensor::OrganizedCloud& cloud = frame.cloud;
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  const int w = width_, h = height_;
+  const float vz = static_cast<float>(frame.viewpoint_m.z());
+  const float jump_ratio = static_cast<float>(frame.config.depth_jump_ratio);
+  const PixelNoiseBound within(frame.config.noise, frame.config.pixel_distance_sigmas);
+  const auto unlabelled = [&](int i) { return labels[i] == 0 && zs[i] == zs[i]; };
+  int tail = 0;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const int i = v * w + u;
+      if (labels[i] == 0) continue;
+      if ((u > 0 && unlabelled(i - 1)) || (u + 1 < w && unlabelled(i + 1)) ||
+          (v > 0 && unlabelled(i - w)) || (v + 1 < h && unlabelled(i + w))) {
+        queue_[tail++] = i;
+      }
+    }
+  }
+  for (int head = 0; head < tail; ++head) {
+    const int i = queue_[head];
+    const uint16_t label = labels[i];
+    const Region& region = planes.regions[label - 1];
+    const float nx = static_cast<float>(region.normal.x());
+    const float ny = static_cast<float>(region.normal.y());
+    const float nz = static_cast<float>(region.normal.z());
+    const float d = static_cast<float>(region.offset);
+    int neighbours[4];
+    FourNeighbours(i, w, h, neighbours);
+    for (const int j : neighbours) {
+      // (Where planes meet is found from the final labels, in the finish.)
+      if (j < 0 || zs[j] != zs[j] || labels[j] != 0) continue;
+      const float z = zs[j];
+      const float depth = std::abs(z - vz);
+      if (std::abs(z - zs[i]) > jump_ratio * depth) continue;
+      const float distance = std::abs(nx * xs[j] + ny * ys[j] + nz * z + d);
+      if (distance > within(depth)) continue;
+      labels[j] = label;
+      queue_[tail++] = j;
+    }
+  }
+}
+
+// Seeds are 5 x 5 windows of unlabelled pixels (every third pixel each way) that are planar
+// within the noise, best first; a seed's plane grows breadth first through unlabelled pixels
+// within pixel_distance_sigmas of it, across no depth jump, refitted each time it doubles. A
+// plane that reaches leftover_min_pixels is kept; the pixels of one that does not are freed
+// again and seed no other.
+void PixelStages::FindLeftover(const Frame& frame, Planes* planes, uint16_t* labels) {
+  Prepare(frame);
+  constexpr int kHalfWindow = 2, kSeedStep = 3, kMinWindowPixels = 20;
+  const sensor::OrganizedCloud& cloud = frame.cloud;
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  const int w = width_, h = height_;
+  const double vz = frame.viewpoint_m.z();
+  const double jump_ratio = frame.config.depth_jump_ratio;
+  const auto point = [&](int i) { return Eigen::Vector3d(xs[i], ys[i], zs[i]); };
+  const auto free_pixel = [&](int i) { return labels[i] == 0 && zs[i] == zs[i]; };
+  const auto no_jump = [&](int i, int j) {
+    return std::abs(zs[j] - zs[i]) <= jump_ratio * std::abs(zs[i] - vz);
+  };
+  // The moments of a seed window's free pixels that no depth jump separates from its centre.
+  const auto window_moments = [&](int i) {
+    PointMoments m;
+    const int u = i % w, v = i / w;
+    for (int dv = -kHalfWindow; dv <= kHalfWindow; ++dv) {
+      for (int du = -kHalfWindow; du <= kHalfWindow; ++du) {
+        const int j = (v + dv) * w + u + du;
+        if (free_pixel(j) && no_jump(i, j)) m.Add(point(j));
+      }
+    }
+    return m;
+  };
+  seeds_.clear();
+  for (int v = kHalfWindow; v + kHalfWindow < h; v += kSeedStep) {
+    for (int u = kHalfWindow; u + kHalfWindow < w; u += kSeedStep) {
+      const int i = v * w + u;
+      if (!free_pixel(i)) continue;
+      const PointMoments m = window_moments(i);
+      if (m.count < kMinWindowPixels) continue;
+      const double limit = frame.config.planarity_sigmas * frame.Sigma(std::abs(m.mean.z() - vz));
+      const SmallestEigenpair eigen =
+          ComputeSmallestEigenpair(m.scatter / m.count, limit * limit, 16);
+      if (!eigen.valid || eigen.smallest > limit * limit) continue;
+      seeds_.emplace_back(static_cast<float>(eigen.smallest / (limit * limit)), i);
+    }
+  }
+  std::sort(seeds_.begin(), seeds_.end());
+  std::fill(tried_.begin(), tried_.end(), 0);
+  const double factor = frame.config.pixel_distance_sigmas;
+  for (const auto& [score, seed] : seeds_) {
+    if (!free_pixel(seed) || tried_[seed]) continue;
+    if (planes->regions.size() >= static_cast<size_t>(kMaxPlanes)) break;
+    const uint16_t label = static_cast<uint16_t>(planes->regions.size() + 1);
+    Region region;  // the seed window's plane, then the grown plane's
+    region.moments = window_moments(seed);
+    if (!Refit(frame.viewpoint_m, &region)) continue;
+    region.moments = PointMoments{};
+    int tail = 0;
+    const auto try_join = [&](int j) {
+      const Eigen::Vector3d p = point(j);
+      if (std::abs(region.normal.dot(p) + region.offset) >
+          factor * frame.Sigma(std::abs(p.z() - vz))) {
+        return;
+      }
+      labels[j] = label;
+      region.moments.Add(p);
+      queue_[tail++] = j;
+    };
+    try_join(seed);
+    for (int head = 0; head < tail; ++head) {
+      const int i = queue_[head];
+      int neighbours[4];
+      FourNeighbours(i, w, h, neighbours);
+      for (const int j : neighbours) {
+        if (j < 0 || zs[j] != zs[j] || labels[j] != 0 || !no_jump(i, j)) continue;
+        try_join(j);
+      }
+      const double count = region.moments.count;
+      if (count >= 2.0 * region.fitted_count && count >= kMinWindowPixels) {
+        Refit(frame.viewpoint_m, &region);
+        region.fitted_count = count;
+      }
+    }
+    // A plane whose pixels scatter about it by more than the noise is a patch of something
+    // else (shadow edges, mixed pixels) that the band of +-pixel_distance_sigmas happened to
+    // hold: points spread evenly over a band of +-3 sigma have an RMS of 1.7 sigma. One seen
+    // nearly edge-on must fit far better than that (kLeftoverGrazingMaxRmsSigmas).
+    const auto fits = [&]() {
+      if (tail < frame.config.leftover_min_pixels || !Refit(frame.viewpoint_m, &region)) {
+        return false;
+      }
+      const FitQuality quality = Quality(frame, region);
+      if (quality.view_cos >= kLeftoverMinViewCos) {
+        return quality.rms_sigmas <= kLeftoverMaxRmsSigmas;
+      }
+      return quality.view_cos >= kLeftoverGrazingMinViewCos &&
+             quality.rms_sigmas <= kLeftoverGrazingMaxRmsSigmas;
+    };
+    if (!fits()) {
+      for (int k = 0; k < tail; ++k) labels[queue_[k]] = 0, tried_[queue_[k]] = 1;
+      tried_[seed] = 1;
+      continue;
+    }
+    // Kept: a plane of its own, with the mean surface area of its pixels.
+    double area = 0.0;
+    int area_pixels = 0;
+    for (int k = 0; k < tail; ++k) {
+      const int i = queue_[k];
+      if (i % w + 1 >= w || i / w + 1 >= h || labels[i + 1] != label || labels[i + w] != label) {
+        continue;
+      }
+      area += (point(i + 1) - point(i)).cross(point(i + w) - point(i)).norm();
+      ++area_pixels;
+    }
+    // (Its moments are summed again from the labels, with every plane's, in the finish.)
+    region.fitted_count = region.moments.count;
+    region.cells = 0;
+    region.parent = static_cast<int>(planes->regions.size());
+    region.footprint_pixels = tail;
+    region.footprint_sum = area_pixels > 0 ? tail * area / area_pixels : 0.0;
+    planes->regions.push_back(region);
+  }
+}
+
+// A pixel nearer the other plane moves to it, and its neighbours are looked at again; so a
+// boundary settles on the crease, wherever growing first put it. Each move brings a pixel
+// strictly nearer its plane, so this ends.
+void PixelStages::Contest(const Frame& frame, const Planes& planes, uint16_t* labels) {
+  Prepare(frame);
+  const sensor::OrganizedCloud& cloud = frame.cloud;
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  const int w = width_, h = height_;
+  const size_t count = planes.regions.size();
+  contest_planes_.resize(4 * count);
+  for (size_t p = 0; p < count; ++p) {
+    const Region& region = planes.regions[p];
+    float* plane = &contest_planes_[4 * p];
+    plane[0] = static_cast<float>(region.normal.x());
+    plane[1] = static_cast<float>(region.normal.y());
+    plane[2] = static_cast<float>(region.normal.z());
+    plane[3] = static_cast<float>(region.offset);
+  }
+  const auto distance = [&](int i, int label) {
+    const float* plane = &contest_planes_[4 * (label - 1)];
+    return std::abs(plane[0] * xs[i] + plane[1] * ys[i] + plane[2] * zs[i] + plane[3]);
+  };
+  const auto on_boundary = [&](int i) {
+    const uint16_t l = labels[i];
+    const int u = i % w, v = i / w;
+    return (u > 0 && labels[i - 1] != l && labels[i - 1] != 0) ||
+           (u + 1 < w && labels[i + 1] != l && labels[i + 1] != 0) ||
+           (v > 0 && labels[i - w] != l && labels[i - w] != 0) ||
+           (v + 1 < h && labels[i + w] != l && labels[i + w] != 0);
+  };
+  int tail = 0;
+  const int n = w * h;
+  for (int i = 0; i < n; ++i) {
+    if (labels[i] != 0 && on_boundary(i)) queue_[tail++] = i;
+  }
+  // A ring buffer: a pixel may come back once its neighbour moved.
+  int head = 0, queued = tail;
+  tail %= n;
+  while (queued > 0) {
+    const int i = queue_[head];
+    head = (head + 1) % n;
+    --queued;
+    const uint16_t own = labels[i];
+    int neighbours[4];
+    FourNeighbours(i, w, h, neighbours);
+    float best = distance(i, own);
+    uint16_t chosen = own;
+    for (const int j : neighbours) {
+      if (j < 0 || labels[j] == 0 || labels[j] == chosen) continue;
+      const float d = distance(i, labels[j]);
+      if (d < best) best = d, chosen = labels[j];
+    }
+    if (chosen == own) continue;
+    labels[i] = chosen;
+    for (const int j : neighbours) {
+      if (j < 0 || labels[j] != own || queued >= n) continue;
+      queue_[tail] = j;
+      tail = (tail + 1) % n;
+      ++queued;
+    }
+  }
+}
+
+}  // namespace planegrip::perception::detector
