@@ -24,6 +24,127 @@ constexpr double kLeftoverGrazingMaxRmsSigmas = 0.6;
 constexpr double kLeftoverGrazingMinViewCos = 0.05;
 }  // namespace
 
+namespace {
+// The moment sums of the pixels one plane takes in a cell, about a reference point, four
+// lanes side by side (the 10 sums of kMomentSums); Reduce adds the lanes up.
+struct LaneSums {
+  V4f s[kMomentSums];
+  void Clear() {
+    for (V4f& sum : s) sum = V4f{};
+  }
+  void Add(V4i take, V4f dx, V4f dy, V4f dz) {
+    dx = Keep4(dx, take), dy = Keep4(dy, take), dz = Keep4(dz, take);
+    s[0] += Keep4(V4f{1.0f, 1.0f, 1.0f, 1.0f}, take);
+    s[1] += dx, s[2] += dy, s[3] += dz;
+    s[4] += dx * dx, s[5] += dx * dy, s[6] += dx * dz, s[7] += dy * dy, s[8] += dy * dz;
+    s[9] += dz * dz;
+  }
+  void Reduce(float* sums) const {
+    for (int a = 0; a < kMomentSums; ++a) sums[a] = (s[a][0] + s[a][1]) + (s[a][2] + s[a][3]);
+  }
+};
+
+// `lanes` floats from p, the rest of four NaN (a cell's last pixels of a row, without reading
+// past them).
+inline V4f LoadLanes(const float* p, int lanes) {
+  float f[4] = {NAN, NAN, NAN, NAN};
+  std::memcpy(f, p, sizeof(float) * lanes);
+  return Load4(f);
+}
+}  // namespace
+
+// A boundary cell's pixels, four at a time: each goes to the nearest of the `count`
+// candidate planes within the noise (pixel_distance_sigmas; none if it is farther from all),
+// and with `out` its moments, about the cell's reference point (or, a cell without one, the
+// first pixel taken), are added to its plane's boundary moments.
+void PixelAssigner::DecideCellPixels(const Frame& frame, const Planes& planes,
+                                     const int* candidates, int count, Eigen::Vector3f ref, int u0,
+                                     int u1, int v0, int v1, uint16_t* labels,
+                                     CellLabels* out) const {
+  const sensor::OrganizedCloud& cloud = frame.cloud;
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  const size_t width = static_cast<size_t>(frame.width);
+  const PixelNoiseBound bound(frame.config.noise, frame.config.pixel_distance_sigmas);
+  const float vz = static_cast<float>(frame.viewpoint_m.z());
+  float nx[9], ny[9], nz[9], d[9];
+  for (int j = 0; j < count; ++j) {
+    const Region& region = planes.regions[candidates[j] - 1];
+    nx[j] = static_cast<float>(region.normal.x());
+    ny[j] = static_cast<float>(region.normal.y());
+    nz[j] = static_cast<float>(region.normal.z());
+    d[j] = static_cast<float>(region.offset);
+  }
+  if (out != nullptr && !(ref.x() == ref.x())) {  // no reference point: the first pixel taken
+    for (int v = v0; v < v1 && !(ref.x() == ref.x()); ++v) {
+      for (int u = u0; u < u1; ++u) {
+        const size_t i = static_cast<size_t>(v) * width + u;
+        const float z = zs[i];
+        const float limit = bound(std::abs(z - vz));
+        bool taken = false;
+        for (int j = 0; j < count; ++j) {
+          taken = taken || std::abs(nx[j] * xs[i] + ny[j] * ys[i] + nz[j] * z + d[j]) < limit;
+        }
+        if (taken) {
+          ref = Eigen::Vector3f(xs[i], ys[i], z);
+          break;
+        }
+      }
+    }
+  }
+  const V4f zero{}, vz4 = zero + vz, a = zero + bound.a, b = zero + bound.b;
+  const V4f q = zero + bound.q, factor = zero + bound.factor;
+  const V4f rx = zero + ref.x(), ry = zero + ref.y(), rz = zero + ref.z();
+  const V4f nan4 = zero + NAN;
+  const V4i kLane{0, 1, 2, 3};
+  const size_t pixels = width * static_cast<size_t>(frame.height);
+  LaneSums sums[9];  // (only `count` of them are used: LaneSums is not zeroed by default)
+  for (int j = 0; j < count; ++j) sums[j].Clear();
+  for (int v = v0; v < v1; ++v) {
+    const size_t row = static_cast<size_t>(v) * width;
+    for (int u = u0; u < u1; u += 4) {
+      const size_t i = row + u;
+      const int lanes = std::min(4, u1 - u);
+      // Invalid (NaN) pixels are at no distance below the bound, so no plane takes them; nor
+      // do the lanes past the cell, made NaN (read from the row beyond it, or, at the end of
+      // the image, not read).
+      V4f x, y, z;
+      if (lanes == 4) {
+        x = Load4(xs + i), y = Load4(ys + i), z = Load4(zs + i);
+      } else if (i + 4 <= pixels) {
+        const V4i inside = kLane < lanes;
+        x = Load4(xs + i), y = Load4(ys + i), z = inside ? Load4(zs + i) : nan4;
+      } else {
+        x = LoadLanes(xs + i, lanes), y = LoadLanes(ys + i, lanes), z = LoadLanes(zs + i, lanes);
+      }
+      const V4f depth = Abs4(z - vz4);
+      V4f best = factor * (a + depth * (b + q * depth));
+      V4i chosen = V4i{} - 1;
+      for (int j = 0; j < count; ++j) {
+        const V4f distance = Abs4(nx[j] * x + ny[j] * y + nz[j] * z + d[j]);
+        const V4i nearer = distance < best;
+        best = nearer ? distance : best;
+        chosen = nearer ? V4i{} + j : chosen;
+      }
+      for (int l = 0; l < lanes; ++l) {  // the labels arrive 0
+        if (chosen[l] >= 0) labels[i + l] = static_cast<uint16_t>(candidates[chosen[l]]);
+      }
+      if (out == nullptr) continue;
+      const V4f dx = x - rx, dy = y - ry, dz = z - rz;
+      for (int j = 0; j < count; ++j) sums[j].Add(chosen == j, dx, dy, dz);
+    }
+  }
+  if (out == nullptr) return;
+  for (int j = 0; j < count; ++j) {
+    float total[kMomentSums];
+    sums[j].Reduce(total);
+    if (total[0] > 0) {
+      out->boundary_moments[candidates[j] - 1].Merge(MomentsFromSums(total, ref.cast<double>()));
+    }
+  }
+}
+
 void PixelAssigner::Run(const Frame& frame, const Cells& grid, const Planes& planes,
                         uint16_t* labels, CellLabels* out) {
   const std::vector<Cell>& cells = grid.cells;
@@ -38,18 +159,8 @@ void PixelAssigner::Run(const Frame& frame, const Cells& grid, const Planes& pla
   }
   out->boundary_moments.assign(planes.regions.size(), PointMoments{});
   out->near_pairs.clear();
-  const sensor::OrganizedCloud& cloud = frame.cloud;
-  const float* xs = cloud.x.data();
-  const float* ys = cloud.y.data();
-  const float* zs = cloud.z.data();
-  const float vz = static_cast<float>(frame.viewpoint_m.z());
-  const PixelNoiseBound within(frame.config.noise, frame.config.pixel_distance_sigmas);
+  const float* zs = frame.cloud.z.data();
   const bool pixel_stages = frame.pixel_stages;
-
-  // The moments of one candidate's pixels in a cell, summed about `ref`, into its plane's.
-  const auto merge_sums = [out](int label, const Eigen::Vector3f& ref, const float* m) {
-    out->boundary_moments[label - 1].Merge(MomentsFromSums(m, ref.cast<double>()));
-  };
   // The cells' labels with a border of no plane (set when the buffer is made, never
   // written), so neighbourhoods need no bounds checks.
   const int pw = cells_x + 2;
@@ -127,82 +238,8 @@ void PixelAssigner::Run(const Frame& frame, const Cells& grid, const Planes& pla
         }
         continue;
       }
-      if (count == 1) {  // one candidate (most boundary cells): labels and sums in one pass
-        const Region& region = planes.regions[candidates[0] - 1];
-        const float nx = static_cast<float>(region.normal.x());
-        const float ny = static_cast<float>(region.normal.y());
-        const float nz = static_cast<float>(region.normal.z());
-        const float d = static_cast<float>(region.offset);
-        const uint16_t label = static_cast<uint16_t>(candidates[0]);
-        Eigen::Vector3f ref = cells[c].ref_m;  // or, a cell without one, its first pixel
-        bool have_ref = ref.x() == ref.x();
-        float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
-        for (int v = v0; v < v1; ++v) {
-          const size_t row = static_cast<size_t>(v) * width;
-          for (int u = u0; u < u1; ++u) {
-            const size_t i = row + u;
-            const float z = zs[i];
-            if (!(z == z)) continue;
-            const float x = xs[i], y = ys[i];
-            const float depth = std::abs(z - vz);
-            if (!(std::abs(nx * x + ny * y + nz * z + d) < within(depth))) continue;
-            labels[i] = label;
-            if (!have_ref) ref = Eigen::Vector3f(x, y, z), have_ref = true;
-            const float dx = x - ref.x(), dy = y - ref.y(), dz = z - ref.z();
-            n += 1, sx += dx, sy += dy, sz += dz;
-            sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
-            syy += dy * dy, syz += dy * dz, szz += dz * dz;
-          }
-        }
-        const float sums[10] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz};
-        if (n > 0 && !pixel_stages) merge_sums(label, ref, sums);
-        continue;
-      }
-      // Several candidates: each pixel to the nearest within the noise, its moments (about
-      // the cell's reference point, or the first pixel taken) added to that candidate's in
-      // three vectors: (n, x, y, z), (xx, xy, xz, yy), (yz, zz, 0, 0).
-      float nx_[9], ny_[9], nz_[9], d_[9];
-      for (int i = 0; i < count; ++i) {
-        const Region& region = planes.regions[candidates[i] - 1];
-        nx_[i] = static_cast<float>(region.normal.x());
-        ny_[i] = static_cast<float>(region.normal.y());
-        nz_[i] = static_cast<float>(region.normal.z());
-        d_[i] = static_cast<float>(region.offset);
-      }
-      V4f acc[9][3] = {};
-      Eigen::Vector3f ref = cells[c].ref_m;
-      bool have_ref = ref.x() == ref.x();
-      for (int v = v0; v < v1; ++v) {
-        const size_t row = static_cast<size_t>(v) * width;
-        for (int u = u0; u < u1; ++u) {
-          const size_t i = row + u;
-          const float z = zs[i];
-          if (!(z == z)) continue;
-          const float x = xs[i], y = ys[i];
-          const float depth = std::abs(z - vz);
-          float best = within(depth);
-          int chosen = -1;
-          for (int j = 0; j < count; ++j) {
-            const float distance = std::abs(nx_[j] * x + ny_[j] * y + nz_[j] * z + d_[j]);
-            if (distance < best) best = distance, chosen = j;
-          }
-          if (chosen < 0) continue;
-          labels[i] = static_cast<uint16_t>(candidates[chosen]);
-          if (pixel_stages) continue;
-          if (!have_ref) ref = Eigen::Vector3f(x, y, z), have_ref = true;
-          const float dx = x - ref.x(), dy = y - ref.y(), dz = z - ref.z();
-          V4f* sums = acc[chosen];
-          sums[0] += V4f{1.0f, dx, dy, dz};
-          sums[1] += V4f{dx, dx, dx, dy} * V4f{dx, dy, dz, dy};
-          sums[2] += V4f{dy, dz, 0.0f, 0.0f} * V4f{dz, dz, 0.0f, 0.0f};
-        }
-      }
-      if (pixel_stages) continue;
-      for (int j = 0; j < count; ++j) {
-        float sums[12];
-        std::memcpy(sums, acc[j], sizeof sums);
-        if (sums[0] > 0) merge_sums(candidates[j], ref, sums);
-      }
+      DecideCellPixels(frame, planes, candidates, count, cells[c].ref_m, u0, u1, v0, v1, labels,
+                       pixel_stages ? nullptr : out);
     }
     fill_run();
   }

@@ -215,6 +215,10 @@ class PixelAssigner {
            CellLabels* out);
 
  private:
+  void DecideCellPixels(const Frame& frame, const Planes& planes, const int* candidates, int count,
+                        Eigen::Vector3f ref, int u0, int u1, int v0, int v1, uint16_t* labels,
+                        CellLabels* out) const;
+
   std::vector<int> padded_label_;  ///< cell labels with a border of 0, for neighbourhoods
 };
 
