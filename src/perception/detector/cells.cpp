@@ -111,8 +111,7 @@ void CellFitter::FitStrip(const Frame& frame, int cy, Cells* out) {
   const int cells_x = out->cells_x;
   const int v0 = cy * k, v1 = std::min(v0 + k, height_);
   const int rows = K > 0 ? K : v1 - v0;
-  const float vz = static_cast<float>(frame.viewpoint_m.z());
-  const float jump_ratio = static_cast<float>(frame.config.depth_jump_ratio);
+  const DepthJump jump_from(frame);
   const float* xs = cloud.x.data();
   const float* ys = cloud.y.data();
   const float* zs = cloud.z.data();
@@ -141,7 +140,7 @@ void CellFitter::FitStrip(const Frame& frame, int cy, Cells* out) {
     const bool valid = zs[ref] == zs[ref];
     const float rx = valid ? xs[ref] : nan, ry = valid ? ys[ref] : nan;
     const float rz = valid ? zs[ref] : nan;
-    const float threshold = jump_ratio * std::abs(rz - vz);
+    const float threshold = jump_from.Limit(rz);
     if (K > 0 && u1 - u0 == K) {
       for (int j = 0; j < K; ++j) {
         ref_x[u0 + j] = rx, ref_y[u0 + j] = ry, ref_z[u0 + j] = rz, jump[u0 + j] = threshold;

@@ -268,7 +268,7 @@ void PixelStages::Grow(const Frame& frame, const Planes& planes, uint16_t* label
   const float* zs = cloud.z.data();
   const int w = width_, h = height_;
   const float vz = static_cast<float>(frame.viewpoint_m.z());
-  const float jump_ratio = static_cast<float>(frame.config.depth_jump_ratio);
+  const DepthJump jump(frame);
   const PixelNoiseBound within(frame.config.noise, frame.config.pixel_distance_sigmas);
   const auto unlabelled = [&](int i) { return labels[i] == 0 && zs[i] == zs[i]; };
   int tail = 0;
@@ -297,7 +297,7 @@ void PixelStages::Grow(const Frame& frame, const Planes& planes, uint16_t* label
       if (j < 0 || zs[j] != zs[j] || labels[j] != 0) continue;
       const float z = zs[j];
       const float depth = std::abs(z - vz);
-      if (std::abs(z - zs[i]) > jump_ratio * depth) continue;
+      if (jump(zs[i], z)) continue;
       const float distance = std::abs(nx * xs[j] + ny * ys[j] + nz * z + d);
       if (distance > within(depth)) continue;
       labels[j] = label;
@@ -320,12 +320,10 @@ void PixelStages::FindLeftover(const Frame& frame, Planes* planes, uint16_t* lab
   const float* zs = cloud.z.data();
   const int w = width_, h = height_;
   const double vz = frame.viewpoint_m.z();
-  const double jump_ratio = frame.config.depth_jump_ratio;
+  const DepthJump jump(frame);
   const auto point = [&](int i) { return Eigen::Vector3d(xs[i], ys[i], zs[i]); };
   const auto free_pixel = [&](int i) { return labels[i] == 0 && zs[i] == zs[i]; };
-  const auto no_jump = [&](int i, int j) {
-    return std::abs(zs[j] - zs[i]) <= jump_ratio * std::abs(zs[i] - vz);
-  };
+  const auto no_jump = [&](int i, int j) { return !jump(zs[i], zs[j]); };
   // The moments of a seed window's free pixels that no depth jump separates from its centre.
   const auto window_moments = [&](int i) {
     PointMoments m;

@@ -58,6 +58,22 @@ struct PixelNoiseBound {
   float a, b, q, factor;
 };
 
+/// The depth-jump rule, the one test of every stage for a discontinuity between neighbouring
+/// pixels: their depths differ by more than depth_jump_ratio of the depth at the pixel the
+/// stage comes from (the pixel grown from; for a cell, its reference point, which stands for
+/// all its pixels so that the cell's pixels share one threshold).
+struct DepthJump {
+  explicit DepthJump(const Frame& frame)
+      : ratio(static_cast<float>(frame.config.depth_jump_ratio)),
+        vz(static_cast<float>(frame.viewpoint_m.z())) {}
+  /// The largest step in depth from a pixel at depth `from_z` that is not a jump.
+  float Limit(float from_z) const { return ratio * std::abs(from_z - vz); }
+  bool operator()(float from_z, float to_z) const {
+    return std::abs(to_z - from_z) > Limit(from_z);
+  }
+  float ratio, vz;
+};
+
 /// The 4-neighbours of pixel i of a w x h image, -1 where the image ends.
 inline void FourNeighbours(int i, int w, int h, int* out) {
   const int u = i % w, v = i / w;
