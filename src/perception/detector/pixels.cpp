@@ -238,6 +238,7 @@ void PixelAssigner::Run(const Frame& frame, const Cells& grid, const Planes& pla
         }
         continue;
       }
+      if (cells[c].valid == 0) continue;  // nothing to decide
       DecideCellPixels(frame, planes, candidates, count, cells[c].ref_m, u0, u1, v0, v1, labels,
                        pixel_stages ? nullptr : out);
     }
