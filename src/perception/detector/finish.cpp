@@ -103,19 +103,33 @@ void PlaneFinisher::CollectMoments(const Frame& frame, const Cells& cells,
     }
     return;
   }
-  for (size_t p = 0; p < count; ++p) {
-    planes->regions[p].moments = cell_labels.boundary_moments[p];  // interior cells added below
-    out[p].pixels = static_cast<int>(cell_labels.boundary_moments[p].count);
-  }
+  // The interior cells' moments summed about a point of their plane (its mean from the
+  // regions stage), then merged into the boundary pixels' once: no chain of means and
+  // divisions from cell to cell.
+  label_sums_.assign(kMomentSums * count, 0.0);
+  label_refs_.resize(count);
+  for (size_t p = 0; p < count; ++p) label_refs_[p] = planes->regions[p].moments.mean;
   for (size_t c = 0; c < cells.cells.size(); ++c) {
     const int p = planes->cell_label[c];
     if (p == 0 || cell_labels.boundary[c]) continue;
-    planes->regions[p - 1].moments.Merge(cells.cells[c].moments);
-    out[p - 1].pixels += cells.cells[c].valid;
-    out[p - 1].area_m2 += cells.cells[c].valid * static_cast<double>(cells.cells[c].footprint_m2);
+    const Cell& cell = cells.cells[c];
+    const double n = cell.moments.count;
+    const Eigen::Vector3d d = cell.moments.mean - label_refs_[p - 1];
+    const Eigen::Matrix3d& m = cell.moments.scatter;
+    double* s = &label_sums_[kMomentSums * (p - 1)];
+    s[0] += n, s[1] += n * d.x(), s[2] += n * d.y(), s[3] += n * d.z();
+    s[4] += m(0, 0) + n * d.x() * d.x(), s[5] += m(0, 1) + n * d.x() * d.y();
+    s[6] += m(0, 2) + n * d.x() * d.z(), s[7] += m(1, 1) + n * d.y() * d.y();
+    s[8] += m(1, 2) + n * d.y() * d.z(), s[9] += m(2, 2) + n * d.z() * d.z();
+    out[p - 1].pixels += cell.valid;
+    out[p - 1].area_m2 += cell.valid * static_cast<double>(cell.footprint_m2);
   }
   for (size_t p = 0; p < count; ++p) {
-    out[p].area_m2 += cell_labels.boundary_moments[p].count * MeanFootprint(planes->regions[p]);
+    Region& region = planes->regions[p];
+    region.moments = cell_labels.boundary_moments[p];
+    region.moments.Merge(MomentsFromSums(&label_sums_[kMomentSums * p], label_refs_[p]));
+    out[p].pixels += static_cast<int>(cell_labels.boundary_moments[p].count);
+    out[p].area_m2 += cell_labels.boundary_moments[p].count * MeanFootprint(region);
   }
 }
 
