@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "planegrip/core/eigen_batch.hpp"
 #include "planegrip/core/vector_registers.hpp"
@@ -157,11 +158,13 @@ void CellFitter::FitStrip(const Frame& frame, int cy, Cells* out) {
   const V4f one{1, 1, 1, 1};
   size_t u = 0;
   for (; u + 4 <= w; u += 4) {
-    // Four columns without a valid pixel (beyond the sensor's range, say) add nothing.
-    V4i any_valid{};
+    // Four columns without a valid pixel (beyond the sensor's range, say) add nothing; four
+    // columns all valid need no masks.
+    V4i any_valid{}, all_valid = V4i{} - 1;
     for (int r = 0; r < rows; ++r) {
       const V4f z = Load4(zs + static_cast<size_t>(v0 + r) * w + u);
       any_valid |= z == z;
+      all_valid &= z == z;
     }
     if (!Any4(any_valid)) {
       for (int a = 0; a < kColumnSums; ++a) std::memset(columns + a * w + u, 0, 16);
@@ -170,28 +173,38 @@ void CellFitter::FitStrip(const Frame& frame, int cy, Cells* out) {
     const V4f rx = Load4(ref_x + u), ry = Load4(ref_y + u), rz = Load4(ref_z + u);
     const V4f limit = Load4(jump + u);
     const V4f inside = one - Load4(first + u);  // 0 where a cell starts: no left neighbour
-    V4f n{}, sx{}, sy{}, sz{}, sxx{}, sxy{}, sxz{}, syy{}, syz{}, szz{}, jumps{};
-    V4f above{};
-    for (int r = 0; r < rows; ++r) {
-      const size_t row = static_cast<size_t>(v0 + r) * w + u;
-      const V4f z = Load4(zs + row);
-      const V4i valid = z == z;
-      const V4f dx = Keep4(Load4(xs + row) - rx, valid);
-      const V4f dy = Keep4(Load4(ys + row) - ry, valid);
-      const V4f dz = Keep4(z - rz, valid);
-      n += Keep4(one, valid);
-      sx += dx, sy += dy, sz += dz;
-      sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
-      syy += dy * dy, syz += dy * dz, szz += dz * dz;
-      // The pixel to the left (for the first block, lane 0 has none: `inside` is 0 there).
-      // (Lanes by subscript, which GCC and clang both take; __builtin_shuffle is GCC's only.)
-      const V4f left = u > 0 ? Load4(zs + row - 1) : V4f{z[0], z[0], z[1], z[2]};
-      jumps += Keep4(inside, Abs4(z - left) > limit);
-      if (r > 0) jumps += Keep4(one, Abs4(z - above) > limit);
-      above = z;
+    const auto sum_rows = [&](auto all_valid_tag) {
+      constexpr bool kAllValid = decltype(all_valid_tag)::value;
+      V4f n{}, sx{}, sy{}, sz{}, sxx{}, sxy{}, sxz{}, syy{}, syz{}, szz{}, jumps{};
+      V4f above{};
+      for (int r = 0; r < rows; ++r) {
+        const size_t row = static_cast<size_t>(v0 + r) * w + u;
+        const V4f z = Load4(zs + row);
+        V4f dx = Load4(xs + row) - rx, dy = Load4(ys + row) - ry, dz = z - rz;
+        if constexpr (!kAllValid) {
+          const V4i valid = z == z;
+          dx = Keep4(dx, valid), dy = Keep4(dy, valid), dz = Keep4(dz, valid);
+          n += Keep4(one, valid);
+        }
+        sx += dx, sy += dy, sz += dz;
+        sxx += dx * dx, sxy += dx * dy, sxz += dx * dz;
+        syy += dy * dy, syz += dy * dz, szz += dz * dz;
+        // The pixel to the left (for the first block, lane 0 has none: `inside` is 0 there).
+        // (Lanes by subscript, which GCC and clang both take; __builtin_shuffle is GCC's only.)
+        const V4f left = u > 0 ? Load4(zs + row - 1) : V4f{z[0], z[0], z[1], z[2]};
+        jumps += Keep4(inside, Abs4(z - left) > limit);
+        if (r > 0) jumps += Keep4(one, Abs4(z - above) > limit);
+        above = z;
+      }
+      if constexpr (kAllValid) n = one * static_cast<float>(rows);
+      const V4f sums[kColumnSums] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz, jumps};
+      for (int a = 0; a < kColumnSums; ++a) std::memcpy(columns + a * w + u, &sums[a], 16);
+    };
+    if (Any4(~all_valid)) {
+      sum_rows(std::false_type{});
+    } else {
+      sum_rows(std::true_type{});
     }
-    const V4f sums[kColumnSums] = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz, jumps};
-    for (int a = 0; a < kColumnSums; ++a) std::memcpy(columns + a * w + u, &sums[a], 16);
   }
   for (; u < w; ++u) {  // the last columns, one by one
     float sums[kColumnSums] = {0};
