@@ -72,7 +72,7 @@ void PlaneFinisher::Run(const Frame& frame, const Cells& cells, const CellLabels
   ScanPlaneEdges(frame, *planes, result->labels.data());
   const bool merged = MergeCoplanarPlanes(frame, planes, &result->planes);
   FitPlanes(frame, *planes, &result->planes);
-  const size_t kept = Renumber(frame, *planes, merged, result);
+  const size_t kept = Renumber(frame, cell_labels, *planes, merged, result);
   WriteHulls(frame, kept, result);
   sorted_.clear();
   for (size_t rank = 0; rank < kept; ++rank) sorted_.push_back(result->planes[order_[rank]]);
@@ -329,8 +329,8 @@ void PlaneFinisher::FitPlanes(const Frame& frame, const Planes& planes,
 
 // The planes in their final order (order_: rank -> plane), the labels renumbered to it, and
 // each kept plane's leftmost and rightmost pixel in every row. Returns how many are kept.
-size_t PlaneFinisher::Renumber(const Frame& frame, const Planes& planes, bool merged,
-                               PlaneDetection* result) {
+size_t PlaneFinisher::Renumber(const Frame& frame, const CellLabels& cell_labels,
+                               const Planes& planes, bool merged, PlaneDetection* result) {
   const size_t count = planes.regions.size();
   const std::vector<DetectedPlane>& out = result->planes;
   // Planes keep the order of the regions stage; one that lost every pixel (or its fit) is
@@ -360,11 +360,16 @@ size_t PlaneFinisher::Renumber(const Frame& frame, const Planes& planes, bool me
     if (root != static_cast<int>(p)) relabel_[p + 1] = relabel_[root + 1];
   }
 
-  // Run by run of one label, renumbering each run on the way.
   const int height = frame.height, width = frame.width;
   row_min_.assign(kept * height, std::numeric_limits<int>::max());
   row_max_.assign(kept * height, -1);
   uint16_t* labels = result->labels.data();
+  if (!renumber && !frame.pixel_stages) {  // the labels are as the cells left them
+    row_min_ = cell_labels.row_min;
+    row_max_ = cell_labels.row_max;
+    return kept;
+  }
+  // Run by run of one label, renumbering each run on the way.
   for (int v = 0; v < height; ++v) {
     uint16_t* row = labels + static_cast<size_t>(v) * width;
     int run_label = 0, run_start = 0;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "planegrip/core/vector_registers.hpp"
 #include "stages.hpp"
@@ -55,12 +56,13 @@ inline V4f LoadLanes(const float* p, int lanes) {
 
 // A boundary cell's pixels, four at a time: each goes to the nearest of the `count`
 // candidate planes within the noise (pixel_distance_sigmas; none if it is farther from all),
-// and with `out` its moments, about the cell's reference point (or, a cell without one, the
-// first pixel taken), are added to its plane's boundary moments.
+// and with moments_and_rows its moments, about the cell's reference point (or, a cell without
+// one, the first pixel taken), are added to its plane's boundary moments, and its row
+// extremes extended.
 void PixelAssigner::DecideCellPixels(const Frame& frame, const Planes& planes,
                                      const int* candidates, int count, Eigen::Vector3f ref, int u0,
                                      int u1, int v0, int v1, uint16_t* labels,
-                                     CellLabels* out) const {
+                                     bool moments_and_rows, CellLabels* out) const {
   const sensor::OrganizedCloud& cloud = frame.cloud;
   const float* xs = cloud.x.data();
   const float* ys = cloud.y.data();
@@ -76,7 +78,7 @@ void PixelAssigner::DecideCellPixels(const Frame& frame, const Planes& planes,
     nz[j] = static_cast<float>(region.normal.z());
     d[j] = static_cast<float>(region.offset);
   }
-  if (out != nullptr && !(ref.x() == ref.x())) {  // no reference point: the first pixel taken
+  if (moments_and_rows && !(ref.x() == ref.x())) {  // no reference point: the first pixel taken
     for (int v = v0; v < v1 && !(ref.x() == ref.x()); ++v) {
       for (int u = u0; u < u1; ++u) {
         const size_t i = static_cast<size_t>(v) * width + u;
@@ -103,6 +105,8 @@ void PixelAssigner::DecideCellPixels(const Frame& frame, const Planes& planes,
   for (int j = 0; j < count; ++j) sums[j].Clear();
   for (int v = v0; v < v1; ++v) {
     const size_t row = static_cast<size_t>(v) * width;
+    int first[9], last[9];  // each candidate's first and last pixel taken in the row
+    std::fill_n(first, count, -1);
     for (int u = u0; u < u1; u += 4) {
       const size_t i = row + u;
       const int lanes = std::min(4, u1 - u);
@@ -128,14 +132,21 @@ void PixelAssigner::DecideCellPixels(const Frame& frame, const Planes& planes,
         chosen = nearer ? V4i{} + j : chosen;
       }
       for (int l = 0; l < lanes; ++l) {  // the labels arrive 0
-        if (chosen[l] >= 0) labels[i + l] = static_cast<uint16_t>(candidates[chosen[l]]);
+        const int j = chosen[l];
+        if (j < 0) continue;
+        labels[i + l] = static_cast<uint16_t>(candidates[j]);
+        first[j] = first[j] < 0 ? u + l : first[j], last[j] = u + l;
       }
-      if (out == nullptr) continue;
+      if (!moments_and_rows) continue;
       const V4f dx = x - rx, dy = y - ry, dz = z - rz;
       for (int j = 0; j < count; ++j) sums[j].Add(chosen == j, dx, dy, dz);
     }
+    if (!moments_and_rows) continue;
+    for (int j = 0; j < count; ++j) {
+      if (first[j] >= 0) out->ExtendRow(candidates[j], v, frame.height, first[j], last[j]);
+    }
   }
-  if (out == nullptr) return;
+  if (!moments_and_rows) return;
   for (int j = 0; j < count; ++j) {
     float total[kMomentSums];
     sums[j].Reduce(total);
@@ -159,6 +170,11 @@ void PixelAssigner::Run(const Frame& frame, const Cells& grid, const Planes& pla
   }
   out->boundary_moments.assign(planes.regions.size(), PointMoments{});
   out->near_pairs.clear();
+  const bool track_rows = !frame.pixel_stages;
+  if (track_rows) {
+    out->row_min.assign(planes.regions.size() * height, std::numeric_limits<int>::max());
+    out->row_max.assign(planes.regions.size() * height, -1);
+  }
   const float* zs = frame.cloud.z.data();
   const bool pixel_stages = frame.pixel_stages;
   // The cells' labels with a border of no plane (set when the buffer is made, never
@@ -177,6 +193,7 @@ void PixelAssigner::Run(const Frame& frame, const Cells& grid, const Planes& pla
       for (int v = v0; v < v1; ++v) {
         std::fill_n(labels + static_cast<size_t>(v) * width + run_u0, run_u1 - run_u0,
                     static_cast<uint16_t>(run_label));
+        if (track_rows) out->ExtendRow(run_label, v, height, run_u0, run_u1 - 1);
       }
       run_label = 0;
     };
@@ -217,7 +234,8 @@ void PixelAssigner::Run(const Frame& frame, const Cells& grid, const Planes& pla
       // another plane (some pixels near the crease may be the other's). A planar cell next
       // only to cells without a plane keeps its pixels: they lie on its plane within the
       // noise, and the neighbours are decided pixel by pixel themselves.
-      out->boundary[c] = frame.config.refine_boundaries && count > 0 && (own == 0 || count > 1);
+      const bool boundary = frame.config.refine_boundaries && count > 0 && (own == 0 || count > 1);
+      out->boundary[c] = static_cast<uint8_t>(boundary ? count : 0);
       if (!out->boundary[c]) {  // the labels arrive all 0 (Detect clears them)
         if (own == 0) continue;
         const uint16_t label = static_cast<uint16_t>(own);
@@ -232,15 +250,19 @@ void PixelAssigner::Run(const Frame& frame, const Cells& grid, const Planes& pla
         }
         for (int v = v0; v < v1; ++v) {
           const size_t row = static_cast<size_t>(v) * width;
+          int first = -1, last = -1;
           for (int u = u0; u < u1; ++u) {
-            if (zs[row + u] == zs[row + u]) labels[row + u] = label;
+            if (!(zs[row + u] == zs[row + u])) continue;
+            labels[row + u] = label;
+            first = first < 0 ? u : first, last = u;
           }
+          if (track_rows && first >= 0) out->ExtendRow(own, v, height, first, last);
         }
         continue;
       }
       if (cells[c].valid == 0) continue;  // nothing to decide
       DecideCellPixels(frame, planes, candidates, count, cells[c].ref_m, u0, u1, v0, v1, labels,
-                       pixel_stages ? nullptr : out);
+                       !pixel_stages, out);
     }
     fill_run();
   }

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -212,7 +213,8 @@ class RegionGrower {
 
 /// What labelling the pixels from the cells found besides the label image.
 struct CellLabels {
-  /// Per cell, 1 when its pixels were decided one by one (a boundary cell).
+  /// Per cell, 0 when its pixels went whole to its plane (or to none), else the number of
+  /// candidate planes its pixels were decided among one by one (a boundary cell).
   std::vector<uint8_t> boundary;
   /// Per plane, the moments of its pixels in boundary cells (left empty when the pixel
   /// stages follow: they move pixels, and the finish sums every plane's from the labels).
@@ -220,6 +222,16 @@ struct CellLabels {
   /// Planes that meet in a 3 x 3 cell neighbourhood (indices, smaller first; repeats):
   /// candidates of the final merge.
   std::vector<std::pair<int, int>> near_pairs;
+  /// Per plane and row (index plane * height + v), the leftmost and rightmost pixel it was
+  /// given (max int and -1 in a row it has none), for the hulls; left empty when the pixel
+  /// stages follow.
+  std::vector<int> row_min, row_max;
+
+  void ExtendRow(int label, int v, int height, int first, int last) {
+    const size_t slot = static_cast<size_t>(label - 1) * height + v;
+    row_min[slot] = std::min(row_min[slot], first);
+    row_max[slot] = std::max(row_max[slot], last);
+  }
 };
 
 /// Interior cells give all their pixels to their plane; in boundary cells (next to another
@@ -233,7 +245,7 @@ class PixelAssigner {
  private:
   void DecideCellPixels(const Frame& frame, const Planes& planes, const int* candidates, int count,
                         Eigen::Vector3f ref, int u0, int u1, int v0, int v1, uint16_t* labels,
-                        CellLabels* out) const;
+                        bool moments_and_rows, CellLabels* out) const;
 
   std::vector<int> padded_label_;  ///< cell labels with a border of 0, for neighbourhoods
 };
@@ -280,7 +292,8 @@ class PlaneFinisher {
   void RecordPlanesNear(const uint16_t* labels, int u, int v);
   bool MergeCoplanarPlanes(const Frame& frame, Planes* planes, std::vector<DetectedPlane>* out);
   void FitPlanes(const Frame& frame, const Planes& planes, std::vector<DetectedPlane>* out);
-  size_t Renumber(const Frame& frame, const Planes& planes, bool merged, PlaneDetection* result);
+  size_t Renumber(const Frame& frame, const CellLabels& cell_labels, const Planes& planes,
+                  bool merged, PlaneDetection* result);
   void WriteHulls(const Frame& frame, size_t kept, PlaneDetection* result);
 
   int width_ = 0, height_ = 0;
