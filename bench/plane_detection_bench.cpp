@@ -1,6 +1,8 @@
 // Plane detection speed: one thread, back-projection included, on a 224 x 171 pico flex frame
-// (the paper's sensor; a synthetic box scene with time-of-flight noise) and on a real
-// 640 x 480 Kinect frame (../shared/data). Targets: 0.25 ms and 1.5 ms per frame.
+// (the paper's sensor; a synthetic box scene with time-of-flight noise), on a real 640 x 480
+// Kinect frame (../shared/data), and on that frame resampled to the paper's 224 x 171 (the
+// frame the comparison with CAPE uses: docs/BENCHMARK.md). Targets: 0.25 ms and 1.5 ms per
+// frame.
 // With -DPLANEGRIP_WITH_PCL=ON, PCL's integral-image normals plus
 // OrganizedMultiPlaneSegmentation are timed on the same Kinect frame.
 #include <benchmark/benchmark.h>
@@ -59,6 +61,36 @@ DepthFrame KinectFrame() {
   return frame;
 }
 
+// The Kinect frame at 224 x 171 by nearest neighbour (source pixel floor(u * 640 / 224), as
+// OpenCV's INTER_NEAREST, so that no depth is averaged across an edge), the intrinsics scaled
+// alike, with the paper preset and the Kinect's noise.
+DepthFrame KinectFrameAt224x171() {
+  const DepthFrame full = KinectFrame();
+  constexpr int kWidth = 224, kHeight = 171;
+  DepthFrame frame;
+  frame.depth.width = kWidth;
+  frame.depth.height = kHeight;
+  frame.depth.data.resize(static_cast<size_t>(kWidth) * kHeight);
+  const double sx = static_cast<double>(full.depth.width) / kWidth;
+  const double sy = static_cast<double>(full.depth.height) / kHeight;
+  for (int v = 0; v < kHeight; ++v) {
+    for (int u = 0; u < kWidth; ++u) {
+      const int su = static_cast<int>(u * sx), sv = static_cast<int>(v * sy);
+      frame.depth.data[static_cast<size_t>(v) * kWidth + u] =
+          full.depth.data[static_cast<size_t>(sv) * full.depth.width + su];
+    }
+  }
+  frame.camera = full.camera;
+  frame.camera.width_px = kWidth;
+  frame.camera.height_px = kHeight;
+  frame.camera.fx_px /= sx, frame.camera.cx_px /= sx;
+  frame.camera.fy_px /= sy, frame.camera.cy_px /= sy;
+  frame.scale_m = full.scale_m;
+  frame.config = perception::DetectorPreset("paper");
+  frame.config.noise = full.config.noise;
+  return frame;
+}
+
 void RunDetection(benchmark::State& state, const DepthFrame& frame) {
   perception::PlaneDetector detector(frame.config);
   perception::PlaneDetection result;
@@ -92,6 +124,18 @@ void BM_Detect_Kinect_640x480(benchmark::State& state) {
   RunDetection(state, KinectFrame());
 }
 BENCHMARK(BM_Detect_Kinect_640x480)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(0.2)
+    ->ComputeStatistics("min", Fastest);
+
+void BM_Detect_Kinect_224x171(benchmark::State& state) {
+  if (!std::filesystem::exists(kKinectFrame)) {
+    state.SkipWithError(("shared data not found: " + kKinectFrame).c_str());
+    return;
+  }
+  RunDetection(state, KinectFrameAt224x171());
+}
+BENCHMARK(BM_Detect_Kinect_224x171)
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(0.2)
     ->ComputeStatistics("min", Fastest);
