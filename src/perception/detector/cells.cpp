@@ -104,30 +104,69 @@ void CellFitter::Fit(const Frame& frame, Cells* out) {
     out->valid_pixels += cell.valid, out->planar_cells += cell.planar;
 }
 
-// One strip of cells: K rows and cells of K columns, or any size for K = 0.
+// One strip of cells: K rows and cells of K columns, or any size for K = 0. Each cell's
+// reference point, then the sums of every column of the strip, then each cell's sums from its
+// columns, and the cells that can be planar solved as a batch.
 template <int K>
 void CellFitter::FitStrip(const Frame& frame, int cy, Cells* out) {
-  const sensor::OrganizedCloud& cloud = frame.cloud;
+  const int v0 = cy * (K > 0 ? K : out->size_px);
+  SetReferences<K>(frame, v0, out->size_px, out->cells_x);
+  SumStripColumns<K>(frame, v0, out->size_px);
   const int k = K > 0 ? K : out->size_px;
   const int cells_x = out->cells_x;
-  const int v0 = cy * k, v1 = std::min(v0 + k, height_);
+  const int v1 = std::min(v0 + k, height_);
   const int rows = K > 0 ? K : v1 - v0;
-  const DepthJump jump_from(frame);
-  const float* xs = cloud.x.data();
-  const float* ys = cloud.y.data();
-  const float* zs = cloud.z.data();
+  const size_t w = static_cast<size_t>(width_);
+  const float* ref_x = &strip_[kRefX * w];
+  const float* ref_y = &strip_[kRefY * w];
+  const float* ref_z = &strip_[kRefZ * w];
+  const float min_valid = static_cast<float>(frame.config.min_valid_fraction);
+  int batch = 0;
+  for (int cx = 0; cx < cells_x; ++cx) {
+    const int u0 = cx * k, u1 = std::min(u0 + k, width_);
+    const float* columns_u0 = strip_.data() + u0;
+    const int cols = u1 - u0;
+    // The count and the jumps first: a cell that cannot be planar needs no more.
+    float sums[kColumnSums] = {0};
+    if (K > 0 && cols == K) {
+      sums[0] = SumColumns<K>(columns_u0, K);
+      sums[10] = SumColumns<K>(columns_u0 + 10 * w, K);
+      if (sums[10] == 0.0f && sums[0] >= 3.0f && sums[0] >= min_valid * cols * rows) {
+        for (int a = 1; a < 10; ++a) sums[a] = SumColumns<K>(columns_u0 + a * w, K);
+      }
+    } else {
+      for (int a = 0; a < kColumnSums; ++a) sums[a] = SumColumns<0>(columns_u0 + a * w, cols);
+    }
+    const int cell = cy * cells_x + cx;
+    if (StartCell(frame, sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), cols, rows,
+                  &out->cells[cell], batch)) {
+      batch_cells_[batch++] = cell;
+    }
+  }
+  SolveBatch(batch);
+  for (int i = 0; i < batch; ++i) FinishCell(frame, i, &out->cells[batch_cells_[i]]);
+}
+
+// The reference point of each cell of the strip from row v0, spread over its columns (with
+// the cell's depth-jump threshold): the centre pixel, or the first valid one of the centre row
+// or column. A cell with none of those (a cross of invalid pixels through it, so at most
+// (k - 1)^2 of k^2 valid) is not fitted: its NaN reference makes its sums NaN. Empty cells are
+// so found in 2k checks, not k^2.
+template <int K>
+void CellFitter::SetReferences(const Frame& frame, int v0, int size_px, int cells_x) {
+  const int k = K > 0 ? K : size_px;
+  const int v1 = std::min(v0 + k, height_);
+  const int rows = K > 0 ? K : v1 - v0;
+  const float* xs = frame.cloud.x.data();
+  const float* ys = frame.cloud.y.data();
+  const float* zs = frame.cloud.z.data();
   const size_t w = static_cast<size_t>(width_);
   float* ref_x = &strip_[kRefX * w];
   float* ref_y = &strip_[kRefY * w];
   float* ref_z = &strip_[kRefZ * w];
   float* jump = &strip_[kJump * w];
-  const float* first = &strip_[kFirstColumn * w];
+  const DepthJump jump_from(frame);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const float min_valid = static_cast<float>(frame.config.min_valid_fraction);
-  // Reference point of each cell of the strip, spread over its columns: the centre pixel,
-  // or the first valid one of the centre row or column. A cell with none of those (a cross
-  // of invalid pixels through it, so at most (k - 1)^2 of k^2 valid) is not fitted: its NaN
-  // reference makes its sums NaN. Empty cells are so found in 2k checks, not k^2.
   for (int cx = 0; cx < cells_x; ++cx) {
     const int u0 = cx * k, u1 = std::min(u0 + k, width_);
     const size_t centre_row = static_cast<size_t>(v0 + rows / 2) * w;
@@ -151,6 +190,25 @@ void CellFitter::FitStrip(const Frame& frame, int cy, Cells* out) {
         ref_x[u] = rx, ref_y[u] = ry, ref_z[u] = rz, jump[u] = threshold;
     }
   }
+}
+
+// The sums of every column of the strip from row v0 down its rows, about its cell's reference
+// point: count, 3 first and 6 second moments, and the depth jumps to the pixel above and to
+// the left within the cell.
+template <int K>
+void CellFitter::SumStripColumns(const Frame& frame, int v0, int size_px) {
+  const int k = K > 0 ? K : size_px;
+  const int v1 = std::min(v0 + k, height_);
+  const int rows = K > 0 ? K : v1 - v0;
+  const float* xs = frame.cloud.x.data();
+  const float* ys = frame.cloud.y.data();
+  const float* zs = frame.cloud.z.data();
+  const size_t w = static_cast<size_t>(width_);
+  const float* ref_x = &strip_[kRefX * w];
+  const float* ref_y = &strip_[kRefY * w];
+  const float* ref_z = &strip_[kRefZ * w];
+  const float* jump = &strip_[kJump * w];
+  const float* first = &strip_[kFirstColumn * w];
   float* __restrict columns = strip_.data();  // kColumnSums arrays of w
   // Four columns at a time (the compiler's vector types: SSE, NEON) down the strip's rows,
   // the eleven sums in registers, stored once. Invalid (NaN) pixels add zero; any
@@ -221,30 +279,6 @@ void CellFitter::FitStrip(const Frame& frame, int cy, Cells* out) {
     }
     for (int a = 0; a < kColumnSums; ++a) columns[a * w + u] = sums[a];
   }
-  int batch = 0;
-  for (int cx = 0; cx < cells_x; ++cx) {
-    const int u0 = cx * k, u1 = std::min(u0 + k, width_);
-    const float* columns_u0 = strip_.data() + u0;
-    const int cols = u1 - u0;
-    // The count and the jumps first: a cell that cannot be planar needs no more.
-    float sums[kColumnSums] = {0};
-    if (K > 0 && cols == K) {
-      sums[0] = SumColumns<K>(columns_u0, K);
-      sums[10] = SumColumns<K>(columns_u0 + 10 * w, K);
-      if (sums[10] == 0.0f && sums[0] >= 3.0f && sums[0] >= min_valid * cols * rows) {
-        for (int a = 1; a < 10; ++a) sums[a] = SumColumns<K>(columns_u0 + a * w, K);
-      }
-    } else {
-      for (int a = 0; a < kColumnSums; ++a) sums[a] = SumColumns<0>(columns_u0 + a * w, cols);
-    }
-    const int cell = cy * cells_x + cx;
-    if (StartCell(frame, sums, Eigen::Vector3d(ref_x[u0], ref_y[u0], ref_z[u0]), cols, rows,
-                  &out->cells[cell], batch)) {
-      batch_cells_[batch++] = cell;
-    }
-  }
-  SolveBatch(batch);
-  for (int i = 0; i < batch; ++i) FinishCell(frame, i, &out->cells[batch_cells_[i]]);
 }
 
 // A cell from its sums: count, 3 first and 6 second moments about `ref`, and the number of

@@ -52,6 +52,28 @@ inline V4f LoadLanes(const float* p, int lanes) {
   std::memcpy(f, p, sizeof(float) * lanes);
   return Load4(f);
 }
+
+// The distinct planes (labels) of a cell's 3 x 3 neighbourhood, given as its rows, into
+// `candidates`; how many. Most cells have one plane (or none) all around.
+int CandidatePlanes(const int* above, const int* here, const int* below, int* candidates) {
+  const int own = here[1];
+  if (above[0] == own && above[1] == own && above[2] == own && here[0] == own && here[2] == own &&
+      below[0] == own && below[1] == own && below[2] == own) {
+    candidates[0] = own;
+    return own > 0;
+  }
+  int count = 0;
+  for (const int* row : {above, here, below}) {
+    for (int dx = 0; dx < 3; ++dx) {
+      const int p = row[dx];
+      if (p == 0) continue;
+      bool seen = false;
+      for (int i = 0; i < count; ++i) seen = seen || candidates[i] == p;
+      if (!seen) candidates[count++] = p;
+    }
+  }
+  return count;
+}
 }  // namespace
 
 // A boundary cell's pixels, four at a time: each goes to the nearest of the `count`
@@ -200,29 +222,13 @@ void PixelAssigner::Run(const Frame& frame, const Cells& grid, const Planes& pla
     for (int cx = 0; cx < cells_x; ++cx) {
       const int u0 = cx * k, u1 = std::min(u0 + k, width);
       const int c = cy * cells_x + cx;
-      // Candidate planes from the 3 x 3 neighbourhood; most cells have one plane (or none)
-      // all around.
+      // Candidate planes from the 3 x 3 neighbourhood.
       const int* above = &padded_label_[static_cast<size_t>(cy) * pw + cx];
       const int* here = above + pw;
       const int* below = here + pw;
       const int own = here[1];
       int candidates[9];
-      int count = 0;
-      if (above[0] == own && above[1] == own && above[2] == own && here[0] == own &&
-          here[2] == own && below[0] == own && below[1] == own && below[2] == own) {
-        candidates[0] = own;
-        count = own > 0;
-      } else {
-        for (const int* row : {above, here, below}) {
-          for (int dx = 0; dx < 3; ++dx) {
-            const int p = row[dx];
-            if (p == 0) continue;
-            bool seen = false;
-            for (int i = 0; i < count; ++i) seen = seen || candidates[i] == p;
-            if (!seen) candidates[count++] = p;
-          }
-        }
-      }
+      const int count = CandidatePlanes(above, here, below, candidates);
       // Planes that meet here are candidates for the final coplanarity merge.
       for (int i = 1; i < count; ++i) {
         for (int j = 0; j < i; ++j) {
@@ -329,44 +335,69 @@ void PixelStages::Grow(const Frame& frame, const Planes& planes, uint16_t* label
   }
 }
 
-// Seeds are 5 x 5 windows of unlabelled pixels (every third pixel each way) that are planar
-// within the noise, best first; a seed's plane grows breadth first through unlabelled pixels
-// within pixel_distance_sigmas of it, across no depth jump, refitted each time it doubles. A
-// plane that reaches leftover_min_pixels is kept; the pixels of one that does not are freed
-// again and seed no other.
-void PixelStages::FindLeftover(const Frame& frame, Planes* planes, uint16_t* labels) {
-  Prepare(frame);
-  constexpr int kHalfWindow = 2, kSeedStep = 3, kMinWindowPixels = 20;
-  const sensor::OrganizedCloud& cloud = frame.cloud;
-  const float* xs = cloud.x.data();
-  const float* ys = cloud.y.data();
-  const float* zs = cloud.z.data();
-  const int w = width_, h = height_;
-  const double vz = frame.viewpoint_m.z();
-  const DepthJump jump(frame);
-  const auto point = [&](int i) { return Eigen::Vector3d(xs[i], ys[i], zs[i]); };
-  const auto free_pixel = [&](int i) { return labels[i] == 0 && zs[i] == zs[i]; };
-  const auto no_jump = [&](int i, int j) { return !jump(zs[i], zs[j]); };
+namespace {
+constexpr int kHalfWindow = 2, kSeedStep = 3, kMinWindowPixels = 20;
+
+// The pixels no plane holds, as the leftover search sees them.
+struct FreePixels {
+  FreePixels(const Frame& frame, const uint16_t* labels)
+      : xs(frame.cloud.x.data()),
+        ys(frame.cloud.y.data()),
+        zs(frame.cloud.z.data()),
+        labels(labels),
+        w(frame.width),
+        jump(frame) {}
+  Eigen::Vector3d Point(int i) const { return Eigen::Vector3d(xs[i], ys[i], zs[i]); }
+  bool Free(int i) const { return labels[i] == 0 && zs[i] == zs[i]; }
+  bool NoJump(int i, int j) const { return !jump(zs[i], zs[j]); }
   // The moments of a seed window's free pixels that no depth jump separates from its centre.
-  const auto window_moments = [&](int i) {
+  PointMoments Window(int i) const {
     PointMoments m;
     const int u = i % w, v = i / w;
     for (int dv = -kHalfWindow; dv <= kHalfWindow; ++dv) {
       for (int du = -kHalfWindow; du <= kHalfWindow; ++du) {
         const int j = (v + dv) * w + u + du;
-        if (free_pixel(j) && no_jump(i, j)) m.Add(point(j));
+        if (Free(j) && NoJump(i, j)) m.Add(Point(j));
       }
     }
     return m;
-  };
+  }
+
+  const float *xs, *ys, *zs;
+  const uint16_t* labels;
+  int w;
+  DepthJump jump;
+};
+
+// A grown leftover plane is kept when its pixels fit it within the noise. One whose pixels
+// scatter about it by more is a patch of something else (shadow edges, mixed pixels) that the
+// band of +-pixel_distance_sigmas happened to hold: points spread evenly over a band of +-3
+// sigma have an RMS of 1.7 sigma. One seen nearly edge-on must fit far better than that
+// (kLeftoverGrazingMaxRmsSigmas).
+bool LeftoverFits(const Frame& frame, int pixels, Region* region) {
+  if (pixels < frame.config.leftover_min_pixels || !Refit(frame.viewpoint_m, region)) {
+    return false;
+  }
+  const FitQuality quality = Quality(frame, *region);
+  if (quality.view_cos >= kLeftoverMinViewCos) return quality.rms_sigmas <= kLeftoverMaxRmsSigmas;
+  return quality.view_cos >= kLeftoverGrazingMinViewCos &&
+         quality.rms_sigmas <= kLeftoverGrazingMaxRmsSigmas;
+}
+}  // namespace
+
+// Seeds are 5 x 5 windows of unlabelled pixels (every third pixel each way) that are planar
+// within the noise, into seeds_, best first.
+void PixelStages::CollectSeeds(const Frame& frame, const uint16_t* labels) {
+  const FreePixels free(frame, labels);
+  const int w = width_, h = height_;
   seeds_.clear();
   for (int v = kHalfWindow; v + kHalfWindow < h; v += kSeedStep) {
     for (int u = kHalfWindow; u + kHalfWindow < w; u += kSeedStep) {
       const int i = v * w + u;
-      if (!free_pixel(i)) continue;
-      const PointMoments m = window_moments(i);
+      if (!free.Free(i)) continue;
+      const PointMoments m = free.Window(i);
       if (m.count < kMinWindowPixels) continue;
-      const double limit = frame.config.planarity_sigmas * frame.Sigma(std::abs(m.mean.z() - vz));
+      const double limit = frame.config.planarity_sigmas * frame.Sigma(frame.Depth(m.mean));
       const SmallestEigenpair eigen =
           ComputeSmallestEigenpair(m.scatter / m.count, limit * limit, 16);
       if (!eigen.valid || eigen.smallest > limit * limit) continue;
@@ -374,21 +405,31 @@ void PixelStages::FindLeftover(const Frame& frame, Planes* planes, uint16_t* lab
     }
   }
   std::sort(seeds_.begin(), seeds_.end());
+}
+
+// A seed's plane grows breadth first through unlabelled pixels within pixel_distance_sigmas
+// of it, across no depth jump, refitted each time it doubles. A plane that reaches
+// leftover_min_pixels and fits (LeftoverFits) is kept; the pixels of one that does not are
+// freed again and seed no other.
+void PixelStages::FindLeftover(const Frame& frame, Planes* planes, uint16_t* labels) {
+  Prepare(frame);
+  CollectSeeds(frame, labels);
+  const FreePixels free(frame, labels);
+  const int w = width_, h = height_;
   std::fill(tried_.begin(), tried_.end(), 0);
   const double factor = frame.config.pixel_distance_sigmas;
   for (const auto& [score, seed] : seeds_) {
-    if (!free_pixel(seed) || tried_[seed]) continue;
+    if (!free.Free(seed) || tried_[seed]) continue;
     if (planes->regions.size() >= static_cast<size_t>(kMaxPlanes)) break;
     const uint16_t label = static_cast<uint16_t>(planes->regions.size() + 1);
     Region region;  // the seed window's plane, then the grown plane's
-    region.moments = window_moments(seed);
+    region.moments = free.Window(seed);
     if (!Refit(frame.viewpoint_m, &region)) continue;
     region.moments = PointMoments{};
     int tail = 0;
     const auto try_join = [&](int j) {
-      const Eigen::Vector3d p = point(j);
-      if (std::abs(region.normal.dot(p) + region.offset) >
-          factor * frame.Sigma(std::abs(p.z() - vz))) {
+      const Eigen::Vector3d p = free.Point(j);
+      if (std::abs(region.normal.dot(p) + region.offset) > factor * frame.Sigma(frame.Depth(p))) {
         return;
       }
       labels[j] = label;
@@ -401,7 +442,7 @@ void PixelStages::FindLeftover(const Frame& frame, Planes* planes, uint16_t* lab
       int neighbours[4];
       FourNeighbours(i, w, h, neighbours);
       for (const int j : neighbours) {
-        if (j < 0 || zs[j] != zs[j] || labels[j] != 0 || !no_jump(i, j)) continue;
+        if (j < 0 || !free.Free(j) || !free.NoJump(i, j)) continue;
         try_join(j);
       }
       const double count = region.moments.count;
@@ -410,22 +451,7 @@ void PixelStages::FindLeftover(const Frame& frame, Planes* planes, uint16_t* lab
         region.fitted_count = count;
       }
     }
-    // A plane whose pixels scatter about it by more than the noise is a patch of something
-    // else (shadow edges, mixed pixels) that the band of +-pixel_distance_sigmas happened to
-    // hold: points spread evenly over a band of +-3 sigma have an RMS of 1.7 sigma. One seen
-    // nearly edge-on must fit far better than that (kLeftoverGrazingMaxRmsSigmas).
-    const auto fits = [&]() {
-      if (tail < frame.config.leftover_min_pixels || !Refit(frame.viewpoint_m, &region)) {
-        return false;
-      }
-      const FitQuality quality = Quality(frame, region);
-      if (quality.view_cos >= kLeftoverMinViewCos) {
-        return quality.rms_sigmas <= kLeftoverMaxRmsSigmas;
-      }
-      return quality.view_cos >= kLeftoverGrazingMinViewCos &&
-             quality.rms_sigmas <= kLeftoverGrazingMaxRmsSigmas;
-    };
-    if (!fits()) {
+    if (!LeftoverFits(frame, tail, &region)) {
       for (int k = 0; k < tail; ++k) labels[queue_[k]] = 0, tried_[queue_[k]] = 1;
       tried_[seed] = 1;
       continue;
@@ -438,7 +464,8 @@ void PixelStages::FindLeftover(const Frame& frame, Planes* planes, uint16_t* lab
       if (i % w + 1 >= w || i / w + 1 >= h || labels[i + 1] != label || labels[i + w] != label) {
         continue;
       }
-      area += (point(i + 1) - point(i)).cross(point(i + w) - point(i)).norm();
+      const Eigen::Vector3d p = free.Point(i);
+      area += (free.Point(i + 1) - p).cross(free.Point(i + w) - p).norm();
       ++area_pixels;
     }
     // (Its moments are summed again from the labels, with every plane's, in the finish.)

@@ -140,6 +140,10 @@ class CellFitter {
   void Prepare(const Frame& frame, Cells* out);
   template <int K>
   void FitStrip(const Frame& frame, int cy, Cells* out);
+  template <int K>
+  void SetReferences(const Frame& frame, int v0, int size_px, int cells_x);
+  template <int K>
+  void SumStripColumns(const Frame& frame, int v0, int size_px);
   bool StartCell(const Frame& frame, const float* sums, const Eigen::Vector3d& ref, int cell_width,
                  int cell_height, Cell* cell, int slot);
   void SolveBatch(int count);
@@ -264,6 +268,7 @@ class PixelStages {
 
  private:
   void Prepare(const Frame& frame);
+  void CollectSeeds(const Frame& frame, const uint16_t* labels);
 
   int width_ = 0, height_ = 0;
   std::vector<int> queue_;                    ///< pixels whose neighbours are looked at next
