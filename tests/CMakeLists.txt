@@ -30,10 +30,13 @@ planegrip_add_test(sensor_test
   SOURCES sensor/camera_model_test.cpp sensor/organized_cloud_test.cpp
   DEPENDS planegrip::sensor)
 planegrip_add_test(perception_test
-  SOURCES perception/plane_detector_test.cpp perception/merge_tolerance_test.cpp
+  SOURCES perception/plane_detector_test.cpp perception/detector_stages_test.cpp
+          perception/merge_tolerance_test.cpp
           perception/segmentation_score_test.cpp
           perception/real_data_test.cpp perception/object_estimator_test.cpp
   DEPENDS planegrip::perception planegrip::io planegrip::sim)
+# The stages' test reads the detector's private header (src/perception/detector/stages.hpp).
+target_include_directories(perception_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 planegrip_add_test(io_test
   SOURCES io/png_io_test.cpp io/pcd_reader_test.cpp io/segcomp_reader_test.cpp
           io/yaml_config_test.cpp io/plane_writers_test.cpp io/bad_input_test.cpp
