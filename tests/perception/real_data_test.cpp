@@ -219,13 +219,15 @@ TEST(SegCompAbw, FittingPlanesOffTheirEdgesLowersTheOrientationError) {
   const AbwTotals all = ScoreTuningImages(all_pixels);
   ASSERT_EQ(interior.images, 10);
   EXPECT_EQ(interior.correct, all.correct);  // the labels are the same
+  // Measured: 1.27 deg against 1.33 (before the contest measured against planes fitted to
+  // their interior pixels, 1.26 against 1.40).
   EXPECT_LT(interior.orientation_rad / interior.images,
-            all.orientation_rad / all.images - 0.1 * kDeg);
+            all.orientation_rad / all.images - 0.04 * kDeg);
 }
 
 // ABW's thin chamfers and faces seen at grazing angles hold few whole cells: the pixel
-// stages (growing, leftover planes) find what the cells alone miss. Measured: 169 of the 192
-// regions with them, 148 without (docs/BENCHMARK.md). The 15 asked for is the 21 less 6
+// stages (growing, leftover planes) find what the cells alone miss. Measured: 171 of the 192
+// regions with them, 148 without (docs/BENCHMARK.md). The 15 asked for is the 23 less 8
 // regions of room, as much as the spread of the one-setting-at-a-time sweep there (a
 // region is 0.5 %).
 TEST(SegCompAbw, PixelStagesFindFacesTheCellsMiss) {

@@ -23,6 +23,9 @@ constexpr double kLeftoverMaxRmsSigmas = 1.2;
 constexpr double kLeftoverMinViewCos = 0.25;
 constexpr double kLeftoverGrazingMaxRmsSigmas = 0.6;
 constexpr double kLeftoverGrazingMinViewCos = 0.05;
+// The contest refits a plane to its interior pixels only when they are at least this share of
+// the pixels its fit so far rests on (a thin plane keeps the fit of its cells or seed).
+constexpr double kContestMinInteriorShare = 0.5;
 }  // namespace
 
 namespace {
@@ -478,9 +481,9 @@ void PixelStages::FindLeftover(const Frame& frame, Planes* planes, uint16_t* lab
   }
 }
 
-// A pixel nearer the other plane moves to it, and its neighbours are looked at again; so a
-// boundary settles on the crease, wherever growing first put it. Each move brings a pixel
-// strictly nearer its plane, so this ends.
+// A pixel nearer the other plane (each refitted to its interior pixels first) moves to it, and
+// its neighbours are looked at again; so a boundary settles on the crease, wherever growing
+// first put it. Each move brings a pixel strictly nearer its plane, so this ends.
 void PixelStages::Contest(const Frame& frame, const Planes& planes, uint16_t* labels) {
   Prepare(frame);
   const sensor::OrganizedCloud& cloud = frame.cloud;
@@ -489,9 +492,35 @@ void PixelStages::Contest(const Frame& frame, const Planes& planes, uint16_t* la
   const float* zs = cloud.z.data();
   const int w = width_, h = height_;
   const size_t count = planes.regions.size();
+  // The planes the contest measures against: each refitted to its pixels off its edge as
+  // growing and the leftover search left them (an edge pixel has a 4-neighbour in another
+  // plane, in none or invalid: where a range sensor mixes two surfaces). A plane of cells
+  // was fitted to its cells alone, and a small one's normal then tips the whole crease
+  // towards one side; its grown interior holds more of the face and none of the mixed
+  // pixels. One with fewer interior pixels than half its cells' keeps its fit.
+  contest_sums_.assign(kMomentSums * count, 0.0);
+  for (int v = 1; v + 1 < h; ++v) {
+    for (int u = 1; u + 1 < w; ++u) {
+      const int i = v * w + u;
+      const uint16_t l = labels[i];
+      if (l == 0 || labels[i - 1] != l || labels[i + 1] != l || labels[i - w] != l ||
+          labels[i + w] != l) {
+        continue;
+      }
+      const Eigen::Vector3d& ref = planes.regions[l - 1].moments.mean;
+      AddToSums(&contest_sums_[kMomentSums * (l - 1)], xs[i] - ref.x(), ys[i] - ref.y(),
+                zs[i] - ref.z());
+    }
+  }
   contest_planes_.resize(4 * count);
   for (size_t p = 0; p < count; ++p) {
-    const Region& region = planes.regions[p];
+    Region region = planes.regions[p];
+    const PointMoments interior =
+        MomentsFromSums(&contest_sums_[kMomentSums * p], region.moments.mean);
+    if (interior.count >= kContestMinInteriorShare * region.moments.count) {
+      region.moments = interior;
+      if (!Refit(frame.viewpoint_m, &region)) region = planes.regions[p];
+    }
     float* plane = &contest_planes_[4 * p];
     plane[0] = static_cast<float>(region.normal.x());
     plane[1] = static_cast<float>(region.normal.y());

@@ -275,6 +275,7 @@ class PixelStages {
   std::vector<uint8_t> tried_;                ///< leftover pixels a failed plane held
   std::vector<std::pair<float, int>> seeds_;  ///< (fit score, pixel), best first
   std::vector<float> contest_planes_;         ///< per plane (n, d) as floats, for the contest
+  std::vector<double> contest_sums_;          ///< per plane moment sums of its interior pixels
 };
 
 // ---- Stage 4: finish --------------------------------------------------------------------
