@@ -498,18 +498,29 @@ void PixelStages::Contest(const Frame& frame, const Planes& planes, uint16_t* la
   // was fitted to its cells alone, and a small one's normal then tips the whole crease
   // towards one side; its grown interior holds more of the face and none of the mixed
   // pixels. One with fewer interior pixels than half its cells' keeps its fit.
+  // Row by row, run by run of one label: a run's interior pixels (those with the run's label
+  // above and below; its two ends have another beside them) are summed about its plane's
+  // mean, then added to the plane's sums once.
   contest_sums_.assign(kMomentSums * count, 0.0);
   for (int v = 1; v + 1 < h; ++v) {
-    for (int u = 1; u + 1 < w; ++u) {
-      const int i = v * w + u;
-      const uint16_t l = labels[i];
-      if (l == 0 || labels[i - 1] != l || labels[i + 1] != l || labels[i - w] != l ||
-          labels[i + w] != l) {
-        continue;
+    const uint16_t* row = labels + static_cast<size_t>(v) * w;
+    for (int start = 0; start < w;) {
+      const uint16_t l = row[start];
+      int end = start + 1;
+      while (end < w && row[end] == l) ++end;
+      if (l != 0 && end - start >= 3) {
+        const Eigen::Vector3d& ref = planes.regions[l - 1].moments.mean;
+        const double rx = ref.x(), ry = ref.y(), rz = ref.z();
+        double sums[kMomentSums] = {0};
+        for (int u = std::max(start + 1, 1); u < std::min(end - 1, w - 1); ++u) {
+          if (row[u - w] != l || row[u + w] != l) continue;
+          const size_t i = static_cast<size_t>(v) * w + u;
+          AddToSums(sums, xs[i] - rx, ys[i] - ry, zs[i] - rz);
+        }
+        double* plane_sums = &contest_sums_[kMomentSums * (l - 1)];
+        for (int a = 0; a < kMomentSums; ++a) plane_sums[a] += sums[a];
       }
-      const Eigen::Vector3d& ref = planes.regions[l - 1].moments.mean;
-      AddToSums(&contest_sums_[kMomentSums * (l - 1)], xs[i] - ref.x(), ys[i] - ref.y(),
-                zs[i] - ref.z());
+      start = end;
     }
   }
   contest_planes_.resize(4 * count);
