@@ -3,7 +3,8 @@
 
 For each of the ABW images in DATA_DIR: the grid point that does best on the other images
 (most correct detections, then fewest over- plus under-segmentations, then least noise, then
-the grid's order) is scored on the one left out. The sum over the folds is what to expect on
+the grid's order) is scored on the one left out; and, since points often tie, the mean over
+the tied points too. The sum over the folds is what to expect on
 images the preset was not tuned on; the full-set scores of the preset itself are printed
 beside it.
 
@@ -72,20 +73,32 @@ def main():
 
     truth = sum(preset[n][4] for n in images)
     fold_correct = fold_splits = fold_noise = 0
-    print(f"{'left out':14} {'chosen on the others':58} correct over+under noise")
+    # Where several grid points tie on the other images, the first in the grid's order is
+    # chosen; the mean over the tied points is reported too (what a choice among them gives
+    # on average).
+    mean_correct = mean_splits = mean_noise = 0.0
+    print(f"{'left out':14} {'chosen on the others':58} correct over+under noise ties")
     for held in images:
         others = [n for n in images if n != held]
         best = min(range(len(points)), key=lambda i: rank(i, others))
+        tied = [i for i in range(len(points)) if rank(i, others)[:3] == rank(best, others)[:3]]
         correct, over, under, noise, regions = scores[best][held]
         fold_correct += correct
         fold_splits += over + under
         fold_noise += noise
+        mean_correct += sum(scores[i][held][0] for i in tied) / len(tied)
+        mean_splits += sum(scores[i][held][1] + scores[i][held][2] for i in tied) / len(tied)
+        mean_noise += sum(scores[i][held][3] for i in tied) / len(tied)
         chosen = ", ".join(f"{k}={v}" for k, v in points[best].items())
-        print(f"{held:14} {chosen:58} {correct:3}/{regions:<3} {over + under:5} {noise:5}")
+        print(f"{held:14} {chosen:58} {correct:3}/{regions:<3} {over + under:5} {noise:5} "
+              f"{len(tied):4}")
     n = len(images)
     p_correct, p_splits, p_noise = total(preset, images)
     print(f"leave-one-out: {100.0 * fold_correct / truth:.1f} % of {truth} correct, "
           f"over + under {fold_splits / n:.2f}, noise {fold_noise / n:.2f} per image")
+    print(f"the same, averaged over each fold's tied grid points: "
+          f"{100.0 * mean_correct / truth:.1f} %, over + under {mean_splits / n:.2f}, "
+          f"noise {mean_noise / n:.2f} per image")
     print(f"the preset on all {n}: {100.0 * p_correct / truth:.1f} %, over + under "
           f"{p_splits / n:.2f}, noise {p_noise / n:.2f} per image")
     return 0
