@@ -8,9 +8,11 @@
 //   2. regions.cpp   RegionGrower    Cells -> Planes: cells grown into regions, merged, the
 //                                    noise dropped; each cell's plane label
 //   3. pixels.cpp    PixelAssigner   Cells, Planes -> the label image, and the boundary
-//                                    pixels' moments (CellLabels)
+//                                    pixels' moments, the planes that meet and each
+//                                    plane's row extremes (CellLabels)
 //                    PixelStages     the label image, grown pixel by pixel (grow_pixels),
 //                                    with leftover planes added to Planes, and contested
+//                                    against the planes refitted to their interiors
 //   4. finish.cpp    PlaneFinisher   everything above -> PlaneDetection: the planes refitted
 //                                    to their pixels, coplanar ones merged, hulls and order
 //
@@ -263,7 +265,8 @@ class PixelStages {
   /// Planes in what is still unlabelled, seeded where a 5 x 5 window is planar; each kept
   /// one (leftover_min_pixels or more) is appended to planes->regions with its label.
   void FindLeftover(const Frame& frame, Planes* planes, uint16_t* labels);
-  /// Where two planes' pixels meet, each pixel moves to the nearer plane (grow_pixels).
+  /// Where two planes' pixels meet, each pixel moves to the nearer plane, each plane first
+  /// refitted to its interior pixels (grow_pixels).
   void Contest(const Frame& frame, const Planes& planes, uint16_t* labels);
 
  private:
