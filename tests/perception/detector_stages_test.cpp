@@ -88,6 +88,12 @@ Frame FrameOf(const PlaneDetectorConfig& config, const sensor::OrganizedCloud& c
                cloud.width, cloud.height, config.grow_pixels || config.leftover_min_pixels > 0};
 }
 
+// The first two stages on a cloud: its cells and the planes they form.
+void CellsAndPlanes(const Frame& frame, Cells* cells, Planes* planes) {
+  CellFitter(frame.config).Fit(frame, cells);
+  RegionGrower().Run(frame, *cells, planes);
+}
+
 TEST(CellFitter, FitsPlanarCellsWithTheirPlanesNormalAndRefusesJumpsAndHoles) {
   const PlaneDetectorConfig config = Config();
   // A wall 1 m away with a second one 0.2 m behind it over the right third: cells across
@@ -149,12 +155,9 @@ TEST(RegionGrower, GrowsOneRegionPerWallAndDropsPatchesOfFewCells) {
     }
   }
   const Frame frame = FrameOf(config, cloud);
-  CellFitter fitter(config);
   Cells cells;
-  fitter.Fit(frame, &cells);
-  RegionGrower grower;
   Planes out;
-  grower.Run(frame, cells, &out);
+  CellsAndPlanes(frame, &cells, &out);
   ASSERT_EQ(out.regions.size(), 2u);
   EXPECT_EQ(out.from_cells, 2u);
   // Each wall's cells carry one label, the plate's none; labels in order of size.
@@ -178,12 +181,9 @@ TEST(PixelAssigner, GivesTheCreasesPixelsToTheWallTheyShowAndKeepsEachRowsExtrem
   std::vector<int> shown;
   const sensor::OrganizedCloud cloud = CloudOf(Crease(), 0.0005, &shown);
   const Frame frame = FrameOf(config, cloud);
-  CellFitter fitter(config);
   Cells cells;
-  fitter.Fit(frame, &cells);
-  RegionGrower grower;
   Planes planes;
-  grower.Run(frame, cells, &planes);
+  CellsAndPlanes(frame, &cells, &planes);
   ASSERT_EQ(planes.regions.size(), 2u);
   std::vector<uint16_t> labels(cloud.size(), 0);
   PixelAssigner assigner;
@@ -244,12 +244,9 @@ TEST(PlaneFinisher, RefitsEachWallToItsPixelsAndOrdersThemLargestFirst) {
   for (TruePlane& p : planes) p.offset -= p.normal.dot(shift);
   const sensor::OrganizedCloud cloud = CloudOf(planes, 0.0005);
   const Frame frame = FrameOf(config, cloud);
-  CellFitter fitter(config);
   Cells cells;
-  fitter.Fit(frame, &cells);
-  RegionGrower grower;
   Planes found;
-  grower.Run(frame, cells, &found);
+  CellsAndPlanes(frame, &cells, &found);
   PlaneDetection result;
   result.labels.assign(cloud.size(), 0);
   result.width = kWidth, result.height = kHeight;
