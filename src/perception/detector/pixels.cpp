@@ -481,26 +481,19 @@ void PixelStages::FindLeftover(const Frame& frame, Planes* planes, uint16_t* lab
   }
 }
 
-// A pixel nearer the other plane (each refitted to its interior pixels first) moves to it, and
-// its neighbours are looked at again; so a boundary settles on the crease, wherever growing
-// first put it. Each move brings a pixel strictly nearer its plane, so this ends.
-void PixelStages::Contest(const Frame& frame, const Planes& planes, uint16_t* labels) {
-  Prepare(frame);
-  const sensor::OrganizedCloud& cloud = frame.cloud;
-  const float* xs = cloud.x.data();
-  const float* ys = cloud.y.data();
-  const float* zs = cloud.z.data();
+// The planes the contest measures against, into contest_planes_ as floats: each refitted to
+// its pixels off its edge as growing and the leftover search left them (an edge pixel has a
+// 4-neighbour in another plane, in none or invalid: where a range sensor mixes two
+// surfaces). A plane of cells was fitted to its cells alone, and a small one's normal then
+// tips the whole crease towards one side; its grown interior holds more of the face and none
+// of the mixed pixels. One with fewer interior pixels than half its cells' keeps its fit.
+void PixelStages::FitContestPlanes(const Frame& frame, const Planes& planes,
+                                   const uint16_t* labels) {
+  const float* xs = frame.cloud.x.data();
+  const float* ys = frame.cloud.y.data();
+  const float* zs = frame.cloud.z.data();
   const int w = width_, h = height_;
   const size_t count = planes.regions.size();
-  // The planes the contest measures against: each refitted to its pixels off its edge as
-  // growing and the leftover search left them (an edge pixel has a 4-neighbour in another
-  // plane, in none or invalid: where a range sensor mixes two surfaces). A plane of cells
-  // was fitted to its cells alone, and a small one's normal then tips the whole crease
-  // towards one side; its grown interior holds more of the face and none of the mixed
-  // pixels. One with fewer interior pixels than half its cells' keeps its fit.
-  // Row by row, run by run of one label: a run's interior pixels (those with the run's label
-  // above and below; its two ends have another beside them) are summed about its plane's
-  // mean, then added to the plane's sums once.
   contest_sums_.assign(kMomentSums * count, 0.0);
   for (int v = 1; v + 1 < h; ++v) {
     const uint16_t* row = labels + static_cast<size_t>(v) * w;
@@ -538,6 +531,19 @@ void PixelStages::Contest(const Frame& frame, const Planes& planes, uint16_t* la
     plane[2] = static_cast<float>(region.normal.z());
     plane[3] = static_cast<float>(region.offset);
   }
+}
+
+// A pixel nearer the other plane (each refitted to its interior pixels first) moves to it, and
+// its neighbours are looked at again; so a boundary settles on the crease, wherever growing
+// first put it. Each move brings a pixel strictly nearer its plane, so this ends.
+void PixelStages::Contest(const Frame& frame, const Planes& planes, uint16_t* labels) {
+  Prepare(frame);
+  const sensor::OrganizedCloud& cloud = frame.cloud;
+  const float* xs = cloud.x.data();
+  const float* ys = cloud.y.data();
+  const float* zs = cloud.z.data();
+  const int w = width_, h = height_;
+  FitContestPlanes(frame, planes, labels);
   const auto distance = [&](int i, int label) {
     const float* plane = &contest_planes_[4 * (label - 1)];
     return std::abs(plane[0] * xs[i] + plane[1] * ys[i] + plane[2] * zs[i] + plane[3]);

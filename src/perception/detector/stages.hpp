@@ -272,6 +272,7 @@ class PixelStages {
  private:
   void Prepare(const Frame& frame);
   void CollectSeeds(const Frame& frame, const uint16_t* labels);
+  void FitContestPlanes(const Frame& frame, const Planes& planes, const uint16_t* labels);
 
   int width_ = 0, height_ = 0;
   std::vector<int> queue_;                    ///< pixels whose neighbours are looked at next
