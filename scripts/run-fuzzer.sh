@@ -16,10 +16,11 @@ if ((${#targets[@]} == 0)); then
 fi
 out=build-fuzz
 started=$(date +%s)
+mkdir -p "$out"
 cmake -S . -B "$out" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLANEGRIP_FUZZ=ON -DPLANEGRIP_BUILD_TESTS=OFF \
-  -DPLANEGRIP_BUILD_BENCHMARKS=OFF >"$out.configure.log" 2>&1 ||
-  { tail -20 "$out.configure.log"; exit 1; }
+  -DPLANEGRIP_BUILD_BENCHMARKS=OFF >"$out/configure.log" 2>&1 ||
+  { tail -20 "$out/configure.log"; exit 1; }
 cmake --build "$out" -j "$(nproc)" --target make_corpus "${targets[@]/%/_fuzz}" \
   >"$out/build.log" 2>&1 || { tail -30 "$out/build.log"; exit 1; }
 echo "fuzz: built ${#targets[@]} targets in $(($(date +%s) - started)) s"
