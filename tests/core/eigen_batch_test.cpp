@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "planegrip/core/plane.hpp"
+#include "support/random_shapes.hpp"
 
 namespace planegrip {
 namespace {
@@ -29,18 +30,12 @@ struct Batch {
 TEST(SolveEigenBatch, AgreesWithTheScalarSolverOnPlaneLikeMatrices) {
   // Plane-like shapes (flat, 1e-9, to round) in random orientations, an odd count (padded).
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  std::uniform_real_distribution<double> log_scale(-9.0, 0.0);
   constexpr int kCount = 2001;
   Batch batch(kCount);
   std::vector<Eigen::Matrix3d> matrices;
   for (int i = 0; i < kCount; ++i) {
-    const Eigen::Matrix3d R =
-        Eigen::Quaterniond(uniform(rng), uniform(rng), uniform(rng), uniform(rng))
-            .normalized()
-            .toRotationMatrix();
-    Eigen::Vector3d lambda(std::pow(10.0, log_scale(rng)), 0.2 + uniform(rng) * 0.1,
-                           0.5 + uniform(rng) * 0.4);
+    const Eigen::Matrix3d R = testing::RandomRotation(rng);
+    const Eigen::Vector3d lambda = testing::RandomPlaneLikeEigenvalues(rng);
     const Eigen::Matrix3d m = R * lambda.asDiagonal() * R.transpose();
     matrices.push_back(m);
     batch.Set(i, m, std::numeric_limits<double>::infinity());

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "planegrip/core/plane.hpp"
+#include "support/random_shapes.hpp"
 
 namespace planegrip {
 namespace {
@@ -136,15 +137,10 @@ namespace {
 TEST(ComputeSmallestEigenpair, MatchesEigensSolverOnRandomPlaneLikeMatrices) {
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  std::uniform_real_distribution<double> log_scale(-9.0, 0.0);
   for (int trial = 0; trial < 5000; ++trial) {
     // Random rotation, eigenvalues spanning flat (1e-9) to round (1) shapes.
-    const Eigen::Matrix3d R =
-        Eigen::Quaterniond(uniform(rng), uniform(rng), uniform(rng), uniform(rng))
-            .normalized()
-            .toRotationMatrix();
-    Eigen::Vector3d lambda(std::pow(10.0, log_scale(rng)), 0.2 + uniform(rng) * 0.1,
-                           0.5 + uniform(rng) * 0.4);
+    const Eigen::Matrix3d R = testing::RandomRotation(rng);
+    Eigen::Vector3d lambda = testing::RandomPlaneLikeEigenvalues(rng);
     if (trial % 3 == 0) lambda(0) = lambda(1) * (0.5 + 0.5 * std::abs(uniform(rng)));
     const Eigen::Matrix3d m = R * lambda.asDiagonal() * R.transpose();
     const SmallestEigenpair dut = ComputeSmallestEigenpair(m);
