@@ -273,5 +273,43 @@ TEST(PlaneFinisher, RefitsEachWallToItsPixelsAndOrdersThemLargestFirst) {
   }
 }
 
+// With fit_interior_pixels, a plane of cells whose pixels are left as lines a pixel high
+// (most of them on its own edge: scattered, not a surface) is dropped and its pixels left
+// unlabelled; the same plane in bands four pixels high (half its pixels inside) is kept.
+TEST(PlaneFinisher, DropsAPlaneOfCellsWhosePixelsAreScatteredLines) {
+  PlaneDetectorConfig config = Config();
+  config.fit_interior_pixels = true;
+  config.grow_pixels = true;  // the finish then sums each plane from the labels
+  const std::vector<TruePlane> planes = Crease();
+  const sensor::OrganizedCloud cloud = CloudOf(planes, 0.0005);
+  const Frame frame = FrameOf(config, cloud);
+  const auto finish = [&](int period) {  // keeps 1 row of the second plane's in every period
+    Cells cells;
+    Planes found;
+    CellsAndPlanes(frame, &cells, &found);
+    PlaneDetection result;
+    result.labels.assign(cloud.size(), 0);
+    result.width = kWidth, result.height = kHeight;
+    PixelAssigner assigner;
+    CellLabels cell_labels;
+    assigner.Run(frame, cells, found, result.labels.data(), &cell_labels);
+    for (int v = 0; v < kHeight; ++v) {
+      for (int u = 0; u < kWidth; ++u) {
+        uint16_t& label = result.labels[static_cast<size_t>(v) * kWidth + u];
+        if (label == 2 && v % period == period - 1) label = 0;  // a dropout line
+      }
+    }
+    PlaneFinisher finisher;
+    finisher.Run(frame, cells, cell_labels, &found, &result);
+    return result;
+  };
+  const PlaneDetection lines = finish(2);  // rows one pixel high: none inside
+  ASSERT_EQ(lines.planes.size(), 1u);
+  for (uint16_t label : lines.labels) EXPECT_LE(label, 1);
+  const PlaneDetection bands = finish(5);  // bands of four rows: two of them inside
+  ASSERT_EQ(bands.planes.size(), 2u);
+  EXPECT_GT(bands.planes[1].pixels, 0);
+}
+
 }  // namespace
 }  // namespace planegrip::perception::detector

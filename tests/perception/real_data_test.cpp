@@ -208,6 +208,23 @@ TEST(SegCompAbw, ScoresOnTheTuningImages) {
   EXPECT_LE(t.over_under / t.images, 0.3);
 }
 
+// The preset's neighbour in the cross-validation grid, planes of more than 5 cells kept
+// rather than more than 6, once kept a 6-cell plane of image 1 whose 232 pixels are lines
+// scattered inside face 24 (18 % of them off its edge), an over-segmentation that cost the
+// leave-one-out estimate (docs/BENCHMARK.md). Dropping planes of cells whose pixels are
+// nearly all on their edge makes the two settings score alike.
+TEST(SegCompAbw, ScatteredPlanesOfCellsAreDroppedSoTheNoiseLimitsNeighbourScoresAlike) {
+  PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.1.range");
+  PlaneDetectorConfig five_cells = DetectorPreset("segcomp-abw");
+  five_cells.max_noise_cells = 5;
+  const AbwTotals preset = ScoreTuningImages(DetectorPreset("segcomp-abw"));
+  const AbwTotals five = ScoreTuningImages(five_cells);
+  ASSERT_EQ(five.images, 10);
+  EXPECT_EQ(five.correct, preset.correct);
+  EXPECT_EQ(five.over_under, preset.over_under);
+  EXPECT_EQ(five.noise, preset.noise);
+}
+
 // The edge pixels of ABW's planes (mixed where two surfaces meet, and taken by growing within
 // the noise) tilt the planes fitted to them: leaving them out of the fit lowers the mean
 // orientation error (1.40 deg with them, 1.26 without: docs/BENCHMARK.md).

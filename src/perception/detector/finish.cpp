@@ -20,6 +20,14 @@ constexpr int kMeetRadiusPx = 2;
 // With fit_interior_pixels, a plane's final fit leaves out its edge pixels when at least this
 // share of its pixels are inside it; a thinner plane is fitted to all its pixels.
 constexpr double kInteriorFitMinShare = 0.5;
+// With fit_interior_pixels, a plane of cells with fewer than this share of its pixels off its
+// edge is dropped. Its pixels are then not a surface but lines scattered between another
+// plane's pixels and dropouts: the scan lines of a face that half fit a second plane, whose
+// cells alone passed as planar. A plane that keeps its cells' pixels has far more inside it:
+// one lone planar cell of c x c pixels has (c - 2)^2 / c^2 (0.51 for 7 px), and cells that
+// touch have more. Over the ABW cross-validation grid the planes of cells below a third lie
+// at 0.18-0.31 and the next ones at 0.40 (docs/BENCHMARK.md).
+constexpr double kCellPlaneMinInteriorShare = 1.0 / 3.0;
 
 // Whether the eight labels at p all equal `label`.
 inline bool SameEight(const uint16_t* p, uint16_t label) {
@@ -292,8 +300,9 @@ bool PlaneFinisher::MergeCoplanarPlanes(const Frame& frame, Planes* planes,
 }
 
 // Each plane that is its own root refitted by least squares to its pixels (with
-// fit_interior_pixels, to those off its edge); one merged into another, or whose points span
-// no plane, loses its pixels.
+// fit_interior_pixels, to those off its edge); one merged into another, one whose points span
+// no plane, or (with fit_interior_pixels) a plane of cells whose pixels are nearly all on its
+// edge, loses its pixels.
 void PlaneFinisher::FitPlanes(const Frame& frame, const Planes& planes,
                               std::vector<DetectedPlane>* out) {
   for (size_t p = 0; p < planes.regions.size(); ++p) {
@@ -303,6 +312,11 @@ void PlaneFinisher::FitPlanes(const Frame& frame, const Planes& planes,
       continue;
     }
     const PointMoments& all = planes.regions[p].moments;
+    if (frame.config.fit_interior_pixels && p < planes.from_cells &&
+        interior_moments_[p].count < kCellPlaneMinInteriorShare * all.count) {
+      plane.pixels = 0;  // scattered lines, not a surface
+      continue;
+    }
     PlaneFit fit;
     if (frame.config.fit_interior_pixels &&
         interior_moments_[p].count >= kInteriorFitMinShare * all.count) {
