@@ -2,9 +2,11 @@
 // the SegComp ABW images with ground truth.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <set>
+#include <vector>
 
 #include "planegrip/io/pcd_reader.hpp"
 #include "planegrip/io/png_io.hpp"
@@ -177,9 +179,12 @@ struct AbwTotals {
   double truth = 0, correct = 0, orientation_rad = 0, over_under = 0, noise = 0;
 };
 
-AbwTotals ScoreTuningImages(const PlaneDetectorConfig& config) {
+// The scores of `config` on each of the ten tuning images found, and their sums in `totals`.
+std::vector<AbwTotals> ScoreEachTuningImage(const PlaneDetectorConfig& config,
+                                            AbwTotals* totals = nullptr) {
   PlaneDetector dut(config);
   PlaneDetection detection;
+  std::vector<AbwTotals> images;
   AbwTotals t;
   for (int n = 0; n < 10; ++n) {
     const std::string base = testing::DataFile("segcomp-abw/abw.test." + std::to_string(n));
@@ -188,11 +193,23 @@ AbwTotals ScoreTuningImages(const PlaneDetectorConfig& config) {
     const io::SunRaster gt = io::ReadSunRaster(base + ".gt-seg");
     dut.Detect(cloud, &detection);
     const SegmentationScore s = ScoreDetection(detection, cloud, gt.pixels, 0.8);
-    t.truth += s.truth_regions, t.correct += s.correct,
-        t.orientation_rad += s.orientation_error_rad;
-    t.over_under += s.over + s.under, t.noise += s.noise;
+    AbwTotals image;
+    image.images = 1;
+    image.truth = s.truth_regions, image.correct = s.correct;
+    image.orientation_rad = s.orientation_error_rad;
+    image.over_under = s.over + s.under, image.noise = s.noise;
+    images.push_back(image);
+    t.truth += image.truth, t.correct += image.correct, t.orientation_rad += image.orientation_rad;
+    t.over_under += image.over_under, t.noise += image.noise;
     ++t.images;
   }
+  if (totals != nullptr) *totals = t;
+  return images;
+}
+
+AbwTotals ScoreTuningImages(const PlaneDetectorConfig& config) {
+  AbwTotals t;
+  ScoreEachTuningImage(config, &t);
   return t;
 }
 
@@ -206,6 +223,53 @@ TEST(SegCompAbw, ScoresOnTheTuningImages) {
   EXPECT_LT(t.orientation_rad / t.images, 1.35 * kDeg);
   EXPECT_LE(t.noise / t.images, 0.8);
   EXPECT_LE(t.over_under / t.images, 0.3);
+}
+
+// The measure of accuracy on scans the preset was not tuned on: leave one image out
+// over the cross-validation grid (scripts/segcomp-loo.py does the same through the command
+// line): for each image, the grid point best on the other nine (most correct, then fewest
+// over- plus under-segmentations, then least noise, then the grid's order) scored on it.
+// Measured: 171 of 192 (89.1 %), over + under 0.3, noise 0.5 per image (docs/BENCHMARK.md);
+// the targets are 88 %, 0.3 and 1.0.
+TEST(SegCompAbw, LeaveOneImageOutMeetsTheTargets) {
+  PLANEGRIP_REQUIRE_DATA("segcomp-abw/abw.test.9.range");
+  std::vector<std::vector<AbwTotals>> grid;  // per grid point, per image
+  for (int cell : {7, 8}) {
+    for (double tolerance_deg : {15.0, 20.0, 25.0}) {
+      for (int noise_cells : {5, 6, 8}) {
+        for (double sigmas : {2.5, 3.0}) {
+          PlaneDetectorConfig config = DetectorPreset("segcomp-abw");
+          config.cell_size_px = cell;
+          config.normal_tolerance_rad = tolerance_deg * kDeg;
+          config.max_noise_cells = noise_cells;
+          config.pixel_distance_sigmas = sigmas;
+          grid.push_back(ScoreEachTuningImage(config));
+          ASSERT_EQ(grid.back().size(), 10u);
+        }
+      }
+    }
+  }
+  AbwTotals left_out;
+  for (size_t image = 0; image < 10; ++image) {
+    size_t best = 0;
+    std::array<double, 3> best_key{};
+    for (size_t p = 0; p < grid.size(); ++p) {
+      std::array<double, 3> key{0.0, 0.0, 0.0};  // -correct, over + under, noise on the others
+      for (size_t other = 0; other < 10; ++other) {
+        if (other == image) continue;
+        key[0] -= grid[p][other].correct;
+        key[1] += grid[p][other].over_under;
+        key[2] += grid[p][other].noise;
+      }
+      if (p == 0 || key < best_key) best = p, best_key = key;
+    }
+    const AbwTotals& s = grid[best][image];
+    left_out.truth += s.truth, left_out.correct += s.correct;
+    left_out.over_under += s.over_under, left_out.noise += s.noise;
+  }
+  EXPECT_GE(left_out.correct / left_out.truth, 0.88);
+  EXPECT_LE(left_out.over_under / 10.0, 0.3);
+  EXPECT_LE(left_out.noise / 10.0, 1.0);
 }
 
 // The preset's neighbour in the cross-validation grid, planes of more than 5 cells kept
