@@ -94,6 +94,16 @@ void CellsAndPlanes(const Frame& frame, Cells* cells, Planes* planes) {
   RegionGrower().Run(frame, *cells, planes);
 }
 
+// The first three stages on a cloud: its cells, their planes, and the pixel assignment's
+// labels (into `result`, sized to the frame) and boundary data.
+void CellsPlanesAndLabels(const Frame& frame, Cells* cells, Planes* planes,
+                          CellLabels* cell_labels, PlaneDetection* result) {
+  CellsAndPlanes(frame, cells, planes);
+  result->labels.assign(frame.cloud.size(), 0);
+  result->width = frame.width, result->height = frame.height;
+  PixelAssigner().Run(frame, *cells, *planes, result->labels.data(), cell_labels);
+}
+
 TEST(CellFitter, FitsPlanarCellsWithTheirPlanesNormalAndRefusesJumpsAndHoles) {
   const PlaneDetectorConfig config = Config();
   // A wall 1 m away with a second one 0.2 m behind it over the right third: cells across
@@ -246,13 +256,9 @@ TEST(PlaneFinisher, RefitsEachWallToItsPixelsAndOrdersThemLargestFirst) {
   const Frame frame = FrameOf(config, cloud);
   Cells cells;
   Planes found;
-  CellsAndPlanes(frame, &cells, &found);
-  PlaneDetection result;
-  result.labels.assign(cloud.size(), 0);
-  result.width = kWidth, result.height = kHeight;
-  PixelAssigner assigner;
   CellLabels cell_labels;
-  assigner.Run(frame, cells, found, result.labels.data(), &cell_labels);
+  PlaneDetection result;
+  CellsPlanesAndLabels(frame, &cells, &found, &cell_labels, &result);
   PlaneFinisher finisher;
   finisher.Run(frame, cells, cell_labels, &found, &result);
   ASSERT_EQ(result.planes.size(), 2u);
@@ -283,16 +289,12 @@ TEST(PlaneFinisher, DropsAPlaneOfCellsWhosePixelsAreScatteredLines) {
   const std::vector<TruePlane> planes = Crease();
   const sensor::OrganizedCloud cloud = CloudOf(planes, 0.0005);
   const Frame frame = FrameOf(config, cloud);
-  const auto finish = [&](int period) {  // keeps 1 row of the second plane's in every period
+  const auto finish = [&](int period) {  // drops 1 row of the second plane's in every period
     Cells cells;
     Planes found;
-    CellsAndPlanes(frame, &cells, &found);
-    PlaneDetection result;
-    result.labels.assign(cloud.size(), 0);
-    result.width = kWidth, result.height = kHeight;
-    PixelAssigner assigner;
     CellLabels cell_labels;
-    assigner.Run(frame, cells, found, result.labels.data(), &cell_labels);
+    PlaneDetection result;
+    CellsPlanesAndLabels(frame, &cells, &found, &cell_labels, &result);
     for (int v = 0; v < kHeight; ++v) {
       for (int u = 0; u < kWidth; ++u) {
         uint16_t& label = result.labels[static_cast<size_t>(v) * kWidth + u];
