@@ -96,8 +96,8 @@ void CellsAndPlanes(const Frame& frame, Cells* cells, Planes* planes) {
 
 // The first three stages on a cloud: its cells, their planes, and the pixel assignment's
 // labels (into `result`, sized to the frame) and boundary data.
-void CellsPlanesAndLabels(const Frame& frame, Cells* cells, Planes* planes,
-                          CellLabels* cell_labels, PlaneDetection* result) {
+void CellsPlanesAndLabels(const Frame& frame, Cells* cells, Planes* planes, CellLabels* cell_labels,
+                          PlaneDetection* result) {
   CellsAndPlanes(frame, cells, planes);
   result->labels.assign(frame.cloud.size(), 0);
   result->width = frame.width, result->height = frame.height;

@@ -61,8 +61,8 @@ struct PlaneDetectorConfig {
   /// pixels off its edge is fitted to all of them. Its centroid and RMS are still of all its
   /// pixels. A plane of cells with fewer than a third of its pixels off its edge is dropped:
   /// those are lines scattered between other planes' pixels and dropouts, not a surface
-  /// (docs/plane_detection.md, stage 6). Costs a pass over the labels (its effect on ABW's orientation error and its
-  /// cost per Kinect frame: docs/BENCHMARK.md).
+  /// (docs/plane_detection.md, stage 6). Costs a pass over the labels (its effect on ABW's
+  /// orientation error and its cost per Kinect frame: docs/BENCHMARK.md).
   bool fit_interior_pixels = false;
   /// The sensor's depth noise, which sets every distance threshold above.
   sensor::DepthNoiseModel noise;
