@@ -31,6 +31,32 @@ bool ConvexOverlap(const std::vector<Eigen::Vector2d>& a, const std::vector<Eige
   return true;
 }
 
+// Half the width of a hand's pad: the extent across the hand (its y axis) of the collision
+// boxes of the wrist yaw's link, the hand; 0 without a box.
+double PadHalfWidth(const kinematics::LegModel& leg) {
+  double half = 0.0;
+  for (const kinematics::ChainJoint& joint : leg.chain) {
+    if (joint.actuated != 3) continue;
+    for (const kinematics::LinkBox& box : joint.child_boxes) {
+      const double across = box.origin.linear().row(1).cwiseAbs().dot(0.5 * box.size_m);
+      half = std::max(half, std::abs(box.origin.translation().y()) + across);
+    }
+  }
+  return half;
+}
+
+// Where a pad `half_width` wide, its hand along the horizontal unit `d` and its centre aimed at
+// the face centre, first touches a face it meets at an angle: its leading edge, carried along d
+// onto the face's plane.
+Eigen::Vector3d LeadingEdgeContact(const GripFace& face, const Eigen::Vector3d& d,
+                                   double half_width) {
+  const Eigen::Vector3d n = face.normal_W.normalized();
+  const Eigen::Vector3d across(-d.y(), d.x(), 0.0);
+  const double lean = n.dot(across);
+  const Eigen::Vector3d edge = face.centre_W - (lean >= 0.0 ? half_width : -half_width) * across;
+  return edge - (n.dot(edge - face.centre_W) / n.dot(d)) * d;
+}
+
 // Signed distance of p inside the face's outline (negative outside), in the face's plane.
 double InsideDistance(const GripFace& face, const Eigen::Vector3d& p) {
   if (face.hull_W.size() < 3) return std::numeric_limits<double>::infinity();  // no outline
@@ -91,7 +117,7 @@ struct PairGeometry {
   int left = -1, right = -1;  // face indices as the robot at R sees them
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   Eigen::Vector2d f = Eigen::Vector2d::Zero();  // unit direction of the line f
-  double cost_m = 0.0;  // the grip's cost added to the movement (score)
+  double cost_m = 0.0;                          // the grip's cost added to the movement (score)
 };
 
 }  // namespace
@@ -241,6 +267,8 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
   }
   // Parallel pairs within the span, each hand on its face with the margin.
   std::vector<PairGeometry> pairs;
+  const double pad_half_width = std::max(PadHalfWidth(robot.legs[robot.left_hand]),
+                                         PadHalfWidth(robot.legs[robot.right_hand]));
   bool any_parallel = false, any_in_span = false, any_outside_cones = false;
   const double cos_parallel = std::cos(config.parallel_tolerance_rad);
   const double full_margin = std::atan(config.friction / config.friction_safety);
@@ -291,6 +319,19 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
           InsideDistance(fb, fb.centre_W) < config.hand_margin_m) {
         plan.pairs_rejected.push_back(name + ": a hand would not land inside its face");
         continue;
+      }
+      // On faces that are not parallel the pad, along AB, meets its face at an angle and
+      // touches it first with its leading edge, half a pad from the centre: that must land on
+      // what was seen of the face, inside its outline (a lower bound of the face: a side seen
+      // in part is larger). A parallel pair's pads lie flat on their faces, centred.
+      if (!parallel) {
+        const Eigen::Vector3d d = Eigen::Vector3d(B.x() - A.x(), B.y() - A.y(), 0.0).normalized();
+        if (InsideDistance(fa, LeadingEdgeContact(fa, d, pad_half_width)) < 0.0 ||
+            InsideDistance(fb, LeadingEdgeContact(fb, -d, pad_half_width)) < 0.0) {
+          plan.pairs_rejected.push_back(name +
+                                        ": a pad's leading edge would touch past its face's side");
+          continue;
+        }
       }
       const FrictionGrip& friction = cones;
       plan.pairs.push_back({usable[a], usable[b], friction});

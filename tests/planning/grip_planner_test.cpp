@@ -304,6 +304,40 @@ TEST(PlanGrip, OnFacesThatAreNotParallelTheHandsPushOnTheSqueezeLine) {
   }
 }
 
+// Two faces of a wedge, each `length_m` long and leaning `lean_deg` off the line between their
+// centres (0.24 m apart, at x = 0.6 m), 0.15 m high; the wedge's two ends left out.
+std::vector<GripFace> WedgeSides(double length_m, double lean_deg,
+                                 std::vector<Eigen::Vector2d>* footprint) {
+  const double h = 0.5 * length_m, c = std::cos(lean_deg * kDeg), s = std::sin(lean_deg * kDeg);
+  *footprint = {{0.6 - h * c, -0.12 - h * s},
+                {0.6 + h * c, -0.12 + h * s},
+                {0.6 + h * c, 0.12 - h * s},
+                {0.6 - h * c, 0.12 + h * s}};
+  const std::vector<GripFace> all = PrismFaces(*footprint, 0.15);
+  return {all[0], all[2]};
+}
+
+TEST(PlanGrip, APadsLeadingEdgeMustLandOnAFaceItMeetsAtAnAngle) {
+  // The hands point along AB, so on faces that are not parallel a pad (50 mm wide) meets its
+  // face at the lean and touches first with its leading edge, 25 mm from the face centre.
+  std::vector<Eigen::Vector2d> footprint;
+  const std::vector<GripFace> narrow = WedgeSides(0.045, 6.0, &footprint);
+  const GripPlan refused = PlanGrip(narrow, footprint, Pose2{}, Robot(), {});
+  EXPECT_EQ(refused.status, GripStatus::kHandOffFace) << refused.message;
+  bool named = false;
+  for (const std::string& why : refused.pairs_rejected)
+    named |= why.find("leading edge") != std::string::npos;
+  EXPECT_TRUE(named);
+  // Faces 120 mm long hold the edge 35 mm inside (45 mm long: 3 mm past the side).
+  const std::vector<GripFace> wide = WedgeSides(0.12, 6.0, &footprint);
+  const GripPlan held = PlanGrip(wide, footprint, Pose2{}, Robot(), {});
+  EXPECT_EQ(held.status, GripStatus::kOk) << held.message;
+  // The narrow faces made parallel: the pads lie flat on them, centred, and are taken.
+  const std::vector<GripFace> parallel = WedgeSides(0.045, 0.0, &footprint);
+  const GripPlan flat = PlanGrip(parallel, footprint, Pose2{}, Robot(), {});
+  EXPECT_EQ(flat.status, GripStatus::kOk) << flat.message;
+}
+
 TEST(PlanGrip, TheScoreWeighsAPairsMarginAgainstTheMovement) {
   // An irregular six-sided prism: its three pairs lean 3.2, 5.9 and 6.9 deg off their normals.
   std::vector<Eigen::Vector2d> footprint = {{0.073, 0.088},   {-0.082, 0.109}, {-0.133, 0.025},

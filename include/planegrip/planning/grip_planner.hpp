@@ -150,9 +150,11 @@ struct GripPlan {
 /// pair that is not parallel too: both push on the squeeze line). R is feasible when both arms have
 /// a solution within limits (at the face centres, and at the approach and lift points), the body
 /// clears `footprint_W` (the object's outline on the floor), the arms clear the object's volume,
-/// and each tip lands inside its face with the margin. The feasible R with the lowest score wins
-/// (the movement from `X_WB`, its translation, plus the pair's grip cost; the smaller turn breaks
-/// ties), refined by bisection to the edge of the feasible stretch.
+/// and each tip lands inside its face with the margin (on faces that are not parallel, also
+/// the pad's leading edge, where it first touches a face it meets at an angle). The feasible R
+/// with the lowest score wins (the movement from `X_WB`, its translation, plus the pair's grip
+/// cost; the smaller turn breaks ties), refined by bisection to the edge of the feasible stretch.
+///
 /// The most faces PlanGrip takes: every pair is tried, with a few hundred poses each (64 faces
 /// are 2016 pairs, under a second; 256 took 8 s and 1.5 GB). InputError above it.
 constexpr size_t kMaxGripFaces = 64;
