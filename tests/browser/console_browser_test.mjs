@@ -83,8 +83,11 @@ try {
   await page.screenshot({ path: path.join(out, "console.png") });
 
   // A second mission, aborted half-way.
+  // Until the server's reset event reaches the page, it still shows the first mission (its
+  // phases and `carried`): wait for that to clear, then for two of the new mission's phases.
   await page.click("#start");
-  await page.waitForFunction(() => document.querySelectorAll("#phases li").length >= 2, { timeout: 60000 });
+  await page.waitForFunction(() => !document.getElementById("terminal").dataset.state &&
+    document.querySelectorAll("#phases li").length >= 2, { timeout: 60000 });
   await page.click("#abort");
   await page.waitForFunction(() => document.getElementById("terminal").dataset.state, { timeout: 60000 });
   const aborted = await page.evaluate(() => document.getElementById("terminal").textContent);
