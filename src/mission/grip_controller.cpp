@@ -101,9 +101,7 @@ class Runner {
   const Eigen::Vector3d& PushDirection(int side) const {
     return side == 0 ? motion_.push_left_B : motion_.push_right_B;
   }
-  double Yaw(int side) const {
-    return std::atan2(PushDirection(side).y(), PushDirection(side).x());
-  }
+  double Yaw(int side) const { return side == 0 ? motion_.yaw_left_rad : motion_.yaw_right_rad; }
 
   Eigen::Vector3d Force(int side, const ArmState& state) const {
     return SensedTipForce(Leg(side), Side(state.position_rad, side), Side(state.effort_nm, side));

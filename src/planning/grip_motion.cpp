@@ -119,13 +119,20 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
     const std::array<double, 4>& q_contact = left ? plan.q_left : plan.q_right;
     const Eigen::Isometry3d X_BT = kinematics::ForwardKinematics(leg, q_contact);
     const Eigen::Vector3d tip = X_BT.translation();
-    // The hand points along AB, at the other face: that is the way it pushes.
-    Eigen::Vector3d push = X_BT.linear().col(0);
+    // The hand pushes along AB, at the other hand's contact; it points as the plan turned it
+    // (along AB, or flat on a face that is not parallel to the other).
+    const Eigen::Vector3d other =
+        kinematics::ForwardKinematics(robot.legs[left ? robot.right_hand : robot.left_hand],
+                                      left ? plan.q_right : plan.q_left)
+            .translation();
+    Eigen::Vector3d push = other - tip;
     push.z() = 0.0;
     push.normalize();
-    const double yaw = std::atan2(push.y(), push.x());
+    const Eigen::Vector3d heading = X_BT.linear().col(0);
+    const double yaw = std::atan2(heading.y(), heading.x());
     (left ? motion.tip_left_B : motion.tip_right_B) = tip;
     (left ? motion.push_left_B : motion.push_right_B) = push;
+    (left ? motion.yaw_left_rad : motion.yaw_right_rad) = yaw;
 
     const Eigen::Vector3d open_tip = tip - grip.approach_clearance_m * push;
     const auto open = NearestSolution(leg, open_tip, yaw, q_contact);

@@ -45,18 +45,6 @@ double PadHalfWidth(const kinematics::LegModel& leg) {
   return half;
 }
 
-// Where a pad `half_width` wide, its hand along the horizontal unit `d` and its centre aimed at
-// the face centre, first touches a face it meets at an angle: its leading edge, carried along d
-// onto the face's plane.
-Eigen::Vector3d LeadingEdgeContact(const GripFace& face, const Eigen::Vector3d& d,
-                                   double half_width) {
-  const Eigen::Vector3d n = face.normal_W.normalized();
-  const Eigen::Vector3d across(-d.y(), d.x(), 0.0);
-  const double lean = n.dot(across);
-  const Eigen::Vector3d edge = face.centre_W - (lean >= 0.0 ? half_width : -half_width) * across;
-  return edge - (n.dot(edge - face.centre_W) / n.dot(d)) * d;
-}
-
 // Signed distance of p inside the face's outline (negative outside), in the face's plane.
 double InsideDistance(const GripFace& face, const Eigen::Vector3d& p) {
   if (face.hull_W.size() < 3) return std::numeric_limits<double>::infinity();  // no outline
@@ -72,6 +60,47 @@ double InsideDistance(const GripFace& face, const Eigen::Vector3d& p) {
     inside = std::min(inside, inward.dot(p - a));
   }
   return inside;
+}
+
+// The heights at which a pad `half_width` wide, flat on the face over its centre on the floor,
+// lies on what was seen of it (a lower bound of the face): its centre `margin` inside the
+// outline and both its side edges inside. A rigid pad on a face whose normal is known to a
+// degree touches on whichever edge the error picks, so all of its width must be on the face.
+// The distance inside is concave in the height (the least of affine ones over a convex
+// outline): the heights are one interval, found about its highest point.
+struct Heights {
+  double lo = 1.0, hi = 0.0;  // empty when lo > hi
+  bool empty() const { return lo > hi; }
+};
+Heights PadHeights(const GripFace& face, double half_width, double margin, double top_z) {
+  const Eigen::Vector3d n = face.normal_W.normalized();
+  const Eigen::Vector3d along = Eigen::Vector3d(-n.y(), n.x(), 0.0).normalized();
+  const auto inside = [&](double z) {
+    const Eigen::Vector3d c(face.centre_W.x(), face.centre_W.y(), z);
+    return std::min({InsideDistance(face, c) - margin, InsideDistance(face, c + half_width * along),
+                     InsideDistance(face, c - half_width * along)});
+  };
+  double a = 0.0, b = top_z;
+  for (int i = 0; i < 40; ++i) {  // ternary search for the highest point, to 1e-7 of top_z
+    const double m1 = a + (b - a) / 3.0, m2 = b - (b - a) / 3.0;
+    if (inside(m1) < inside(m2)) {
+      a = m1;
+    } else {
+      b = m2;
+    }
+  }
+  const double peak = 0.5 * (a + b);
+  if (!(inside(peak) >= 0.0)) return {};
+  const auto edge = [&](double out) {  // bisection between `out` and the peak, to 1e-6 m
+    double in = peak;
+    if (inside(out) >= 0.0) return out;
+    while (std::abs(in - out) > 1e-6) {
+      const double m = 0.5 * (in + out);
+      (inside(m) >= 0.0 ? in : out) = m;
+    }
+    return in;
+  };
+  return {edge(0.0), edge(top_z)};
 }
 
 // Distance from p to a convex polygon (0 inside).
@@ -118,6 +147,8 @@ struct PairGeometry {
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   Eigen::Vector2d f = Eigen::Vector2d::Zero();  // unit direction of the line f
   double cost_m = 0.0;                          // the grip's cost added to the movement (score)
+  double z = 0.0;                               // both hands' height: the squeeze line is level
+  bool parallel = true;                         // else each pad is turned flat on its face
 };
 
 }  // namespace
@@ -265,10 +296,22 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       usable.push_back(static_cast<int>(i));
     }
   }
-  // Parallel pairs within the span, each hand on its face with the margin.
-  std::vector<PairGeometry> pairs;
+  // The object's top, for the arms' clearance and the grip's height: the highest point of the
+  // faces' outlines.
+  double top_z = 0.0;
+  for (const GripFace& f : faces) {
+    top_z = std::max(top_z, f.centre_W.z());
+    for (const auto& h : f.hull_W) top_z = std::max(top_z, h.z());
+  }
+
+  // Where each face takes a pad: the heights at which all of its width lies on the face.
   const double pad_half_width = std::max(PadHalfWidth(robot.legs[robot.left_hand]),
                                          PadHalfWidth(robot.legs[robot.right_hand]));
+  std::vector<Heights> pad_heights(faces.size());
+  for (const int i : usable)
+    pad_heights[i] = PadHeights(faces[i], pad_half_width, config.hand_margin_m, top_z);
+  // Parallel pairs within the span, each hand on its face with the margin.
+  std::vector<PairGeometry> pairs;
   bool any_parallel = false, any_in_span = false, any_outside_cones = false;
   const double cos_parallel = std::cos(config.parallel_tolerance_rad);
   const double full_margin = std::atan(config.friction / config.friction_safety);
@@ -315,23 +358,22 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
         continue;
       }
       any_in_span = true;
-      if (InsideDistance(fa, fa.centre_W) < config.hand_margin_m ||
-          InsideDistance(fb, fb.centre_W) < config.hand_margin_m) {
-        plan.pairs_rejected.push_back(name + ": a hand would not land inside its face");
+      const Heights& ha = pad_heights[usable[a]];
+      const Heights& hb = pad_heights[usable[b]];
+      if (ha.empty() || hb.empty()) {
+        plan.pairs_rejected.push_back(name + ": a hand's pad would not land inside its face");
         continue;
       }
-      // On faces that are not parallel the pad, along AB, meets its face at an angle and
-      // touches it first with its leading edge, half a pad from the centre: that must land on
-      // what was seen of the face, inside its outline (a lower bound of the face: a side seen
-      // in part is larger). A parallel pair's pads lie flat on their faces, centred.
-      if (!parallel) {
-        const Eigen::Vector3d d = Eigen::Vector3d(B.x() - A.x(), B.y() - A.y(), 0.0).normalized();
-        if (InsideDistance(fa, LeadingEdgeContact(fa, d, pad_half_width)) < 0.0 ||
-            InsideDistance(fb, LeadingEdgeContact(fb, -d, pad_half_width)) < 0.0) {
-          plan.pairs_rejected.push_back(name +
-                                        ": a pad's leading edge would touch past its face's side");
-          continue;
-        }
+      // Both hands at one height, the nearest to half the object's top (its centre of mass for
+      // an upright prism) where both pads lie on their faces: a squeeze line that climbs from
+      // one hand to the other passes farther from the centre of mass, whose moment about it
+      // the pads' twisting friction must hold (a heptagon gripped 40 mm higher on one face than
+      // the other turned in the hands as they rose).
+      const double z_lo = std::max(ha.lo, hb.lo), z_hi = std::min(ha.hi, hb.hi);
+      if (z_lo > z_hi) {
+        plan.pairs_rejected.push_back(name +
+                                      ": no height at which both pads land inside their faces");
+        continue;
       }
       const FrictionGrip& friction = cones;
       plan.pairs.push_back({usable[a], usable[b], friction});
@@ -346,6 +388,8 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       pair.f = Eigen::Vector2d(-ab.y(), ab.x());
       pair.left = usable[a];  // fixed per pose below
       pair.right = usable[b];
+      pair.z = std::clamp(0.5 * top_z, z_lo, z_hi);
+      pair.parallel = parallel;
       pair.cost_m = config.margin_weight_m_per_rad * (full_margin - friction.margin_rad) +
                     config.squeeze_weight_m_per_n * friction.squeeze_n;
       pairs.push_back(pair);
@@ -378,13 +422,6 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     return plan;
   }
 
-  // The object's top, for the arms' clearance: the highest point of the faces' outlines.
-  double top_z = 0.0;
-  for (const GripFace& f : faces) {
-    top_z = std::max(top_z, f.centre_W.z());
-    for (const auto& h : f.hull_W) top_z = std::max(top_z, h.z());
-  }
-
   // Evaluates one pose: both arms' IK, the body's clearance, the arms' clearance.
   const auto evaluate = [&](const PairGeometry& pair, double s) {
     GripCandidate candidate;
@@ -408,17 +445,22 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       candidate.rejected_because = "on the side of the object that no view saw";
       return candidate;
     }
-    const double left_z = faces[candidate.face_left].centre_W.z();
-    const double right_z = faces[candidate.face_right].centre_W.z();
-    // Hands point along AB: the left one towards the right face and the other way round. For
-    // faces that are not parallel too: the two pushes are then on one line, the squeeze line
-    // inside both cones. (Each hand along its own face's inward normal, its pad flat on the
-    // face, pushes off that line: the pushes' sum is sideways and friction must hold it. A
-    // heptagonal prism square to the robot was carried in 5 of 20 runs so, 20 of 20 along AB.
-    // Pads flat on their faces with both pushes still on AB: 18 of 20, and false carries.)
-    const Eigen::Vector2d across = right_R - left_R;
-    const double left_yaw = std::atan2(across.y(), across.x());
-    const double right_yaw = std::atan2(-across.y(), -across.x());
+    const double left_z = pair.z, right_z = pair.z;
+    // Both hands push along AB, the left one towards the right face and the other way round:
+    // the two pushes on one line, for a pair that is not parallel the squeeze line inside both
+    // cones (pushes along each face's normal would sum sideways, for friction to hold). A
+    // parallel pair's hands point along AB too (the paper's); on faces that are not parallel
+    // each hand is turned (the wrist yaw) along its face's inward normal, its pad flat on it.
+    const Eigen::Vector2d across = (right_R - left_R).normalized();
+    double left_yaw = std::atan2(across.y(), across.x());
+    double right_yaw = std::atan2(-across.y(), -across.x());
+    if (!pair.parallel) {
+      const Eigen::Matrix2d R_RW = Rotation2(X_RW.yaw_rad);
+      const Eigen::Vector2d in_left = -(R_RW * faces[candidate.face_left].normal_W.head<2>());
+      const Eigen::Vector2d in_right = -(R_RW * faces[candidate.face_right].normal_W.head<2>());
+      left_yaw = std::atan2(in_left.y(), in_left.x());
+      right_yaw = std::atan2(in_right.y(), in_right.x());
+    }
     // Each arm's IK at its face centre; where the face is reached, also outside it along the
     // hand (the approach), past it, and above it (the lift), each solved once.
     struct ArmIk {
@@ -426,11 +468,10 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       bool reaches_all = false;
     };
     const auto solve = [&](const kinematics::LegModel& leg, const Eigen::Vector2d& at, double z,
-                           double yaw) {
+                           double yaw, const Eigen::Vector2d& along) {
       ArmIk arm;
       arm.face = kinematics::SolveLegIk(leg, {at.x(), at.y(), z}, yaw);
       if (arm.face.status != kinematics::IkStatus::kOk) return arm;
-      const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw));
       const Eigen::Vector2d out = at - config.approach_clearance_m * along;
       const Eigen::Vector2d past = at + config.reach_past_m * along;
       arm.approach = kinematics::SolveLegIk(leg, {out.x(), out.y(), z}, yaw);
@@ -471,7 +512,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       candidate.rejected_because = "left arm: the target is beyond the leg's reach";
       return candidate;
     }
-    const ArmIk left = solve(left_leg, left_R, left_z, left_yaw);
+    const ArmIk left = solve(left_leg, left_R, left_z, left_yaw, across);
     if (left.face.status != kinematics::IkStatus::kOk) {
       candidate.rejected_because = "left arm: " + left.face.reason;
       return candidate;
@@ -480,7 +521,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       candidate.rejected_because = "right arm: the target is beyond the leg's reach";
       return candidate;
     }
-    const ArmIk right = solve(right_leg, right_R, right_z, right_yaw);
+    const ArmIk right = solve(right_leg, right_R, right_z, right_yaw, -across);
     int l = -1, r = -1;
     if (right.face.status != kinematics::IkStatus::kOk) {
       candidate.rejected_because = "right arm: " + right.face.reason;

@@ -230,6 +230,38 @@ TEST(RunMission, RegularPrismsAtOtherYawsAndOffsetsAreCarriedOrRefused) {
   }
 }
 
+TEST(RunMission, AHeptagonSeenHigherOnOneSideIsGrippedLevelAndRisesLevel) {
+  // A heptagonal prism square to the robot (`trials --seed 1`, its run 7): the views saw one
+  // gripped side only from about 70 mm up, so the seen centres are 40 mm apart in height. Both
+  // pads, turned flat on their sides, grip at one height; at the seen centres the squeeze line
+  // climbed and the prism turned in the hands as they rose, its corner left on the floor.
+  sim::Scene scene;
+  scene.object.shape = sim::ObjectShape::kPrism;
+  scene.object.sides = 7;
+  scene.object.circumradius_m = 0.13;
+  scene.object.X_WO = {{0.60, 0.0}, 0.0};
+  scene.object.mass_kg = 0.4;
+  scene.object.friction = 0.6;
+  scene.seed = 1577382368u;
+  const Outcome run = RunScene(scene);
+  ASSERT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
+  const planning::GripPlan& plan = run.report.grip;
+  const double seen_left = run.report.grip_faces[plan.face_left].centre_W.z();
+  const double seen_right = run.report.grip_faces[plan.face_right].centre_W.z();
+  EXPECT_GT(std::abs(seen_left - seen_right), 0.02);
+  EXPECT_GT(plan.friction.deviation_rad, 10 * kDeg);  // not parallel: the pads turned flat
+  const kinematics::RobotModel model = Model();
+  const double z_left =
+      kinematics::ForwardKinematics(model.legs[model.left_hand], plan.q_left).translation().z();
+  const double z_right =
+      kinematics::ForwardKinematics(model.legs[model.right_hand], plan.q_right).translation().z();
+  EXPECT_NEAR(z_left, z_right, 1e-6);
+  EXPECT_TRUE(run.physics.carried) << run.physics.failure;
+  // Lifted whole: its lowest point near the lift (60 mm, less the servos' sag), not a corner
+  // left on the floor.
+  EXPECT_GT(run.physics.clearance_after_lift_m, 0.045);
+}
+
 TEST(RunMission, AnOctagonWhoseThreeViewsShowNoPairIsCarriedAfterAFurtherView) {
   // A regular octagonal prism 7 deg off the robot's axis: O, P and Q see its front faces and
   // its right side, whose partners all face away (seed from `trials --seed 1`, its run 0).

@@ -279,28 +279,37 @@ TEST(PlanGrip, ThePlanInScoreOrderIsTheExhaustiveOneFromFewerPoses) {
   }
 }
 
-TEST(PlanGrip, OnFacesThatAreNotParallelTheHandsPushOnTheSqueezeLine) {
-  // A heptagonal prism has no parallel sides: the hands point at each other along AB, the line
-  // between the face centres, inside both friction cones; the tips on the face centres.
+TEST(PlanGrip, OnFacesThatAreNotParallelThePadsLieFlatAndPushOnTheSqueezeLine) {
+  // A heptagonal prism has no parallel sides: each hand is turned along its face's inward
+  // normal, its pad flat on the face, and the motion pushes the two at each other along AB,
+  // the line between the face centres, inside both friction cones; the tips on the face centres.
   const kinematics::RobotModel robot = Robot();
   const sim::ObjectSpec prism = Prism(7, 20.0);
   const std::vector<Eigen::Vector2d> footprint = sim::ObjectFootprint(prism);
   const std::vector<GripFace> faces = PrismFaces(footprint, prism.height_m);
-  const GripPlan dut = PlanGrip(faces, footprint, Pose2{}, robot, {});
+  GripPlannerConfig config;
+  const GripPlan dut = PlanGrip(faces, footprint, Pose2{}, robot, config);
   ASSERT_EQ(dut.status, GripStatus::kOk) << dut.message;
   EXPECT_GT(dut.friction.deviation_rad, 10 * kDeg);  // 12.9 deg: not parallel
   const Eigen::Vector3d a = faces[dut.face_left].centre_W, b = faces[dut.face_right].centre_W;
   const Eigen::Vector3d ab = Eigen::Vector3d(b.x() - a.x(), b.y() - a.y(), 0.0).normalized();
-  for (const auto& [leg, q, face, towards] :
-       {std::make_tuple(robot.left_hand, dut.q_left, dut.face_left, ab),
-        std::make_tuple(robot.right_hand, dut.q_right, dut.face_right, Eigen::Vector3d(-ab))}) {
+  const GripMotion motion = PlanGripMotion(dut, prism.height_m, robot, config, {});
+  ASSERT_EQ(motion.status, GripMotionStatus::kOk) << motion.message;
+  const Eigen::Matrix3d R_WR = ToIsometry3(dut.X_WR).linear();
+  for (const auto& [leg, q, face, towards, push, yaw] :
+       {std::make_tuple(robot.left_hand, dut.q_left, dut.face_left, ab, motion.push_left_B,
+                        motion.yaw_left_rad),
+        std::make_tuple(robot.right_hand, dut.q_right, dut.face_right, Eigen::Vector3d(-ab),
+                        motion.push_right_B, motion.yaw_right_rad)}) {
     const Eigen::Isometry3d X_WT =
         ToIsometry3(dut.X_WR) * kinematics::ForwardKinematics(robot.legs[leg], q);
     EXPECT_LT((X_WT.translation() - faces[face].centre_W).norm(), 1e-9);
-    EXPECT_NEAR(X_WT.linear().col(0).dot(towards), 1.0, 1e-9);
+    EXPECT_NEAR(X_WT.linear().col(0).dot(-faces[face].normal_W), 1.0, 1e-9);  // flat
+    EXPECT_NEAR((R_WR * push).dot(towards), 1.0, 1e-9);  // the push on the squeeze line
+    const Eigen::Vector3d heading_W = R_WR * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+    EXPECT_NEAR(heading_W.dot(-faces[face].normal_W), 1.0, 1e-9);  // held flat in the close
     // Inside the face's cone: the push leans on the face by the pair's deviation at most.
-    EXPECT_GE(X_WT.linear().col(0).dot(-faces[face].normal_W),
-              std::cos(dut.friction.deviation_rad) - 1e-9);
+    EXPECT_GE(towards.dot(-faces[face].normal_W), std::cos(dut.friction.deviation_rad) - 1e-9);
   }
 }
 
@@ -317,25 +326,56 @@ std::vector<GripFace> WedgeSides(double length_m, double lean_deg,
   return {all[0], all[2]};
 }
 
-TEST(PlanGrip, APadsLeadingEdgeMustLandOnAFaceItMeetsAtAnAngle) {
-  // The hands point along AB, so on faces that are not parallel a pad (50 mm wide) meets its
-  // face at the lean and touches first with its leading edge, 25 mm from the face centre.
+bool Named(const GripPlan& plan, const std::string& words) {
+  for (const std::string& why : plan.pairs_rejected) {
+    if (why.find(words) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(PlanGrip, APadMustLieWhollyOnItsFace) {
+  // A rigid pad 50 mm wide (the URDF's hand box), flat on its face, touches on whichever side
+  // edge the face's last degree of normal error picks: both must land inside the outline.
   std::vector<Eigen::Vector2d> footprint;
-  const std::vector<GripFace> narrow = WedgeSides(0.045, 6.0, &footprint);
-  const GripPlan refused = PlanGrip(narrow, footprint, Pose2{}, Robot(), {});
-  EXPECT_EQ(refused.status, GripStatus::kHandOffFace) << refused.message;
-  bool named = false;
-  for (const std::string& why : refused.pairs_rejected)
-    named |= why.find("leading edge") != std::string::npos;
-  EXPECT_TRUE(named);
-  // Faces 120 mm long hold the edge 35 mm inside (45 mm long: 3 mm past the side).
-  const std::vector<GripFace> wide = WedgeSides(0.12, 6.0, &footprint);
-  const GripPlan held = PlanGrip(wide, footprint, Pose2{}, Robot(), {});
-  EXPECT_EQ(held.status, GripStatus::kOk) << held.message;
-  // The narrow faces made parallel: the pads lie flat on them, centred, and are taken.
-  const std::vector<GripFace> parallel = WedgeSides(0.045, 0.0, &footprint);
-  const GripPlan flat = PlanGrip(parallel, footprint, Pose2{}, Robot(), {});
-  EXPECT_EQ(flat.status, GripStatus::kOk) << flat.message;
+  for (const double lean_deg : {6.0, 0.0}) {  // a wedge's sides, and parallel ones
+    const GripPlan narrow =
+        PlanGrip(WedgeSides(0.045, lean_deg, &footprint), footprint, Pose2{}, Robot(), {});
+    EXPECT_EQ(narrow.status, GripStatus::kHandOffFace) << lean_deg << ": " << narrow.message;
+    EXPECT_TRUE(Named(narrow, "pad would not land inside its face")) << lean_deg;
+    // 55 mm: each edge 2.5 mm inside the side, the centre 27.5 mm.
+    const GripPlan held =
+        PlanGrip(WedgeSides(0.055, lean_deg, &footprint), footprint, Pose2{}, Robot(), {});
+    EXPECT_EQ(held.status, GripStatus::kOk) << lean_deg << ": " << held.message;
+  }
+}
+
+TEST(PlanGrip, BothHandsGripAtOneHeightNearestHalfTheTop) {
+  std::vector<Eigen::Vector2d> footprint;
+  const kinematics::RobotModel robot = Robot();
+  const auto tip_z = [&](const GripPlan& plan, bool left) {
+    return (ToIsometry3(plan.X_WR) *
+            kinematics::ForwardKinematics(robot.legs[left ? robot.left_hand : robot.right_hand],
+                                          left ? plan.q_left : plan.q_right))
+        .translation()
+        .z();
+  };
+  // One side seen only from 70 mm up (its centre at 110 mm), the other whole: both hands at
+  // 80 mm, the nearest to 75 mm (half the top) with the pad's centre 10 mm inside the seen part.
+  std::vector<GripFace> faces = WedgeSides(0.12, 6.0, &footprint);
+  const auto seen_from = [](GripFace* face, double lo, double hi) {
+    for (auto& h : face->hull_W) h.z() = h.z() > 0.0 ? hi : lo;
+    face->centre_W.z() = 0.5 * (lo + hi);
+  };
+  seen_from(&faces[0], 0.07, 0.15);
+  const GripPlan level = PlanGrip(faces, footprint, Pose2{}, robot, {});
+  ASSERT_EQ(level.status, GripStatus::kOk) << level.message;
+  EXPECT_NEAR(tip_z(level, true), 0.08, 1e-5);
+  EXPECT_NEAR(tip_z(level, false), 0.08, 1e-5);
+  // Seen at heights that share none: refused, not gripped on a climbing line.
+  seen_from(&faces[1], 0.0, 0.05);
+  const GripPlan none = PlanGrip(faces, footprint, Pose2{}, robot, {});
+  EXPECT_EQ(none.status, GripStatus::kHandOffFace) << none.message;
+  EXPECT_TRUE(Named(none, "no height at which both pads land inside their faces"));
 }
 
 TEST(PlanGrip, TheScoreWeighsAPairsMarginAgainstTheMovement) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <string>
 
 #include "planegrip/kinematics/robot_model.hpp"
@@ -53,6 +54,9 @@ struct GripMotion {
   Eigen::Vector3d tip_right_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d push_left_B = Eigen::Vector3d::UnitY();  ///< unit, the way each hand pushes
   Eigen::Vector3d push_right_B = Eigen::Vector3d::UnitY();
+  /// Each hand's heading in B (rad), held through the close and the lift: along its push for
+  /// a parallel pair, along its face's inward normal (the pad flat on it) for one that is not.
+  double yaw_left_rad = M_PI / 2, yaw_right_rad = -M_PI / 2;
   GripMotionConfig config;        ///< the squeeze, servos, carry and closing it was made with
   double open_clearance_m = 0.0;  ///< from the grip planner: the open tips are this far back
   double reach_past_m = 0.0;      ///< along the push, may close this far past the face,

@@ -146,12 +146,14 @@ struct GripPlan {
 /// inside both friction cones (horizontal and small faces left out, separation within the
 /// span); for each, the line AB between the face centres on the floor, the line f through its
 /// midpoint C perpendicular to it, poses R sampled along f on both sides of C facing C, and
-/// inverse kinematics for both hands to their face centres, the hands pointing along AB (for a
-/// pair that is not parallel too: both push on the squeeze line). R is feasible when both arms have
-/// a solution within limits (at the face centres, and at the approach and lift points), the body
-/// clears `footprint_W` (the object's outline on the floor), the arms clear the object's volume,
-/// and each tip lands inside its face with the margin (on faces that are not parallel, also
-/// the pad's leading edge, where it first touches a face it meets at an angle). The feasible R
+/// inverse kinematics for both hands to their face centres at one height, the hands pointing
+/// along AB for a parallel pair and, for one that is not, each along its face's inward normal
+/// (its pad flat on the face; both still push along AB, the squeeze line). R is feasible when
+/// both arms have a solution within limits (at the face centres, and at the approach and lift
+/// points), the body clears `footprint_W` (the object's outline on the floor) and the arms
+/// clear the object's volume. Each pad must lie wholly on its face's seen outline (its centre
+/// with the margin, its side edges inside), and both hands grip at the height nearest half
+/// the object's top where both pads do. The feasible R
 /// with the lowest score wins (the movement from `X_WB`, its translation, plus the pair's grip
 /// cost; the smaller turn breaks ties), refined by bisection to the edge of the feasible stretch.
 ///
