@@ -66,41 +66,41 @@ double InsideDistance(const GripFace& face, const Eigen::Vector3d& p) {
 // lies on what was seen of it (a lower bound of the face): its centre `margin` inside the
 // outline and both its side edges inside. A rigid pad on a face whose normal is known to a
 // degree touches on whichever edge the error picks, so all of its width must be on the face.
-// The distance inside is concave in the height (the least of affine ones over a convex
-// outline): the heights are one interval, found about its highest point.
+// Each side of the convex outline bounds the height of each of the three points from below
+// or above (the distance inside is affine in the height): an interval within [0, top_z].
 struct Heights {
   double lo = 1.0, hi = 0.0;  // empty when lo > hi
   bool empty() const { return lo > hi; }
 };
 Heights PadHeights(const GripFace& face, double half_width, double margin, double top_z) {
+  Heights h{0.0, top_z};
+  const size_t k = face.hull_W.size();
+  if (k < 3) return h;  // no outline: InsideDistance takes every point
   const Eigen::Vector3d n = face.normal_W.normalized();
   const Eigen::Vector3d along = Eigen::Vector3d(-n.y(), n.x(), 0.0).normalized();
-  const auto inside = [&](double z) {
-    const Eigen::Vector3d c(face.centre_W.x(), face.centre_W.y(), z);
-    return std::min({InsideDistance(face, c) - margin, InsideDistance(face, c + half_width * along),
-                     InsideDistance(face, c - half_width * along)});
-  };
-  double a = 0.0, b = top_z;
-  for (int i = 0; i < 40; ++i) {  // ternary search for the highest point, to 1e-7 of top_z
-    const double m1 = a + (b - a) / 3.0, m2 = b - (b - a) / 3.0;
-    if (inside(m1) < inside(m2)) {
-      a = m1;
-    } else {
-      b = m2;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& p : face.hull_W) centre += p;
+  centre /= static_cast<double>(k);
+  for (size_t i = 0; i < k; ++i) {
+    const Eigen::Vector3d a = face.hull_W[i], b = face.hull_W[(i + 1) % k];
+    Eigen::Vector3d inward = n.cross(b - a).normalized();
+    if (inward.dot(centre - a) < 0.0) inward = -inward;
+    for (const auto& [offset, need] :
+         {std::pair{0.0, margin}, std::pair{half_width, 0.0}, std::pair{-half_width, 0.0}}) {
+      const Eigen::Vector3d p0 =
+          Eigen::Vector3d(face.centre_W.x(), face.centre_W.y(), 0.0) + offset * along;
+      // inside = inward . (p0 - a) + inward.z z, at least `need`.
+      const double at_floor = inward.dot(p0 - a), slope = inward.z();
+      if (std::abs(slope) < 1e-12) {
+        if (at_floor < need) return {};
+      } else if (slope > 0.0) {
+        h.lo = std::max(h.lo, (need - at_floor) / slope);
+      } else {
+        h.hi = std::min(h.hi, (need - at_floor) / slope);
+      }
     }
   }
-  const double peak = 0.5 * (a + b);
-  if (!(inside(peak) >= 0.0)) return {};
-  const auto edge = [&](double out) {  // bisection between `out` and the peak, to 1e-6 m
-    double in = peak;
-    if (inside(out) >= 0.0) return out;
-    while (std::abs(in - out) > 1e-6) {
-      const double m = 0.5 * (in + out);
-      (inside(m) >= 0.0 ? in : out) = m;
-    }
-    return in;
-  };
-  return {edge(0.0), edge(top_z)};
+  return h;
 }
 
 // Distance from p to a convex polygon (0 inside).
