@@ -45,23 +45,6 @@ double PadHalfWidth(const kinematics::LegModel& leg) {
   return half;
 }
 
-// Signed distance of p inside the face's outline (negative outside), in the face's plane.
-double InsideDistance(const GripFace& face, const Eigen::Vector3d& p) {
-  if (face.hull_W.size() < 3) return std::numeric_limits<double>::infinity();  // no outline
-  const Eigen::Vector3d n = face.normal_W.normalized();
-  double inside = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const auto& h : face.hull_W) centre += h;
-  centre /= static_cast<double>(face.hull_W.size());
-  for (size_t i = 0, k = face.hull_W.size(); i < k; ++i) {
-    const Eigen::Vector3d a = face.hull_W[i], b = face.hull_W[(i + 1) % k];
-    Eigen::Vector3d inward = n.cross(b - a).normalized();
-    if (inward.dot(centre - a) < 0.0) inward = -inward;
-    inside = std::min(inside, inward.dot(p - a));
-  }
-  return inside;
-}
-
 // The heights at which a pad `half_width` wide, flat on the face over its centre on the floor,
 // lies on what was seen of it (a lower bound of the face): its centre `margin` inside the
 // outline and both its side edges inside. A rigid pad on a face whose normal is known to a
@@ -75,7 +58,7 @@ struct Heights {
 Heights PadHeights(const GripFace& face, double half_width, double margin, double top_z) {
   Heights h{0.0, top_z};
   const size_t k = face.hull_W.size();
-  if (k < 3) return h;  // no outline: InsideDistance takes every point
+  if (k < 3) return h;  // no outline to keep the pad on: any height
   const Eigen::Vector3d n = face.normal_W.normalized();
   const Eigen::Vector3d along = Eigen::Vector3d(-n.y(), n.x(), 0.0).normalized();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
@@ -445,7 +428,6 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       candidate.rejected_because = "on the side of the object that no view saw";
       return candidate;
     }
-    const double left_z = pair.z, right_z = pair.z;
     // Both hands push along AB, the left one towards the right face and the other way round:
     // the two pushes on one line, for a pair that is not parallel the squeeze line inside both
     // cones (pushes along each face's normal would sum sideways, for friction to hold). A
@@ -508,20 +490,20 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       return (Eigen::Vector3d(at.x(), at.y(), z) - leg.p_BH).norm() >
              leg.upper_arm_m + leg.forearm_m + leg.hand_m + 1e-6;
     };
-    if (beyond(left_leg, left_R, left_z)) {
+    if (beyond(left_leg, left_R, pair.z)) {
       candidate.rejected_because = "left arm: the target is beyond the leg's reach";
       return candidate;
     }
-    const ArmIk left = solve(left_leg, left_R, left_z, left_yaw, across);
+    const ArmIk left = solve(left_leg, left_R, pair.z, left_yaw, across);
     if (left.face.status != kinematics::IkStatus::kOk) {
       candidate.rejected_because = "left arm: " + left.face.reason;
       return candidate;
     }
-    if (beyond(right_leg, right_R, right_z)) {
+    if (beyond(right_leg, right_R, pair.z)) {
       candidate.rejected_because = "right arm: the target is beyond the leg's reach";
       return candidate;
     }
-    const ArmIk right = solve(right_leg, right_R, right_z, right_yaw, -across);
+    const ArmIk right = solve(right_leg, right_R, pair.z, right_yaw, -across);
     int l = -1, r = -1;
     if (right.face.status != kinematics::IkStatus::kOk) {
       candidate.rejected_because = "right arm: " + right.face.reason;
