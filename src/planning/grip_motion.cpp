@@ -113,19 +113,20 @@ GripMotion PlanGripMotion(const GripPlan& plan, double object_top_z_m,
   motion.lift_m = grip.lift_m;
   motion.turned = motion.above = motion.open = motion.squeeze = motion.lifted = motion.contact;
 
+  // Both hands at their contacts, in B: each pushes at the other.
+  const Eigen::Isometry3d X_BT_left =
+      kinematics::ForwardKinematics(robot.legs[robot.left_hand], plan.q_left);
+  const Eigen::Isometry3d X_BT_right =
+      kinematics::ForwardKinematics(robot.legs[robot.right_hand], plan.q_right);
   for (const bool left : {true, false}) {
     const kinematics::LegModel& leg = robot.legs[left ? robot.left_hand : robot.right_hand];
     const std::string side = left ? "left" : "right";
     const std::array<double, 4>& q_contact = left ? plan.q_left : plan.q_right;
-    const Eigen::Isometry3d X_BT = kinematics::ForwardKinematics(leg, q_contact);
+    const Eigen::Isometry3d& X_BT = left ? X_BT_left : X_BT_right;
     const Eigen::Vector3d tip = X_BT.translation();
     // The hand pushes along AB, at the other hand's contact; it points as the plan turned it
     // (along AB, or flat on a face that is not parallel to the other).
-    const Eigen::Vector3d other =
-        kinematics::ForwardKinematics(robot.legs[left ? robot.right_hand : robot.left_hand],
-                                      left ? plan.q_right : plan.q_left)
-            .translation();
-    Eigen::Vector3d push = other - tip;
+    Eigen::Vector3d push = (left ? X_BT_right : X_BT_left).translation() - tip;
     push.z() = 0.0;
     push.normalize();
     const Eigen::Vector3d heading = X_BT.linear().col(0);

@@ -1,6 +1,7 @@
 #include "planegrip/planning/grip_planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -64,14 +65,16 @@ Heights PadHeights(const GripFace& face, double half_width, double margin, doubl
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const auto& p : face.hull_W) centre += p;
   centre /= static_cast<double>(k);
+  // The pad's centre and side edges on the floor, each with how far inside it must stay.
+  const Eigen::Vector3d foot(face.centre_W.x(), face.centre_W.y(), 0.0);
+  const std::array<std::pair<Eigen::Vector3d, double>, 3> points = {
+      std::pair{foot, margin}, std::pair{foot + half_width * along, 0.0},
+      std::pair{foot - half_width * along, 0.0}};
   for (size_t i = 0; i < k; ++i) {
     const Eigen::Vector3d a = face.hull_W[i], b = face.hull_W[(i + 1) % k];
     Eigen::Vector3d inward = n.cross(b - a).normalized();
     if (inward.dot(centre - a) < 0.0) inward = -inward;
-    for (const auto& [offset, need] :
-         {std::pair{0.0, margin}, std::pair{half_width, 0.0}, std::pair{-half_width, 0.0}}) {
-      const Eigen::Vector3d p0 =
-          Eigen::Vector3d(face.centre_W.x(), face.centre_W.y(), 0.0) + offset * along;
+    for (const auto& [p0, need] : points) {
       // inside = inward . (p0 - a) + inward.z z, at least `need`.
       const double at_floor = inward.dot(p0 - a), slope = inward.z();
       if (std::abs(slope) < 1e-12) {
@@ -293,7 +296,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
   std::vector<Heights> pad_heights(faces.size());
   for (const int i : usable)
     pad_heights[i] = PadHeights(faces[i], pad_half_width, config.hand_margin_m, top_z);
-  // Parallel pairs within the span, each hand on its face with the margin.
+  // Pairs (parallel, or inside the friction cones) within the span, both pads on their faces.
   std::vector<PairGeometry> pairs;
   bool any_parallel = false, any_in_span = false, any_outside_cones = false;
   const double cos_parallel = std::cos(config.parallel_tolerance_rad);
