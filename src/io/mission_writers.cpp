@@ -40,6 +40,14 @@ nlohmann::json CorrectionToJson(const mapping::PoseCorrection& c) {
   }
   if (c.fixed_directions == 1) j["refused_along"] = {c.refused_along.x(), c.refused_along.y()};
   if (!c.refusal.empty()) j["refusal"] = c.refusal;
+  nlohmann::json edges = nlohmann::json::array();
+  for (const mapping::EdgeMatch& e : c.edge_matches) {
+    edges.push_back({{"plane", e.view_plane},
+                     {"end", e.high_end ? "high" : "low"},
+                     {"residual_mm", 1e3 * e.residual_m},
+                     {"used", e.used}});
+  }
+  if (!edges.empty()) j["edge_matches"] = edges;
   return j;
 }
 

@@ -82,13 +82,13 @@ PoseCorrection RegisterToMap(const PlaneMap& map, const std::vector<perception::
   struct Measure {
     Eigen::Vector2d a;
     double r, sigma;
-    bool edge;
+    int edge_match;  ///< its index in result.edge_matches, or -1: a face's offset
   };
   std::vector<Measure> measures;
   for (const Match& m : matches) {
     const Eigen::Vector2d n = m.map->plane.normal.head<2>().normalized();
     measures.push_back({n, n.dot(m.map->centroid_W.head<2>() - turned(m.view->centroid_W)),
-                        config.plane_sigma_m, false});
+                        config.plane_sigma_m, -1});
     const Eigen::Vector2d along = perception::AlongFace(m.map->plane.normal);
     const Eigen::Vector2d in_map = perception::EndsAlong(*m.map, along);
     Eigen::Vector2d in_view(std::numeric_limits<double>::infinity(),
@@ -108,23 +108,30 @@ PoseCorrection RegisterToMap(const PlaneMap& map, const std::vector<perception::
     // edge_tolerance_m alone, within max_shift_m when the other end agrees (the face's width
     // the same within the ends' noise). When both ends are edges but disagree, one of them is
     // no edge: the one within edge_tolerance_m is used when the other is not (odometry's
-    // error is more likely small than large), else neither.
+    // error is more likely small than large), else neither. Each is recorded, used or not.
+    const double tolerance = config.edge_tolerance_m;
     const double r_lo = in_map.x() - in_view.x(), r_hi = in_map.y() - in_view.y();
     // A small plane is a piece of a face (the detector splits a noisy one): its ends are
     // where it was split, no edges.
     const bool whole = std::min(m.view->area_m2, m.map->area_m2) >= config.min_edge_face_area_m2;
     const bool lo = whole && !m.view->cut_lo && !m.map->cut_lo && std::abs(r_lo) < config.max_shift_m;
     const bool hi = whole && !m.view->cut_hi && !m.map->cut_hi && std::abs(r_hi) < config.max_shift_m;
+    const int plane = static_cast<int>(m.view - view.data());
+    const int first = static_cast<int>(result.edge_matches.size());
+    if (lo) result.edge_matches.push_back({plane, false, r_lo, false});
+    if (hi) result.edge_matches.push_back({plane, true, r_hi, false});
+    const auto use = [&](int k) {
+      measures.push_back({along, result.edge_matches[k].residual_m, config.edge_sigma_m, k});
+    };
     if (lo && hi && std::abs(r_lo - r_hi) <= 4.0 * std::sqrt(2.0) * config.edge_sigma_m) {
-      measures.push_back({along, r_lo, config.edge_sigma_m, true});
-      measures.push_back({along, r_hi, config.edge_sigma_m, true});
-    } else if (lo && hi && (std::abs(r_lo) < config.edge_tolerance_m) ==
-                               (std::abs(r_hi) < config.edge_tolerance_m)) {
+      use(first);
+      use(first + 1);
+    } else if (lo && hi && (std::abs(r_lo) < tolerance) == (std::abs(r_hi) < tolerance)) {
       continue;  // they disagree, and both or neither is near: nothing says which is the edge
-    } else if (lo && std::abs(r_lo) < config.edge_tolerance_m) {
-      measures.push_back({along, r_lo, config.edge_sigma_m, true});
-    } else if (hi && std::abs(r_hi) < config.edge_tolerance_m) {
-      measures.push_back({along, r_hi, config.edge_sigma_m, true});
+    } else if (lo && std::abs(r_lo) < tolerance) {
+      use(first);
+    } else if (hi && std::abs(r_hi) < tolerance) {
+      use(first + static_cast<int>(lo));
     }
   }
   // Weighted least squares in the directions the measurements fix; a measurement more than
@@ -164,8 +171,9 @@ PoseCorrection RegisterToMap(const PlaneMap& map, const std::vector<perception::
     if (worst == measures.size()) break;
     measures.erase(measures.begin() + static_cast<long>(worst));
   }
-  result.edges = static_cast<int>(
-      std::count_if(measures.begin(), measures.end(), [](const Measure& m) { return m.edge; }));
+  for (const Measure& m : measures) {
+    if (m.edge_match >= 0) result.edge_matches[m.edge_match].used = true, ++result.edges;
+  }
   if (result.fixed_directions == 0) {
     result.refusal = "the matched faces fix no direction of the shift";
     return result;

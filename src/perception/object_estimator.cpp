@@ -67,6 +67,13 @@ Eigen::Vector2d EndsAlong(const WorldPlane& plane, const Eigen::Vector2d& along)
   return {std::min(a, b), std::max(a, b)};
 }
 
+namespace {
+
+// Planes of one face, split by the detector: their normals within this (see MeasureFaceEnds).
+constexpr double kPieceAngleRad = 10.0 * M_PI / 180.0;
+
+}  // namespace
+
 void MeasureFaceEnds(const PlaneDetection& detection, const sensor::OrganizedCloud& cloud,
                      const Eigen::Isometry3d& X_WC, const PlaneDetectorConfig& detector,
                      double min_height_m, std::vector<WorldPlane>* planes) {
@@ -81,6 +88,19 @@ void MeasureFaceEnds(const PlaneDetection& detection, const sensor::OrganizedClo
   for (size_t k = 0; k < count; ++k) {
     along[k] = AlongFace((*planes)[k].plane.normal);
     upright[k] = std::abs((*planes)[k].plane.normal.z()) < sin_upright;
+  }
+  // The detector splits a noisy face into pieces, their normals a few degrees apart: plane
+  // j is a piece of plane k's face when their normals are within kPieceAngle. A face's end
+  // is followed over its pieces' pixels that lie on its plane, else it ends where a piece
+  // begins (wide box, seed 2445673268, view G1: 28 mm short, and the pose corrected by it).
+  const double cos_piece = std::cos(kPieceAngleRad);
+  std::vector<std::vector<bool>> piece(count, std::vector<bool>(count, false));
+  for (size_t k = 0; k < count; ++k) {
+    for (size_t j = 0; j < count; ++j) {
+      piece[k][j] = j != k && upright[k] && upright[j] &&
+                    detection.planes[k].plane.normal.dot(detection.planes[j].plane.normal) >
+                        cos_piece;
+    }
   }
   // Per image row, each face's outermost pixels both ways; the face's end is the outer
   // quartile of the rows'. Not the extreme pixel: at a depth edge a pixel mixes the face's
@@ -99,11 +119,14 @@ void MeasureFaceEnds(const PlaneDetection& detection, const sensor::OrganizedClo
   std::vector<std::vector<End>> lows(count), highs(count);
   std::vector<int> first(count), last(count);
   const int width = cloud.width;
-  // A pixel on plane k's surface: valid, not another plane's, above the crease, and within
-  // the detector's pixel distance of the plane (in the camera frame).
+  // A pixel on plane k's surface: valid, its own, unlabelled or a piece's, above the crease,
+  // and within the detector's pixel distance of the plane (in the camera frame).
   const auto on_face = [&](int k, size_t i, Eigen::Vector3d* p_W) {
     const int label = detection.labels[i];
-    if (!cloud.IsValid(i) || (label != 0 && label != k + 1)) return false;
+    if (!cloud.IsValid(i) || static_cast<size_t>(label) > count ||
+        (label != 0 && label != k + 1 && !piece[k][label - 1])) {
+      return false;
+    }
     const Eigen::Vector3d p = cloud.Point(i).cast<double>();
     const Plane& plane = detection.planes[k].plane;
     if (std::abs(plane.SignedDistance(p)) >

@@ -164,6 +164,14 @@ TEST(RegisterToMap, AnEdgeFarFromTheMapsIsNotUsed) {
   ASSERT_TRUE(dut.valid);
   EXPECT_EQ(dut.edges, 1);
   EXPECT_NEAR(dut.delta.position_m.y(), 0.01, 1e-6);
+  // Both ends are recorded (along the face, -Y): the near one used, the far one not.
+  ASSERT_EQ(dut.edge_matches.size(), 2u);
+  EXPECT_FALSE(dut.edge_matches[0].high_end);
+  EXPECT_NEAR(dut.edge_matches[0].residual_m, -0.01, 1e-9);
+  EXPECT_TRUE(dut.edge_matches[0].used);
+  EXPECT_TRUE(dut.edge_matches[1].high_end);
+  EXPECT_NEAR(dut.edge_matches[1].residual_m, -0.11, 1e-9);
+  EXPECT_FALSE(dut.edge_matches[1].used);
 }
 
 TEST(RegisterToMap, EdgesThatDisagreeAreNotUsed) {

@@ -230,6 +230,25 @@ TEST(RunMission, RegularPrismsAtOtherYawsAndOffsetsAreCarriedOrRefused) {
   }
 }
 
+TEST(RunMission, AWideBoxFrontSplitInPiecesRegistersByItsTrueEnd) {
+  // The wide box (`trials --seed 1`, its run 90): from the pre-grip view G1 the detector
+  // split the front's right end off as a plane of its own, 7.7 deg off. The front, ending
+  // where that piece began, 28 mm short of its corner, registered by that lone edge and
+  // moved the believed pose 50 mm along the face (odometry was 2.4 mm off), and the left hand
+  // found no face. Its end followed over the piece, the correction is that of the map's end.
+  sim::Scene scene = Shipped("wide_box");
+  scene.seed = 2445673268u;
+  const Outcome run = RunScene(scene);
+  ASSERT_GE(run.report.views.size(), 4u);
+  const ViewRecord& g1 = run.report.views[3];
+  ASSERT_EQ(g1.name, "G1");
+  ASSERT_TRUE(g1.correction.valid);
+  EXPECT_EQ(g1.correction.edges, 1);
+  EXPECT_LT((g1.pose_believed.position_m - g1.pose_odometry.position_m).norm(), 0.03);
+  EXPECT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
+  EXPECT_TRUE(run.physics.carried) << run.physics.failure;
+}
+
 TEST(RunMission, AHeptagonSeenHigherOnOneSideIsGrippedLevelAndRisesLevel) {
   // A heptagonal prism square to the robot (`trials --seed 1`, its run 7): the views saw one
   // gripped side only from about 70 mm up, so the seen centres are 40 mm apart in height. Both

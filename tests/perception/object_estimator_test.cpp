@@ -66,46 +66,95 @@ TEST(MeasureFaceEnds, AnObliqueFrontEndsAtItsCornersNotAlongTheFloorCrease) {
   EXPECT_LT(ends_error, 0.5 * outline_error);
 }
 
+// The paper box seen square on from O without the sensor's faults, its planes detected,
+// and the front's labelled pixels' bounds in the image.
+struct FrontFromO {
+  FrontFromO() {
+    const kinematics::RobotModel robot = io::LoadRobotModel(
+        std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf");
+    X_WC = kinematics::CameraPoseInWorld(robot, Pose2{});
+    std::mt19937 rng(4);
+    const sensor::DepthImage depth = sim::SimulatedDepthSensor(camera, sim::TofNoiseConfig{})
+                                         .Render({sim::ObjectSolid(sim::ObjectSpec{})}, X_WC, &rng);
+    sensor::BackProject(depth, camera, 0.001, &cloud);
+    PlaneDetector(config).Detect(cloud, &detection);
+    const std::vector<WorldPlane> planes = PlanesInWorld(detection, X_WC);
+    const WorldPlane* front = Front(planes);
+    if (front == nullptr) return;
+    index = static_cast<int>(front - planes.data());
+    const uint16_t label = static_cast<uint16_t>(index + 1);
+    for (int v = 0; v < camera.height_px; ++v) {
+      for (int u = 0; u < camera.width_px; ++u) {
+        if (detection.labels[v * camera.width_px + u] != label) continue;
+        first = std::min(first, u), last = std::max(last, u);
+        top = std::min(top, v), bottom = std::max(bottom, v);
+      }
+    }
+  }
+  // Relabels the front's pixels in columns [u0, last] and rows [top, v1) as `label`.
+  void Relabel(int u0, int v1, uint16_t label) {
+    for (int v = top; v < v1; ++v) {
+      for (int u = u0; u <= last; ++u) {
+        uint16_t& l = detection.labels[v * camera.width_px + u];
+        if (l == index + 1) l = label;
+      }
+    }
+  }
+  // The front's measured ends along AlongFace (-Y), after MeasureFaceEnds.
+  Eigen::Vector2d Ends() const {
+    std::vector<WorldPlane> planes = PlanesInWorld(detection, X_WC);
+    MeasureFaceEnds(detection, cloud, X_WC, config, 0.03, &planes);
+    const WorldPlane& front = planes[index];
+    EXPECT_TRUE(front.has_ends);
+    return EndsAlong(front, AlongFace(front.plane.normal));
+  }
+
+  const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
+  const PlaneDetectorConfig config = DetectorPreset("paper");
+  Eigen::Isometry3d X_WC;
+  sensor::OrganizedCloud cloud;
+  PlaneDetection detection;
+  int index = -1;
+  int first = 1 << 20, last = -1, top = 1 << 20, bottom = -1;
+};
+
 TEST(MeasureFaceEnds, AFacePartlyLeftUnlabelledEndsWhereItsDepthDoes) {
   // The detector leaves parts of a face unlabelled (the offset box seen from O: a third of
   // its front). Here the front's labels are taken off its right third in the upper rows: the
   // face still ends where its depth leaves the plane, at y = -0.135.
-  const kinematics::RobotModel robot = io::LoadRobotModel(std::string(PLANEGRIP_SOURCE_DIR) +
-                                                          "/config/robot/planegrip_quadruped.urdf");
-  const Eigen::Isometry3d X_WC = kinematics::CameraPoseInWorld(robot, Pose2{});
-  const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
-  std::mt19937 rng(4);
-  const sensor::DepthImage depth = sim::SimulatedDepthSensor(camera, sim::TofNoiseConfig{})
-                                       .Render({sim::ObjectSolid(sim::ObjectSpec{})}, X_WC, &rng);
-  sensor::OrganizedCloud cloud;
-  sensor::BackProject(depth, camera, 0.001, &cloud);
-  PlaneDetection detection;
-  const PlaneDetectorConfig config = DetectorPreset("paper");
-  PlaneDetector(config).Detect(cloud, &detection);
-  std::vector<WorldPlane> planes = PlanesInWorld(detection, X_WC);
-  const WorldPlane* front = Front(planes);
-  ASSERT_NE(front, nullptr);
-  const uint16_t label = static_cast<uint16_t>(front - planes.data() + 1);
-  int first = camera.width_px, last = -1, top = camera.height_px, bottom = -1;
-  for (int v = 0; v < camera.height_px; ++v) {
-    for (int u = 0; u < camera.width_px; ++u) {
-      if (detection.labels[v * camera.width_px + u] != label) continue;
-      first = std::min(first, u), last = std::max(last, u);
-      top = std::min(top, v), bottom = std::max(bottom, v);
-    }
-  }
-  const int cut_from = last - (last - first) / 3, cut_rows = top + 8 * (bottom - top) / 10;
-  for (int v = top; v < cut_rows; ++v) {
-    for (int u = cut_from; u <= last; ++u) {
-      uint16_t& l = detection.labels[v * camera.width_px + u];
-      if (l == label) l = 0;
-    }
-  }
-  MeasureFaceEnds(detection, cloud, X_WC, config, 0.03, &planes);
-  ASSERT_TRUE(front->has_ends);
-  const Eigen::Vector2d ends = EndsAlong(*front, AlongFace(front->plane.normal));  // along -Y
+  FrontFromO view;
+  ASSERT_GE(view.index, 0);
+  view.Relabel(view.last - (view.last - view.first) / 3, view.top + 8 * (view.bottom - view.top) / 10,
+               0);
+  const Eigen::Vector2d ends = view.Ends();  // along -Y
   EXPECT_NEAR(ends.x(), -0.135, 0.005);
   EXPECT_NEAR(ends.y(), 0.135, 0.005);
+}
+
+TEST(MeasureFaceEnds, AFaceSplitIntoPiecesEndsWhereItsLastPieceDoes) {
+  // The detector splits a noisy face into pieces a few degrees apart (the wide box seen from
+  // G, seed 2445673268: its front's right end a plane of its own, 7.7 deg off, and the front
+  // 28 mm short). Here the front's right third, every row, is given to a plane of its own:
+  // 7 deg off it is a piece, and the front still ends at its corner, y = -0.135; 15 deg off
+  // it is another face, and the front ends where that begins, about 90 mm short.
+  for (const double off_deg : {7.0, 15.0}) {
+    FrontFromO view;
+    ASSERT_GE(view.index, 0);
+    DetectedPlane piece = view.detection.planes[view.index];
+    piece.plane.normal = Eigen::AngleAxisd(off_deg * kDeg, Eigen::Vector3d::UnitY()) *
+                         piece.plane.normal;  // about the camera's vertical: still upright
+    piece.hull_size = 0;
+    view.detection.planes.push_back(piece);
+    view.Relabel(view.last - (view.last - view.first) / 3, view.bottom + 1,
+                 static_cast<uint16_t>(view.detection.planes.size()));
+    const Eigen::Vector2d ends = view.Ends();
+    EXPECT_NEAR(ends.x(), -0.135, 0.005) << off_deg;
+    if (off_deg < 10.0) {
+      EXPECT_NEAR(ends.y(), 0.135, 0.005) << off_deg;
+    } else {
+      EXPECT_NEAR(ends.y(), 0.135 - 0.09, 0.01) << off_deg;
+    }
+  }
 }
 
 TEST(MeasureFaceEnds, ThePaperBoxWidthFromO) {

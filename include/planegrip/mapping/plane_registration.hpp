@@ -28,6 +28,14 @@ struct RegistrationConfig {
   double max_std_m = 0.02;
 };
 
+/// An end of a matched face that both the view and the map saw as an edge (no image side).
+struct EdgeMatch {
+  int view_plane = 0;     ///< the face's index among the view's planes
+  bool high_end = false;  ///< the end farther along the face (AlongFace), else the nearer
+  double residual_m = 0;  ///< the map's end less the view's, along the face, after the turn
+  bool used = false;      ///< a measurement of the shift (kept by the least squares)
+};
+
 /// A planar correction of a view's pose: p_W' = delta * p_W for its planes.
 struct PoseCorrection {
   bool valid = false;
@@ -43,6 +51,7 @@ struct PoseCorrection {
   Eigen::Vector2d refused_along = Eigen::Vector2d::Zero();
   int fixed_directions = 0;  ///< 0, 1 or 2 directions of the shift fixed
   std::string refusal;       ///< why it is not valid ("" when it is)
+  std::vector<EdgeMatch> edge_matches;  ///< every end both saw as an edge, used or not
 };
 
 /// Registers the upright planes of a view (in the believed W) to the map's: the turn that

@@ -39,8 +39,9 @@ Eigen::Vector2d EndsAlong(const WorldPlane& plane, const Eigen::Vector2d& along)
 /// The ends of each upright plane (normal within 20 deg of level) along AlongFace(), from its
 /// pixels at least `min_height_m` above the floor (z = 0 in W): per image row its outermost
 /// labelled pixels, followed outwards over pixels that lie on its plane (within the detector's
-/// pixel distance; the detector leaves parts of a face unlabelled), and of those the rows'
-/// outer quartile. An upright face's outline reaches
+/// pixel distance) and are unlabelled or a piece's (another upright plane within 10 deg: the
+/// detector leaves parts of a face unlabelled, and splits a noisy one), and of those the
+/// rows' outer quartile. An upright face's outline reaches
 /// past its ends at the bottom, where floor pixels along the crease join it (from an oblique
 /// view, tens of millimetres past the corner), and single pixels mixed with the background
 /// stray outside its sides: its ends so measured are where its edges are. `planes` are
