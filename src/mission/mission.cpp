@@ -353,7 +353,7 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
   move_to(report.grip.X_WR);
   add_phase({"move to R", 0.0, ""});
   if (halted()) return;
-  report.final_pose_believed = believed();
+  report.final_pose_believed = report.grip_pose_believed = believed();
   report.manipulation = controller.Run(report.motion);
   report.arms_stowed = controller.ArmsStowed();
   const GripOutcome& grip = report.manipulation;

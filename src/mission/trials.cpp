@@ -31,7 +31,7 @@ TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
   }
   if (r.reached_grip_pose) {
     r.grip_position_error_mm =
-        1e3 * (report.final_pose_believed.position_m - truth.grip_pose.position_m).norm();
+        1e3 * (report.grip_pose_believed.position_m - truth.grip_pose.position_m).norm();
   }
   if (r.reached_grip_pose) {
     r.lift_clearance_mm = 1e3 * truth.lift_clearance_m;

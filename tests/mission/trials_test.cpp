@@ -48,6 +48,20 @@ TrialRecord Record(int run, const std::string& state, bool reached, double width
   return r;
 }
 
+TEST(MakeTrialRecord, TheGripPositionErrorIsAtTheGripPoseNotAfterTheCarry) {
+  // A run whose object slipped during the carry: the base had driven on, and the report's
+  // final pose is where it stopped. The error at R is the belief on arriving at R.
+  MissionReport report;
+  report.state = MissionState::kObjectSlipped;
+  report.grip_pose_believed = {{0.30, 0.01}, 0.0};
+  report.final_pose_believed = {{1.20, 0.01}, 0.0};
+  TrialTruth truth;
+  truth.grip_pose = {{0.30, 0.0}, 0.0};
+  const TrialRecord r = MakeTrialRecord(0, 1, report, truth);
+  EXPECT_TRUE(r.reached_grip_pose);
+  EXPECT_NEAR(r.grip_position_error_mm, 10.0, 1e-9);
+}
+
 TEST(Summarize, CountsAndAveragesTheRuns) {
   std::vector<TrialRecord> records = {Record(0, "carried", true, 2.0, 6.0, 1.5),
                                       Record(1, "object_slipped", true, 4.0, 10.0, 2.5),

@@ -110,7 +110,9 @@ struct MissionReport {
   perception::FootprintBound footprint;  ///< from the fused views the grip was planned on
   GripOutcome manipulation;              ///< what the grip controller sensed
   bool arms_stowed = false;  ///< the arms ended stowed, as measured (every failure but a stop)
-  Pose2 final_pose_believed;
+  Pose2 final_pose_believed;  ///< where it ended, as odometry and the corrections believe
+  /// Where it believed it stood on arriving at the grip pose R (before the grip and carry).
+  Pose2 grip_pose_believed;
   double compute_ms = 0.0;  ///< perception, fusion and planning, not the robot's motion
 };
 
