@@ -109,7 +109,6 @@ PoseCorrection RegisterToMap(const PlaneMap& map, const std::vector<perception::
     // the same within the ends' noise). When both ends are edges but disagree, one of them is
     // no edge: the one within edge_tolerance_m is used when the other is not (odometry's
     // error is more likely small than large), else neither. Each is recorded, used or not.
-    const double tolerance = config.edge_tolerance_m;
     const double r_lo = in_map.x() - in_view.x(), r_hi = in_map.y() - in_view.y();
     // A small plane is a piece of a face (the detector splits a noisy one): its ends are
     // where it was split, no edges.
@@ -117,21 +116,24 @@ PoseCorrection RegisterToMap(const PlaneMap& map, const std::vector<perception::
     const bool lo = whole && !m.view->cut_lo && !m.map->cut_lo && std::abs(r_lo) < config.max_shift_m;
     const bool hi = whole && !m.view->cut_hi && !m.map->cut_hi && std::abs(r_hi) < config.max_shift_m;
     const int plane = static_cast<int>(m.view - view.data());
-    const int first = static_cast<int>(result.edge_matches.size());
-    if (lo) result.edge_matches.push_back({plane, false, r_lo, false});
-    if (hi) result.edge_matches.push_back({plane, true, r_hi, false});
+    const auto record = [&](bool high, double r) {
+      result.edge_matches.push_back({plane, high, r, false});
+      return static_cast<int>(result.edge_matches.size()) - 1;
+    };
+    const int k_lo = lo ? record(false, r_lo) : -1, k_hi = hi ? record(true, r_hi) : -1;
     const auto use = [&](int k) {
       measures.push_back({along, result.edge_matches[k].residual_m, config.edge_sigma_m, k});
     };
+    const double tolerance = config.edge_tolerance_m;
     if (lo && hi && std::abs(r_lo - r_hi) <= 4.0 * std::sqrt(2.0) * config.edge_sigma_m) {
-      use(first);
-      use(first + 1);
+      use(k_lo);
+      use(k_hi);
     } else if (lo && hi && (std::abs(r_lo) < tolerance) == (std::abs(r_hi) < tolerance)) {
       continue;  // they disagree, and both or neither is near: nothing says which is the edge
     } else if (lo && std::abs(r_lo) < tolerance) {
-      use(first);
+      use(k_lo);
     } else if (hi && std::abs(r_hi) < tolerance) {
-      use(first + static_cast<int>(lo));
+      use(k_hi);
     }
   }
   // Weighted least squares in the directions the measurements fix; a measurement more than
