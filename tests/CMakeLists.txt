@@ -76,6 +76,19 @@ planegrip_add_test(link_test
 planegrip_add_test(controller_test
   SOURCES controller/controller_test.cpp
   DEPENDS planegrip::controller)
+# The same tests with the controller and the link built under UBSan (aborting on the first
+# report): every field value a host can send, in arithmetic that is defined.
+planegrip_add_test(controller_ubsan_test
+  SOURCES controller/controller_test.cpp ${PROJECT_SOURCE_DIR}/src/controller/controller.cpp
+          ${PROJECT_SOURCE_DIR}/src/link/frame.cpp ${PROJECT_SOURCE_DIR}/src/link/messages.cpp)
+target_include_directories(controller_ubsan_test PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(controller_ubsan_test PRIVATE
+  -fsanitize=undefined -fno-sanitize-recover=undefined)
+target_link_options(controller_ubsan_test PRIVATE -fsanitize=undefined)
+# The host's end of the link against a scripted controller on a socket pair.
+planegrip_add_test(hw_test
+  SOURCES hw/link_robot_test.cpp
+  DEPENDS planegrip::hw planegrip::io)
 # The hostile-input suite (tests/hostile/make_cases.sh): several hundred bad inputs across
 # every command, run as a user would run them.
 planegrip_add_test(hostile_test

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "planegrip/core/error.hpp"
 #include "planegrip/hw/serve.hpp"
+#include "planegrip/io/file_bytes.hpp"
 #include "planegrip/io/mission_writers.hpp"
 #include "planegrip/io/plane_writers.hpp"
 #include "planegrip/io/png_io.hpp"
@@ -170,8 +171,17 @@ int RunEmulator(const EmulatorOptions& options) {
       options.truth_file.empty() ? options.pty_path + ".truth.json" : options.truth_file;
   {
     hw::SerialPort master(pty.master_fd);
-    hw::CameraServer camera(
-        options.pty_path + ".camera", [&] { return emulator.Frame(); }, setup.sensor.depth_scale_m);
+    // A camera that cannot start takes the link it made with it: nothing is left dangling.
+    std::unique_ptr<hw::CameraServer> camera_server;
+    try {
+      camera_server = std::make_unique<hw::CameraServer>(
+          options.pty_path + ".camera", [&] { return emulator.Frame(); },
+          setup.sensor.depth_scale_m);
+    } catch (const InputError&) {
+      close(pty.slave_fd);
+      fs::remove(options.pty_path, error);
+      throw;
+    }
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
     std::printf("emulator: scene %s, seed %u; controller on %s (%s), camera on %s.camera\n",
@@ -203,9 +213,8 @@ int RunMissionOverLink(const MissionOptions& options) {
   const sensor::DepthSensorConfig sensor = io::LoadDepthSensorConfig(
       options.camera_file.empty() ? PLANEGRIP_CONFIG_DIR "/sensors/pico_flex.yaml"
                                   : options.camera_file);
-  std::error_code error;
-  fs::create_directories(options.out_dir, error);
-  if (error) throw InputError(options.out_dir + ": cannot create the directory");
+  // Before the robot moves: its report must have somewhere to go.
+  io::MakeWritableDirectory(options.out_dir);
   // The device first (its errors name it), then the camera beside it.
   auto port = std::make_unique<hw::SerialPort>(options.link, options.baud);
   hw::DepthCamera camera = hw::SocketCamera(options.link + ".camera");
@@ -221,7 +230,8 @@ int RunMissionOverLink(const MissionOptions& options) {
     report.state = mission::MissionState::kLinkLost;
     report.message = robot.message();
   }
-  if (report.state == mission::MissionState::kLinkLost && !robot.message().empty()) {
+  if (report.state == mission::MissionState::kLinkLost && !robot.message().empty() &&
+      report.message.find(robot.message()) == std::string::npos) {
     report.message += " (" + robot.message() + ")";
   }
   const fs::path out(options.out_dir);

@@ -35,9 +35,11 @@ void Controller::Error(link::ErrorCode code, uint8_t joint) {
 void Controller::Hold() {
   hardware_->StopMove();
   hardware_->SetBaseVelocity(0, 0);
+  wanted_forward_ = wanted_yaw_ = forward_ = yaw_ = 0;
   int16_t effort[link::kJoints];
   hardware_->ReadJoints(targets_, effort);
   hardware_->SetJointTargets(targets_);
+  if (moving_) move_done_ = move_id_;  // a move ended by STOP, the watchdog or HELLO has ended
   moving_ = false;
 }
 
@@ -87,7 +89,15 @@ void Controller::Handle(const link::Frame& frame, uint32_t now_ms) {
       if (!over_[j]) targets_[j] = q;
     }
     hardware_->SetJointTargets(targets_);
-    if (!moving_) hardware_->SetBaseVelocity(setpoint.forward_mm_s, setpoint.yaw_mrad_s);
+    // The base's velocity within its limits; the tracks reach it at the limits' acceleration
+    // (RampBase, each Tick).
+    const int32_t max_v = config_.max_forward_mm_s, max_w = config_.max_yaw_mrad_s;
+    const int32_t v = setpoint.forward_mm_s, w = setpoint.yaw_mrad_s;
+    if (v < -max_v || v > max_v || w < -max_w || w > max_w) {
+      Error(link::ErrorCode::kSpeedLimit, 0xFF);
+    }
+    wanted_forward_ = static_cast<int16_t>(v < -max_v ? -max_v : v > max_v ? max_v : v);
+    wanted_yaw_ = static_cast<int16_t>(w < -max_w ? -max_w : w > max_w ? max_w : w);
     setpoint_seq_ = frame.seq;
     return;
   }
@@ -95,8 +105,14 @@ void Controller::Handle(const link::Frame& frame, uint32_t now_ms) {
     link::Hello hello;
     if (!link::Decode(frame.body, frame.body_length, &hello)) return;
     hello_ = hello.version == link::kProtocolVersion;
+    // A new connection: nothing of the last one's commands is remembered (its first command
+    // may well reuse their seq), and nothing moves until it arms.
+    Hold();
+    armed_ = false;
+    acked_any_ = false;
     link::HelloAck reply;
     reply.watchdog_ms = config_.watchdog_ms;
+    reply.hello_seq = frame.seq;
     uint8_t body[link::kMaxBody];
     Queue(link::MessageType::kHelloAck, body, link::Encode(reply, body));
     return;
@@ -127,17 +143,65 @@ void Controller::Handle(const link::Frame& frame, uint32_t now_ms) {
     Acknowledge(frame, link::AckResult::kOk);
   } else {
     link::Move move;
-    if (!link::Decode(frame.body, frame.body_length, &move) || !armed_) {
-      if (!armed_) Error(link::ErrorCode::kNotArmed, 0xFF);
-      Acknowledge(frame, link::AckResult::kRejected);
-      return;
-    }
-    hardware_->SetBaseVelocity(0, 0);
-    hardware_->StartMove(move);
-    moving_ = true;
-    move_id_ = move.move_id;
-    Acknowledge(frame, link::AckResult::kOk);
+    if (!link::Decode(frame.body, frame.body_length, &move)) return;  // cannot happen: length
+    Acknowledge(frame, StartMove(move));
   }
+}
+
+link::AckResult Controller::StartMove(const link::Move& move) {
+  if (!armed_) {
+    Error(link::ErrorCode::kNotArmed, 0xFF);
+    return link::AckResult::kRejected;
+  }
+  // Every field within the limits, in 64-bit arithmetic (no field value overflows it).
+  const auto within = [](int32_t value, int32_t limit) {
+    return static_cast<int64_t>(value) >= -static_cast<int64_t>(limit) && value <= limit;
+  };
+  const int64_t first = move.first_turn_urad, last = move.last_turn_urad;
+  const int64_t distance = move.distance_um;
+  bool ok = within(move.first_turn_urad, config_.max_move_turn_urad) &&
+            within(move.last_turn_urad, config_.max_move_turn_urad) &&
+            within(move.distance_um, config_.max_move_distance_um) && move.speed_mm_s > 0 &&
+            move.speed_mm_s <= config_.max_forward_mm_s && move.turn_mrad_s > 0 &&
+            move.turn_mrad_s <= config_.max_yaw_mrad_s;
+  if (ok) {
+    // The planned duration (ms): turns at turn_mrad_s, the drive at speed_mm_s.
+    const int64_t turns_ms = ((first < 0 ? -first : first) + (last < 0 ? -last : last)) /
+                             static_cast<int64_t>(move.turn_mrad_s);
+    const int64_t drive_ms = (distance < 0 ? -distance : distance) / move.speed_mm_s;
+    ok = turns_ms + drive_ms <= static_cast<int64_t>(config_.max_move_ms);
+  }
+  if (!ok) {
+    Error(link::ErrorCode::kOutOfRange, 0xFF);
+    return link::AckResult::kOutOfRange;
+  }
+  hardware_->SetBaseVelocity(0, 0);
+  wanted_forward_ = wanted_yaw_ = forward_ = yaw_ = 0;
+  hardware_->StartMove(move);
+  moving_ = true;
+  move_id_ = move.move_id;
+  return link::AckResult::kOk;
+}
+
+// The tracks' velocity towards what the last SETPOINT asked, by at most the acceleration
+// limits times the time since the last Tick (at most 100 ms of it).
+void Controller::RampBase(uint32_t now_ms) {
+  uint32_t dt_ms = ticked_ ? now_ms - last_tick_ms_ : 0;  // unsigned: right across a wrap
+  if (dt_ms > 100) dt_ms = 100;
+  ticked_ = true;
+  last_tick_ms_ = now_ms;
+  if (!armed_ || moving_) return;
+  const auto step = [dt_ms](int16_t now, int16_t wanted, uint32_t accel) {
+    const int32_t most = static_cast<int32_t>(accel * dt_ms / 1000);
+    const int32_t change = static_cast<int32_t>(wanted) - now;
+    if (change > most) return static_cast<int16_t>(now + most);
+    if (change < -most) return static_cast<int16_t>(now - most);
+    return wanted;
+  };
+  const int16_t forward = step(forward_, wanted_forward_, config_.max_forward_accel_mm_s2);
+  const int16_t yaw = step(yaw_, wanted_yaw_, config_.max_yaw_accel_mrad_s2);
+  if (forward != forward_ || yaw != yaw_) hardware_->SetBaseVelocity(forward, yaw);
+  forward_ = forward, yaw_ = yaw;
 }
 
 void Controller::Tick(uint32_t now_ms) {
@@ -154,6 +218,7 @@ void Controller::Tick(uint32_t now_ms) {
     moving_ = false;
     move_done_ = move_id_;
   }
+  RampBase(now_ms);
   // Over-current: a joint over its effort limit for over_current_ms is held where it is.
   int16_t position[link::kJoints], effort[link::kJoints];
   hardware_->ReadJoints(position, effort);

@@ -1,5 +1,6 @@
 #include "planegrip/hw/link_robot.hpp"
 
+#include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
@@ -21,9 +22,14 @@ int16_t ToUnits(double value, double unit) {
 
 double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
-bool ReadAll(int fd, uint8_t* out, size_t n) {
+// Reads all `n` bytes by `deadline`; false on a timeout, an error or the other end closing.
+bool ReadAll(int fd, uint8_t* out, size_t n, Clock::time_point deadline) {
   size_t done = 0;
   while (done < n) {
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    pollfd p{fd, POLLIN, 0};
+    if (left <= 0 || poll(&p, 1, static_cast<int>(left)) <= 0) return false;
     const ssize_t r = read(fd, out + done, n - done);
     if (r <= 0) return false;
     done += static_cast<size_t>(r);
@@ -33,7 +39,7 @@ bool ReadAll(int fd, uint8_t* out, size_t n) {
 
 }  // namespace
 
-DepthCamera SocketCamera(const std::string& path) {
+DepthCamera SocketCamera(const std::string& path, int timeout_ms) {
   const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   sockaddr_un address{};
   address.sun_family = AF_UNIX;
@@ -51,17 +57,23 @@ DepthCamera SocketCamera(const std::string& path) {
     close(*p);
     delete p;
   });
-  return [socket_fd]() {
+  const auto broken = std::make_shared<bool>(false);
+  return [socket_fd, broken, timeout_ms]() {
     sensor::DepthImage image;
+    if (*broken) return image;
+    *broken = true;  // until this frame has arrived whole
     const uint8_t request = 'F';
     uint8_t header[8];
-    if (write(*socket_fd, &request, 1) != 1 || !ReadAll(*socket_fd, header, sizeof header)) {
+    const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+    if (send(*socket_fd, &request, 1, MSG_NOSIGNAL) != 1 ||
+        !ReadAll(*socket_fd, header, sizeof header, deadline)) {
       return image;
     }
     const int width = header[0] | (header[1] << 8), height = header[2] | (header[3] << 8);
     if (width <= 0 || height <= 0 || width > 4096 || height > 4096) return image;
     std::vector<uint8_t> bytes(2 * static_cast<size_t>(width) * height);
-    if (!ReadAll(*socket_fd, bytes.data(), bytes.size())) return image;
+    if (!ReadAll(*socket_fd, bytes.data(), bytes.size(), deadline)) return image;
+    *broken = false;
     image.width = width;
     image.height = height;
     image.data.resize(static_cast<size_t>(width) * height);
@@ -85,6 +97,8 @@ LinkRobot::LinkRobot(std::unique_ptr<SerialPort> port, DepthCamera camera,
   for (int k = 0; k < 4; ++k) {
     if (legs[k] == model.left_hand) hand_first_joint_[0] = 4 * k;
     if (legs[k] == model.right_hand) hand_first_joint_[1] = 4 * k;
+    if (legs[k] < 0) continue;
+    for (int j = 0; j < 4; ++j) joint_limits_[4 * k + j] = model.legs[legs[k]].limits[j];
   }
   last_telemetry_ = Clock::now();
   io_ = std::thread([this] { Run(); });
@@ -149,7 +163,17 @@ void LinkRobot::Run() {
       const auto type = static_cast<link::MessageType>(frame.type);
       if (type == link::MessageType::kTelemetry) {
         link::Telemetry t;
-        if (!link::Decode(frame.body, frame.body_length, &t)) continue;
+        if (!link::Decode(frame.body, frame.body_length, &t) || lost_) continue;
+        // Once the host has sent STOP nothing more is commanded (and the emulator's base
+        // reports a stopped move's end at once).
+        const std::string implausible = stopped_ ? std::string() : Implausible(t);
+        if (!implausible.empty()) {
+          // Nothing it says can be believed: stop the robot (one STOP, unacknowledged; the
+          // watchdog stops it too once the host falls silent) and give the link up.
+          SendFrame(link::MessageType::kStop, ++command_seq_, nullptr, 0);
+          Lose("link fault: implausible telemetry (" + implausible + ")");
+          continue;
+        }
         telemetry_ = t;
         ++telemetry_count_;
         ++counters_.telemetry_received;
@@ -167,7 +191,8 @@ void LinkRobot::Run() {
       } else if (type == link::MessageType::kHelloAck) {
         link::HelloAck h;
         if (link::Decode(frame.body, frame.body_length, &h) && pending_ &&
-            pending_type_ == static_cast<uint8_t>(link::MessageType::kHello)) {
+            pending_type_ == static_cast<uint8_t>(link::MessageType::kHello) &&
+            (h.version != link::kProtocolVersion || h.hello_seq == pending_seq_)) {
           hello_ack_ = h;
           answered_ = true;
           answer_ = h.version == link::kProtocolVersion ? link::AckResult::kOk
@@ -202,7 +227,7 @@ bool LinkRobot::Command(link::MessageType type, const uint8_t* body, size_t n,
   pending_ = true;
   answered_ = false;
   pending_type_ = static_cast<uint8_t>(type);
-  pending_seq_ = seq_++;
+  pending_seq_ = ++command_seq_;
   const uint8_t seq = pending_seq_;
   for (int attempt = 0; attempt <= config_.retries; ++attempt) {
     if (attempt > 0) ++counters_.commands_retried;
@@ -286,7 +311,9 @@ Pose2 LinkRobot::MoveTo(const Pose2& target) {
   if (!Command(link::MessageType::kMove, body, link::Encode(move, body), &result)) return here;
   if (result != link::AckResult::kOk) {
     std::lock_guard<std::mutex> lock(mutex_);
-    Lose("link: the controller refused the move");
+    Lose(result == link::AckResult::kOutOfRange
+             ? "link: the controller refused the move as beyond its limits"
+             : "link: the controller refused the move");
     return here;
   }
   // Wait until the move is done, as long as the motion takes and a few seconds more.
@@ -343,14 +370,26 @@ bool LinkRobot::Cycle() {
   return !lost_ && !stopped_ && !(telemetry_.flags & (link::kWatchdogTripped | link::kStopped));
 }
 
+// Safe from any thread, beside a command in flight: STOP has its own seq and does not wait
+// for its ACK but for the controller's telemetry to say it is stopped, resending as a
+// command is resent.
 void LinkRobot::EmergencyStop() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopped_ = true;
-    setpoint_.forward_mm_s = setpoint_.yaw_mrad_s = 0;
+  std::unique_lock<std::mutex> lock(mutex_);
+  stopped_ = true;
+  setpoint_.forward_mm_s = setpoint_.yaw_mrad_s = 0;
+  const uint8_t seq = ++command_seq_;
+  for (int attempt = 0; attempt <= config_.retries && !lost_; ++attempt) {
+    if (attempt > 0) ++counters_.commands_retried;
+    const uint64_t seen = telemetry_count_;
+    lock.unlock();
+    SendFrame(link::MessageType::kStop, seq, nullptr, 0);
+    lock.lock();
+    if (telemetry_arrived_.wait_for(lock, std::chrono::milliseconds(config_.retry_ms), [&] {
+          return lost_ || (telemetry_count_ > seen && (telemetry_.flags & link::kStopped));
+        })) {
+      return;
+    }
   }
-  link::AckResult result;
-  Command(link::MessageType::kStop, nullptr, 0, &result);
 }
 
 mission::RobotStop LinkRobot::StopReason() const {
@@ -359,6 +398,46 @@ mission::RobotStop LinkRobot::StopReason() const {
   if (stopped_ || (telemetry_.flags & link::kStopped)) return mission::RobotStop::kEmergencyStop;
   if (telemetry_.flags & link::kWatchdogTripped) return mission::RobotStop::kControllerStopped;
   return mission::RobotStop::kNone;
+}
+
+std::string LinkRobot::StopMessage() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return message_;
+}
+
+std::string LinkRobot::Implausible(const link::Telemetry& t) const {
+  for (int j = 0; j < link::kJoints; ++j) {
+    const double q = 1e-4 * t.joint_position[j], e = 1e-3 * t.joint_effort[j];
+    const kinematics::JointLimits& limits = joint_limits_[j];
+    if (q < limits.lower_rad - config_.plausible_joint_margin_rad ||
+        q > limits.upper_rad + config_.plausible_joint_margin_rad) {
+      return "joint " + std::to_string(j) + " at " + std::to_string(q) + " rad, beyond its limits";
+    }
+    if (std::abs(e) > config_.plausible_effort_nm) {
+      return "joint " + std::to_string(j) + " effort " + std::to_string(e) + " N m";
+    }
+  }
+  if (!have_telemetry_) return "";
+  const link::Telemetry& last = telemetry_;
+  const uint32_t step_ms = t.time_ms - last.time_ms;  // unsigned: right across a wrap
+  if (step_ms == 0 || step_ms > static_cast<uint32_t>(config_.plausible_clock_step_ms)) {
+    return "the controller's clock went from " + std::to_string(last.time_ms) + " to " +
+           std::to_string(t.time_ms) + " ms";
+  }
+  const double dt = 1e-3 * step_ms;
+  const double dx = 1e-6 * (static_cast<double>(t.x_um) - last.x_um);
+  const double dy = 1e-6 * (static_cast<double>(t.y_um) - last.y_um);
+  const double moved = std::hypot(dx, dy);
+  if (moved > config_.plausible_speed_m_s * dt + 0.002) {
+    return "odometry moved " + std::to_string(moved) + " m in " + std::to_string(step_ms) + " ms";
+  }
+  const double turned =
+      std::abs(WrapAngle(1e-6 * (static_cast<double>(t.yaw_urad) - last.yaw_urad)));
+  if (turned > config_.plausible_yaw_rate_rad_s * dt + 0.005) {
+    return "odometry turned " + std::to_string(turned) + " rad in " + std::to_string(step_ms) +
+           " ms";
+  }
+  return "";
 }
 
 LinkCounters LinkRobot::counters() const {

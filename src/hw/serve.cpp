@@ -2,6 +2,7 @@
 
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
@@ -38,8 +39,10 @@ void ServeInRealTime(SerialPort* port, double period_s, const DeviceStep& step,
     out.clear();
     step(in.data(), in.size(), now_s, &out);
     if (!out.empty()) port->Write(out.data(), out.size());
+    // A cycle that ran late is not caught up by a burst: the next is at least half a period
+    // away, so the device's millisecond clock advances between cycles as a timer's would.
     next += period;
-    if (next < Clock::now()) next = Clock::now() + period;
+    if (next < Clock::now() + period / 2) next = Clock::now() + period;
   }
 }
 
@@ -52,8 +55,16 @@ CameraServer::CameraServer(const std::string& path, std::function<sensor::DepthI
     throw InputError(path + ": too long for a socket path");
   }
   std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
+  // Only a socket (a stale one, left by an emulator that was killed) is replaced; any other
+  // file at the path is someone's, and is left alone.
+  struct stat existing {};
+  if (lstat(path.c_str(), &existing) == 0) {
+    if (!S_ISSOCK(existing.st_mode)) {
+      throw InputError(path + ": exists and is not a socket; not replacing it");
+    }
+    unlink(path.c_str());
+  }
   listen_fd_ = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  unlink(path.c_str());
   if (listen_fd_ < 0 ||
       bind(listen_fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0 ||
       listen(listen_fd_, 4) != 0) {

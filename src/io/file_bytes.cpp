@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -54,6 +55,33 @@ void WriteFileBytes(const std::string& path, const void* data, size_t size) {
   if (ec) {
     std::filesystem::remove(temporary);
     throw InputError(path + ": cannot write (" + ec.message() + ")");
+  }
+}
+
+void MakeWritableDirectory(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw InputError(dir + ": cannot create the output directory" +
+                     (ec ? " (" + ec.message() + ")" : std::string(" (not a directory)")));
+  }
+  // A probe of a few bytes, flushed: a read-only or full file system says so here.
+  const std::string probe =
+      (std::filesystem::path(dir) / (".planegrip-write-check-" + std::to_string(getpid())))
+          .string();
+  FILE* f = std::fopen(probe.c_str(), "wb");
+  const char bytes[512] = {};
+  bool ok = f != nullptr;
+  int error = ok ? 0 : errno;
+  if (ok && (std::fwrite(bytes, 1, sizeof bytes, f) != sizeof bytes || std::fflush(f) != 0 ||
+             fsync(fileno(f)) != 0)) {
+    ok = false;
+    error = errno;
+  }
+  if (f != nullptr && std::fclose(f) != 0 && ok) ok = false, error = errno;
+  std::remove(probe.c_str());
+  if (!ok) {
+    throw InputError(dir + ": the output directory is not writable (" + std::strerror(error) + ")");
   }
 }
 

@@ -79,7 +79,7 @@ size_t Encode(const HelloAck& m, uint8_t* out) {
   Writer w(out);
   w.U16(m.version);
   w.U8(m.joints);
-  w.U8(m.reserved);
+  w.U8(m.hello_seq);
   w.U32(m.watchdog_ms);
   return w.size();
 }
@@ -142,7 +142,7 @@ bool Decode(const uint8_t* body, size_t n, HelloAck* m) {
   Reader r(body);
   m->version = r.U16();
   m->joints = r.U8();
-  m->reserved = r.U8();
+  m->hello_seq = r.U8();
   m->watchdog_ms = r.U32();
   return true;
 }
@@ -174,7 +174,7 @@ bool Decode(const uint8_t* body, size_t n, Ack* m) {
   m->seq = r.U8();
   m->type = r.U8();
   const uint8_t result = r.U8();
-  if (result > static_cast<uint8_t>(AckResult::kBadVersion)) return false;
+  if (result > static_cast<uint8_t>(AckResult::kOutOfRange)) return false;
   m->result = static_cast<AckResult>(result);
   return true;
 }
@@ -192,7 +192,7 @@ bool Decode(const uint8_t* body, size_t n, Telemetry* m) {
   for (int16_t& q : m->joint_position) q = r.I16();
   for (int16_t& e : m->joint_effort) e = r.I16();
   const uint8_t error = r.U8();
-  if (error > static_cast<uint8_t>(ErrorCode::kNotArmed)) return false;
+  if (error > static_cast<uint8_t>(ErrorCode::kOutOfRange)) return false;
   m->last_error = static_cast<ErrorCode>(error);
   m->error_joint = r.U8();
   m->error_count = r.U16();

@@ -38,6 +38,8 @@ std::string to_string(MissionState state) {
       return "link_lost";
     case MissionState::kAborted:
       return "aborted";
+    case MissionState::kCameraLost:
+      return "camera_lost";
     case MissionState::kError:
       return "error";
     case MissionState::kCarried:
@@ -85,8 +87,14 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
 
   // A robot that stopped (an emergency stop, a lost link) is not moved again: the mission
   // ends in its named state with what it has.
+  // A camera that gave no frame, or a wrong one: what was wrong, empty while it works.
+  std::string camera_fault;
   const auto halted = [&]() -> bool {
     const RobotStop stop = robot->StopReason();
+    if (stop == RobotStop::kNone && !camera_fault.empty()) {
+      fail(MissionState::kCameraLost, camera_fault);
+      return true;
+    }
     if (stop == RobotStop::kNone) return false;
     if (stop == RobotStop::kAborted) {
       fail(MissionState::kAborted, "aborted by the operator");
@@ -97,6 +105,8 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
     report.message = stop == RobotStop::kLinkLost ? "the link to the robot's controller was lost"
                      : stop == RobotStop::kEmergencyStop ? "emergency stop"
                                                          : "the robot's controller stopped itself";
+    const std::string why = robot->StopMessage();
+    if (!why.empty()) report.message += " (" + why + ")";
     report.final_pose_believed = believed();
     return true;
   };
@@ -107,6 +117,16 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
     view.name = name;
     view.pose_believed = view.pose_odometry = believed();
     view.depth = robot->Observe();
+    if (view.depth.width != camera.width_px || view.depth.height != camera.height_px ||
+        view.depth.data.size() != static_cast<size_t>(camera.width_px) * camera.height_px) {
+      camera_fault =
+          view.depth.data.empty()
+              ? "view " + name + ": the camera gave no frame"
+              : "view " + name + ": the camera gave a " + std::to_string(view.depth.width) + " x " +
+                    std::to_string(view.depth.height) + " frame, not " +
+                    std::to_string(camera.width_px) + " x " + std::to_string(camera.height_px);
+      return;
+    }
     const auto start = Clock::now();
     sensor::BackProject(view.depth, camera, depth_scale_m, &cloud);
     detector.Detect(cloud, &view.detection);

@@ -63,19 +63,31 @@ class Emulator::Hardware final : public controller::Hardware {
   }
   void StartMove(const link::Move& m) override {
     const Pose2 here = robot_->Odometry();
+    move_start_ = here;
+    move_ = m;
+    move_start_s_ = now_s;
     const double heading = here.yaw_rad + m.first_turn_urad * 1e-6;
     const Eigen::Vector2d forward(std::cos(heading), std::sin(heading));
     const Pose2 target{here.position_m + m.distance_um * 1e-6 * forward,
                        heading + m.last_turn_urad * 1e-6};
     robot_->MoveTo(target);
     arms_active_ = false;  // a move ends the arms' physics
-    const double turn = std::max(1, static_cast<int>(m.turn_mrad_s)) * 1e-3;
-    const double speed = std::max(1, static_cast<int>(m.speed_mm_s)) * 1e-3;
-    move_end_s_ = now_s + (std::abs(m.first_turn_urad) + std::abs(m.last_turn_urad)) * 1e-6 / turn +
-                  std::abs(m.distance_um) * 1e-6 / speed;
+    // The controller refuses a speed of 0 and fields beyond its limits; in double, no field
+    // value overflows here either.
+    const double turn = std::max(1.0, static_cast<double>(m.turn_mrad_s)) * 1e-3;
+    const double speed = std::max(1.0, static_cast<double>(m.speed_mm_s)) * 1e-3;
+    move_end_s_ = now_s +
+                  (std::abs(static_cast<double>(m.first_turn_urad)) +
+                   std::abs(static_cast<double>(m.last_turn_urad))) *
+                      1e-6 / turn +
+                  std::abs(static_cast<double>(m.distance_um)) * 1e-6 / speed;
   }
   bool MoveActive() override { return now_s < move_end_s_; }
-  void StopMove() override { move_end_s_ = 0.0; }
+  void StopMove() override {
+    // The simulated base has already moved (SimRobot::MoveTo is one step): a stop mid-move
+    // reports where the move ends, not where a real base would have stopped.
+    move_end_s_ = 0.0;
+  }
   void ReadJoints(int16_t position[link::kJoints], int16_t effort[link::kJoints]) override {
     const kinematics::ArmPosture rest = kinematics::StowedPosture();
     for (int j = 0; j < link::kJoints; ++j) {
@@ -91,15 +103,51 @@ class Emulator::Hardware final : public controller::Hardware {
     }
   }
   void ReadOdometry(int32_t* x_um, int32_t* y_um, int32_t* yaw_urad) override {
-    const Pose2 p = robot_->Odometry();
-    *x_um = static_cast<int32_t>(std::lround(p.position_m.x() * 1e6));
-    *y_um = static_cast<int32_t>(std::lround(p.position_m.y() * 1e6));
-    *yaw_urad = static_cast<int32_t>(std::lround(p.yaw_rad * 1e6));
+    // docs/protocol.md: positions saturate at the int32 range (+-2147 m), the yaw is wrapped
+    // to [-pi, pi].
+    const Pose2 p = now_s < move_end_s_ ? OdometryDuringMove() : robot_->Odometry();
+    const auto um = [](double m) {
+      return static_cast<int32_t>(std::clamp(m * 1e6, -2147483647.0, 2147483647.0));
+    };
+    *x_um = um(p.position_m.x());
+    *y_um = um(p.position_m.y());
+    *yaw_urad = static_cast<int32_t>(std::lround(WrapAngle(p.yaw_rad) * 1e6));
   }
 
  private:
+  // Odometry as a base running the move reports it, cycle by cycle: the planned turn, drive
+  // and turn at the move's speeds from where it began, plus the part of the move's odometry
+  // error (the end SimRobot reports against the planned end) that time has reached.
+  Pose2 OdometryDuringMove() const {
+    const double turn = std::max(1.0, static_cast<double>(move_.turn_mrad_s)) * 1e-3;
+    const double speed = std::max(1.0, static_cast<double>(move_.speed_mm_s)) * 1e-3;
+    const double first = move_.first_turn_urad * 1e-6, last = move_.last_turn_urad * 1e-6;
+    const double distance = move_.distance_um * 1e-6;
+    const double t1 = std::abs(first) / turn, t2 = std::abs(distance) / speed;
+    const double t3 = std::abs(last) / turn, total = t1 + t2 + t3;
+    const double t = std::clamp(now_s - move_start_s_, 0.0, total);
+    const auto part = [](double t, double length) {
+      return length > 0.0 ? std::clamp(t / length, 0.0, 1.0) : 1.0;
+    };
+    const double heading = move_start_.yaw_rad + first * part(t, t1);
+    const Eigen::Vector2d forward(std::cos(heading), std::sin(heading));
+    const Pose2 planned{move_start_.position_m + distance * part(t - t1, t2) * forward,
+                        heading + last * part(t - t1 - t2, t3)};
+    const Pose2 planned_end{
+        move_start_.position_m + distance * Eigen::Vector2d(std::cos(move_start_.yaw_rad + first),
+                                                            std::sin(move_start_.yaw_rad + first)),
+        move_start_.yaw_rad + first + last};
+    const Pose2 end = robot_->Odometry();
+    const double f = total > 0.0 ? t / total : 1.0;
+    return {planned.position_m + f * (end.position_m - planned_end.position_m),
+            planned.yaw_rad + f * WrapAngle(end.yaw_rad - planned_end.yaw_rad)};
+  }
+
   SimRobot* robot_;
   kinematics::RobotModel model_;
+  Pose2 move_start_;
+  link::Move move_;
+  double move_start_s_ = 0.0;
   std::array<int, 2> first_{0, 4};
   bool arms_active_ = false;
   double move_end_s_ = 0.0;
@@ -136,6 +184,14 @@ void Emulator::Pass(Wire* wire, const uint8_t* bytes, size_t n, double now_s,
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (size_t i = 0; i < n && !cut; ++i) {
     wire->partial.push_back(bytes[i]);
+    // A block longer than any frame is no frame: passed on as it is (the receiver discards
+    // it up to its delimiter) rather than kept until a 0x00 that may never come.
+    if (bytes[i] != 0x00 && wire->partial.size() > 2 * link::kMaxEncoded) {
+      std::vector<uint8_t> block;
+      block.swap(wire->partial);
+      wire->delayed.emplace_back(now_s + 1e-3 * faults_.latency_ms, std::move(block));
+      continue;
+    }
     if (bytes[i] != 0x00) continue;
     std::vector<uint8_t> frame;
     frame.swap(wire->partial);
@@ -161,7 +217,11 @@ void Emulator::Pass(Wire* wire, const uint8_t* bytes, size_t n, double now_s,
 
 void Emulator::Step(const uint8_t* in, size_t n, double now_s, std::vector<uint8_t>* out) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const uint32_t now_ms = static_cast<uint32_t>(std::lround(now_s * 1e3));
+  // The controller's millisecond clock advances from one cycle to the next, as its timer's.
+  uint32_t now_ms = static_cast<uint32_t>(std::lround(now_s * 1e3));
+  if (stepped_ && now_ms <= last_ms_) now_ms = last_ms_ + 1;
+  stepped_ = true;
+  last_ms_ = now_ms;
   hardware_->now_s = now_s;
   std::vector<uint8_t> received;
   Pass(&to_controller_, in, n, now_s, &received);

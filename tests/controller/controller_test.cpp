@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <vector>
@@ -57,7 +58,8 @@ struct Host {
   FakeHardware hw;
   Controller dut{&hw, DefaultControllerConfig()};
   link::FrameDecoder decoder{link::BodyLength};
-  uint8_t seq = 0;
+  uint8_t seq = 0;          // streamed frames (SETPOINT)
+  uint8_t command_seq = 0;  // acknowledged commands: their own counter (protocol version 2)
   std::vector<link::Ack> acks;
   std::vector<link::HelloAck> hellos;
   std::vector<link::Telemetry> telemetry;
@@ -65,7 +67,8 @@ struct Host {
   void Send(MessageType type, const uint8_t* body, size_t n, uint32_t now_ms,
             int seq_override = -1) {
     uint8_t frame[link::kMaxEncoded];
-    const uint8_t s = seq_override >= 0 ? static_cast<uint8_t>(seq_override) : seq++;
+    uint8_t& counter = type == MessageType::kSetpoint ? seq : command_seq;
+    const uint8_t s = seq_override >= 0 ? static_cast<uint8_t>(seq_override) : counter++;
     const size_t length =
         link::EncodeFrame(static_cast<uint8_t>(type), s, body, n, frame, sizeof frame);
     dut.Receive(frame, length, now_ms);
@@ -105,7 +108,30 @@ struct Host {
     Send(MessageType::kArm, nullptr, 0, now);
     Cycle(now);
   }
+  void SendMove(const link::Move& m, uint32_t now, int seq_override = -1) {
+    uint8_t body[link::kMaxBody];
+    Send(MessageType::kMove, body, link::Encode(m, body), now, seq_override);
+  }
+  // Setpoint and cycle every 10 ms from `from` to `to` (both included).
+  void Drive(const link::Setpoint& s, uint32_t from, uint32_t to) {
+    for (uint32_t t = from; t <= to; t += 10) {
+      Setpoint(s, t);
+      Cycle(t);
+    }
+  }
 };
+
+// A move the default limits allow: 0.1 m at 200 mm/s, turns of 0.5 rad at 500 mrad/s.
+link::Move GoodMove(uint8_t id) {
+  link::Move m;
+  m.move_id = id;
+  m.first_turn_urad = 500000;
+  m.distance_um = 100000;
+  m.last_turn_urad = -500000;
+  m.speed_mm_s = 200;
+  m.turn_mrad_s = 500;
+  return m;
+}
 
 TEST(Controller, HandshakesThenArmsAndAppliesSetpoints) {
   Host host;
@@ -123,12 +149,12 @@ TEST(Controller, HandshakesThenArmsAndAppliesSetpoints) {
   EXPECT_EQ(host.acks[1].result, link::AckResult::kOk);
   EXPECT_EQ(host.acks[1].type, static_cast<uint8_t>(MessageType::kArm));
   EXPECT_TRUE(host.dut.armed());
+  EXPECT_EQ(host.hellos[0].hello_seq, 1);  // HELLO's seq (after the refused ARM's 0), echoed
   link::Setpoint s;
   s.joint_target[3] = 1234;
   s.joint_target[5] = 32000;  // beyond +pi: clamped, and reported
   s.forward_mm_s = 150;
-  host.Setpoint(s, 20);
-  host.Cycle(20);
+  host.Drive(s, 20, 200);  // the tracks reach 150 mm/s at 1 m/s^2: 150 ms
   EXPECT_EQ(host.hw.targets[3], 1234);
   EXPECT_EQ(host.hw.targets[5], 31416);
   EXPECT_EQ(host.hw.forward, 150);
@@ -146,12 +172,14 @@ TEST(Controller, TheWatchdogStopsTheRobotAndOnlyTheHostReArmsIt) {
   link::Setpoint s;
   s.forward_mm_s = 200;
   s.joint_target[0] = 500;
-  host.Setpoint(s, 10);
-  host.Cycle(10);
-  host.Cycle(200);  // 190 ms without a frame: still running
+  host.Drive(s, 10, 300);
+  EXPECT_EQ(host.hw.forward, 200);
+  host.telemetry.clear();
+  for (uint32_t t = 310; t < 500; t += 10) host.Cycle(t);
+  host.Cycle(500);  // 200 ms without a frame: still running
   EXPECT_TRUE(host.dut.armed());
   EXPECT_EQ(host.hw.forward, 200);
-  host.Cycle(211);  // 201 ms: tripped
+  host.Cycle(501);  // 201 ms: tripped
   EXPECT_TRUE(host.dut.watchdog_tripped());
   EXPECT_FALSE(host.dut.armed());
   EXPECT_EQ(host.hw.forward, 0);
@@ -162,27 +190,44 @@ TEST(Controller, TheWatchdogStopsTheRobotAndOnlyTheHostReArmsIt) {
   EXPECT_EQ(t.last_error, link::ErrorCode::kWatchdog);
   EXPECT_EQ(t.watchdog_trips, 1u);
   // Setpoints no longer move anything: the trip is latched.
-  host.Setpoint(s, 220);
-  host.Cycle(220);
+  host.Setpoint(s, 520);
+  host.Cycle(520);
   EXPECT_EQ(host.hw.forward, 0);
   EXPECT_EQ(host.hw.targets[0], 777);
   EXPECT_EQ(host.telemetry.back().last_error, link::ErrorCode::kNotArmed);
-  // ARM re-arms it.
-  host.Send(MessageType::kArm, nullptr, 0, 230);
-  host.Setpoint(s, 230);
-  host.Cycle(230);
+  // ARM re-arms it, and the tracks ramp up again from rest.
+  host.Send(MessageType::kArm, nullptr, 0, 530);
+  host.Drive(s, 530, 540);
   EXPECT_TRUE(host.dut.armed());
   EXPECT_FALSE(host.dut.watchdog_tripped());
+  EXPECT_GT(host.hw.forward, 0);
+  EXPECT_LT(host.hw.forward, 200);
+  host.Drive(s, 550, 800);
   EXPECT_EQ(host.hw.forward, 200);
+}
+
+// The watchdog counts with the millisecond clock's unsigned difference, so it is the same
+// across the clock's wrap at 2^32 ms (49.7 days).
+TEST(Controller, TheWatchdogTripsOnTimeAcrossTheClocksWrap) {
+  Host host;
+  const uint32_t start = 0xFFFFFF00u;  // 256 ms before the wrap
+  host.Connect(start);
+  link::Setpoint s;
+  host.Setpoint(s, start + 100);
+  host.Cycle(start + 100);
+  host.Cycle(start + 300);  // 200 ms later, 44 ms past the wrap: still armed
+  EXPECT_TRUE(host.dut.armed());
+  EXPECT_FALSE(host.dut.watchdog_tripped());
+  host.Cycle(start + 301);
+  EXPECT_TRUE(host.dut.watchdog_tripped());
+  EXPECT_EQ(host.dut.trip_time_ms() - host.dut.last_valid_frame_ms(), 201u);
 }
 
 TEST(Controller, StopIsLatchedAndARetransmittedCommandActsOnce) {
   Host host;
   host.Connect(0);
   uint8_t body[link::kMaxBody];
-  link::Move m;
-  m.move_id = 4;
-  m.distance_um = 100000;
+  link::Move m = GoodMove(4);
   host.Send(MessageType::kMove, body, link::Encode(m, body), 5, 100);
   host.Send(MessageType::kMove, body, link::Encode(m, body), 6, 100);  // the same, again
   host.Cycle(6);
@@ -222,6 +267,209 @@ TEST(Controller, AJointOverItsEffortLimitIsHeldAndReported) {
   host.Setpoint(s, 130);
   host.Cycle(130);
   EXPECT_EQ(host.hw.targets[2], 4321);  // held until re-armed
+}
+
+// Protocol version 1 numbered commands and setpoints with one counter, so a new MOVE could land
+// on the last acknowledged MOVE's seq 256 frames later and be taken as its resend: ACKed, never
+// run. A command is a resend only when both its seq and its type are the last acknowledged
+// one's; the host's command counter (+1 per new command) never repeats the last seq.
+TEST(Controller, ANewCommandIsActedOnWhateverCameBetween) {
+  Host host;
+  host.Connect(0);                 // HELLO seq 0, ARM seq 1
+  host.SendMove(GoodMove(1), 10);  // seq 2
+  host.Cycle(10);
+  EXPECT_EQ(host.hw.moves, 1);
+  host.hw.moving = false;
+  link::Setpoint s;
+  host.Drive(s, 20, 20 + 10 * 256);  // 257 setpoints: their counter wraps past 2
+  host.SendMove(GoodMove(2), 3000);  // seq 3: new
+  host.Cycle(3000);
+  EXPECT_EQ(host.hw.moves, 2);
+  EXPECT_EQ(host.hw.move.move_id, 2);
+  // The same seq as the last acknowledged command but another type: a new command.
+  host.hw.moving = false;
+  host.Cycle(3010);
+  host.Send(MessageType::kStop, nullptr, 0, 3020, /*seq_override=*/3);
+  host.Cycle(3020);
+  EXPECT_TRUE(host.dut.stopped());
+  // The same seq and type: a resend, acknowledged again with the same result and not acted on.
+  const int stops = host.hw.stops;
+  host.Send(MessageType::kStop, nullptr, 0, 3030, /*seq_override=*/3);
+  host.Cycle(3030);
+  EXPECT_EQ(host.hw.stops, stops);
+  EXPECT_EQ(host.acks.back().seq, 3);
+  EXPECT_EQ(host.acks.back().result, link::AckResult::kOk);
+}
+
+// A second host (a new `mission --link`, the console's preview and then its mission) starts
+// its counter again: HELLO makes the controller forget the last connection's commands, and
+// stops and disarms the robot until the new host arms it.
+TEST(Controller, HelloStartsAConnectionAfresh) {
+  Host first;
+  first.Connect(0);
+  first.SendMove(GoodMove(7), 10);
+  first.Cycle(10);
+  ASSERT_TRUE(first.dut.armed());
+  ASSERT_EQ(first.hw.moves, 1);
+  // The second host, on the same controller: HELLO seq 0, ARM seq 1, MOVE seq 2.
+  first.command_seq = 0;
+  first.Hello(20);
+  first.Cycle(20);
+  EXPECT_FALSE(first.dut.armed());
+  EXPECT_FALSE(first.hw.moving);  // the first host's move stopped
+  first.Send(MessageType::kArm, nullptr, 0, 30);
+  first.Cycle(30);
+  EXPECT_TRUE(first.dut.armed());
+  first.SendMove(GoodMove(8), 40);
+  first.Cycle(40);
+  EXPECT_EQ(first.hw.moves, 2);
+  EXPECT_EQ(first.hw.move.move_id, 8);
+  ASSERT_EQ(first.hellos.size(), 2u);
+  EXPECT_EQ(first.hellos[1].hello_seq, 0);
+}
+
+// Each of a MOVE's fields at the limits, and just beyond them.
+TEST(Controller, AMoveBeyondTheLimitsIsRefusedAndNeverStarted) {
+  const ControllerConfig c = DefaultControllerConfig();
+  struct Case {
+    const char* what;
+    void (*change)(link::Move*, const ControllerConfig&, int beyond);
+  };
+  const Case cases[] = {
+      {"distance", [](link::Move* m, const ControllerConfig& c,
+                      int b) { m->distance_um = c.max_move_distance_um + b; }},
+      {"distance back", [](link::Move* m, const ControllerConfig& c,
+                           int b) { m->distance_um = -c.max_move_distance_um - b; }},
+      {"first turn", [](link::Move* m, const ControllerConfig& c,
+                        int b) { m->first_turn_urad = c.max_move_turn_urad + b; }},
+      {"last turn", [](link::Move* m, const ControllerConfig& c,
+                       int b) { m->last_turn_urad = -c.max_move_turn_urad - b; }},
+      {"speed", [](link::Move* m, const ControllerConfig& c,
+                   int b) { m->speed_mm_s = static_cast<uint16_t>(c.max_forward_mm_s + b); }},
+      {"turn rate", [](link::Move* m, const ControllerConfig& c,
+                       int b) { m->turn_mrad_s = static_cast<uint16_t>(c.max_yaw_mrad_s + b); }},
+      // 1 mm at 1 mm/s, and 1 mrad at 1 mrad/s, are allowed; a speed of 0 never ends.
+      {"speed 0",
+       [](link::Move* m, const ControllerConfig&, int b) {
+         m->speed_mm_s = static_cast<uint16_t>(1 - b);
+         m->distance_um = 1000;
+       }},
+      {"turn rate 0",
+       [](link::Move* m, const ControllerConfig&, int b) {
+         m->turn_mrad_s = static_cast<uint16_t>(1 - b);
+         m->first_turn_urad = 1000;
+         m->last_turn_urad = 0;
+       }},
+  };
+  for (const Case& k : cases) {
+    for (int beyond : {0, 1}) {
+      Host host;
+      host.Connect(0);
+      link::Move m = GoodMove(1);
+      m.speed_mm_s = c.max_forward_mm_s;  // so that the longest drive fits max_move_ms
+      m.turn_mrad_s = c.max_yaw_mrad_s;
+      k.change(&m, c, beyond);
+      host.SendMove(m, 10);
+      host.Cycle(10);
+      ASSERT_EQ(host.acks.size(), 2u) << k.what;
+      EXPECT_EQ(host.acks[1].result, beyond ? link::AckResult::kOutOfRange : link::AckResult::kOk)
+          << k.what << (beyond ? " just beyond" : " at") << " the limit";
+      EXPECT_EQ(host.hw.moves, beyond ? 0 : 1) << k.what;
+      if (beyond) {
+        EXPECT_EQ(host.telemetry.back().last_error, link::ErrorCode::kOutOfRange);
+      }
+    }
+  }
+  // The planned duration: 5 m at 80 mm/s is 62.5 s, over the 60 s allowed.
+  Host host;
+  host.Connect(0);
+  link::Move slow = GoodMove(1);
+  slow.distance_um = 5000000;
+  slow.speed_mm_s = 80;
+  host.SendMove(slow, 10);
+  host.Cycle(10);
+  EXPECT_EQ(host.acks.back().result, link::AckResult::kOutOfRange);
+  slow.speed_mm_s = 90;  // 55.6 s and 2 s of turns: allowed
+  host.SendMove(slow, 20);
+  host.Cycle(20);
+  EXPECT_EQ(host.acks.back().result, link::AckResult::kOk);
+}
+
+// Every MOVE field at its extremes (INT32_MIN among them, whose magnitude an int cannot
+// hold): refused or within the limits, never started beyond them. UBSan checks the
+// arithmetic (controller_ubsan_test).
+TEST(Controller, EveryMoveFieldAtItsExtremesIsHandled) {
+  const ControllerConfig c = DefaultControllerConfig();
+  const int32_t values[] = {INT32_MIN, -c.max_move_distance_um - 1, -1,       0,
+                            1,         c.max_move_turn_urad,        INT32_MAX};
+  const uint16_t speeds[] = {0, 1, 500, 65535};
+  int started = 0, refused = 0;
+  for (int32_t a : values) {
+    for (int32_t d : values) {
+      for (uint16_t v : speeds) {
+        Host host;
+        host.Connect(0);
+        link::Move m;
+        m.move_id = 1;
+        m.first_turn_urad = a;
+        m.last_turn_urad = d;
+        m.distance_um = d;
+        m.speed_mm_s = v;
+        m.turn_mrad_s = v;
+        host.SendMove(m, 10);
+        host.Cycle(10);
+        if (host.hw.moves == 1) {
+          ++started;
+          EXPECT_LE(std::abs(static_cast<int64_t>(host.hw.move.distance_um)),
+                    c.max_move_distance_um);
+          EXPECT_LE(std::abs(static_cast<int64_t>(host.hw.move.first_turn_urad)),
+                    c.max_move_turn_urad);
+          EXPECT_GE(host.hw.move.speed_mm_s, 1);
+          EXPECT_LE(host.hw.move.speed_mm_s, c.max_forward_mm_s);
+        } else {
+          ++refused;
+          EXPECT_EQ(host.acks.back().result, link::AckResult::kOutOfRange);
+        }
+      }
+    }
+  }
+  EXPECT_GT(started, 0);
+  EXPECT_GT(refused, 0);
+}
+
+// A SETPOINT's velocity beyond the limits is clamped and reported; the tracks reach what it
+// asks at the acceleration limit; STOP and the watchdog stop them at once.
+TEST(Controller, TheBaseVelocityIsClampedAndRampedButStopsAtOnce) {
+  const ControllerConfig c = DefaultControllerConfig();
+  Host host;
+  host.Connect(0);
+  link::Setpoint s;
+  s.forward_mm_s = INT16_MAX;
+  s.yaw_mrad_s = INT16_MIN;
+  host.Drive(s, 10, 10);  // 10 ms after the last cycle (Connect's)
+  EXPECT_EQ(host.hw.forward, static_cast<int>(c.max_forward_accel_mm_s2 / 100));
+  EXPECT_EQ(host.hw.yaw, -static_cast<int>(c.max_yaw_accel_mrad_s2 / 100));
+  EXPECT_EQ(host.telemetry.back().last_error, link::ErrorCode::kSpeedLimit);
+  host.Drive(s, 30, 1500);
+  EXPECT_EQ(host.hw.forward, c.max_forward_mm_s);
+  EXPECT_EQ(host.hw.yaw, -c.max_yaw_mrad_s);
+  // Slowing down is ramped too.
+  s.forward_mm_s = 0;
+  s.yaw_mrad_s = 0;
+  host.Drive(s, 1510, 1510);
+  EXPECT_EQ(host.hw.forward,
+            c.max_forward_mm_s - static_cast<int>(c.max_forward_accel_mm_s2 / 100));
+  // A move that STOP ends is reported done.
+  host.SendMove(GoodMove(9), 1515);
+  host.Cycle(1515);
+  ASSERT_TRUE(host.telemetry.back().flags & link::kMoving);
+  // STOP: at once.
+  host.Send(MessageType::kStop, nullptr, 0, 1520);
+  host.Cycle(1520);
+  EXPECT_EQ(host.hw.forward, 0);
+  EXPECT_EQ(host.hw.yaw, 0);
+  EXPECT_FALSE(host.telemetry.back().flags & link::kMoving);
+  EXPECT_EQ(host.telemetry.back().move_done, 9);
 }
 
 TEST(Controller, AllocatesNothingOnceRunning) {

@@ -4,6 +4,7 @@
 
 #include <sys/stat.h>
 
+#include <filesystem>
 #include <functional>
 #include <random>
 
@@ -174,6 +175,32 @@ TEST(BadInput, FifosOversizedYamlAndHugeImagesAreRefusedByName) {
   const std::string message = testing::InputErrorOf([&] { ReadDepthPng(dir.File("huge.png")); });
   EXPECT_NE(message.find("huge.png: 4097 x 4097 pixels is more than"), std::string::npos)
       << message;
+}
+
+}  // namespace
+}  // namespace planegrip::io
+
+namespace planegrip::io {
+namespace {
+
+// An output directory is proved writable before a robot moves: created when missing, and a
+// directory no file can be written in (a read-only file system: /proc, whatever the user's
+// rights), a path through a file, or a file itself, is an error naming it.
+TEST(MakeWritableDirectory, CreatesOrRefusesByName) {
+  testing::TempDir dir;
+  MakeWritableDirectory(dir.File("new/deeper"));
+  EXPECT_TRUE(std::filesystem::is_directory(dir.File("new/deeper")));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.File("new/deeper")));  // the probe removed
+  dir.Write("file", "x");
+  for (const std::string& bad :
+       {std::string("/proc/self"), dir.File("file"), dir.File("file/sub")}) {
+    try {
+      MakeWritableDirectory(bad);
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -444,6 +444,47 @@ TEST(RunMission, AnUnexpectedFailureHalfWayIsTheErrorState) {
   EXPECT_EQ(r.views.size(), 2u);  // O and P were seen; the move to Q failed
 }
 
+// A camera that fails (no frame within its timeout, a closed stream: an empty image; or a
+// frame of another size than the camera's) ends the mission in camera_lost, the arms stowed,
+// the robot not moved again; never in an exception (which would leave no report).
+TEST(RunMission, ACameraThatGivesNoFrameOrAWrongOneEndsInCameraLost) {
+  class BrokenCamera : public RecordingRobot {
+   public:
+    BrokenCamera(sim::SimRobot* robot, int fail_at, bool wrong_size)
+        : RecordingRobot(robot), fail_at_(fail_at), wrong_size_(wrong_size) {}
+    sensor::DepthImage Observe() override {
+      sensor::DepthImage image = RecordingRobot::Observe();
+      if (++frames_ < fail_at_) return image;
+      if (!wrong_size_) return {};
+      image.width = 160, image.height = 120;
+      image.data.assign(160 * 120, 1000);
+      return image;
+    }
+
+   private:
+    int fail_at_, frames_ = 0;
+    bool wrong_size_;
+  };
+  const kinematics::RobotModel model = Model();
+  const sensor::PinholeCamera camera = sensor::CameraFromFov(224, 171, 60 * kDeg, 45 * kDeg);
+  for (const int fail_at : {1, 2}) {
+    for (const bool wrong_size : {false, true}) {
+      sim::SimRobot sim(sim::Scene{}, model, camera, sim::TofNoiseConfig{}, sim::SlipConfig{});
+      BrokenCamera robot(&sim, fail_at, wrong_size);
+      const MissionReport r = RunMission(&robot, model, camera, 0.001, {});
+      EXPECT_EQ(r.state, MissionState::kCameraLost) << fail_at << wrong_size << ": " << r.message;
+      EXPECT_EQ(to_string(r.state), "camera_lost");
+      EXPECT_NE(r.message.find(wrong_size ? "160 x 120 frame, not 224 x 171" : "no frame"),
+                std::string::npos)
+          << r.message;
+      EXPECT_TRUE(r.arms_stowed);
+      EXPECT_EQ(static_cast<int>(r.views.size()), fail_at - 1);
+      // Not moved after the camera failed: O's move to P is the only one when P's view fails.
+      EXPECT_EQ(std::count(robot.calls.begin(), robot.calls.end(), "move"), fail_at - 1);
+    }
+  }
+}
+
 // The staged approach (issue 16): after planning R, the robot stops at the pre-grip pose G on
 // R's heading behind it, looks, registers the view to the map and corrects the pose it
 // believes, then drives the rest. At three times the default slip.

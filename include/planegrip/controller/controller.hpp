@@ -43,6 +43,19 @@ struct ControllerConfig {
   int16_t effort_limit_mnm[link::kJoints];  ///< default 20 N m, the URDF's effort limit
   /// A joint over its effort limit this long is held where it is (over-current).
   uint32_t over_current_ms = 100;
+
+  // The base's limits (docs/protocol.md, "Limits"). A SETPOINT's velocity beyond them is
+  // clamped and reported (`speed_limit`); a MOVE beyond them is refused (`out_of_range`).
+  // planegrip's tracks: the host drives at most 0.3 m/s (the carry) and turns at 0.5 rad/s.
+  uint16_t max_forward_mm_s = 500;  ///< either way
+  uint16_t max_yaw_mrad_s = 1500;   ///< either way
+  /// The tracks' velocity changes by at most this per second towards what a SETPOINT asks
+  /// (a stop, by STOP or the watchdog, is at once).
+  uint32_t max_forward_accel_mm_s2 = 1000;
+  uint32_t max_yaw_accel_mrad_s2 = 3000;
+  int32_t max_move_distance_um = 5000000;  ///< a MOVE's drive, either way (5 m)
+  int32_t max_move_turn_urad = 3141593;    ///< each of a MOVE's turns, either way (pi)
+  uint32_t max_move_ms = 60000;            ///< a MOVE's planned duration
 };
 
 /// The defaults above, for every joint.
@@ -76,6 +89,8 @@ class Controller {
   void Error(link::ErrorCode code, uint8_t joint);
   void Queue(link::MessageType type, const uint8_t* body, size_t n);
   void Acknowledge(const link::Frame& frame, link::AckResult result);
+  link::AckResult StartMove(const link::Move& move);
+  void RampBase(uint32_t now_ms);
 
   Hardware* hardware_;
   ControllerConfig config_;
@@ -88,8 +103,14 @@ class Controller {
   bool over_[link::kJoints] = {};
   uint8_t setpoint_seq_ = 0, move_id_ = 0, move_done_ = 0;
   bool moving_ = false;
-  // The last acknowledged frame: a retransmission (same seq and type) is acknowledged again
-  // without acting on it twice.
+  // The base velocity a SETPOINT asks for (clamped), and what the tracks are given, ramped
+  // towards it in Tick.
+  int16_t wanted_forward_ = 0, wanted_yaw_ = 0, forward_ = 0, yaw_ = 0;
+  bool ticked_ = false;
+  uint32_t last_tick_ms_ = 0;
+  // The last acknowledged command since HELLO: a retransmission (same seq and type) is
+  // acknowledged again without acting on it twice. Commands have their own counter at the
+  // host, so a new command never repeats the last one's seq.
   bool acked_any_ = false;
   uint8_t acked_seq_ = 0, acked_type_ = 0;
   link::AckResult acked_result_ = link::AckResult::kOk;

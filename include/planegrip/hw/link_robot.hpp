@@ -23,6 +23,14 @@ struct LinkConfig {
   int retries = 10;                ///< and given up (the link lost) after this many
   double move_speed_m_s = 0.2;     ///< MOVE's driving speed
   double turn_rate_rad_s = 0.5;    ///< and turning speed
+  // What telemetry can plausibly say (docs/protocol.md, "What the host believes"): beyond
+  // it, the telemetry is a link fault, the robot is stopped and the link given up.
+  double plausible_speed_m_s = 1.0;          ///< odometry's step over the controller's clock
+  double plausible_yaw_rate_rad_s = 3.0;     ///< and its yaw's
+  double plausible_effort_nm = 25.0;         ///< the URDF's 20 N m and a margin
+  double plausible_joint_margin_rad = 0.05;  ///< beyond the URDF's joint limits
+  /// The controller's clock between two telemetry frames: it advances, by at most this.
+  int plausible_clock_step_ms = 1000;
 };
 
 /// What went over the link, for the report.
@@ -39,8 +47,10 @@ struct LinkCounters {
 using DepthCamera = std::function<sensor::DepthImage()>;
 
 /// The controller emulator's camera channel (docs/protocol.md, "Depth frames"): a Unix
-/// socket at `path`. Throws InputError naming it when it cannot connect.
-DepthCamera SocketCamera(const std::string& path);
+/// socket at `path`. Throws InputError naming it when it cannot connect. A frame that does
+/// not arrive whole within `timeout_ms`, a closed socket or a header out of range gives an
+/// empty image, and so does every call after it (the stream is out of step).
+DepthCamera SocketCamera(const std::string& path, int timeout_ms = 2000);
 
 /// The real robot, or the controller emulator, through the serial link: the host's end of
 /// the protocol as a mission::Robot. Each Cycle() sends the latest joint targets and base
@@ -67,6 +77,7 @@ class LinkRobot : public mission::Robot {
   bool Cycle() override;
   void EmergencyStop() override;
   mission::RobotStop StopReason() const override;
+  std::string StopMessage() const override;
 
   const std::string& message() const { return message_; }
   LinkCounters counters() const;
@@ -78,6 +89,8 @@ class LinkRobot : public mission::Robot {
   // Sends an acknowledged command and waits for its ACK (or HELLO_ACK); false when lost.
   bool Command(link::MessageType type, const uint8_t* body, size_t n, link::AckResult* result);
   void Lose(const std::string& why);
+  // Empty when `t` is what the robot could report after `previous`, else why not.
+  std::string Implausible(const link::Telemetry& t) const;
 
   std::unique_ptr<SerialPort> port_;
   DepthCamera camera_;
@@ -99,7 +112,10 @@ class LinkRobot : public mission::Robot {
   uint8_t pending_type_ = 0, pending_seq_ = 0;
   link::AckResult answer_ = link::AckResult::kOk;
   link::HelloAck hello_ack_;
-  uint8_t seq_ = 0, move_id_ = 0;
+  // The streamed frames' counter (SETPOINT) and the acknowledged commands' own (HELLO, ARM,
+  // STOP, MOVE): +1 for each new command, so that the next never repeats the last one's seq.
+  uint8_t seq_ = 0, command_seq_ = 0, move_id_ = 0;
+  std::array<kinematics::JointLimits, link::kJoints> joint_limits_{};
   std::atomic<bool> quit_{false};
   bool lost_ = false, stopped_ = false, connected_ = false;
   std::string message_;

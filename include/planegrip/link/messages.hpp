@@ -8,8 +8,11 @@
 
 namespace planegrip::link {
 
-/// The protocol's version; HELLO and HELLO_ACK carry it, and both ends must agree.
-constexpr uint16_t kProtocolVersion = 1;
+/// The protocol's version; HELLO and HELLO_ACK carry it, and both ends must agree. Version 2:
+/// acknowledged commands are numbered by their own counter (a new command's seq can no longer
+/// equal the last one's), HELLO starts a connection afresh, HELLO_ACK echoes HELLO's seq, and
+/// the controller refuses what is beyond its limits.
+constexpr uint16_t kProtocolVersion = 2;
 /// Joints the controller drives: four legs of four (hip yaw, shoulder, elbow, wrist), in the
 /// order front-left, front-right, hind-left, hind-right.
 constexpr int kJoints = 16;
@@ -37,7 +40,7 @@ struct Hello {
 struct HelloAck {
   uint16_t version = kProtocolVersion;
   uint8_t joints = kJoints;
-  uint8_t reserved = 0;
+  uint8_t hello_seq = 0;     ///< the seq of the HELLO it answers
   uint32_t watchdog_ms = 0;  ///< the controller's watchdog timeout
 };
 
@@ -65,8 +68,9 @@ struct Setpoint {
 
 enum class AckResult : uint8_t {
   kOk = 0,
-  kRejected = 1,  ///< not allowed now (a move while stopped, a bad value)
+  kRejected = 1,  ///< not allowed now (a move while not armed)
   kBadVersion = 2,
+  kOutOfRange = 3,  ///< a field beyond the controller's limits (a MOVE too long, too fast)
 };
 
 struct Ack {
@@ -90,6 +94,8 @@ enum class ErrorCode : uint8_t {
   kOverCurrent = 2,  ///< a joint's effort over its limit: held where it is
   kWatchdog = 3,     ///< the watchdog tripped
   kNotArmed = 4,     ///< a setpoint or move while not armed was ignored
+  kSpeedLimit = 5,   ///< a setpoint's base velocity beyond the limits was clamped
+  kOutOfRange = 6,   ///< a MOVE beyond the limits was refused
 };
 
 struct Telemetry {

@@ -74,8 +74,11 @@ enum class MissionState {
   kRobotStopped,     ///< the robot stopped (an emergency stop, or its controller's watchdog)
   kLinkLost,         ///< the link to the robot's controller was lost
   kAborted,          ///< the operator aborted the mission (the arms stowed)
-  kError,            ///< something failed half-way (the message says what): a bug, or the robot
-  kCarried,          ///< gripped, lifted and carried: the mission's success
+  /// The camera gave no frame (none within its timeout, its stream closed) or one of the
+  /// wrong size: the robot is not moved again, the arms are stowed.
+  kCameraLost,
+  kError,    ///< something failed half-way (the message says what): a bug, or the robot
+  kCarried,  ///< gripped, lifted and carried: the mission's success
 };
 std::string to_string(MissionState state);
 /// The state named `name` (as to_string gives it); false for no state of that name.
@@ -109,7 +112,7 @@ struct MissionReport {
   std::vector<planning::FurtherView> further_views;
   perception::FootprintBound footprint;  ///< from the fused views the grip was planned on
   GripOutcome manipulation;              ///< what the grip controller sensed
-  bool arms_stowed = false;  ///< the arms ended stowed, as measured (every failure but a stop)
+  bool arms_stowed = false;   ///< the arms ended stowed, as measured (every failure but a stop)
   Pose2 final_pose_believed;  ///< where it ended, as odometry and the corrections believe
   /// Where it believed it stood on arriving at the grip pose R (before the grip and carry).
   Pose2 grip_pose_believed;

@@ -66,6 +66,8 @@ class Robot {
   virtual void EmergencyStop() = 0;
   /// Why the robot stopped, kNone while it goes on.
   virtual RobotStop StopReason() const { return RobotStop::kNone; }
+  /// What the robot knows of why it stopped (a lost link's reason), empty when nothing.
+  virtual std::string StopMessage() const { return ""; }
 };
 
 }  // namespace planegrip::mission

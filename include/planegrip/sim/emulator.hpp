@@ -81,6 +81,8 @@ class Emulator {
   EmulatorTruth truth_;
   uint32_t trips_seen_ = 0;
   double carry_start_s_ = -1.0;
+  bool stepped_ = false;
+  uint32_t last_ms_ = 0;
 };
 
 }  // namespace planegrip::sim
