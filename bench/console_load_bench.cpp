@@ -25,7 +25,8 @@ double Median(std::vector<double> v) {
 void Watch(int port, const std::string& token) {
   const int fd = planegrip::testing::Connect(port);
   if (fd < 0) return;
-  const std::string request = "GET /api/events?token=" + token + " HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string request =
+      "GET /api/events?token=" + token + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   send(fd, request.data(), request.size(), MSG_NOSIGNAL);
   std::string text;
   char buffer[4096];

@@ -104,16 +104,16 @@ struct TrialsOptions {
   int runs = 0;
   long long seed = 1;
   std::string out_dir;
-  std::string shard = "0/1";      ///< "i/n": the runs with index % n == i
-  std::string robot_file;         ///< empty: the scene's robot.description, else the default URDF
-  bool over_link = false;         ///< each mission through the protocol, over a pty pair
-  std::string link_faults;        ///< "corrupt=R,drop=R,latency_ms=T"
-  std::string resume_dir;         ///< complete the interrupted series in this directory
-  double slip_scale = 1.0;        ///< every slip sigma of the scene times this
+  std::string shard = "0/1";        ///< "i/n": the runs with index % n == i
+  std::string robot_file;           ///< empty: the scene's robot.description, else the default URDF
+  bool over_link = false;           ///< each mission through the protocol, over a pty pair
+  std::string link_faults;          ///< "corrupt=R,drop=R,latency_ms=T"
+  std::string resume_dir;           ///< complete the interrupted series in this directory
+  double slip_scale = 1.0;          ///< every slip sigma of the scene times this
   bool no_pose_correction = false;  ///< the missions fuse views on odometry alone
   bool no_pregrip_view = false;     ///< the missions drive to R blind
-  int jobs = 0;                   ///< missions at once; 0: one per core (over the link: 1)
-  std::string scene_fingerprint;  ///< read from a series.json: the scene's bytes when it began
+  int jobs = 0;                     ///< missions at once; 0: one per core (over the link: 1)
+  std::string scene_fingerprint;    ///< read from a series.json: the scene's bytes when it began
 };
 
 struct TrialsMergeOptions {
@@ -132,6 +132,9 @@ struct ServeOptions {
   std::string link;   ///< the real robot over this serial device, not the simulator
   int baud = 460800;
   std::string camera_file;  ///< over the link: the depth sensor's YAML
+  /// Host names (besides the bound address) a request's Host header may give: the names the
+  /// operator reaches the robot's PC by. Any other Host is refused (DNS rebinding).
+  std::vector<std::string> allow_hosts;
 };
 
 struct ConfigDumpOptions {

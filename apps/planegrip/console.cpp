@@ -110,6 +110,7 @@ class ConsoleRobot : public mission::Robot {
     if (robot_->StopReason() != mission::RobotStop::kNone) return robot_->StopReason();
     return abort.load() ? mission::RobotStop::kAborted : mission::RobotStop::kNone;
   }
+  std::string StopMessage() const override { return robot_->StopMessage(); }
   /// Where the robot truly is: the simulator knows; over the link, the odometry.
   Pose2 Truth() const { return sim_ != nullptr ? sim_->truth() : robot_->Odometry(); }
 
@@ -162,8 +163,20 @@ class Console {
       : options_(options), setup_(std::move(setup)), token_(std::move(token)) {
     start_pose_ = setup_.settings.scene.robot_start;
     detector_ = std::make_unique<perception::PlaneDetector>(setup_.settings.mission.detector);
+    // Runs are numbered on from the last one in --out: a restart never reuses (and so never
+    // serves as its own) an earlier run's directory.
+    std::error_code error;
+    static const std::regex kRun(R"(run-([0-9]{1,9}))");
+    for (fs::directory_iterator it(options_.out_dir, error), end; !error && it != end;
+         it.increment(error)) {
+      std::smatch m;
+      const std::string name = it->path().filename().string();
+      if (std::regex_match(name, m, kRun)) runs_ = std::max(runs_, std::stoi(m[1]));
+    }
   }
   ~Console() { JoinMission(); }
+  // The port the server listens on (known once it does).
+  void SetPort(int port) { port_ = port; }
 
   int Handle(mg_connection* conn);
   void JoinMission() {
@@ -182,6 +195,12 @@ class Console {
   int Reply(mg_connection* conn, int status, const nlohmann::json& body);
   int ReplyBytes(mg_connection* conn, const std::string& type, const std::vector<uint8_t>& bytes);
   bool Authorised(mg_connection* conn, const Request& request) const;
+  // Empty when the request may change the robot's state, else why not (the status in
+  // `status`): the token in the Authorization header, a JSON body, the page's own origin.
+  std::string RefusedCommand(mg_connection* conn, int* status) const;
+  // Whether a Host header names this console: the bound address, localhost on the loopback,
+  // any IPv4 address when bound to all, or a name given with --allow-host.
+  bool HostAllowed(const std::string& host_header) const;
   int Static(mg_connection* conn, const std::string& name);
   int Events(mg_connection* conn, const Request& request);
   int Command(mg_connection* conn, const Request& request, const nlohmann::json& body);
@@ -196,6 +215,10 @@ class Console {
   const ServeOptions options_;
   const RunSetup setup_;
   const std::string token_;
+  int port_ = 0;
+  // The link's robot of the running mission, told of an emergency stop at once (not at the
+  // mission's next call, which a base move may keep for seconds). Guarded by mutex_.
+  hw::LinkRobot* link_robot_ = nullptr;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::string status_ = "idle";  // idle, running, finished, stopped
@@ -333,6 +356,60 @@ bool Console::Authorised(mg_connection* conn, const Request& request) const {
   return false;
 }
 
+bool Console::HostAllowed(const std::string& host_header) const {
+  static const std::regex kHost(R"(([A-Za-z0-9.-]{1,253})(:([0-9]{1,5}))?)");
+  std::smatch m;
+  if (!std::regex_match(host_header, m, kHost)) return false;
+  if (m[3].matched && std::stoi(m[3]) != port_) return false;
+  std::string name = m[1];
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string bound = options_.bind.substr(0, options_.bind.rfind(':'));
+  static const std::regex kIpv4(R"([0-9]{1,3}(\.[0-9]{1,3}){3})");
+  const bool loopback = bound == "127.0.0.1" || bound == "localhost";
+  if (name == bound || (loopback && (name == "127.0.0.1" || name == "localhost"))) return true;
+  if (bound == "0.0.0.0" && std::regex_match(name, kIpv4)) return true;  // no name to rebind
+  for (std::string allowed : options_.allow_hosts) {
+    std::transform(allowed.begin(), allowed.end(), allowed.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (name == allowed) return true;
+  }
+  return false;
+}
+
+std::string Console::RefusedCommand(mg_connection* conn, int* status) const {
+  // The token in the Authorization header: a page of another origin cannot set it on a
+  // request the browser sends without asking (no-cors fetch, a form, sendBeacon), while the
+  // cookie and the URL's token go along with such requests.
+  const char* header = mg_get_header(conn, "Authorization");
+  if (header == nullptr || std::strncmp(header, "Bearer ", 7) != 0 ||
+      !SameToken(header + 7, token_)) {
+    *status = 401;
+    return "a command needs the token in the Authorization header (Bearer)";
+  }
+  // A JSON body: a form's or a beacon's content types are refused.
+  const char* type = mg_get_header(conn, "Content-Type");
+  const std::string content_type = type != nullptr ? type : "";
+  if (content_type.substr(0, content_type.find(';')) != "application/json") {
+    *status = 415;
+    return "a command's body must be Content-Type: application/json";
+  }
+  // The page's own origin, when the browser says where the request comes from.
+  const char* origin = mg_get_header(conn, "Origin");
+  const char* host = mg_get_header(conn, "Host");
+  if (origin != nullptr &&
+      (host == nullptr || std::string(origin) != "http://" + std::string(host))) {
+    *status = 403;
+    return std::string("a command from another origin (") + origin + ") is refused";
+  }
+  const char* site = mg_get_header(conn, "Sec-Fetch-Site");
+  if (site != nullptr && std::strcmp(site, "same-origin") != 0 && std::strcmp(site, "none") != 0) {
+    *status = 403;
+    return std::string("a command from another site (Sec-Fetch-Site: ") + site + ") is refused";
+  }
+  return "";
+}
+
 // A file of the page: one name, letters, digits, '-', '_' and one extension, from the web
 // folder only (a path that could leave it is no file of ours: 404).
 int Console::Static(mg_connection* conn, const std::string& name) {
@@ -457,6 +534,19 @@ void Console::RunMission(unsigned seed) {
   try {
     fs::create_directories(out_dir);
     const RobotSession session = OpenRobot(scene.robot_start, seed);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      link_robot_ = session.link.get();
+      if (link_robot_ != nullptr && estop_.load()) link_robot_->EmergencyStop();
+    }
+    // Whatever way the mission ends, the console forgets the link's robot before it goes.
+    struct Forget {
+      Console* console;
+      ~Forget() {
+        std::lock_guard<std::mutex> lock(console->mutex_);
+        console->link_robot_ = nullptr;
+      }
+    } forget{this};
     ConsoleRobot robot(session.robot(), session.sim.get(), this, abort_, estop_);
     robot.pace = options_.pace;
     mission::MissionConfig config = setup_.settings.mission;
@@ -508,12 +598,13 @@ void Console::RunMission(unsigned seed) {
     done["state"] = "error";
     done["message"] = std::string("the mission failed: ") + e.what();
   }
-  std::string status = "finished";
-  if (done["state"] == "robot_stopped" && done["message"] == "emergency stop") status = "stopped";
   // The end, the status and the outputs at once: a start that sees the status sees the end.
+  // An emergency stop that came at any time during the mission, its last moment included,
+  // keeps the console stopped until a reset.
   std::lock_guard<std::mutex> lock(mutex_);
+  link_robot_ = nullptr;
   run_dir_ = out_dir;
-  status_ = status;
+  status_ = estop_.load() ? "stopped" : "finished";
   done["seq"] = static_cast<int>(events_.size());
   event_chunks_.push_back("data: " + done.dump() + "\n\n");
   events_.push_back(std::move(done));
@@ -555,13 +646,17 @@ int Console::Command(mg_connection* conn, const Request& request, const nlohmann
     return Reply(conn, 202, {{"status", "aborting"}});
   }
   if (path == "/api/estop") {
+    // Latched until a reset, whenever it comes: while idle, running, or as a mission ends
+    // (the mission's end reads estop_ under this lock and keeps the status stopped).
     estop_ = true;
-    if (!running) status_ = "stopped";  // the robot stands: it stays stopped until a reset
+    if (!running) status_ = "stopped";
+    if (link_robot_ != nullptr) link_robot_->EmergencyStop();  // now, from this thread
     return Reply(conn, 200, {{"status", "stopped"}});
   }
   if (path == "/api/reset") {
     if (running) return Reply(conn, 409, {{"error", "a mission is running"}});
     status_ = "idle";
+    estop_ = false;
     return Reply(conn, 200, {{"status", "idle"}});
   }
   if (path == "/api/drive") {
@@ -615,6 +710,12 @@ int Console::Handle(mg_connection* conn) {
   request.method = info->request_method ? info->request_method : "";
   request.path = info->local_uri ? info->local_uri : "";
   request.query = info->query_string ? info->query_string : "";
+  // A Host that is not this console's: a page of a rebound DNS name. Nothing is served.
+  const char* host = mg_get_header(conn, "Host");
+  if (host == nullptr || !HostAllowed(host)) {
+    return Reply(conn, 421,
+                 {{"error", "this console does not answer to that Host (see --allow-host)"}});
+  }
   if (!Authorised(conn, request)) {
     if (request.method == "GET" && (request.path == "/" || request.path == "/index.html")) {
       // The page itself says so, for a browser opened without the token.
@@ -685,6 +786,9 @@ int Console::Handle(mg_connection* conn) {
   }
   if (request.method != "POST") return Reply(conn, 405, {{"error", "GET or POST only"}});
   if (request.path.rfind("/api/", 0) != 0) return Reply(conn, 404, {{"error", "no such command"}});
+  int refused_status = 0;
+  const std::string refused = RefusedCommand(conn, &refused_status);
+  if (!refused.empty()) return Reply(conn, refused_status, {{"error", refused}});
   if (info->content_length > static_cast<long long>(kMaxBodyBytes)) {
     return Reply(conn, 413, {{"error", "a command's body is at most 4096 bytes"}});
   }
@@ -780,6 +884,7 @@ int RunServe(const ServeOptions& options) {
   mg_set_request_handler(ctx, "/", HandleRequest, &console);
   mg_server_port port{};
   mg_get_server_ports(ctx, 1, &port);
+  console.SetPort(port.port);
   if (host != "127.0.0.1") {
     std::fprintf(stderr,
                  "planegrip serve: warning: listening on %s, not only this machine: anyone "

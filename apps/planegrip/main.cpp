@@ -222,6 +222,9 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--token-file", serve.token_file,
                         "Read the access token from this file (default: a random one)");
   serve_cmd->add_option("--web-root", serve.web_root, "The page's files (default: the shipped)");
+  serve_cmd->add_option("--allow-host", serve.allow_hosts,
+                        "A host name the page may be reached by, besides the bound address "
+                        "(repeatable; any other Host header is refused)");
   serve_cmd->add_option("--out", serve.out_dir, "Each mission's outputs, in run-N/");
   serve_cmd
       ->add_option("--pace", serve.pace,

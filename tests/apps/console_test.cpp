@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -49,6 +50,185 @@ TEST(Console, EveryRequestNeedsTheToken) {
   ASSERT_EQ(state.status, 200);
   EXPECT_EQ(Json(state)["status"], "idle");
   EXPECT_EQ(Json(state)["scene"], "paper_box");
+}
+
+// The token by its edges: one character short, one long, empty, a prefix; each refused for
+// reading and for commands.
+TEST(Console, ATokenOneCharacterShortOrLongOrEmptyIsRefused) {
+  testing::TempDir dir;
+  Server server(dir);
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  for (const std::string& wrong :
+       {t.substr(0, t.size() - 1), t + "x", t.substr(0, 1), std::string("Bearer"), t + t}) {
+    const std::string headers = "Host: 127.0.0.1\r\nAuthorization: Bearer " + wrong +
+                                "\r\nContent-Type: application/json\r\n";
+    EXPECT_EQ(testing::WithHeaders(server.port, "GET", "/api/state", headers).status, 401) << wrong;
+    EXPECT_EQ(testing::WithHeaders(server.port, "POST", "/api/start", headers, "{}").status, 401)
+        << wrong;
+    EXPECT_EQ(Request(server.port, "GET", "/api/state?token=" + wrong, "").status, 401) << wrong;
+  }
+  const std::string empty = "Host: 127.0.0.1\r\nAuthorization: Bearer \r\n";
+  EXPECT_EQ(testing::WithHeaders(server.port, "GET", "/api/state", empty).status, 401);
+  EXPECT_EQ(Request(server.port, "GET", "/api/state?token=", "").status, 401);
+  EXPECT_EQ(Json(Request(server.port, "GET", "/api/state", t))["status"], "idle");
+}
+
+// A command's body by its limit: exactly 4096 bytes is read, one more is 413.
+TEST(Console, ACommandBodyOfExactlyTheLimitIsTakenAndOneByteMoreIsNot) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 0");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string at_limit = "{}" + std::string(4094, ' ');
+  ASSERT_EQ(at_limit.size(), 4096u);
+  EXPECT_EQ(Request(server.port, "POST", "/api/reset", server.token, at_limit).status, 200);
+  EXPECT_EQ(Request(server.port, "POST", "/api/reset", server.token, at_limit + " ").status, 413);
+}
+
+// Commands come only from the console's own page (issue 28): the token in the Authorization
+// header (a cookie or the URL's token, which a page of another origin can make the browser
+// send, are not enough), a JSON body, and no foreign Origin or Sec-Fetch-Site. Nothing such a
+// request asks for happens.
+TEST(Console, ACommandFromAnotherOriginOrWithoutTheHeaderChangesNothing) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 0");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  const std::string own = "127.0.0.1:" + std::to_string(server.port);
+  const std::string json = "Content-Type: application/json\r\n";
+  const std::string bearer = "Authorization: Bearer " + t + "\r\n";
+  struct Case {
+    const char* what;
+    std::string path, headers;
+    int status;
+  };
+  const std::vector<Case> cases = {
+      {"the cookie only", "/api/start",
+       "Host: " + own + "\r\nCookie: planegrip_token=" + t + "\r\n" + json, 401},
+      {"the URL's token only", "/api/start?token=" + t, "Host: " + own + "\r\n" + json, 401},
+      {"a text/plain form post", "/api/estop",
+       "Host: " + own + "\r\n" + bearer + "Content-Type: text/plain\r\n", 415},
+      {"no content type", "/api/start", "Host: " + own + "\r\n" + bearer, 415},
+      {"a page on another port", "/api/start",
+       "Host: " + own + "\r\n" + bearer + json + "Origin: http://127.0.0.1:9999\r\n", 403},
+      {"a page of another name", "/api/estop",
+       "Host: " + own + "\r\n" + bearer + json + "Origin: http://evil.example\r\n", 403},
+      {"Sec-Fetch-Site cross-site", "/api/start",
+       "Host: " + own + "\r\n" + bearer + json + "Sec-Fetch-Site: cross-site\r\n", 403},
+      {"Sec-Fetch-Site same-site", "/api/drive",
+       "Host: " + own + "\r\n" + bearer + json + "Sec-Fetch-Site: same-site\r\n", 403},
+  };
+  for (const Case& k : cases) {
+    const Http r = testing::WithHeaders(server.port, "POST", k.path, k.headers,
+                                        k.path == "/api/drive" ? R"({"turn_deg": 5})" : "{}");
+    EXPECT_EQ(r.status, k.status) << k.what << ": " << r.body;
+    const nlohmann::json state = Json(Request(server.port, "GET", "/api/state", t));
+    EXPECT_EQ(state["status"], "idle") << k.what;  // not started, not stopped
+    EXPECT_EQ(state["runs"], 0) << k.what;
+    EXPECT_DOUBLE_EQ(state["start"]["yaw_deg"].get<double>(), 0.0) << k.what;  // not driven
+  }
+  // The page's own request: its origin, same-origin, the header and JSON.
+  const Http own_page =
+      testing::WithHeaders(server.port, "POST", "/api/drive",
+                           "Host: " + own + "\r\n" + bearer + json + "Origin: http://" + own +
+                               "\r\nSec-Fetch-Site: same-origin\r\n",
+                           R"({"turn_deg": 5})");
+  EXPECT_EQ(own_page.status, 200) << own_page.body;
+}
+
+// A Host that is not the console's (a DNS name rebound to 127.0.0.1) is served nothing, the
+// page included; a name given with --allow-host is.
+TEST(Console, AForeignHostIsServedNothing) {
+  testing::TempDir dir;
+  Server server(dir, "--allow-host robot-pc.local");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  const std::string port = std::to_string(server.port);
+  for (const std::string& host :
+       std::vector<std::string>{"evil.example", "evil.example:" + port, "127.0.0.2", "127.0.0.1:1",
+                                "robot-pc.local.evil.example"}) {
+    const std::string headers = "Host: " + host + "\r\nAuthorization: Bearer " + t + "\r\n";
+    for (const char* path : {"/", "/api/state", "/api/preview.png", "/static/console.js"}) {
+      const Http r = testing::WithHeaders(server.port, "GET", path, headers);
+      EXPECT_EQ(r.status, 421) << host << path;
+      EXPECT_EQ(r.body.find("planegrip"), std::string::npos) << host << path;
+    }
+    EXPECT_EQ(testing::WithHeaders(server.port, "POST", "/api/estop",
+                                   headers + "Content-Type: application/json\r\n", "{}")
+                  .status,
+              421)
+        << host;
+  }
+  const Http no_host =
+      Raw(server.port, "GET /api/state HTTP/1.0\r\nAuthorization: Bearer " + t + "\r\n\r\n");
+  EXPECT_EQ(no_host.status, 421);
+  EXPECT_EQ(Json(Request(server.port, "GET", "/api/state", t))["status"], "idle");
+  for (const std::string& host :
+       std::vector<std::string>{"localhost:" + port, "ROBOT-PC.local:" + port, "robot-pc.local"}) {
+    EXPECT_EQ(testing::WithHeaders(server.port, "GET", "/api/state",
+                                   "Host: " + host + "\r\nAuthorization: Bearer " + t + "\r\n")
+                  .status,
+              200)
+        << host;
+  }
+}
+
+// An emergency stop is latched whenever it comes: while idle nothing starts until a reset.
+TEST(Console, AnEmergencyStopWhileIdleIsLatchedUntilAReset) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 0");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  EXPECT_EQ(Request(server.port, "POST", "/api/estop", t, "{}").status, 200);
+  EXPECT_EQ(Json(Request(server.port, "GET", "/api/state", t))["status"], "stopped");
+  EXPECT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 409);
+  EXPECT_EQ(Request(server.port, "POST", "/api/drive", t, R"({"turn_deg": 5})").status, 409);
+  EXPECT_EQ(Request(server.port, "POST", "/api/reset", t, "{}").status, 200);
+  EXPECT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 202);
+  const nlohmann::json end = server.WaitForEnd();
+  ASSERT_TRUE(end.is_object()) << server.Log();
+  EXPECT_EQ(end["status"], "finished");  // the reset cleared the stop: this run was not stopped
+}
+
+// The preview renders from the robot, which a running mission is using: refused meanwhile.
+TEST(Console, ThePreviewIsRefusedWhileAMissionRuns) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 1");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  ASSERT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 202);
+  EXPECT_EQ(Request(server.port, "GET", "/api/preview.png", t).status, 409);
+  EXPECT_EQ(Request(server.port, "POST", "/api/abort", t, "{}").status, 202);
+  ASSERT_TRUE(server.WaitForEnd().is_object());
+  EXPECT_EQ(Request(server.port, "GET", "/api/preview.png", t).status, 200);
+}
+
+// A restart with the same --out numbers its runs on from the last one: a new run never
+// takes an old run's directory, and serves only its own files.
+TEST(Console, ARestartNeverReusesARunDirectory) {
+  testing::TempDir dir;
+  int first_run = 0;
+  {
+    Server server(dir, "--pace 0");
+    ASSERT_GT(server.port, 0) << server.Log();
+    const Http start = Request(server.port, "POST", "/api/start", server.token, "{}");
+    ASSERT_EQ(start.status, 202);
+    first_run = Json(start)["run"];
+    ASSERT_TRUE(server.WaitForEnd().is_object());
+  }
+  ASSERT_TRUE(std::filesystem::is_directory(dir.File("out/run-" + std::to_string(first_run))));
+  // A marker in the old run: the new run must not serve it.
+  std::ofstream(dir.File("out/run-" + std::to_string(first_run) + "/old.json")) << "{}";
+  Server again(dir, "--pace 1");
+  ASSERT_GT(again.port, 0) << again.Log();
+  EXPECT_EQ(Json(Request(again.port, "GET", "/api/state", again.token))["runs"], first_run);
+  const Http start = Request(again.port, "POST", "/api/start", again.token, "{}");
+  ASSERT_EQ(start.status, 202);
+  EXPECT_EQ(Json(start)["run"], first_run + 1);
+  EXPECT_EQ(Request(again.port, "POST", "/api/abort", again.token, "{}").status, 202);
+  ASSERT_TRUE(again.WaitForEnd().is_object());
+  EXPECT_EQ(Request(again.port, "GET", "/api/files/old.json", again.token).status, 404);
+  EXPECT_EQ(Request(again.port, "GET", "/api/files/report.json", again.token).status, 200);
 }
 
 TEST(Console, AnswersEveryBadRequestWithItsStatus) {
@@ -164,7 +344,8 @@ std::vector<nlohmann::json> Watch(int port, const std::string& token) {
   std::vector<nlohmann::json> events;
   const int fd = Connect(port);
   if (fd < 0) return events;
-  const std::string request = "GET /api/events?token=" + token + " HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string request =
+      "GET /api/events?token=" + token + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   send(fd, request.data(), request.size(), MSG_NOSIGNAL);
   std::string text;
   char buffer[4096];

@@ -77,6 +77,13 @@ inline Http Request(int port, const std::string& method, const std::string& path
   return Raw(port, raw + "Connection: close\r\n\r\n" + body);
 }
 
+// A request with exactly the header lines given (each ending in \r\n), and its body.
+inline Http WithHeaders(int port, const std::string& method, const std::string& path,
+                        const std::string& headers, const std::string& body = "") {
+  return Raw(port, method + " " + path + " HTTP/1.1\r\n" + headers + "Content-Length: " +
+                       std::to_string(body.size()) + "\r\nConnection: close\r\n\r\n" + body);
+}
+
 inline nlohmann::json Json(const Http& r) { return nlohmann::json::parse(r.body, nullptr, false); }
 
 // `planegrip serve` on a free port of 127.0.0.1, with a known token; stopped by SIGTERM.
