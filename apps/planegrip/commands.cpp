@@ -1,11 +1,16 @@
 #include "commands.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -153,6 +158,31 @@ void MakeDirectory(const std::string& dir) {
     throw InputError(dir + ": cannot create the output directory (" + ec.message() + ")");
   }
 }
+
+// An exclusive lock on a series' directory for as long as it runs (flock on .trials.lock,
+// released when the process ends however it ends): a second trials on the same --out is
+// refused by name, not mixed in.
+class SeriesLock {
+ public:
+  explicit SeriesLock(const std::string& dir) {
+    const std::string path = (fs::path(dir) / ".trials.lock").string();
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0)
+      throw InputError(path + ": cannot create the series' lock (" + strerror(errno) + ")");
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      close(fd_);
+      throw InputError(dir +
+                       ": another planegrip trials is writing this series; wait for it, or "
+                       "give another --out");
+    }
+  }
+  ~SeriesLock() { close(fd_); }
+  SeriesLock(const SeriesLock&) = delete;
+  SeriesLock& operator=(const SeriesLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 double Median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
@@ -792,7 +822,9 @@ int RunTrials(const TrialsOptions& given) {
   const sim::Scene& base = setup.settings.scene;
   const kinematics::RobotModel& model = setup.model;
   const sensor::DepthSensorConfig& sensor = setup.sensor;
-  MakeDirectory(options.out_dir);
+  // Writable (a read-only --resume stops here, before any run), and this series' alone.
+  io::MakeWritableDirectory(options.out_dir);
+  const SeriesLock lock(options.out_dir);
   const sim::FrontExtent front = sim::TrueFrontExtent(base.object, base.robot_start);
   const double true_width = (front.l_W - front.r_W).norm();
   const double true_height = front.top_z_m - front.bottom_z_m;
@@ -804,6 +836,11 @@ int RunTrials(const TrialsOptions& given) {
   const std::string runs_csv = (fs::path(options.out_dir) / "runs.csv").string();
   std::vector<mission::TrialRecord> records;
   if (resuming && fs::exists(runs_csv)) {
+    if (io::DropTornLastRow(runs_csv)) {
+      std::printf(
+          "trials: %s ended in a torn row (a write cut short); dropped, its run runs again\n",
+          runs_csv.c_str());
+    }
     records = io::ReadRunsCsv(runs_csv);
   } else {
     WriteSeries(options);
@@ -873,6 +910,7 @@ int RunTrials(const TrialsOptions& given) {
   std::map<size_t, mission::TrialRecord> finished;  // ended, waiting for the runs before them
   size_t next = 0, written = 0, ended = 0;
   std::string failure;
+  bool failure_is_input = true;  // a file's (exit 2), or something else's (exit 3)
   const auto worker = [&] {
     for (;;) {
       size_t k = 0;
@@ -886,14 +924,19 @@ int RunTrials(const TrialsOptions& given) {
         record = run_one(runs[k]);
       } catch (const std::exception& e) {  // kept for the main thread to report
         std::lock_guard<std::mutex> lock(mutex);
-        if (failure.empty()) failure = e.what();
+        if (failure.empty()) failure = e.what(), failure_is_input = false;
         return;
       }
       std::lock_guard<std::mutex> lock(mutex);
       finished.emplace(k, record);
       for (auto at = finished.find(written); at != finished.end(); at = finished.find(written)) {
+        try {
+          io::AppendRunsCsv(runs_csv, at->second);
+        } catch (const InputError& e) {  // a full disk: no run starts, the others end
+          if (failure.empty()) failure = e.what();
+          return;
+        }
         records.push_back(at->second);
-        io::AppendRunsCsv(runs_csv, at->second);
         finished.erase(at);
         ++written;
       }
@@ -910,7 +953,12 @@ int RunTrials(const TrialsOptions& given) {
     for (size_t j = 0; j < jobs; ++j) workers.emplace_back(worker);
     for (std::thread& w : workers) w.join();
   }
-  if (!failure.empty()) throw std::runtime_error(failure);
+  if (!failure.empty() && !failure_is_input) throw std::runtime_error(failure);
+  if (!failure.empty()) {
+    // What runs.csv holds is whole; the series resumes from it once the cause is mended.
+    throw InputError(failure + "; " + std::to_string(written) + " runs of this start kept, " +
+                     "complete the series with planegrip trials --resume " + options.out_dir);
+  }
   std::fprintf(stderr, "\n");
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);

@@ -1,5 +1,6 @@
 #include "planegrip/io/trial_io.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -65,12 +66,34 @@ void WriteRunsCsv(const std::string& path, const std::vector<mission::TrialRecor
 
 void AppendRunsCsv(const std::string& path, const mission::TrialRecord& record) {
   const std::string row = RunsCsvRow(record);
-  std::FILE* file = std::fopen(path.c_str(), "a");
-  if (file == nullptr) throw InputError(path + ": cannot append (" + std::strerror(errno) + ")");
-  const bool ok = std::fwrite(row.data(), 1, row.size(), file) == row.size() &&
-                  std::fflush(file) == 0 && fsync(fileno(file)) == 0;
-  std::fclose(file);
-  if (!ok) throw InputError(path + ": write error");
+  // One write(2) of the whole row with O_APPEND, then fsync: a row is on disk whole, or (a
+  // full disk part-way) torn without its newline, which DropTornLastRow recognises.
+  const int fd = open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) throw InputError(path + ": cannot append (" + std::strerror(errno) + ")");
+  const ssize_t n = write(fd, row.data(), row.size());
+  const int write_error = n < 0 ? errno : 0;
+  const bool ok = n == static_cast<ssize_t>(row.size()) && fsync(fd) == 0;
+  const int error = write_error != 0 ? write_error : errno;
+  close(fd);
+  if (!ok) {
+    throw InputError(path + ": write error (" +
+                     (n >= 0 && n < static_cast<ssize_t>(row.size())
+                          ? std::string("only ") + std::to_string(n) + " of " +
+                                std::to_string(row.size()) + " bytes written"
+                          : std::string(std::strerror(error))) +
+                     ")");
+  }
+}
+
+bool DropTornLastRow(const std::string& path) {
+  const std::vector<uint8_t> bytes = ReadFileBytes(path, 256u << 20);
+  if (bytes.empty() || bytes.back() == '\n') return false;
+  size_t keep = bytes.size();
+  while (keep > 0 && bytes[keep - 1] != '\n') --keep;
+  if (truncate(path.c_str(), static_cast<off_t>(keep)) != 0) {
+    throw InputError(path + ": cannot drop its torn last row (" + std::strerror(errno) + ")");
+  }
+  return true;
 }
 
 namespace {

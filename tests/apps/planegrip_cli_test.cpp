@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -776,6 +777,92 @@ TEST(PlanegripTrials, AnUnwritableOutputStopsBeforeTheFirstRun) {
   EXPECT_EQ(out.exit_code, 2) << out.output;
   EXPECT_NE(out.output.find(dir.File("file")), std::string::npos) << out.output;
   EXPECT_EQ(out.output.find("1/50"), std::string::npos) << "a run began: " << out.output;
+}
+
+// A series' directory is its own while it runs: a second trials (or a --resume) on the same
+// --out is refused by name and touches nothing of it.
+TEST(PlanegripTrials, ASecondTrialsOnTheSameOutputIsRefused) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  const std::string series = "trials --scene " + scene + " --runs 4 --seed 5 --jobs 1 --out ";
+  const std::string command = std::string(PLANEGRIP_BINARY) + " " + series + dir.File("s") + " > " +
+                              dir.File("first.log") + " 2>&1 & echo $! > " + dir.File("pid");
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(900);
+  while (Rows(dir.File("s/runs.csv")) < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const Outcome second = RunPlanegrip(series + dir.File("s"), dir);
+  EXPECT_EQ(second.exit_code, 2) << second.output;
+  EXPECT_NE(second.output.find("another planegrip trials"), std::string::npos) << second.output;
+  const Outcome resume = RunPlanegrip("trials --resume " + dir.File("s"), dir);
+  EXPECT_EQ(resume.exit_code, 2) << resume.output;
+  const int pid = std::stoi(ReadText(dir.File("pid")));
+  while (kill(pid, 0) == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(Rows(dir.File("s/runs.csv")), 4) << ReadText(dir.File("first.log"));
+  EXPECT_FALSE(ReadJson(dir.File("s/summary.json"))["interrupted"].get<bool>());
+  // Once it has ended, the directory is free again.
+  EXPECT_EQ(RunPlanegrip("trials --resume " + dir.File("s"), dir).exit_code, 0);
+}
+
+// A last row cut short (no newline: a write the disk ended part-way) is dropped on resume,
+// said so, and its run runs again: the series ends as the whole one.
+TEST(PlanegripTrials, ATornLastRowIsDroppedOnResumeAndItsRunRunsAgain) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  const std::string series = "trials --scene " + scene + " --runs 3 --seed 6 --out ";
+  ASSERT_EQ(RunPlanegrip(series + dir.File("whole"), dir).exit_code, 0);
+  ASSERT_EQ(RunPlanegrip(series + dir.File("cut"), dir).exit_code, 0);
+  std::string text = ReadText(dir.File("cut/runs.csv"));
+  ASSERT_EQ(text.back(), '\n');
+  const size_t last = text.rfind('\n', text.size() - 2);
+  text.resize(last + 1 + (text.size() - last - 1) / 2);  // half of the last row, no newline
+  dir.Write("cut/runs.csv", text);
+  const Outcome resumed = RunPlanegrip("trials --resume " + dir.File("cut"), dir);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("torn row"), std::string::npos) << resumed.output;
+  EXPECT_EQ(ResultsOf(dir.File("cut/runs.csv")), ResultsOf(dir.File("whole/runs.csv")));
+}
+
+// A write that fails mid-series (runs.csv on a full device: /dev/full answers every write with
+// ENOSPC) ends the series cleanly: exit 2 naming the file and --resume, never an abort; what
+// was written stays whole and the series resumes from it once space is back.
+TEST(PlanegripTrials, AWriteErrorMidSeriesEndsItCleanlyAndItResumes) {
+  testing::TempDir dir;
+  const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
+  const std::string series = "trials --scene " + scene + " --runs 4 --seed 7 --jobs 2 --out ";
+  ASSERT_EQ(RunPlanegrip(series + dir.File("whole"), dir).exit_code, 0);
+  const std::string command = std::string(PLANEGRIP_BINARY) + " " + series + dir.File("s") + " > " +
+                              dir.File("s.log") + " 2>&1; echo $? > " + dir.File("code") +
+                              " & echo $! > " + dir.File("pid");
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(900);
+  while (Rows(dir.File("s/runs.csv")) < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::filesystem::rename(dir.File("s/runs.csv"), dir.File("kept.csv"));
+  std::filesystem::create_symlink("/dev/full", dir.File("s/runs.csv"));
+  while (!std::filesystem::exists(dir.File("code")) &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const std::string log = ReadText(dir.File("s.log"));
+  const int code = std::stoi(ReadText(dir.File("code")));
+  if (Rows(dir.File("kept.csv")) < 4) {  // the series was still running when the disk filled
+    EXPECT_EQ(code, 2) << log;
+    EXPECT_NE(log.find("runs.csv: write error"), std::string::npos) << log;
+    EXPECT_NE(log.find("--resume"), std::string::npos) << log;
+    EXPECT_EQ(log.find("terminate"), std::string::npos) << log;
+  }
+  // Space again: the rows kept, and the rest resumed, make the whole series.
+  std::filesystem::remove(dir.File("s/runs.csv"));
+  std::filesystem::rename(dir.File("kept.csv"), dir.File("s/runs.csv"));
+  const Outcome resumed = RunPlanegrip("trials --resume " + dir.File("s"), dir);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(ResultsOf(dir.File("s/runs.csv")), ResultsOf(dir.File("whole/runs.csv")));
 }
 
 // An object standing on the robot's start is no scene to plan in: every command that reads a

@@ -14,6 +14,9 @@ void WriteRunsCsv(const std::string& path, const std::vector<mission::TrialRecor
 /// (InputError naming the file when it cannot be).
 std::string RunsCsvRow(const mission::TrialRecord& record);
 void AppendRunsCsv(const std::string& path, const mission::TrialRecord& record);
+/// A runs.csv whose last row has no newline (a write the disk cut short): that row removed.
+/// True when one was.
+bool DropTornLastRow(const std::string& path);
 /// Reads a runs.csv that WriteRunsCsv wrote. Throws InputError naming the file and line.
 std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path);
 
