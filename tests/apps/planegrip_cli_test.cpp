@@ -584,6 +584,12 @@ TEST(PlanegripTrials, MergeRefusesShardsThatAreNotOneWholeSeries) {
       {changed("series.json", replace("\"scene_fnv1a\": \"", "\"scene_fnv1a\": \"0")),
        "scene contents"},
       {changed("series.json", replace("1/2", "1/3")), "number of shards '3' differs"},
+      {changed("series.json", replace("\"slip_scale\": 1.0", "\"slip_scale\": 2.0")),
+       "slip_scale '2.000000' differs"},
+      {changed("series.json", replace("\"pose_correction\": true", "\"pose_correction\": false")),
+       "pose_correction 'false' differs"},
+      // A false carry is a carried state the judge denied, never a success too.
+      {changed("runs.csv", row_field(4, "1")), "false_carry '1' disagrees"},
       {changed("runs.csv", last_row), "holds 1 of its 2 runs"},
       {changed("runs.csv", row_field(0, "-1")), "run '-1' is not a run number"},
       {changed("runs.csv", row_field(0, "0")), "run 0 is not one of shard 1/2's runs"},

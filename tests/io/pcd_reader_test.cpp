@@ -75,6 +75,24 @@ TEST(ReadOrganizedPcd, ReadsAscii) {
   ExpectCloud(ReadOrganizedPcd(dir.Write("a.pcd", Header("ascii") + body)));
 }
 
+// A point is valid only when all three of its coordinates are finite: a NaN or an infinity
+// in x or y makes it invalid as one in z does.
+TEST(ReadOrganizedPcd, APointWithAnyNonFiniteCoordinateIsInvalid) {
+  testing::TempDir dir;
+  const std::string path =
+      dir.Write("odd.pcd", Header("ascii", 3, 2) +
+                               "1 1 1 0\nnan 1 1 0\n1 inf 1 0\n1 1 -inf 0\n1 nan nan 0\n2 2 2 0\n");
+  const sensor::OrganizedCloud dut = ReadOrganizedPcd(path);
+  ASSERT_EQ(dut.width * dut.height, 6);
+  const bool expected[6] = {true, false, false, false, false, true};
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(dut.IsValid(i), expected[i]) << "point " << i;
+    if (!expected[i]) {
+      EXPECT_TRUE(std::isnan(dut.x[i]) && std::isnan(dut.y[i]) && std::isnan(dut.z[i])) << i;
+    }
+  }
+}
+
 TEST(ReadOrganizedPcd, ReadsBinary) {
   testing::TempDir dir;
   ExpectCloud(ReadOrganizedPcd(dir.Write("b.pcd", Header("binary") + BinaryRecords())));

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <cstring>
 #include <random>
 #include <vector>
@@ -155,6 +157,45 @@ TEST(Messages, OutOfRangeEnumsAndWrongLengthsAreRefused) {
   EXPECT_FALSE(Decode(body, n - 1, &ack));
   Telemetry t;
   EXPECT_FALSE(Decode(body, 10, &t));
+}
+
+// Every message's body at its length, one byte short and one byte long: only the first is
+// decoded (a body shorter than its type says is never read past its end).
+TEST(Messages, EveryBodyOneByteShortOrLongIsRefused) {
+  uint8_t body[kMaxBody + 1] = {};
+  Hello hello;
+  HelloAck hello_ack;
+  Move move;
+  Setpoint setpoint;
+  Ack ack;
+  Telemetry telemetry;
+  const struct {
+    MessageType type;
+    std::function<bool(size_t)> decode;
+  } cases[] = {
+      {MessageType::kHello, [&](size_t n) { return Decode(body, n, &hello); }},
+      {MessageType::kHelloAck, [&](size_t n) { return Decode(body, n, &hello_ack); }},
+      {MessageType::kMove, [&](size_t n) { return Decode(body, n, &move); }},
+      {MessageType::kSetpoint, [&](size_t n) { return Decode(body, n, &setpoint); }},
+      {MessageType::kAck, [&](size_t n) { return Decode(body, n, &ack); }},
+      {MessageType::kTelemetry, [&](size_t n) { return Decode(body, n, &telemetry); }},
+  };
+  for (const auto& c : cases) {
+    const size_t n = static_cast<size_t>(BodyLength(static_cast<uint8_t>(c.type)));
+    EXPECT_TRUE(c.decode(n)) << static_cast<int>(c.type);
+    EXPECT_FALSE(c.decode(n - 1)) << static_cast<int>(c.type);
+    EXPECT_FALSE(c.decode(n + 1)) << static_cast<int>(c.type);
+  }
+  // And the decoder: a frame whose body is one byte short of its type's is dropped.
+  FrameDecoder dut(BodyLength);
+  const std::vector<uint8_t> short_move =
+      Frame(static_cast<uint8_t>(MessageType::kMove), 1, body, BodyLength(0x04) - 1);
+  const std::vector<uint8_t> long_ack =
+      Frame(static_cast<uint8_t>(MessageType::kAck), 2, body, BodyLength(0x82) + 1);
+  std::vector<uint8_t> bytes = short_move;
+  bytes.insert(bytes.end(), long_ack.begin(), long_ack.end());
+  EXPECT_TRUE(Feed(&dut, bytes).empty());
+  EXPECT_EQ(dut.counters().bad_length, 2u);
 }
 
 TEST(FrameDecoder, ResynchronisesAfterGarbageAndCountsWhatItDropped) {

@@ -17,7 +17,8 @@ perception::WorldPlane Upright(const Eigen::Vector2d& centre, double heading) {
   p.plane.offset_m = -p.plane.normal.dot(p.centroid_W);
   const Eigen::Vector3d along(-std::sin(heading), std::cos(heading), 0.0);
   for (double s : {-0.1, 0.1}) {
-    for (double z : {0.0, 0.15}) p.hull_W.push_back(Eigen::Vector3d(centre.x(), centre.y(), z) + s * along);
+    for (double z : {0.0, 0.15})
+      p.hull_W.push_back(Eigen::Vector3d(centre.x(), centre.y(), z) + s * along);
   }
   p.area_m2 = 0.2 * 0.15;
   p.pixels = 1000;
@@ -67,8 +68,8 @@ TEST(RegisterToMap, OneFaceSeenAloneFixesOnlyItsNormal) {
   EXPECT_EQ(dut.fixed_directions, 1);
   EXPECT_EQ(dut.edges, 0);
   EXPECT_NEAR(std::abs(dut.refused_along.y()), 1.0, 1e-9);  // along the face: refused
-  EXPECT_NEAR(dut.delta.position_m.x(), 0.010, 1e-4);      // undone along the normal
-  EXPECT_NEAR(dut.delta.position_m.y(), 0.0, 1e-9);        // left to odometry across it
+  EXPECT_NEAR(dut.delta.position_m.x(), 0.010, 1e-4);       // undone along the normal
+  EXPECT_NEAR(dut.delta.position_m.y(), 0.0, 1e-9);         // left to odometry across it
   // Its uncertainty: the plane's sigma along the normal, none claimed along the face.
   EXPECT_NEAR(std::sqrt(dut.shift_covariance(0, 0)), RegistrationConfig{}.plane_sigma_m, 1e-6);
   EXPECT_NEAR(dut.shift_covariance(1, 1), 0.0, 1e-12);
@@ -197,6 +198,42 @@ TEST(RegisterToMap, NoMatchOrATooLargeCorrectionIsNotApplied) {
       RegisterToMap(map, Seen({Upright({0.47, 0.0}, M_PI)}, Pose2{{0.03, 0}, 0}), {0, 0}, tight);
   EXPECT_FALSE(big.valid);
   EXPECT_EQ(big.matches, 1);
+}
+
+}  // namespace
+}  // namespace planegrip::mapping
+
+namespace planegrip::mapping {
+namespace {
+
+// A direction counts as fixed when the measurements' information along it gives a standard
+// deviation of at most max_std_m: a face whose offset sigma is 0.9 x max_std fixes its normal,
+// one of 1.1 x max_std fixes nothing (tests that bite: the information's test, issue 35).
+TEST(RegisterToMap, ADirectionIsFixedOnlyWithinMaxStd) {
+  perception::WorldPlane face;
+  face.plane.normal = Eigen::Vector3d(-1.0, 0.0, 0.0);
+  face.centroid_W = Eigen::Vector3d(0.47, 0.0, 0.075);
+  face.plane.offset_m = -face.plane.normal.dot(face.centroid_W);
+  for (double s : {-0.1, 0.1}) {
+    for (double z : {0.0, 0.15}) face.hull_W.emplace_back(0.47, s, z);
+  }
+  face.area_m2 = 0.03;
+  face.pixels = 1000;
+  face.cut_lo = face.cut_hi = true;
+  PlaneMap map;
+  map.Add({face}, 0);
+  perception::WorldPlane seen = face;
+  seen.centroid_W.x() += 0.005;
+  for (auto& h : seen.hull_W) h.x() += 0.005;
+  seen.plane.offset_m = -seen.plane.normal.dot(seen.centroid_W);
+  for (const double k : {0.9, 1.1}) {
+    RegistrationConfig config;
+    config.plane_sigma_m = k * config.max_std_m;
+    const PoseCorrection dut = RegisterToMap(map, {seen}, {0.0, 0.0}, config);
+    EXPECT_EQ(dut.fixed_directions, k < 1.0 ? 1 : 0) << k;
+    EXPECT_EQ(dut.valid, k < 1.0) << k << ": " << dut.refusal;
+    if (k < 1.0) EXPECT_NEAR(dut.delta.position_m.x(), -0.005, 1e-4);
+  }
 }
 
 }  // namespace

@@ -49,7 +49,19 @@ class ScriptedRobot : public Robot {
   double weight_on_push = 0.0;  ///< the weight each hand bears per newton of push, if above
   double lose_right_hand_after_s = -1.0;  ///< the right face vanishes this long into the carry
   double drop_after_s = -1.0;             ///< the weight goes this long into the carry
-  int stop_after_cycles = -1;             ///< Cycle() fails from this cycle on
+  double drop_to_fraction = 0.0;          ///< to this fraction of itself
+  /// This long into the carry each hand's push becomes `push_after_n` (< 0: never).
+  double push_change_after_s = -1.0;
+  double push_after_n = 0.0;
+  /// This long into the carry the right hand alone bears `right_weight_on_push` N per N of
+  /// its push (< 0: never).
+  double right_slips_after_s = -1.0;
+  double right_weight_on_push = 0.0;
+  /// After the lift, each hand's vertical force is this instead (NaN: the weight's share).
+  std::array<double, 2> lifted_z_n{std::nan(""), std::nan("")};
+  /// A hand moving along its push feels its own damping: this many N s/m of its speed.
+  double free_damping_n_s_per_m = 0.0;
+  int stop_after_cycles = -1;  ///< Cycle() fails from this cycle on
 
   sensor::DepthImage Observe() override { return {}; }
   Pose2 MoveTo(const Pose2& target) override { return odometry_ = target; }
@@ -59,6 +71,7 @@ class ScriptedRobot : public Robot {
     if (forward_m_s != 0.0 && carry_start_s_ < 0.0) carry_start_s_ = time_s_;
   }
   bool SetArmTargets(const kinematics::ArmPosture& targets) override {
+    for (int side = 0; side < 2; ++side) previous_tip_[side] = Tip(side);
     q_ = targets;
     return true;
   }
@@ -112,12 +125,22 @@ class ScriptedRobot : public Robot {
       return Eigen::Vector3d::Zero();
     }
     const double depth = Depth(side);
-    if (depth <= 0.0) return Eigen::Vector3d::Zero();
-    const double push = face_stiffness_n_per_m * depth;
+    if (depth <= 0.0) {  // moving freely: its damping, along its push
+      const double speed = (Tip(side) - previous_tip_[side]).dot(Push(side)) / 0.01;
+      return free_damping_n_s_per_m * std::max(speed, 0.0) * Push(side);
+    }
+    double push = face_stiffness_n_per_m * depth;
+    if (push_change_after_s >= 0.0 && Carried() > push_change_after_s) push = push_after_n;
     Eigen::Vector3d f = push * Push(side);
     const bool dropped = drop_after_s >= 0.0 && Carried() > drop_after_s;
-    if (!std::isnan(contact_z_[side]) && Tip(side).z() > contact_z_[side] + 0.01 && !dropped) {
-      f.z() += weight_on_push > 0.0 ? weight_on_push * push : 0.5 * weight_n;
+    if (!std::isnan(contact_z_[side]) && Tip(side).z() > contact_z_[side] + 0.01) {
+      double z = weight_on_push > 0.0 ? weight_on_push * push : 0.5 * weight_n;
+      if (dropped) z *= drop_to_fraction;
+      if (side == 1 && right_slips_after_s >= 0.0 && Carried() > right_slips_after_s) {
+        z = right_weight_on_push * push;
+      }
+      if (!std::isnan(lifted_z_n[side])) z = lifted_z_n[side];
+      f.z() += z;
     }
     return f;
   }
@@ -128,6 +151,7 @@ class ScriptedRobot : public Robot {
   Pose2 odometry_;
   double forward_m_s_ = 0.0, time_s_ = 0.0, carry_start_s_ = -1.0;
   std::array<double, 2> contact_z_{std::nan(""), std::nan("")};
+  std::array<Eigen::Vector3d, 2> previous_tip_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 };
 
 struct Fixture {
@@ -232,6 +256,77 @@ TEST(GripController, ALoadThatFallsInTheCarryIsADrop) {
   EXPECT_EQ(f.robot.forward_m_s(), 0.0);
   EXPECT_LT(f.robot.Odometry().position_m.x(), 0.9);
   EXPECT_TRUE(out.arms_stowed);
+}
+
+// Each threshold at 0.9 and 1.1 times itself (tests that bite, issue 35).
+
+// The drop: the load falling to 0.9 x drop_fraction (25 %) of the lifted load is a drop, to
+// 1.1 x it is not.
+TEST(GripController, TheDropThresholdIsAQuarterOfTheLiftedLoad) {
+  for (const double k : {0.9, 1.1}) {
+    Fixture f;
+    f.robot.drop_after_s = 2.0;
+    f.robot.drop_to_fraction = k * GripControllerConfig{}.drop_fraction;
+    const GripOutcome out = f.Run();
+    EXPECT_EQ(out.failure, k < 1.0 ? GripFailure::kDropped : GripFailure::kNone)
+        << k << ": " << out.message;
+  }
+}
+
+// A hand whose push falls to 0.9 x lost_push_fraction (30 %) of the planned squeeze has let go;
+// at 1.1 x it still holds.
+TEST(GripController, ALostPushIsUnderAThirdOfTheSqueeze) {
+  for (const double k : {0.9, 1.1}) {
+    Fixture f;
+    f.robot.weight_n = 2.0;  // 1 N a hand: within friction at either push
+    f.robot.push_change_after_s = 1.0;
+    f.robot.push_after_n =
+        k * GripControllerConfig{}.lost_push_fraction * f.motion.config.squeeze_force_n;
+    const GripOutcome out = f.Run();
+    EXPECT_EQ(out.failure, k < 1.0 ? GripFailure::kLostContact : GripFailure::kNone)
+        << k << ": " << out.message;
+  }
+}
+
+// One hand at the limit of friction while the other holds: its own timer, not shared.
+TEST(GripController, OneHandAloneAtTheLimitOfFrictionIsASlip) {
+  for (const double k : {0.9, 1.1}) {
+    Fixture f;
+    f.robot.right_slips_after_s = 1.0;
+    f.robot.right_weight_on_push = k * GripControllerConfig{}.friction_coefficient;
+    const GripOutcome out = f.Run();
+    if (k > 1.0) {
+      EXPECT_EQ(out.failure, GripFailure::kSlipping) << out.message;
+      EXPECT_NE(out.message.find("right hand"), std::string::npos) << out.message;
+      EXPECT_EQ(out.phase, "carry");
+    } else {
+      EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
+    }
+  }
+}
+
+// The weight borne is the hands' vertical forces summed with their signs: a hand pushing
+// down does not count as bearing weight.
+TEST(GripController, TheLiftLoadIsTheSignedSumOfTheHandsVerticalForces) {
+  Fixture f;
+  f.robot.lifted_z_n = {0.8, -0.6};  // 0.2 N borne: less than the 0.5 N of holding anything
+  const GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kNotLifted) << out.message;
+  EXPECT_NEAR(out.lift_load_n, 0.2, 1e-6);
+  Fixture both;
+  both.robot.lifted_z_n = {0.3, 0.3};
+  EXPECT_EQ(both.Run().failure, GripFailure::kNone);
+}
+
+// A hand getting up to speed pushes on its own damping, from nothing to its free push within
+// a cycle: the first window of closing is not taken for a face (nor for the baseline).
+TEST(GripController, TheHandsFirstPushOnItsOwnDampingIsNoFace) {
+  Fixture f;
+  f.robot.face_offset_m = 0.012;
+  f.robot.free_damping_n_s_per_m = 40.0;  // 1.6 N at the close's 40 mm/s: over the 1 N rise
+  const GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
+  for (int side = 0; side < 2; ++side) EXPECT_NEAR(out.contact_travel_m[side], 0.0124, 1e-3);
 }
 
 TEST(GripController, ARobotThatStopsEndsTheGripAtOnce) {

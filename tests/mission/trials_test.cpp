@@ -112,6 +112,24 @@ TEST(RunsCsv, RoundTripsAndRejectsOtherFiles) {
   EXPECT_DOUBLE_EQ(Summarize(two).friction_margin_deg.mean, 18.25);
   EXPECT_TRUE(std::isnan(back[0].plane_centre_error_mm[2][2]));  // not detected stays so
   EXPECT_THROW(io::ReadRunsCsv(dir.Write("other.csv", "a,b\n1,2\n")), InputError);
+  // The flags against the state: a false carry is a carried run the judge denied (never a
+  // success too, never another state); a carried run is one or the other.
+  const auto with_flags = [&](const std::string& state, bool success, bool false_carry,
+                              bool reached) {
+    std::vector<TrialRecord> one = {Record(1, state, reached, 1.0, 1.0, 1.0)};
+    one[0].success = success;
+    one[0].false_carry = false_carry;
+    io::WriteRunsCsv(dir.File("flags.csv"), one);
+    return dir.File("flags.csv");
+  };
+  for (const bool reached : {false, true}) {
+    EXPECT_TRUE(io::ReadRunsCsv(with_flags("carried", false, true, reached))[0].false_carry);
+    EXPECT_TRUE(io::ReadRunsCsv(with_flags("carried", true, false, reached))[0].success);
+    EXPECT_THROW(io::ReadRunsCsv(with_flags("carried", true, true, reached)), InputError);
+    EXPECT_THROW(io::ReadRunsCsv(with_flags("no_contact", false, true, reached)), InputError);
+    EXPECT_THROW(io::ReadRunsCsv(with_flags("carried", false, false, reached)), InputError);
+    EXPECT_THROW(io::ReadRunsCsv(with_flags("object_slipped", true, false, reached)), InputError);
+  }
   std::string text =
       "run,seed,terminal_state,success,reached_grip_pose,width_error_mm,"
       "height_error_mm,observation_p_error_mm,observation_q_error_mm,"

@@ -124,8 +124,8 @@ TEST(MeasureFaceEnds, AFacePartlyLeftUnlabelledEndsWhereItsDepthDoes) {
   // face still ends where its depth leaves the plane, at y = -0.135.
   FrontFromO view;
   ASSERT_GE(view.index, 0);
-  view.Relabel(view.last - (view.last - view.first) / 3, view.top + 8 * (view.bottom - view.top) / 10,
-               0);
+  view.Relabel(view.last - (view.last - view.first) / 3,
+               view.top + 8 * (view.bottom - view.top) / 10, 0);
   const Eigen::Vector2d ends = view.Ends();  // along -Y
   EXPECT_NEAR(ends.x(), -0.135, 0.005);
   EXPECT_NEAR(ends.y(), 0.135, 0.005);
@@ -280,6 +280,11 @@ TEST(BoundFootprint, AFaceSeenFromOneViewLeavesTheBoundOpenBehindIt) {
     EXPECT_GE(p.x(), 0.5 - 0.01 - 1e-9);  // behind the face (less its margin)
     EXPECT_LE(std::abs(p.y()), 0.1 / 0.5 * p.x() + 0.02 * 1.02 + 1e-9);  // inside the lines
   }
+  // The face's margin is on the side towards the sensor: a point 0.9 margins in front of the
+  // face is inside the bound, one 1.1 margins in front is not.
+  const double margin = FootprintBoundConfig{}.face_margin_m;
+  EXPECT_LT(DistanceToPolygon(dut.bound_W, {0.5 - 0.9 * margin, 0.0}), 1e-9);
+  EXPECT_GT(DistanceToPolygon(dut.bound_W, {0.5 - 1.1 * margin, 0.0}), 0.05 * margin);
 }
 
 }  // namespace

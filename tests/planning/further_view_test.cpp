@@ -109,6 +109,27 @@ TEST(PlanFurtherView, LooksAtTheNearestSideAPartnerWouldFace) {
   EXPECT_TRUE(SeesTheBound(on.pose, square));
 }
 
+// When turning either way from square on brings a known face into view, the view turns
+// towards the robot first (the shorter way round): from Q, front-left of the box, the left
+// side between the seen front and back is looked at from nearer the front.
+TEST(PlanFurtherView, TurnsTowardsTheRobotWhenEitherWaySeesAKnownFace) {
+  const FurtherViewConfig config;
+  const std::vector<FaceOutline> faces = {BoxFace({-1, 0}), BoxFace({1, 0}), BoxFace({0, -1})};
+  const FurtherView dut =
+      PlanFurtherView(faces, kBound, 0.15, 0.0, kSeenFrom, kAtQ, 18.4 * kDeg, Sensor(), config);
+  ASSERT_TRUE(dut.ok) << dut.message;
+  EXPECT_EQ(dut.for_face, 2);
+  const Eigen::Vector2d view = -dut.pose.Heading();
+  EXPECT_GT(Deg(view), 90.0 + 20.0);  // turned towards the front and the robot, not the back
+  EXPECT_LE(Deg(view), 90.0 + 45.0);
+  // From behind-left the same side is looked at from nearer the back.
+  const Pose2 behind{{1.05, 0.45}, -135.0 * kDeg};
+  const FurtherView other = PlanFurtherView(faces, kBound, 0.15, 0.0, {{0.17, 0.0}, {0.95, 0.35}},
+                                            behind, 18.4 * kDeg, Sensor(), config);
+  ASSERT_TRUE(other.ok) << other.message;
+  EXPECT_LT(Deg(-other.pose.Heading()), 90.0 - 20.0);
+}
+
 TEST(PlanFurtherView, ASideLookedAtIsNotLookedAtAgainAndTheWayGoesTheShortSide) {
   // A view from the left already: the back is next, looked at from where the right face is
   // in view too, and reached round by the left (the shorter way), never past the front.

@@ -415,6 +415,27 @@ TEST(PlanGrip, TheScoreWeighsAPairsMarginAgainstTheMovement) {
     }
     EXPECT_GE(safe.friction.margin_rad, near.friction.margin_rad);
   }
+  // Each weight on its own term: a score is the movement, the margin's weight times the
+  // margin the pair lacks, and the squeeze's weight times its squeeze.
+  GripPlannerConfig weighted;
+  weighted.margin_weight_m_per_rad = 0.3;
+  weighted.squeeze_weight_m_per_n = 0.02;
+  const GripPlan plan = PlanGrip(faces, footprint, Pose2{}, robot, weighted);
+  ASSERT_EQ(plan.status, GripStatus::kOk) << plan.message;
+  const double full = std::atan(weighted.friction / weighted.friction_safety);
+  int checked = 0;
+  for (const GripCandidate& c : plan.candidates) {
+    for (const PairQuality& q : plan.pairs) {
+      if ((q.face_a == c.face_left && q.face_b == c.face_right) ||
+          (q.face_b == c.face_left && q.face_a == c.face_right)) {
+        const double cost = weighted.margin_weight_m_per_rad * (full - q.friction.margin_rad) +
+                            weighted.squeeze_weight_m_per_n * q.friction.squeeze_n;
+        EXPECT_NEAR(c.score_m - c.movement_m, cost, 1e-9);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 0);
 }
 
 TEST(PlanGripMotion, SqueezesAtLeastWhatThePairNeedsForTheBelievedWeight) {
