@@ -7,7 +7,7 @@ DATA_DIR ?= ../shared/data
 CMAKE_FLAGS ?=
 MAKEFLAGS += --no-print-directory
 
-.PHONY: all deps configure build test demo bench bench-pcl debug fresh-check fuzz firmware-check format clean
+.PHONY: all deps configure build test demo bench bench-pcl debug fresh-check fuzz firmware-check format mutate clean
 
 all: build
 
@@ -57,8 +57,13 @@ firmware-check:
 	@scripts/install-deps.sh --only gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib libstdc++-arm-none-eabi-dev
 	@scripts/firmware-check.sh
 
+# The mutation check (scripts/mutate.sh): each listed bug planted alone, caught by a test or
+# not, in build-mutate/. By hand, on a checkout you are not editing; about 40 minutes here.
+mutate: deps
+	@scripts/mutate.sh build-mutate
+
 format:
 	@git ls-files '*.hpp' '*.cpp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR) build-debug build-pcl build-fuzz build-firmware out
+	rm -rf $(BUILD_DIR) build-debug build-pcl build-fuzz build-firmware build-mutate out

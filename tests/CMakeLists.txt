@@ -82,8 +82,10 @@ planegrip_add_test(controller_ubsan_test
   SOURCES controller/controller_test.cpp ${PROJECT_SOURCE_DIR}/src/controller/controller.cpp
           ${PROJECT_SOURCE_DIR}/src/link/frame.cpp ${PROJECT_SOURCE_DIR}/src/link/messages.cpp)
 target_include_directories(controller_ubsan_test PRIVATE ${PROJECT_SOURCE_DIR}/include)
+# (-Wno-mismatched-new-delete: the test counts allocations with its own operator new, which
+# GCC 12 cannot match to its delete once UBSan instruments them.)
 target_compile_options(controller_ubsan_test PRIVATE
-  -fsanitize=undefined -fno-sanitize-recover=undefined)
+  -fsanitize=undefined -fno-sanitize-recover=undefined -Wno-mismatched-new-delete)
 target_link_options(controller_ubsan_test PRIVATE -fsanitize=undefined)
 # The host's end of the link against a scripted controller on a socket pair.
 planegrip_add_test(hw_test

@@ -459,13 +459,23 @@ TEST(Controller, TheBaseVelocityIsClampedAndRampedButStopsAtOnce) {
   host.Drive(s, 1510, 1510);
   EXPECT_EQ(host.hw.forward,
             c.max_forward_mm_s - static_cast<int>(c.max_forward_accel_mm_s2 / 100));
+  // After a stall (no Tick, nothing read, for 2 s) the tracks change by at most 100 ms of
+  // acceleration.
+  host.Drive(s, 1520, 2200);
+  ASSERT_EQ(host.hw.forward, 0);
+  s.forward_mm_s = 400;
+  host.Setpoint(s, 4200);  // the frames that came in the stall, read as it ends
+  host.Cycle(4200);
+  EXPECT_EQ(host.hw.forward, static_cast<int>(c.max_forward_accel_mm_s2 / 10));
+  s.forward_mm_s = 0;
+  host.Drive(s, 4210, 4600);
   // A move that STOP ends is reported done.
-  host.SendMove(GoodMove(9), 1515);
-  host.Cycle(1515);
+  host.SendMove(GoodMove(9), 4605);
+  host.Cycle(4605);
   ASSERT_TRUE(host.telemetry.back().flags & link::kMoving);
   // STOP: at once.
-  host.Send(MessageType::kStop, nullptr, 0, 1520);
-  host.Cycle(1520);
+  host.Send(MessageType::kStop, nullptr, 0, 4610);
+  host.Cycle(4610);
   EXPECT_EQ(host.hw.forward, 0);
   EXPECT_EQ(host.hw.yaw, 0);
   EXPECT_FALSE(host.telemetry.back().flags & link::kMoving);

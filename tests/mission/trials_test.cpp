@@ -62,6 +62,31 @@ TEST(MakeTrialRecord, TheGripPositionErrorIsAtTheGripPoseNotAfterTheCarry) {
   EXPECT_NEAR(r.grip_position_error_mm, 10.0, 1e-9);
 }
 
+// The robot's word against the judge's: carried and held is a success, carried and not held
+// a false carry (a failure, counted), any other end neither.
+TEST(MakeTrialRecord, ACarryTheJudgeDeniesIsAFalseCarry) {
+  const struct {
+    MissionState state;
+    bool held, success, false_carry;
+  } cases[] = {{MissionState::kCarried, true, true, false},
+               {MissionState::kCarried, false, false, true},
+               {MissionState::kObjectSlipped, true, false, false},
+               {MissionState::kObjectSlipped, false, false, false}};
+  std::vector<TrialRecord> records;
+  for (const auto& c : cases) {
+    MissionReport report;
+    report.state = c.state;
+    TrialTruth truth;
+    truth.carried = c.held;
+    records.push_back(MakeTrialRecord(static_cast<int>(records.size()), 1, report, truth));
+    EXPECT_EQ(records.back().success, c.success) << to_string(c.state) << c.held;
+    EXPECT_EQ(records.back().false_carry, c.false_carry) << to_string(c.state) << c.held;
+  }
+  const TrialSummary summary = Summarize(records);
+  EXPECT_EQ(summary.successes, 1);
+  EXPECT_EQ(summary.false_carries, 1);
+}
+
 TEST(Summarize, CountsAndAveragesTheRuns) {
   std::vector<TrialRecord> records = {Record(0, "carried", true, 2.0, 6.0, 1.5),
                                       Record(1, "object_slipped", true, 4.0, 10.0, 2.5),
