@@ -59,6 +59,24 @@ double PolygonArea(const std::vector<Eigen::Vector2d>& polygon) {
   return 0.5 * twice_area;
 }
 
+Eigen::Vector2d PolygonCentroid(const std::vector<Eigen::Vector2d>& polygon) {
+  if (polygon.empty()) return Eigen::Vector2d::Zero();
+  // About the first vertex, for precision far from the origin.
+  const Eigen::Vector2d o = polygon[0];
+  double twice_area = 0.0;
+  Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Eigen::Vector2d a = polygon[i] - o, b = polygon[(i + 1) % n] - o;
+    const double cross = a.x() * b.y() - b.x() * a.y();
+    twice_area += cross;
+    weighted += cross * (a + b);
+    mean += polygon[i];
+  }
+  if (std::abs(twice_area) < 1e-12) return mean / static_cast<double>(polygon.size());
+  return o + weighted / (3.0 * twice_area);
+}
+
 std::vector<Eigen::Vector2d> ClipToHalfPlane(const std::vector<Eigen::Vector2d>& poly,
                                              const Eigen::Vector2d& n, double limit) {
   std::vector<Eigen::Vector2d> clipped;

@@ -115,6 +115,9 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
                     {"contact_travel_m", man.contact_travel_m},
                     {"squeeze_force_n", man.squeeze_force_n},
                     {"lift_load_n", man.lift_load_n},
+                    {"measured_mass_kg", man.measured_mass_kg},
+                    {"lift_rise_m", man.lift_rise_m},
+                    {"lift_judgement", man.lift_judgement},
                     {"duration_s", man.duration_s},
                     {"cycles", man.cycles}};
   }

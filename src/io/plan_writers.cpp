@@ -91,6 +91,10 @@ nlohmann::json GripPlanToJson(const planning::GripPlan& plan,
     json["turn_deg"] = plan.turn_rad * kRadToDeg;
     json["joints_deg"] = {{"left", degrees(plan.q_left)}, {"right", degrees(plan.q_right)}};
     json["friction"] = friction_json(plan.friction);
+    // The squeeze line's distance from the estimated centre of mass (null: none was given).
+    json["squeeze_line_offset_mm"] = std::isfinite(plan.squeeze_line_offset_m)
+                                         ? nlohmann::json(1e3 * plan.squeeze_line_offset_m)
+                                         : nlohmann::json();
   }
   return json;
 }

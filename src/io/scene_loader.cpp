@@ -95,11 +95,12 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
   }
   mission::MissionConfig& m = settings->mission;
   if (top.Has("mission")) {
-    const Section n(path, "mission", top.Child("mission"),
-                    {"order", "pose_correction", "back_offs", "squeeze_force_n",
-                     "approach_clearance_m", "reach_past_m", "lift_m", "carry_m", "pregrip_views",
-                     "pregrip_repeat_above_m", "pregrip_repeat_above_deg", "believed_friction",
-                     "friction_safety", "believed_mass_kg", "further_views"});
+    const Section n(
+        path, "mission", top.Child("mission"),
+        {"order", "pose_correction", "back_offs", "squeeze_force_n", "approach_clearance_m",
+         "reach_past_m", "lift_m", "carry_m", "pregrip_views", "pregrip_repeat_above_m",
+         "pregrip_repeat_above_deg", "believed_friction", "friction_safety", "believed_mass_kg",
+         "further_views", "grip_through_centre"});
     if (n.Has("order")) {
       const std::string order = n.Get<std::string>("order");
       if (order != "OPQ" && order != "OQP") {
@@ -126,6 +127,7 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
       m.pregrip.repeat_above_rad = n.Get<double>("pregrip_repeat_above_deg") * M_PI / 180.0;
     }
     n.Read("further_views", &m.further.max_views);
+    n.Read("grip_through_centre", &m.grip_through_centre);
     Validate(path, "mission", m.pregrip);
     Validate(path, "mission", m.further);
     Validate(path, "mission", m.grip);

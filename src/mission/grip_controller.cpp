@@ -10,6 +10,8 @@
 namespace planegrip::mission {
 namespace {
 
+constexpr double kGravity = 9.81;
+
 double Smooth(double t) {
   t = std::clamp(t, 0.0, 1.0);
   return t * t * (3.0 - 2.0 * t);
@@ -68,7 +70,11 @@ class Runner {
               Segment("hold", squeeze_, config_.hold_time_s);
     if (ok) {
       const ArmState state = robot_->ReadArms();
-      for (int side = 0; side < 2; ++side) out_.squeeze_force_n[side] = Push(side, state);
+      for (int side = 0; side < 2; ++side) {
+        out_.squeeze_force_n[side] = Push(side, state);
+        squeeze_tip_z_[side] = MeasuredTip(side, state).z();
+      }
+      lift_started_ = true;
       ok = PlanLift() && Segment("lift", lifted_, config_.posture_time_s) &&
            Segment("hold lifted", lifted_, config_.hold_time_s) && CheckLifted();
     }
@@ -102,6 +108,11 @@ class Runner {
     return side == 0 ? motion_.push_left_B : motion_.push_right_B;
   }
   double Yaw(int side) const { return side == 0 ? motion_.yaw_left_rad : motion_.yaw_right_rad; }
+
+  // Where the tip is by its joints' measured angles (in B).
+  Eigen::Vector3d MeasuredTip(int side, const ArmState& state) const {
+    return kinematics::ForwardKinematics(Leg(side), Side(state.position_rad, side)).translation();
+  }
 
   Eigen::Vector3d Force(int side, const ArmState& state) const {
     return SensedTipForce(Leg(side), Side(state.position_rad, side), Side(state.effort_nm, side));
@@ -260,12 +271,42 @@ class Runner {
     return true;
   }
 
-  // After the lift: the hands bear the object's weight, within friction.
+  // After the lift: both hands rose (by their joints' measured angles), they bear the
+  // object's weight, within friction.
   bool CheckLifted() {
     const ArmState state = robot_->ReadArms();
     double load = 0.0;
     for (int side = 0; side < 2; ++side) load += Force(side, state).z();
     out_.lift_load_n = load;
+    out_.measured_mass_kg = std::max(0.0, load) / kGravity;
+    double saturated = 0.0;  // the largest effort as a fraction of the limit
+    int saturated_joint = -1, saturated_side = 0;
+    for (int side = 0; side < 2; ++side) {
+      out_.lift_rise_m[side] = MeasuredTip(side, state).z() - squeeze_tip_z_[side];
+      for (int j = 0; j < 4; ++j) {
+        const double f = std::abs(Side(state.effort_nm, side)[j]) / config_.effort_limit_nm;
+        if (f > saturated) saturated = f, saturated_joint = j, saturated_side = side;
+      }
+    }
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "hands rose %.0f / %.0f mm of %.0f (at least %.0f), bear %.1f N (%.2f kg), "
+                  "efforts at most %.0f %% of the limit",
+                  1e3 * out_.lift_rise_m[0], 1e3 * out_.lift_rise_m[1], 1e3 * motion_.lift_m,
+                  1e3 * config_.min_rise_fraction * motion_.lift_m, load, out_.measured_mass_kg,
+                  100.0 * saturated);
+    out_.lift_judgement = text;
+    const double rise = std::min(out_.lift_rise_m[0], out_.lift_rise_m[1]);
+    if (rise < config_.min_rise_fraction * motion_.lift_m) {
+      if (saturated >= config_.saturated_fraction) {
+        return Fail(GripFailure::kTooHeavy, "lift",
+                    "too heavy for the arms: " + out_.lift_judgement + "; the " +
+                        HandName(saturated_side) + " arm's joint " +
+                        std::to_string(saturated_joint) + " at its limit");
+      }
+      return Fail(GripFailure::kNotLifted, "lift",
+                  "the object was not lifted: " + out_.lift_judgement);
+    }
     if (load < config_.min_lift_load_n) {
       return Fail(GripFailure::kNotLifted, "lift",
                   "the object was not lifted: the hands bear " + Newtons(load) + " (at least " +
@@ -324,11 +365,13 @@ class Runner {
     return true;
   }
 
-  // Let go and stow the arms: open, up, fold.
+  // Let go and stow the arms: set the object down (once the lift began: the hands back to
+  // where they squeezed it), open, up, fold.
   void Release() {
     const GripOutcome failed = out_;
     const planning::GripMotion& m = motion_;
-    const bool stowed = Segment("release", m.open, config_.posture_time_s) &&
+    const bool down = !lift_started_ || Segment("set down", squeeze_, config_.posture_time_s);
+    const bool stowed = down && Segment("release", m.open, config_.posture_time_s) &&
                         Segment("raise", m.above, config_.posture_time_s) &&
                         Segment("fold", m.turned, config_.posture_time_s) && Stow();
     const int cycles = out_.cycles;
@@ -348,6 +391,8 @@ class Runner {
   kinematics::ArmPosture commanded_;
   std::array<Eigen::Vector3d, 2> contact_tip_;
   kinematics::ArmPosture squeeze_, lifted_;
+  std::array<double, 2> squeeze_tip_z_{0.0, 0.0};  // each tip's measured height at the squeeze
+  bool lift_started_ = false;
   std::array<double, 2> lost_s_{0.0, 0.0}, slipping_s_{0.0, 0.0};
   double dropping_s_ = 0.0;
 };
@@ -365,6 +410,12 @@ void ValidateConfig(const GripControllerConfig& c) {
     fail("friction_coefficient", "in (0, 2]");
   if (!(c.min_lift_load_n >= 0.0 && c.min_lift_load_n <= 1000.0))
     fail("min_lift_load_n", "in [0, 1000]");
+  if (!(c.min_rise_fraction >= 0.0 && c.min_rise_fraction <= 1.0))
+    fail("min_rise_fraction", "in [0, 1]");
+  if (!(c.effort_limit_nm > 0.0 && c.effort_limit_nm <= 1000.0))
+    fail("effort_limit_nm", "in (0, 1000]");
+  if (!(c.saturated_fraction > 0.0 && c.saturated_fraction <= 1.0))
+    fail("saturated_fraction", "in (0, 1]");
   if (!(c.lost_push_fraction >= 0.0 && c.lost_push_fraction < 1.0))
     fail("lost_push_fraction", "in [0, 1)");
   if (!(c.drop_fraction >= 0.0 && c.drop_fraction < 1.0)) fail("drop_fraction", "in [0, 1)");
@@ -388,6 +439,8 @@ std::string to_string(GripFailure failure) {
       return "lift_unreachable";
     case GripFailure::kNotLifted:
       return "not_lifted";
+    case GripFailure::kTooHeavy:
+      return "too_heavy";
     case GripFailure::kLostContact:
       return "lost_contact";
     case GripFailure::kSlipping:

@@ -7,6 +7,7 @@
 #include <exception>
 
 #include "planegrip/core/error.hpp"
+#include "planegrip/core/polygon.hpp"
 
 namespace planegrip::mission {
 namespace {
@@ -32,6 +33,10 @@ std::string to_string(MissionState state) {
       return "no_contact";
     case MissionState::kObjectSlipped:
       return "object_slipped";
+    case MissionState::kNotLifted:
+      return "not_lifted";
+    case MissionState::kTooHeavy:
+      return "too_heavy";
     case MissionState::kRobotStopped:
       return "robot_stopped";
     case MissionState::kLinkLost:
@@ -64,7 +69,10 @@ namespace {
 void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
                      const sensor::PinholeCamera& camera, double depth_scale_m,
                      const MissionConfig& config, MissionReport& report) {
-  GripController controller(robot, model, config.controller);
+  // The controller believes of the pads' friction what the grip was planned for.
+  GripControllerConfig controller_config = config.controller;
+  controller_config.friction_coefficient = config.grip.friction;
+  GripController controller(robot, model, controller_config);
   perception::PlaneDetector detector(config.detector);
   mapping::PlaneMap map(config.map);
   sensor::OrganizedCloud cloud;
@@ -269,6 +277,11 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
     for (const ViewRecord& view : report.views) {
       grip_config.seen_from_W.push_back(view.pose_believed.position_m);
     }
+    // The squeeze line through the estimated centre of mass: the seen footprint's centroid
+    // (the bound's, which reaches into what no view saw, lies far behind it).
+    if (config.grip_through_centre && report.fused_estimate.footprint_W.size() >= 3) {
+      grip_config.mass_centre_W = PolygonCentroid(report.fused_estimate.footprint_W);
+    }
     report.grip = planning::PlanGrip(report.grip_faces, report.footprint.bound_W, believed(), model,
                                      grip_config);
     ms = Ms(start);
@@ -386,6 +399,10 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
         return fail(MissionState::kNoContact, message);
       case GripFailure::kLiftUnreachable:
         return fail(MissionState::kGripUnreachable, message);
+      case GripFailure::kNotLifted:
+        return fail(MissionState::kNotLifted, message);
+      case GripFailure::kTooHeavy:
+        return fail(MissionState::kTooHeavy, message);
       case GripFailure::kStopped:
         if (!halted()) report.state = MissionState::kRobotStopped, report.message = message;
         return;

@@ -16,9 +16,10 @@ TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
   r.terminal_state = to_string(report.state);
   r.success = report.state == MissionState::kCarried && truth.carried;
   r.false_carry = report.state == MissionState::kCarried && !truth.carried;
-  r.reached_grip_pose = report.state == MissionState::kCarried ||
-                        report.state == MissionState::kObjectSlipped ||
-                        report.state == MissionState::kNoContact;
+  r.reached_grip_pose =
+      report.state == MissionState::kCarried || report.state == MissionState::kObjectSlipped ||
+      report.state == MissionState::kNotLifted || report.state == MissionState::kTooHeavy ||
+      report.state == MissionState::kNoContact;
   if (report.first_estimate.status == perception::ObjectStatus::kOk) {
     r.width_error_mm = 1e3 * (report.first_estimate.width_m - truth.width_m);
     r.height_error_mm = 1e3 * (report.first_estimate.height_m - truth.height_m);

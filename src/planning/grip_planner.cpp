@@ -135,6 +135,10 @@ struct PairGeometry {
   double cost_m = 0.0;                          // the grip's cost added to the movement (score)
   double z = 0.0;                               // both hands' height: the squeeze line is level
   bool parallel = true;                         // else each pad is turned flat on its face
+  // Where each hand takes its face on the floor (left: faces[left]'s), and the squeeze line's
+  // distance from the estimated centre of mass (NaN: none given).
+  Eigen::Vector2d at_left = Eigen::Vector2d::Zero(), at_right = Eigen::Vector2d::Zero();
+  double offset_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace
@@ -344,9 +348,60 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
         continue;
       }
       any_in_span = true;
-      const Heights& ha = pad_heights[usable[a]];
-      const Heights& hb = pad_heights[usable[b]];
-      if (ha.empty() || hb.empty()) {
+      // Where the pads go: the faces' centres, or, with an estimated centre of mass, the
+      // line through it along the squeeze meeting each face, as far towards it as both pads
+      // stay wholly on their faces (the whole way, three quarters, half, a quarter). The
+      // faces' centres stay a second choice, whose line's distance from the centre costs
+      // centre_offset_weight: the centred pads may be out of the arms' reach.
+      struct Placement {
+        Eigen::Vector2d at_a, at_b;
+        Heights ha, hb;
+        double offset_m;
+      };
+      std::vector<Placement> placements;
+      // Both the seen footprint's centroid and the seen faces' centres lean towards the
+      // views (what no view saw is missing from both): the deeper of the two, away from the
+      // views along the faces, is the estimate of the centre this pair takes.
+      bool centroid_deeper = true;
+      if (config.mass_centre_W && !config.seen_from_W.empty()) {
+        Eigen::Vector2d views = Eigen::Vector2d::Zero();
+        for (const auto& v : config.seen_from_W) views += v;
+        views /= static_cast<double>(config.seen_from_W.size());
+        const Eigen::Vector2d t(-n_xy.y(), n_xy.x()), mid = 0.5 * (A + B);
+        centroid_deeper = (*config.mass_centre_W - mid).dot(t) * (views - mid).dot(t) <= 0.0;
+      }
+      const auto offset_of = [&](const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
+        if (!config.mass_centre_W) return std::numeric_limits<double>::quiet_NaN();
+        if (!centroid_deeper) return 0.0;  // the faces' centres are the estimate
+        const Eigen::Vector2d line = (q - p).normalized(), off = *config.mass_centre_W - p;
+        return std::abs(line.x() * off.y() - line.y() * off.x());
+      };
+      if (config.mass_centre_W && centroid_deeper) {
+        const Eigen::Vector2d C = *config.mass_centre_W;
+        const auto meet = [&](const GripFace& f) {
+          const Eigen::Vector2d nf = f.normal_W.head<2>().normalized();
+          const double along = n_xy.dot(nf);
+          return std::abs(along) < 1e-6
+                     ? Eigen::Vector2d(f.centre_W.head<2>())
+                     : Eigen::Vector2d(C + ((f.centre_W.head<2>() - C).dot(nf) / along) * n_xy);
+        };
+        const Eigen::Vector2d to_a = meet(fa) - A, to_b = meet(fb) - B;
+        for (const double k : {1.0, 0.75, 0.5, 0.25}) {
+          GripFace moved_a = fa, moved_b = fb;
+          moved_a.centre_W.head<2>() = A + k * to_a;
+          moved_b.centre_W.head<2>() = B + k * to_b;
+          const Heights ka = PadHeights(moved_a, pad_half_width, config.hand_margin_m, top_z);
+          const Heights kb = PadHeights(moved_b, pad_half_width, config.hand_margin_m, top_z);
+          if (!ka.empty() && !kb.empty() && std::max(ka.lo, kb.lo) <= std::min(ka.hi, kb.hi)) {
+            const Eigen::Vector2d pa = moved_a.centre_W.head<2>(), pb = moved_b.centre_W.head<2>();
+            placements.push_back({pa, pb, ka, kb, offset_of(pa, pb)});
+            break;
+          }
+        }
+      }
+      placements.push_back({A, B, pad_heights[usable[a]], pad_heights[usable[b]], offset_of(A, B)});
+      const Placement& first = placements.front();
+      if (first.ha.empty() || first.hb.empty()) {
         plan.pairs_rejected.push_back(name + ": a hand's pad would not land inside its face");
         continue;
       }
@@ -355,8 +410,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
       // one hand to the other passes farther from the centre of mass, whose moment about it
       // the pads' twisting friction must hold (a heptagon gripped 40 mm higher on one face than
       // the other turned in the hands as they rose).
-      const double z_lo = std::max(ha.lo, hb.lo), z_hi = std::min(ha.hi, hb.hi);
-      if (z_lo > z_hi) {
+      if (std::max(first.ha.lo, first.hb.lo) > std::min(first.ha.hi, first.hb.hi)) {
         plan.pairs_rejected.push_back(name +
                                       ": no height at which both pads land inside their faces");
         continue;
@@ -368,17 +422,27 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
         any_outside_cones = true;
         continue;
       }
-      PairGeometry pair;
-      pair.c = 0.5 * (A + B);
-      const Eigen::Vector2d ab = (B - A).normalized();
-      pair.f = Eigen::Vector2d(-ab.y(), ab.x());
-      pair.left = usable[a];  // fixed per pose below
-      pair.right = usable[b];
-      pair.z = std::clamp(0.5 * top_z, z_lo, z_hi);
-      pair.parallel = parallel;
-      pair.cost_m = config.margin_weight_m_per_rad * (full_margin - friction.margin_rad) +
-                    config.squeeze_weight_m_per_n * friction.squeeze_n;
-      pairs.push_back(pair);
+      for (const Placement& place : placements) {
+        if (place.ha.empty() || place.hb.empty()) continue;
+        const double z_lo = std::max(place.ha.lo, place.hb.lo);
+        const double z_hi = std::min(place.ha.hi, place.hb.hi);
+        if (z_lo > z_hi) continue;
+        PairGeometry pair;
+        pair.c = 0.5 * (place.at_a + place.at_b);
+        pair.at_left = place.at_a, pair.at_right = place.at_b;
+        pair.offset_m = place.offset_m;
+        const Eigen::Vector2d ab = (B - A).normalized();
+        pair.f = Eigen::Vector2d(-ab.y(), ab.x());
+        pair.left = usable[a];  // fixed per pose below
+        pair.right = usable[b];
+        pair.z = std::clamp(0.5 * top_z, z_lo, z_hi);
+        pair.parallel = parallel;
+        pair.cost_m =
+            config.margin_weight_m_per_rad * (full_margin - friction.margin_rad) +
+            config.squeeze_weight_m_per_n * friction.squeeze_n +
+            (std::isfinite(place.offset_m) ? config.centre_offset_weight * place.offset_m : 0.0);
+        pairs.push_back(pair);
+      }
     }
   }
   if (pairs.empty()) {
@@ -418,8 +482,8 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
     candidate.score_m = candidate.movement_m + pair.cost_m;
     // Which face is on the robot's left there.
     const Pose2 X_RW = candidate.X_WR.Inverse();
-    const Eigen::Vector2d a_R = X_RW * faces[pair.left].centre_W.head<2>();
-    const Eigen::Vector2d b_R = X_RW * faces[pair.right].centre_W.head<2>();
+    const Eigen::Vector2d a_R = X_RW * pair.at_left;
+    const Eigen::Vector2d b_R = X_RW * pair.at_right;
     const bool a_left = a_R.y() >= b_R.y();
     candidate.face_left = a_left ? pair.left : pair.right;
     candidate.face_right = a_left ? pair.right : pair.left;
@@ -607,6 +671,7 @@ GripPlan PlanGrip(const std::vector<GripFace>& faces,
   plan.turn_rad = WrapAngle(chosen.X_WR.yaw_rad - X_WB.yaw_rad);
   plan.q_left = chosen.q_left;
   plan.q_right = chosen.q_right;
+  plan.squeeze_line_offset_m = best_pair->offset_m;
   for (const PairQuality& q : plan.pairs) {
     if ((q.face_a == plan.face_left && q.face_b == plan.face_right) ||
         (q.face_b == plan.face_left && q.face_a == plan.face_right)) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include <random>
@@ -103,6 +105,27 @@ TEST(DistanceToPolygon, IsZeroInsideAndTheNearestEdgeOutside) {
   EXPECT_NEAR(DistanceToPolygon(square, {1.5, 0.5}), 0.5, 1e-12);         // beyond an edge
   EXPECT_NEAR(DistanceToPolygon(square, {2, 2}), std::sqrt(2.0), 1e-12);  // beyond a corner
   EXPECT_TRUE(std::isinf(DistanceToPolygon({}, {0, 0})));
+}
+
+}  // namespace
+}  // namespace planegrip
+
+namespace planegrip {
+namespace {
+
+TEST(PolygonCentroid, IsTheAreasCentreInEitherOrientationAndTheMeanWithoutArea) {
+  // An L of two unit squares and one more below the left: its area's centre, not its
+  // vertices' mean (which the corner's extra points pull).
+  std::vector<Eigen::Vector2d> l = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  const Eigen::Vector2d expected(5.0 / 6.0, 5.0 / 6.0);
+  EXPECT_LT((PolygonCentroid(l) - expected).norm(), 1e-12);
+  std::reverse(l.begin(), l.end());
+  EXPECT_LT((PolygonCentroid(l) - expected).norm(), 1e-12);
+  // Far from the origin, as a footprint in W is not.
+  for (auto& p : l) p += Eigen::Vector2d(1e5, -2e5);
+  EXPECT_LT((PolygonCentroid(l) - (expected + Eigen::Vector2d(1e5, -2e5))).norm(), 1e-6);
+  EXPECT_LT((PolygonCentroid({{0, 0}, {2, 2}}) - Eigen::Vector2d(1, 1)).norm(), 1e-12);
+  EXPECT_EQ(PolygonCentroid({}), Eigen::Vector2d::Zero());
 }
 
 }  // namespace

@@ -59,8 +59,16 @@ class ScriptedRobot : public Robot {
   double right_weight_on_push = 0.0;
   /// After the lift, each hand's vertical force is this instead (NaN: the weight's share).
   std::array<double, 2> lifted_z_n{std::nan(""), std::nan("")};
+  /// Above where it met its face, each tip reports only this fraction of its rise (the weight
+  /// holds the servos down: their measured angles lag the targets), and its joints' efforts
+  /// as they are, however large.
+  double rise_fraction = 1.0;
+  double effort_limit_nm = 1e9;  ///< the servos' torque limit (the efforts saturate there)
   /// A hand moving along its push feels its own damping: this many N s/m of its speed.
   double free_damping_n_s_per_m = 0.0;
+  /// ... which it reaches over this many cycles of moving along its push (its servo getting up
+  /// to speed).
+  int damping_rise_cycles = 1;
   int stop_after_cycles = -1;  ///< Cycle() fails from this cycle on
 
   sensor::DepthImage Observe() override { return {}; }
@@ -71,7 +79,10 @@ class ScriptedRobot : public Robot {
     if (forward_m_s != 0.0 && carry_start_s_ < 0.0) carry_start_s_ = time_s_;
   }
   bool SetArmTargets(const kinematics::ArmPosture& targets) override {
-    for (int side = 0; side < 2; ++side) previous_tip_[side] = Tip(side);
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Vector3d before = Tip(side);
+      previous_tip_[side] = before;
+    }
     q_ = targets;
     return true;
   }
@@ -79,10 +90,26 @@ class ScriptedRobot : public Robot {
     ArmState state;
     state.position_rad = q_;
     for (int side = 0; side < 2; ++side) {
+      const double rise = std::isnan(contact_z_[side]) ? 0.0 : Tip(side).z() - contact_z_[side];
+      if (rise_fraction < 1.0 && rise > 0.0) {
+        std::array<double, 4>& q = side == 0 ? state.position_rad.left : state.position_rad.right;
+        const double yaw = side == 0 ? motion_.yaw_left_rad : motion_.yaw_right_rad;
+        const Eigen::Vector3d sagged =
+            Tip(side) - (1.0 - rise_fraction) * rise * Eigen::Vector3d::UnitZ();
+        planning::NearestLegIk(Leg(side), sagged, yaw, q, &q);
+      }
+    }
+    for (int side = 0; side < 2; ++side) {
+      // The efforts where the joints are (as reported), each within the servo's limit.
       const Eigen::Vector4d tau =
-          planning::TipJacobian(Leg(side), Q(side)).transpose() * Force(side);
-      for (int j = 0; j < 4; ++j)
-        (side == 0 ? state.effort_nm.left : state.effort_nm.right)[j] = tau[j];
+          planning::TipJacobian(Leg(side),
+                                side == 0 ? state.position_rad.left : state.position_rad.right)
+              .transpose() *
+          Force(side);
+      for (int j = 0; j < 4; ++j) {
+        (side == 0 ? state.effort_nm.left : state.effort_nm.right)[j] =
+            std::clamp(tau[j], -effort_limit_nm, effort_limit_nm);
+      }
     }
     return state;
   }
@@ -92,6 +119,11 @@ class ScriptedRobot : public Robot {
     if (stop_after_cycles >= 0 && cycles > stop_after_cycles) return false;
     time_s_ += 0.01;
     odometry_.position_m.x() += forward_m_s_ * 0.01;
+    // How long each tip has moved along its push (its servo's speed builds up over it).
+    for (int side = 0; side < 2; ++side) {
+      const bool moving = (Tip(side) - previous_tip_[side]).dot(Push(side)) > 1e-6;
+      moving_cycles_[side] = moving ? moving_cycles_[side] + 1 : 0;
+    }
     // Where each tip first met its face: the face's contact height.
     for (int side = 0; side < 2; ++side) {
       if (std::isnan(contact_z_[side]) && Depth(side) > 0.0) contact_z_[side] = Tip(side).z();
@@ -127,7 +159,9 @@ class ScriptedRobot : public Robot {
     const double depth = Depth(side);
     if (depth <= 0.0) {  // moving freely: its damping, along its push
       const double speed = (Tip(side) - previous_tip_[side]).dot(Push(side)) / 0.01;
-      return free_damping_n_s_per_m * std::max(speed, 0.0) * Push(side);
+      const double up = std::min(
+          1.0, static_cast<double>(moving_cycles_[side]) / std::max(1, damping_rise_cycles));
+      return free_damping_n_s_per_m * up * std::max(speed, 0.0) * Push(side);
     }
     double push = face_stiffness_n_per_m * depth;
     if (push_change_after_s >= 0.0 && Carried() > push_change_after_s) push = push_after_n;
@@ -152,6 +186,7 @@ class ScriptedRobot : public Robot {
   double forward_m_s_ = 0.0, time_s_ = 0.0, carry_start_s_ = -1.0;
   std::array<double, 2> contact_z_{std::nan(""), std::nan("")};
   std::array<Eigen::Vector3d, 2> previous_tip_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<int, 2> moving_cycles_{0, 0};
 };
 
 struct Fixture {
@@ -318,15 +353,59 @@ TEST(GripController, TheLiftLoadIsTheSignedSumOfTheHandsVerticalForces) {
   EXPECT_EQ(both.Run().failure, GripFailure::kNone);
 }
 
-// A hand getting up to speed pushes on its own damping, from nothing to its free push within
-// a cycle: the first window of closing is not taken for a face (nor for the baseline).
+// A hand getting up to speed pushes on its own damping, rising from nothing to its free push:
+// the first window of closing is not taken for a face (nor for the baseline).
 TEST(GripController, TheHandsFirstPushOnItsOwnDampingIsNoFace) {
   Fixture f;
   f.robot.face_offset_m = 0.012;
-  f.robot.free_damping_n_s_per_m = 40.0;  // 1.6 N at the close's 40 mm/s: over the 1 N rise
+  // 4.8 N at the close's 40 mm/s, reached over 12 cycles: 0.4 N a cycle, a rise of 1.2 N
+  // over the median of the window before while it builds up, over the 1 N that is contact.
+  f.robot.free_damping_n_s_per_m = 120.0;
+  f.robot.damping_rise_cycles = 12;
   const GripOutcome out = f.Run();
   EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
-  for (int side = 0; side < 2; ++side) EXPECT_NEAR(out.contact_travel_m[side], 0.0124, 1e-3);
+  // The face, not the damping: within 2.5 mm of where it is (the hand's own push, 4.8 N,
+  // adds to the baseline the face's rise must clear).
+  for (int side = 0; side < 2; ++side) EXPECT_NEAR(out.contact_travel_m[side], 0.012, 0.0025);
+}
+
+// The lift proven by the hands' own heights (issue 27): each tip, by its measured joint
+// angles, must rise at least min_rise_fraction (half) of the planned lift. Below it, with the
+// joints short of their effort limits, the object was not lifted; at their limits, it is too
+// heavy for the arms. Either way it is set down and the arms stowed.
+TEST(GripController, AHandThatDoesNotRiseDidNotLiftTheObject) {
+  const double threshold = GripControllerConfig{}.min_rise_fraction;
+  for (const double k : {0.9, 1.1}) {
+    Fixture f;
+    f.robot.rise_fraction = k * threshold;
+    const GripOutcome out = f.Run();
+    EXPECT_EQ(out.failure, k < 1.0 ? GripFailure::kNotLifted : GripFailure::kNone)
+        << k << ": " << out.message;
+    EXPECT_NEAR(out.lift_rise_m[0], k * threshold * (f.motion.lift_m - 0.0), 0.012) << k;
+    EXPECT_NE(out.lift_judgement.find("hands rose"), std::string::npos) << out.lift_judgement;
+    if (k < 1.0) {
+      EXPECT_NE(out.message.find("not lifted"), std::string::npos) << out.message;
+      EXPECT_TRUE(out.arms_stowed);
+    }
+  }
+}
+
+TEST(GripController, AnObjectTheSaggingArmsCannotRaiseIsTooHeavyAndItsMassIsMeasured) {
+  Fixture f;
+  f.robot.rise_fraction = 0.3;
+  f.robot.weight_n = 200.0;  // 20 kg: its share takes a joint to the servos' 20 N m
+  f.robot.effort_limit_nm = 20.0;
+  GripControllerConfig lax;
+  lax.friction_coefficient = 2.0;  // this test's subject is the rise, not the friction
+  GripController dut(&f.robot, f.model, lax);
+  const GripOutcome out = dut.Run(f.motion);
+  EXPECT_EQ(out.failure, GripFailure::kTooHeavy) << out.message;
+  EXPECT_EQ(to_string(out.failure), "too_heavy");
+  EXPECT_NE(out.message.find("too heavy"), std::string::npos) << out.message;
+  EXPECT_GT(out.measured_mass_kg, 2.0);  // what saturated servos can sense: a lower bound
+  EXPECT_TRUE(out.arms_stowed);
+  // The set-down came before letting go: the phases after the lift are stow's.
+  EXPECT_FALSE(out.lifted);
 }
 
 TEST(GripController, ARobotThatStopsEndsTheGripAtOnce) {

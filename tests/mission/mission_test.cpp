@@ -161,9 +161,9 @@ sim::Scene Shipped(const std::string& name) {
 }
 
 TEST(RunMission, TheShippedScenesAreCarriedOrTheTooWideBoxRefused) {
-  for (const char* name :
-       {"rotated_box", "offset_box", "wide_box", "hex_prism", "wedge", "pentagon_prism",
-        "heptagon_prism", "octagon_prism", "irregular_prism"}) {
+  for (const char* name : {"rotated_box", "offset_box", "wide_box", "hex_prism", "wedge",
+                           "pentagon_prism", "heptagon_prism", "octagon_prism", "irregular_prism",
+                           "low_friction_box", "slanted_prism"}) {
     const sim::Scene scene = Shipped(name);
     const io::SceneSettings settings = io::LoadSceneSettings(std::string(PLANEGRIP_SOURCE_DIR) +
                                                              "/config/scenes/" + name + ".yaml");
@@ -367,13 +367,57 @@ TEST(RunMission, ABoxTooHeavyForTheSqueezeSlipsAndTheArmsAreStowed) {
   sim::Scene scene;
   scene.object.mass_kg = 3.0;  // 29 N against 2 x 0.6 x 15 N of friction
   const Outcome run = RunScene(scene);
-  EXPECT_EQ(run.report.state, MissionState::kObjectSlipped) << run.report.message;
+  EXPECT_EQ(run.report.state, MissionState::kNotLifted) << run.report.message;
+  EXPECT_EQ(to_string(run.report.state), "not_lifted");
   EXPECT_EQ(run.calls, kToTheGrip);  // the grip, and the arms' way back to stowed
   EXPECT_EQ(run.report.manipulation.failure, GripFailure::kNotLifted);
   EXPECT_FALSE(run.report.manipulation.lifted);
   EXPECT_FALSE(run.physics.lifted);  // the judge agrees
   EXPECT_NE(run.report.message.find("not lifted"), std::string::npos) << run.report.message;
   EXPECT_TRUE(run.report.arms_stowed);
+}
+
+// Issue 27's false carries, as the robot now answers them. A 1 kg box whose pads hold at
+// 0.35 while the robot believes 0.6: gripped 19.5 mm ahead of its centre (the seen faces'
+// centres) it pitched in the hands onto an edge and was dragged, yet called carried; gripped
+// through the seen footprint's centroid it is carried, and the judge agrees.
+TEST(RunMission, ALowFrictionBoxGrippedThroughItsCentreIsTrulyCarried) {
+  sim::Scene scene;
+  scene.object.mass_kg = 1.0;
+  scene.object.friction = 0.35;
+  MissionConfig config;
+  config.grip.friction = 0.6;
+  config.grip.believed_mass_kg = 1.0;
+  const Outcome run = RunScene(scene, config);
+  EXPECT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
+  EXPECT_TRUE(run.physics.carried) << run.physics.failure;
+  EXPECT_LT(run.report.grip.squeeze_line_offset_m, 0.001);
+  EXPECT_NEAR(run.report.manipulation.measured_mass_kg, 1.0, 0.2);
+  EXPECT_NE(run.report.manipulation.lift_judgement.find("hands rose"), std::string::npos);
+  // The old grip, at the seen faces' centres, for comparison: its line passes well ahead of
+  // the centre, and the box is not held (the robot's own checks do not see a pitch in the
+  // hands: docs/simulation.md).
+  config.grip_through_centre = false;
+  const Outcome old = RunScene(scene, config);
+  EXPECT_FALSE(old.physics.carried);
+}
+
+// An 8 kg box, the robot told its mass: the squeeze planned for it holds, but the servos sag
+// (their joints at their effort limits) and the hands rise 20 mm of 60. Too heavy, said so,
+// set down, the arms stowed; its mass measured.
+TEST(RunMission, ABoxTooHeavyForTheArmsIsTooHeavyAndSetDown) {
+  sim::Scene scene;
+  scene.object.mass_kg = 8.0;
+  MissionConfig config;
+  config.grip.believed_mass_kg = 8.0;
+  const Outcome run = RunScene(scene, config);
+  EXPECT_EQ(run.report.state, MissionState::kTooHeavy) << run.report.message;
+  EXPECT_EQ(to_string(run.report.state), "too_heavy");
+  EXPECT_FALSE(run.physics.carried);
+  EXPECT_NEAR(run.report.manipulation.measured_mass_kg, 8.0, 1.0);
+  EXPECT_LT(run.report.manipulation.lift_rise_m[0], 0.5 * config.grip.lift_m);
+  EXPECT_TRUE(run.report.arms_stowed);
+  EXPECT_NE(run.report.message.find("too heavy"), std::string::npos) << run.report.message;
 }
 
 TEST(RunMission, BacksOffWhenTheFrontRunsOutOfTheFirstView) {

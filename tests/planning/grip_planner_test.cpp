@@ -206,6 +206,51 @@ TEST(PlanGrip, HandsPointAlongABAndLandOnTheFaceCentres) {
   }
 }
 
+// Only the front 150 mm of each side face seen (their centres 27.5 mm ahead of the box's): with
+// the centre of mass given, both pads go to where the squeeze line through it meets the faces
+// (their pads still wholly on the seen outline), and the plan reports the line's distance
+// from it; without, to the seen centres (issue 27: the weight's moment about a line ahead of
+// the centre tipped objects in the hands).
+TEST(PlanGrip, WithTheCentreOfMassGivenTheSqueezeLinePassesThroughIt) {
+  const kinematics::RobotModel robot = Robot();
+  const sim::ObjectSpec box;  // x in [0.47, 0.675]
+  std::vector<GripFace> faces = Faces(box, {"left", "right"});
+  for (GripFace& f : faces) {
+    for (auto& h : f.hull_W) h.x() = std::min(h.x(), 0.62);
+    f.centre_W.x() = 0.545;
+    f.area_m2 = 0.15 * 0.15;
+  }
+  const auto tips = [&](const GripPlan& plan) {
+    std::vector<Eigen::Vector3d> out;
+    for (const auto& [leg, q] : {std::make_pair(robot.left_hand, plan.q_left),
+                                 std::make_pair(robot.right_hand, plan.q_right)}) {
+      const Eigen::Vector3d t = kinematics::ForwardKinematics(robot.legs[leg], q).translation();
+      const Eigen::Vector2d w = plan.X_WR * Eigen::Vector2d(t.x(), t.y());
+      out.emplace_back(w.x(), w.y(), t.z());
+    }
+    return out;
+  };
+  const GripPlan seen = PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, robot, {});
+  ASSERT_EQ(seen.status, GripStatus::kOk) << seen.message;
+  for (const auto& t : tips(seen)) EXPECT_NEAR(t.x(), 0.545, 1e-6);
+  EXPECT_TRUE(std::isnan(seen.squeeze_line_offset_m));
+  GripPlannerConfig centred;
+  centred.mass_centre_W = Eigen::Vector2d(0.5725, 0.0);
+  const GripPlan dut = PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, robot, centred);
+  ASSERT_EQ(dut.status, GripStatus::kOk) << dut.message;
+  for (const auto& t : tips(dut)) EXPECT_NEAR(t.x(), 0.5725, 1e-6);
+  EXPECT_NEAR(dut.squeeze_line_offset_m, 0.0, 1e-9);
+  // A centre beyond where a pad fits on the seen outline (0.62 less the pad's half width): the
+  // pads go part of the way, and the offset says how far the line passes.
+  centred.mass_centre_W = Eigen::Vector2d(0.64, 0.0);
+  const GripPlan partway = PlanGrip(faces, sim::ObjectFootprint(box), Pose2{}, robot, centred);
+  ASSERT_EQ(partway.status, GripStatus::kOk) << partway.message;
+  const double x = tips(partway)[0].x();
+  EXPECT_GT(x, 0.545 + 1e-3);
+  EXPECT_LT(x, 0.62);
+  EXPECT_NEAR(partway.squeeze_line_offset_m, 0.64 - x, 1e-6);
+}
+
 TEST(PlanGrip, APairOutsideTheFrictionConesIsLeftOut) {
   // The paper box's side faces, one turned by 8 deg (parallel within the 10 deg tolerance):
   // the squeeze line leans 4 deg on each, and with friction 0.05 believed (cones of 2.9 deg)

@@ -21,6 +21,10 @@ void ConvexHullOfSorted(const std::vector<Eigen::Vector2d>& points,
 /// Area of a simple polygon (positive when counter-clockwise).
 double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
 
+/// The centroid of a simple polygon's area (either orientation); for one of no area (a line,
+/// a point) the mean of its vertices; the origin for none.
+Eigen::Vector2d PolygonCentroid(const std::vector<Eigen::Vector2d>& polygon);
+
 /// The part of a convex polygon where n.p <= limit (Sutherland-Hodgman against one line; the
 /// order of the vertices kept). Empty when none of it is.
 std::vector<Eigen::Vector2d> ClipToHalfPlane(const std::vector<Eigen::Vector2d>& convex_polygon,

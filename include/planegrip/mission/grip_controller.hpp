@@ -22,6 +22,16 @@ struct GripControllerConfig {
   /// After the lift the hands together must bear at least this much weight (N): less, and
   /// they hold nothing.
   double min_lift_load_n = 0.5;
+  /// After the lift each hand's tip, where its joints' measured angles put it, must have
+  /// risen at least this fraction of the planned lift above where it was at the squeeze: a
+  /// heavy object holds the servos down (each sags by its torque over its stiffness), and an
+  /// object the hands barely raise is not off the floor.
+  double min_rise_fraction = 0.5;
+  /// A joint whose measured effort reaches this fraction of its limit (the URDF's effort,
+  /// `effort_limit_nm`) while the hands fail to rise is a joint the weight holds down: the
+  /// object is too heavy for the arms, not merely not lifted.
+  double effort_limit_nm = 20.0;
+  double saturated_fraction = 0.9;
   /// A hand whose push falls below this fraction of the planned squeeze has let go.
   double lost_push_fraction = 0.3;
   /// The hands' load falling below this fraction of the load after the lift: dropped. (The
@@ -49,7 +59,8 @@ enum class GripFailure {
   kNoFace,           ///< closing, a hand felt no face within reach_past_m past the map's face
   kCloseLimit,       ///< closing, a hand met its joint limits before its face
   kLiftUnreachable,  ///< a hand cannot rise from where it met its face
-  kNotLifted,        ///< after the lift the hands bear no weight, or friction is at its limit
+  kNotLifted,        ///< after the lift the hands bear no weight, did not rise, or slip
+  kTooHeavy,         ///< the hands did not rise, their joints at their effort limits
   kLostContact,      ///< a hand stopped feeling its face while holding
   kSlipping,         ///< while carrying, a hand's friction reached its limit
   kDropped,          ///< while carrying, the hands' load fell
@@ -69,8 +80,14 @@ struct GripOutcome {
   std::array<double, 2> contact_travel_m{0.0, 0.0};
   std::array<double, 2> squeeze_force_n{0.0, 0.0};  ///< each hand's sensed push, held
   double lift_load_n = 0.0;  ///< the weight both hands bear after the lift (sensed)
-  double duration_s = 0.0;   ///< control time from start to end
-  int cycles = 0;            ///< control cycles run
+  /// The object's mass the hands measured after the lift, lift_load_n / g (kg); 0 before.
+  double measured_mass_kg = 0.0;
+  /// How far each hand's tip rose in the lift, from its joints' measured angles (m).
+  std::array<double, 2> lift_rise_m{0.0, 0.0};
+  /// Why the lift was judged good (or not), for a person: the rises, the load, the friction.
+  std::string lift_judgement;
+  double duration_s = 0.0;  ///< control time from start to end
+  int cycles = 0;           ///< control cycles run
 };
 
 /// The force (N, in B) that a tip at joint angles q applies, from its four joints' efforts

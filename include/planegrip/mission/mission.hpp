@@ -35,6 +35,9 @@ struct MissionConfig {
   mapping::PlaneMapConfig map;
   mapping::RegistrationConfig registration;
   bool correct_poses = true;  ///< register each later view's planes to the map
+  /// Put the squeeze line through the seen footprint's centroid (the estimated centre of
+  /// mass) rather than between the seen faces' centres (GripPlannerConfig::mass_centre_W).
+  bool grip_through_centre = true;
   /// A face's ends (for registration) from its pixels this far above the floor, clear of
   /// the floor pixels that join it along the crease.
   double face_ends_above_m = 0.03;
@@ -70,10 +73,15 @@ enum class MissionState {
   kNoGrippablePair,  ///< the fused faces offer no pair to grip
   kGripUnreachable,  ///< pairs exist, but no pose lets both hands reach (or open, or lift)
   kNoContact,        ///< a hand, closing, found no face where the map had it
-  kObjectSlipped,    ///< gripped, but the object was not lifted or not held in the carry
-  kRobotStopped,     ///< the robot stopped (an emergency stop, or its controller's watchdog)
-  kLinkLost,         ///< the link to the robot's controller was lost
-  kAborted,          ///< the operator aborted the mission (the arms stowed)
+  kObjectSlipped,    ///< gripped and lifted, but not held in the carry (set down, arms stowed)
+  /// Gripped, but the lift is not proven (the hands did not rise, bear no weight, or slip):
+  /// the object set down, the arms stowed.
+  kNotLifted,
+  /// The hands could not raise it, their joints at their effort limits: set down, stowed.
+  kTooHeavy,
+  kRobotStopped,  ///< the robot stopped (an emergency stop, or its controller's watchdog)
+  kLinkLost,      ///< the link to the robot's controller was lost
+  kAborted,       ///< the operator aborted the mission (the arms stowed)
   /// The camera gave no frame (none within its timeout, its stream closed) or one of the
   /// wrong size: the robot is not moved again, the arms are stowed.
   kCameraLost,

@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +54,15 @@ struct GripPlannerConfig {
   /// saw: (R - C).(v - C) > 0 for some v. Behind the object the map has no faces, so a body
   /// there could stand in the object.
   std::vector<Eigen::Vector2d> seen_from_W;
+  /// Where the object's centre of mass stands on the floor, as the robot estimates it (the
+  /// mission gives the seen footprint's centroid). Set: each pair's pads move along their
+  /// faces so that the squeeze line passes through it (as far as both pads stay wholly on
+  /// their faces), and the weight has no moment about the line to tip the object in the
+  /// hands. Unset: the pads go to the faces' centres (the paper's).
+  std::optional<Eigen::Vector2d> mass_centre_W;
+  /// With mass_centre_W, each metre of a squeeze line's distance from it costs this many
+  /// metres of travel: the centred pads win unless the arms cannot reach them.
+  double centre_offset_weight = 3.0;
   /// The friction coefficient the robot believes its pads have on the object, the safety
   /// factor it grips with (the cones' half-angle is atan(friction / friction_safety)), and
   /// the object's mass it plans the squeeze for: what the robot is told, not the scene's truth.
@@ -140,6 +151,8 @@ struct GripPlan {
   std::vector<std::string> pairs_rejected;  ///< pairs left out before sampling, and why
   std::vector<PairQuality> pairs;           ///< each pair within the span, and its friction grip
   FrictionGrip friction;                    ///< the chosen pair's
+  /// The chosen squeeze line's distance from config.mass_centre_W (m), NaN when unset.
+  double squeeze_line_offset_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Plans the grip: candidate pairs of parallel faces, or of faces whose squeeze line lies
