@@ -305,27 +305,29 @@ TEST(Controller, ANewCommandIsActedOnWhateverCameBetween) {
 // its counter again: HELLO makes the controller forget the last connection's commands, and
 // stops and disarms the robot until the new host arms it.
 TEST(Controller, HelloStartsAConnectionAfresh) {
-  Host first;
-  first.Connect(0);
-  first.SendMove(GoodMove(7), 10);
-  first.Cycle(10);
-  ASSERT_TRUE(first.dut.armed());
-  ASSERT_EQ(first.hw.moves, 1);
-  // The second host, on the same controller: HELLO seq 0, ARM seq 1, MOVE seq 2.
-  first.command_seq = 0;
-  first.Hello(20);
-  first.Cycle(20);
-  EXPECT_FALSE(first.dut.armed());
-  EXPECT_FALSE(first.hw.moving);  // the first host's move stopped
-  first.Send(MessageType::kArm, nullptr, 0, 30);
-  first.Cycle(30);
-  EXPECT_TRUE(first.dut.armed());
-  first.SendMove(GoodMove(8), 40);
-  first.Cycle(40);
-  EXPECT_EQ(first.hw.moves, 2);
-  EXPECT_EQ(first.hw.move.move_id, 8);
-  ASSERT_EQ(first.hellos.size(), 2u);
-  EXPECT_EQ(first.hellos[1].hello_seq, 0);
+  Host host;
+  host.Connect(0);  // the first host: HELLO seq 0, ARM seq 1
+  ASSERT_TRUE(host.dut.armed());
+  // The second host, on the same controller, numbers from the start again: HELLO seq 0, then
+  // ARM seq 1, the seq and type of the last command acknowledged.
+  host.command_seq = 0;
+  host.Hello(20);
+  host.Cycle(20);
+  EXPECT_FALSE(host.dut.armed());  // nothing moves until the new host arms
+  host.Send(MessageType::kArm, nullptr, 0, 30);
+  host.Cycle(30);
+  EXPECT_TRUE(host.dut.armed());  // acted on, not taken for the first host's resend
+  host.SendMove(GoodMove(8), 40);
+  host.Cycle(40);
+  EXPECT_EQ(host.hw.moves, 1);
+  // A HELLO while a move runs stops it.
+  host.command_seq = 0;
+  host.Hello(50);
+  host.Cycle(50);
+  EXPECT_FALSE(host.hw.moving);
+  EXPECT_EQ(host.telemetry.back().move_done, 8);
+  ASSERT_EQ(host.hellos.size(), 3u);
+  EXPECT_EQ(host.hellos[2].hello_seq, 0);
 }
 
 // Each of a MOVE's fields at the limits, and just beyond them.
