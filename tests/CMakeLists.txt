@@ -106,3 +106,10 @@ target_link_libraries(console_test PRIVATE nlohmann_json::nlohmann_json)
 # The console in a real browser (chromium and puppeteer-core; skipped, saying why, without them).
 add_test(NAME BrowserConsole COMMAND ${PROJECT_SOURCE_DIR}/scripts/browser-test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(BrowserConsole PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# A second host of the serial link, written from docs/protocol.md alone in JavaScript, against
+# the emulator in real time (about 6 s; skipped without node, which install-deps.sh installs).
+add_test(NAME SpecHost
+  COMMAND sh -c "command -v node >/dev/null || { echo 'SpecHost: SKIPPED: no node'; exit 77; }; exec node \"$1\" \"$2\" \"$3\" \"$4\""
+          spec-host ${PROJECT_SOURCE_DIR}/tests/link/spec_host.mjs $<TARGET_FILE:planegrip>
+          ${PROJECT_SOURCE_DIR}/config/scenes/paper_box.yaml ${CMAKE_BINARY_DIR}/spec-host)
+set_tests_properties(SpecHost PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
