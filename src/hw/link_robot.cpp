@@ -136,9 +136,12 @@ void LinkRobot::Run() {
       next += period;
       if (next < now) next = now + period;  // fell behind: do not burst
       std::unique_lock<std::mutex> lock(mutex_);
-      // The heartbeat: a setpoint whenever the mission has not sent one this period (it sends
-      // its own as each cycle begins, in step with the telemetry).
-      if (connected_ && !lost_ && now - last_setpoint_ >= period) {
+      // The heartbeat: a setpoint every period unless one went within the last period less
+      // a fifth (the mission sends its own as each cycle begins, in step with the telemetry).
+      // Not "within the last period": the last tick's own setpoint, sent a little after it,
+      // then skipped this one, and the rate fell to about 55 Hz while the robot moved or
+      // looked. The fifth is the jitter a tick may have.
+      if (connected_ && !lost_ && now - last_setpoint_ >= period - period / 5) {
         lock.unlock();
         SendSetpoint();
         lock.lock();

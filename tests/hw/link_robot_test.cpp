@@ -6,6 +6,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -310,6 +311,34 @@ TEST(LinkRobot, PlausibleTelemetryIsBelieved) {
   for (int c = 0; c < 50; ++c) ASSERT_TRUE(dut->Cycle()) << dut->message();
   EXPECT_EQ(dut->StopReason(), mission::RobotStop::kNone);
   EXPECT_GT(dut->Odometry().position_m.x(), 0.1);
+}
+
+// Setpoints at the control rate (100 Hz) whenever the host is armed, the mission cycling or
+// not (moving and looking it does not): over a second of each, at least 80 of the 100 (a
+// bound loose enough for a loaded machine; the heartbeat's skip gave 59).
+TEST(LinkRobot, SetpointsGoAtTheControlRateWhetherTheMissionCyclesOrNot) {
+  Peer peer;
+  peer.Start();
+  auto dut = Robot(&peer);
+  ASSERT_TRUE(dut->Connect()) << dut->message();
+  const auto setpoints = [&] {
+    std::lock_guard<std::mutex> lock(peer.mutex);
+    return std::count_if(peer.received.begin(), peer.received.end(), [](const Peer::Received& r) {
+      return r.type == static_cast<uint8_t>(MessageType::kSetpoint);
+    });
+  };
+  const long idle_start = setpoints();
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // the mission waits (a move, a view)
+  const long idle = setpoints() - idle_start;
+  const long cycling_start = setpoints();
+  const auto end = Clock::now() + std::chrono::seconds(1);
+  while (Clock::now() < end) ASSERT_TRUE(dut->Cycle());
+  const long cycling = setpoints() - cycling_start;
+  EXPECT_GE(idle, 80) << "setpoints in a second while the mission waits";
+  EXPECT_LE(idle, 110);
+  EXPECT_GE(cycling, 80) << "setpoints in a second while it cycles";
+  // (No upper bound while cycling: each Cycle() sends one as its telemetry arrives, and this
+  // test's peer, late on a loaded machine, catches up on its telemetry in bursts.)
 }
 
 // The camera's socket: a frame that does not come within the timeout, a stream that closes,
