@@ -5,16 +5,31 @@ const $ = (id) => document.getElementById(id);
 let state = null;        // /api/state
 let poses = [];          // {kind: "view"|"move", odometry, truth}
 let result = null;       // the "done" event
-let source = null;
+let run = -1, since = 0;  // the events polled so far: of which mission, how many
+let missionStart = null; // when the page saw the mission start (its clock)
+let lastPhase = "";
+let lostSince = null;    // when the server stopped answering
 
 function withToken(path) { return path + (path.includes("?") ? "&" : "?") + "token=" + encodeURIComponent(token); }
 
-async function api(method, path, body) {
-  const response = await fetch(path, {
-    method,
-    headers: { "Authorization": "Bearer " + token, "Content-Type": "application/json" },
-    body: body === undefined ? undefined : JSON.stringify(body),
-  });
+// A request with the token in its header, given up after `timeout_ms` (a server that is gone
+// or hung answers nothing): throws then, as on a network error.
+async function api(method, path, body, timeout_ms = 3000) {
+  const abort = new AbortController();
+  const timer = setTimeout(() => abort.abort(), timeout_ms);
+  let response;
+  try {
+    response = await fetch(path, {
+      method,
+      headers: { "Authorization": "Bearer " + token, "Content-Type": "application/json" },
+      body: body === undefined ? undefined : JSON.stringify(body),
+      signal: abort.signal,
+    });
+  } catch (e) {
+    throw new Error(abort.signal.aborted ? "no answer in " + timeout_ms / 1000 + " s" : "no connection");
+  } finally {
+    clearTimeout(timer);
+  }
   if (response.status === 401) refused();
   const json = await response.json().catch(() => ({}));
   return { status: response.status, json };
@@ -26,9 +41,35 @@ function refused() {
   $("status").className = "status refused";
 }
 
+const clock = (t) => new Date(t).toTimeString().slice(0, 8);
+
+// The banner: the server or the link gone, an E-STOP that did not get through. An E-STOP's
+// failure stays until an E-STOP gets through.
+function banner(text, kind = "") {
+  const b = $("banner");
+  const estop = kind === "estop-failed" || kind === "estop-ok";
+  if (b.classList.contains("estop-failed") && !estop) return;
+  b.hidden = !text;
+  b.textContent = text;
+  b.className = "banner " + kind;
+}
+function lost(why) {
+  if (lostSince === null) lostSince = Date.now();
+  $("status").textContent = "disconnected";
+  $("status").className = "status disconnected";
+  banner(`The console's server is not answering since ${clock(lostSince)} (${why}): what the ` +
+         "robot does is unknown here, and an E-STOP from this page may not reach it.");
+}
+function connected() {
+  if (lostSince === null) return;
+  lostSince = null;
+  banner("");
+}
+
 function setStatus(status) {
   $("status").textContent = status;
-  $("status").className = "status " + status;
+  const failed = status === "finished" && result && result.state !== "carried";
+  $("status").className = "status " + status + (failed ? " failed" : "");
   const running = status === "running";
   for (const id of ["back", "forward", "left", "right", "start"]) $(id).disabled = running || status === "stopped";
   $("abort").disabled = !running;
@@ -36,8 +77,11 @@ function setStatus(status) {
 }
 
 async function refresh() {
-  const { status, json } = await api("GET", "/api/state");
+  let answer;
+  try { answer = await api("GET", "/api/state"); } catch (e) { lost(e.message); return; }
+  const { status, json } = answer;
   if (status !== 200) return;
+  connected();
   state = json;
   $("scene").textContent = "scene " + json.scene;
   setStatus(json.status);
@@ -53,9 +97,13 @@ function showPreview() {
 }
 
 function onEvent(event) {
+  if (missionStart === null) missionStart = Date.now();
   if (event.type === "phase") {
     const li = document.createElement("li");
-    li.textContent = `${event.name}  ${event.ms.toFixed(2)} ms  ${event.note || ""}`;
+    // When it ended (this page's clock), and the computation it took when it took any.
+    const ms = event.ms > 0.005 ? `  ${event.ms.toFixed(2)} ms` : "";
+    li.textContent = `${clock(Date.now())}  ${event.name}${ms}  ${event.note || ""}`;
+    lastPhase = event.name;
     li.dataset.phase = event.name;
     $("phases").appendChild(li);
     // "observe X" ends the view just shown: X names it on the map (O, P, Q, G1...).
@@ -94,6 +142,8 @@ function onEvent(event) {
 function clearRun() {
   poses = [];
   result = null;
+  missionStart = null;
+  lastPhase = "";
   $("phases").innerHTML = "";
   $("estimate").textContent = "";
   $("terminal").textContent = "";
@@ -101,11 +151,36 @@ function clearRun() {
   $("files").innerHTML = "";
 }
 
-function listen() {
-  if (source) source.close();
-  source = new EventSource(withToken("/api/events"));
-  source.addEventListener("reset", clearRun);
-  source.onmessage = (m) => onEvent(JSON.parse(m.data));
+// The mission's events, polled (a stream would hold one of the browser's six connections to
+// the host for as long as the page is open: six tabs, and the seventh could not even E-STOP).
+// The poll is also the page's heartbeat: a server that does not answer shows in 1.5 s.
+async function poll() {
+  try {
+    const { status, json } = await api("GET", `/api/events?poll=1&run=${run}&since=${since}`,
+                                       undefined, 1500);
+    if (status === 200) {
+      connected();
+      if (json.reset) { clearRun(); since = 0; }
+      run = json.run;
+      for (const event of json.events) onEvent(event);
+      since += json.events.length;
+    }
+  } catch (e) {
+    lost(e.message);
+  }
+  setTimeout(poll, 400);
+}
+
+// The current phase and how long the mission has run, in the header.
+function showPhase() {
+  const running = state && state.status === "running";
+  if (!running || missionStart === null) {
+    $("phase").textContent = running ? "starting" : "";
+    return;
+  }
+  const s = Math.round((Date.now() - missionStart) / 1000);
+  $("phase").textContent = `${Math.floor(s / 60)}:${String(s % 60).padStart(2, "0")} ` +
+                           (lastPhase ? "after " + lastPhase : "starting");
 }
 
 // The top view: the object's true footprint, each pose (believed and true), fused faces and
@@ -154,13 +229,41 @@ for (const button of document.querySelectorAll("[data-drive]")) {
   };
 }
 $("start").onclick = async () => {
+  if (!confirm("Start the mission? The robot will move, grip and carry on its own.")) return;
   const { status, json } = await api("POST", "/api/start", {});
   $("message").textContent = status === 202 ? "" : json.error;
   refresh();
 };
 $("abort").onclick = async () => { await api("POST", "/api/abort", {}); };
-$("estop").onclick = async () => { const { json } = await api("POST", "/api/estop", {}); $("message").textContent = "emergency stop: " + json.status; refresh(); };
+// E-STOP: says loudly when it did not get through (no answer in 2 s, or refused).
+async function estop() {
+  try {
+    const { status, json } = await api("POST", "/api/estop", {}, 2000);
+    if (status !== 200) throw new Error(json.error || "answered " + status);
+    $("message").textContent = "emergency stop: " + json.status;
+    banner("", "estop-ok");
+  } catch (e) {
+    banner(`EMERGENCY STOP DID NOT GET THROUGH (${e.message}) at ${clock(Date.now())}: stop the ` +
+           "robot by its own switch.", "estop-failed");
+  }
+  refresh();
+}
+$("estop").onclick = estop;
+// Space is E-STOP, anywhere on the page (its key-up would otherwise click a focused button).
+document.addEventListener("keydown", (e) => {
+  if (e.code !== "Space") return;
+  e.preventDefault();
+  if (!e.repeat) estop();
+});
+document.addEventListener("keyup", (e) => { if (e.code === "Space") e.preventDefault(); });
 $("reset").onclick = async () => { await api("POST", "/api/reset", {}); $("message").textContent = ""; refresh(); };
 
-refresh().then(() => { if (!$("refused").hidden) return; listen(); });
-setInterval(() => { if (state && state.status === "running") api("GET", "/api/state").then(({ json }) => { if (json.status) setStatus(json.status); }); }, 1000);
+refresh().then(() => { if (!$("refused").hidden) return; poll(); });
+// The status each second (the preview is not reloaded: over the link it takes the robot).
+setInterval(async () => {
+  try {
+    const { json } = await api("GET", "/api/state", undefined, 1500);
+    if (json.status) { state = json; setStatus(json.status); connected(); }
+  } catch (e) { lost(e.message); }
+  showPhase();
+}, 1000);

@@ -441,6 +441,24 @@ int Console::Static(mg_connection* conn, const std::string& name) {
 // Server-sent events: every event of the mission from `since` on, as each arrives, until the
 // client goes or the server stops; a comment every second keeps the connection alive.
 int Console::Events(mg_connection* conn, const Request& request) {
+  char since_text[16] = "0", run_text[16] = "-1", poll_text[4] = "";
+  mg_get_var(request.query.c_str(), request.query.size(), "since", since_text, sizeof since_text);
+  mg_get_var(request.query.c_str(), request.query.size(), "run", run_text, sizeof run_text);
+  mg_get_var(request.query.c_str(), request.query.size(), "poll", poll_text, sizeof poll_text);
+  if (std::strcmp(poll_text, "1") == 0) {
+    // The page's way: the events since `since` of run `run`, answered at once. It holds no
+    // connection open, so any number of tabs fits a browser's six connections to a host (six
+    // streams held them all, and a seventh tab's E-STOP waited for ever).
+    const long since = std::max(0L, std::strtol(since_text, nullptr, 10));
+    const long run = std::strtol(run_text, nullptr, 10);
+    std::lock_guard<std::mutex> lock(mutex_);
+    const bool reset = run != runs_;
+    nlohmann::json events = nlohmann::json::array();
+    for (size_t k = reset ? 0 : static_cast<size_t>(since); k < events_.size(); ++k) {
+      events.push_back(events_[k]);
+    }
+    return Reply(conn, 200, {{"run", runs_}, {"reset", reset}, {"events", events}});
+  }
   // Watching yields to the mission: this thread runs at a lower priority (nice 10) while it
   // streams, so twenty watchers waking at each event do not hold the mission's thread off the
   // cores (docs/BENCHMARK.md: console_load_bench). Back to its own after, where allowed.
@@ -452,8 +470,6 @@ int Console::Events(mg_connection* conn, const Request& request) {
     int nice;
     ~Restore() { setpriority(PRIO_PROCESS, thread, nice); }
   } restore{thread, own_nice};
-  char since_text[16] = "0";
-  mg_get_var(request.query.c_str(), request.query.size(), "since", since_text, sizeof since_text);
   size_t next = static_cast<size_t>(std::max(0L, std::strtol(since_text, nullptr, 10)));
   mg_response_header_start(conn, 200);
   mg_response_header_add(conn, "Content-Type", "text/event-stream", -1);

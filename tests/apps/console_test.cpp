@@ -390,6 +390,37 @@ TEST(Console, TwentyWatchersEachSeeTheWholeMission) {
   }
 }
 
+// The page's way to follow a mission: the events since N of run R, answered at once (no
+// connection held), the whole of a new run when R is not the current one.
+TEST(Console, EventsArePolledWithoutHoldingAConnection) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 0");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  nlohmann::json first = Json(Request(server.port, "GET", "/api/events?poll=1&run=-1&since=0", t));
+  ASSERT_TRUE(first.is_object());
+  EXPECT_TRUE(first["reset"].get<bool>());
+  EXPECT_EQ(first["run"], 0);
+  EXPECT_TRUE(first["events"].empty());
+  ASSERT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 202);
+  ASSERT_TRUE(server.WaitForEnd().is_object());
+  const nlohmann::json all =
+      Json(Request(server.port, "GET", "/api/events?poll=1&run=0&since=0", t));
+  EXPECT_TRUE(all["reset"].get<bool>());  // run 1 is not the page's run 0
+  EXPECT_EQ(all["run"], 1);
+  ASSERT_GE(all["events"].size(), 5u);
+  EXPECT_EQ(all["events"].back()["type"], "done");
+  const size_t n = all["events"].size();
+  const nlohmann::json rest = Json(
+      Request(server.port, "GET", "/api/events?poll=1&run=1&since=" + std::to_string(n - 2), t));
+  EXPECT_FALSE(rest["reset"].get<bool>());
+  ASSERT_EQ(rest["events"].size(), 2u);
+  EXPECT_EQ(rest["events"][1], all["events"].back());
+  EXPECT_TRUE(Json(Request(server.port, "GET",
+                           "/api/events?poll=1&run=1&since=" + std::to_string(n + 5), t))["events"]
+                  .empty());
+}
+
 TEST(Console, AThousandMalformedRequestsLeaveItServing) {
   testing::TempDir dir;
   Server server(dir, "--pace 0");

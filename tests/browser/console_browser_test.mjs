@@ -2,8 +2,11 @@
 // puppeteer-core): run by scripts/browser-test.sh from the test command.
 //   node console_browser_test.mjs PLANEGRIP SCENE OUT_DIR
 // Without the token the page says access is refused; with it, a mission on the paper scene is
-// started and watched to `carried` (phases and views shown; a screenshot saved), and a second
-// one is aborted half-way, ending `aborted` with the arms stowed.
+// started (after a confirmation) and watched to `carried` (phases and views shown; E-STOP, the
+// status and the phase visible without scrolling on a laptop's 1280 x 720 and a phone's
+// 390 x 844, each screenshot saved), a second one is aborted half-way, ending `aborted` with
+// the arms stowed; from each of ten tabs at once E-STOP gets through; and with the server
+// killed mid-mission the page says so within 2 s, and that an E-STOP did not get through.
 import { spawn } from "node:child_process";
 import { mkdirSync, writeFileSync } from "node:fs";
 import path from "node:path";
@@ -17,6 +20,7 @@ const token = "browser-test-token-0123456789";
 writeFileSync(path.join(out, "token"), token + "\n");
 
 const fail = (message) => { console.error("browser test: FAILED: " + message); process.exitCode = 1; };
+const step = (what) => console.log("browser test: " + what);
 const server = spawn(planegrip, ["serve", "--scene", scene, "--bind", "127.0.0.1:0", "--pace", "4",
   "--token-file", path.join(out, "token"), "--out", path.join(out, "runs")]);
 const url = await new Promise((resolve, reject) => {
@@ -42,6 +46,14 @@ try {
   const page = await browser.newPage();
   await page.setViewport({ width: 1200, height: 900 });
   page.on("pageerror", (e) => fail("the page threw: " + e.message));
+  let confirmed = 0;
+  page.on("dialog", (d) => { confirmed++; d.accept(); });
+  // Whether these elements are wholly inside the viewport, the page not scrolled.
+  const visible = (ids) => page.evaluate((ids) => ids.filter((id) => {
+    const r = document.getElementById(id).getBoundingClientRect();
+    return !(r.width > 0 && r.height > 0 && r.top >= 0 && r.left >= 0 &&
+             r.bottom <= window.innerHeight && r.right <= window.innerWidth);
+  }), ids);
 
   // Without the token: refused, and the page says so.
   const refused = await page.goto(base + "/");
@@ -50,11 +62,24 @@ try {
   const wrong = await page.goto(base + "/?token=wrong-token-012345678901");
   if (wrong.status() !== 401) fail("a wrong token got " + wrong.status());
 
+  step("a mission to carried");
   // With it: start, watch to the end.
   await page.goto(url);
   await page.waitForFunction(() => document.getElementById("status").textContent === "idle", { timeout: 20000 });
   await page.click("#start");
   await page.waitForFunction(() => document.getElementById("status").textContent === "running", { timeout: 20000 });
+  if (confirmed !== 1) fail("no confirmation was asked before the start");
+  await page.waitForFunction(() => document.getElementById("phase").textContent.includes("after"), { timeout: 60000 });
+  for (const [width, height, name] of [[1280, 720, "console-1280x720.png"], [390, 844, "console-390x844.png"]]) {
+    await page.setViewport({ width, height });
+    await page.evaluate(() => window.scrollTo(0, 0));
+    const hidden = await visible(["estop", "status", "phase"]);
+    if (hidden.length) fail(`at ${width} x ${height} not visible without scrolling: ${hidden}`);
+    const box = await page.evaluate(() => document.getElementById("estop").getBoundingClientRect().height);
+    if (box < 44) fail(`at ${width} x ${height} E-STOP is ${box} px high (a finger needs 44)`);
+    await page.screenshot({ path: path.join(out, name) });
+  }
+  await page.setViewport({ width: 1200, height: 900 });
   await page.waitForFunction(() => document.getElementById("terminal").dataset.state, { timeout: 180000 });
   const ended = await page.evaluate(() => ({
     state: document.getElementById("terminal").dataset.state,
@@ -82,6 +107,7 @@ try {
   if (!ended.phases.includes("observe G1")) fail("phase 'observe G1' not shown: " + ended.phases);
   await page.screenshot({ path: path.join(out, "console.png") });
 
+  step("a mission aborted");
   // A second mission, aborted half-way.
   // Until the server's reset event reaches the page, it still shows the first mission (its
   // phases and `carried`): wait for that to clear, then for two of the new mission's phases.
@@ -92,9 +118,61 @@ try {
   await page.waitForFunction(() => document.getElementById("terminal").dataset.state, { timeout: 60000 });
   const aborted = await page.evaluate(() => document.getElementById("terminal").textContent);
   if (!aborted.startsWith("aborted") || !aborted.includes("arms stowed")) fail("the abort ended: " + aborted);
+
+  step("ten tabs");
+  // Ten tabs of the page at once: E-STOP from each gets through (a page that held a stream
+  // per tab took all six of the browser's connections to the host).
+  const tabs = [];
+  for (let k = 0; k < 10; k++) {
+    const tab = await browser.newPage();
+    tab.on("pageerror", (e) => fail(`tab ${k} threw: ` + e.message));
+    await tab.goto(url);
+    tabs.push(tab);
+  }
+  for (let k = 0; k < tabs.length; k++) {
+    const tab = tabs[k];
+    await tab.bringToFront();  // a background tab draws no frames, which waitForFunction polls by
+    await tab.evaluate(() => { document.getElementById("message").textContent = ""; });
+    await tab.click("#estop");
+    try {
+      await tab.waitForFunction(() => document.getElementById("message").textContent === "emergency stop: stopped", { timeout: 5000, polling: 100 });
+    } catch (e) {
+      fail(`tab ${k}: E-STOP did not get through in 5 s`);
+    }
+    await tab.evaluate(async (t) => fetch("/api/reset", { method: "POST", body: "{}",
+      headers: { Authorization: "Bearer " + t, "Content-Type": "application/json" } }), token);
+  }
+  for (const tab of tabs) await tab.close();
+  await page.bringToFront();
+  await page.waitForFunction(() => document.getElementById("status").textContent === "idle", { timeout: 10000, polling: 100 });
+
+  step("the server killed");
+  // The server killed mid-mission: the page says so within 2 s, and an E-STOP says it failed.
+  await page.click("#start");
+  // (the new mission's phases: the last one's result cleared first)
+  await page.waitForFunction(() => document.getElementById("status").textContent === "running" &&
+    !document.getElementById("terminal").dataset.state &&
+    document.querySelectorAll("#phases li").length >= 1, { timeout: 60000, polling: 100 });
+  server.kill("SIGKILL");
+  const killed = Date.now();
+  try {
+    await page.waitForFunction(() => !document.getElementById("banner").hidden &&
+      document.getElementById("banner").textContent.includes("not answering"), { timeout: 2000 });
+  } catch (e) {
+    fail("2 s after the server was killed the page did not say so");
+  }
+  const shownAfter = Date.now() - killed;
+  await page.click("#estop");
+  try {
+    await page.waitForFunction(() => document.getElementById("banner").textContent.includes("DID NOT GET THROUGH"), { timeout: 4000 });
+  } catch (e) {
+    fail("an E-STOP to a killed server was not shown as failed");
+  }
+  await page.screenshot({ path: path.join(out, "console-server-lost.png") });
   if (!process.exitCode) {
     console.log("browser test: passed: refused without the token; carried (" + ended.phases.length +
-      " phases, 3 views); aborted with the arms stowed; screenshot " + path.join(out, "console.png"));
+      " phases, 3 views); aborted with the arms stowed; E-STOP from each of 10 tabs; the server's " +
+      `loss shown in ${shownAfter} ms; screenshot ` + path.join(out, "console.png"));
   }
 } catch (e) {
   fail(e.message);
