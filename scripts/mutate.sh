@@ -33,6 +33,10 @@ mutations=(
   'src/mission/grip_controller.cpp@for (int side = 0; side < 2; ++side) load += Force(side, state).z();@for (int side = 0; side < 2; ++side) load += std::abs(Force(side, state).z());@mission_test@GripController.*@mission: the lift load sums sizes, not signs'
   'src/mission/grip_controller.cpp@lasting(push < config_.lost_push_fraction@lasting(push < 0.8 * config_.lost_push_fraction@mission_test@GripController.*@mission: a lost push at 80 % of its threshold'
   'src/mission/mission.cpp@if (stop == RobotStop::kNone && !camera_fault.empty()) {@if (false) {@mission_test@RunMission.ACamera*@mission: a lost camera not a named end'
+  'src/mission/grip_controller.cpp@if (rise < config_.min_rise_fraction * motion_.lift_m) {@if (rise < 0.5 * config_.min_rise_fraction * motion_.lift_m) {@mission_test@GripController.*@mission: a lift proven by half the rise it needs'
+  'src/mission/grip_controller.cpp@if (saturated >= config_.saturated_fraction) {@if (false) {@mission_test@GripController.*@mission: too heavy never told from not lifted'
+  'src/mission/mission.cpp@return fail(MissionState::kTooHeavy, message);@return fail(MissionState::kObjectSlipped, message);@mission_test@RunMission.ABoxTooHeavyForTheArms*@mission: too heavy reported as slipped'
+  'src/planning/grip_planner.cpp@(views - mid).dot(t) <= 0.0;@(views - mid).dot(t) >= 0.0;@mission_test@RunMission.ALowFriction*@planning: the shallower centre estimate taken'
   'src/mission/trials.cpp@r.false_carry = report.state == MissionState::kCarried && !truth.carried;@r.false_carry = false;@mission_test@MakeTrialRecord.*@trials: false carries never counted'
   # link: framing, messages, the host
   'src/link/frame.cpp@if (Crc32(raw_, n - 4) != GetU32(raw_ + n - 4)) {@if (Crc32(raw_, n - 4) != GetU32(raw_ + n - 4) && raw_[0] != 0x10) {@link_test@*@link: setpoints accepted with a bad CRC'
@@ -45,6 +49,7 @@ mutations=(
   'src/hw/link_robot.cpp@if (step_ms == 0 || step_ms >@if (step_ms >@hw_test@LinkRobot.*@link: a clock that stands still believed'
   'src/hw/link_robot.cpp@if (std::abs(e) > config_.plausible_effort_nm) {@if (std::abs(e) > 2.0 * config_.plausible_effort_nm) {@hw_test@LinkRobot.*@link: efforts believed to twice their bound'
   'src/hw/link_robot.cpp@    if (*broken) return image;\n@@hw_test@SocketCamera.*@link: a failed camera waited for again'
+  'src/hw/link_robot.cpp@now - last_setpoint_ >= period - period / 5@now - last_setpoint_ >= period@hw_test@LinkRobot.Setpoints*@link: the heartbeat skips a cycle'
   'src/hw/link_robot.cpp@        last_telemetry_ = Clock::now();\n        telemetry_arrived_@        telemetry_arrived_@link_cli_test@MissionOverTheLink.CarriesThePaperBoxThroughTheProtocol@link: telemetry never refreshes the heartbeat'
   # controller
   'src/controller/controller.cpp@now_ms - last_frame_ms_ > config_.watchdog_ms@now_ms - last_frame_ms_ > 2 * config_.watchdog_ms@controller_test@*@controller: the watchdog twice as slow'
@@ -68,6 +73,7 @@ mutations=(
   'apps/planegrip/console.cpp@if (host == nullptr || !HostAllowed(host)) {@if (host == nullptr) {@console_test@Console.AForeignHost*@console: any Host served'
   'apps/planegrip/console.cpp@    if (!running) status_ = "stopped";\n@@console_test@Console.AnEmergencyStopWhileIdle*@console: E-STOP while idle not latched'
   'apps/planegrip/console.cpp@if (std::regex_match(name, m, kRun)) runs_ = std::max(runs_, std::stoi(m[1]));@@console_test@Console.ARestartNever*@console: a restart reuses run-1'
+  'apps/planegrip/console.cpp@const bool reset = run != runs_;@const bool reset = false;@console_test@Console.EventsArePolled*@console: a polling page never told of a new run'
   # trials
   'apps/planegrip/commands.cpp@std::to_string(series.slip_scale), std::to_string(first.slip_scale)@std::to_string(series.slip_scale), std::to_string(series.slip_scale)@app_test@PlanegripTrials.MergeRefuses*@trials: merge compares a slip scale with itself'
   'src/io/trial_io.cpp@if (r.false_carry && (!carried || r.success)) {@if (r.false_carry && (!carried || r.reached_grip_pose)) {@mission_test@RunsCsv.*@trials: false_carry checked against the wrong field'
@@ -86,7 +92,7 @@ mutations=(
   'src/mapping/plane_map.cpp@const double cos_tolerance = std::cos(config_.normal_tolerance_rad);@const double cos_tolerance = std::cos(1.2 * config_.normal_tolerance_rad);@mapping_test@*@mapping: fusion angle tolerance 20 % wider'
   'src/planning/observation_planner.cpp@std::sin(theta_h + phi) / std::sin(theta_h)@std::sin(theta_h - phi) / std::sin(theta_h)@planning_test@*@planning: Eq. (5) with the wrong sign'
   'src/planning/observation_planner.cpp@robot_dir.x() >= 0.0 ? 1.0 : -1.0;@robot_dir.x() >= 0.0 ? -1.0 : 1.0;@planning_test@PlanFurtherView.*@planning: the further view turns away from the robot'
-  'src/planning/grip_planner.cpp@config.squeeze_weight_m_per_n * friction.squeeze_n;@config.margin_weight_m_per_rad * friction.squeeze_n;@planning_test@PlanGrip.*@planning: the squeeze weighted by the margin'\''s weight'
+  'src/planning/grip_planner.cpp@config.squeeze_weight_m_per_n * friction.squeeze_n +@config.margin_weight_m_per_rad * friction.squeeze_n +@planning_test@PlanGrip.*@planning: the squeeze weighted by the margin'\''s weight'
   # sim, kinematics, core, sensor, io, the program
   'src/sim/grip_physics.cpp@o.force_n[side] > 0.0 ? 0@o.force_n[side] >= 0.0 ? 0@sim_test@HeldJudge.*@judge: a hand losing contact never detected'
   'src/sim/grip_physics.cpp@Num(object.friction)@Num(1.2 * object.friction)@sim_test@GripPhysics.*@physics: the object'\''s friction 20 % higher'
