@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -95,6 +96,9 @@ class Server {
   Server(const std::string& dir, const std::string& extra, const std::string& robot = kPaperScene)
       : dir_(dir) {
     std::ofstream(File("token")) << token << "\n";
+    // A server started before in this directory left its URL in the log: gone first, or a
+    // loaded machine's slow start is read as that server's port.
+    std::remove(File("serve.log").c_str());
     const std::string command = "exec " PLANEGRIP_BINARY " serve " + robot +
                                 " --bind 127.0.0.1:0 --token-file " + File("token") + " --out " +
                                 File("out") + " " + extra + " >" + File("serve.log") + " 2>&1";
