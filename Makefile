@@ -58,7 +58,7 @@ firmware-check:
 	@scripts/firmware-check.sh
 
 # The mutation check (scripts/mutate.sh): each listed bug planted alone, caught by a test or
-# not, in build-mutate/. By hand, on a checkout you are not editing; about 40 minutes here.
+# not, in build-mutate/. By hand, on a checkout you are not editing; 18 to 34 minutes here.
 mutate: deps
 	@scripts/mutate.sh build-mutate
 
