@@ -105,7 +105,9 @@ add_dependencies(console_test planegrip)
 target_link_libraries(console_test PRIVATE nlohmann_json::nlohmann_json)
 # The console in a real browser (chromium and puppeteer-core; skipped, saying why, without them).
 add_test(NAME BrowserConsole COMMAND ${PROJECT_SOURCE_DIR}/scripts/browser-test.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(BrowserConsole PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# Alone (RUN_SERIAL): ten tabs' E-STOPs must each be answered within the page's 2 s, which a
+# MuJoCo mission and twenty watchers beside it on two cores once delayed (tab 4 of 10).
+set_tests_properties(BrowserConsole PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 # A second host of the serial link, written from docs/protocol.md alone in JavaScript, against
 # the emulator in real time (about 6 s; skipped without node, which install-deps.sh installs).
 add_test(NAME SpecHost

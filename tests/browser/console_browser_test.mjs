@@ -137,7 +137,8 @@ try {
     try {
       await tab.waitForFunction(() => document.getElementById("message").textContent === "emergency stop: stopped", { timeout: 5000, polling: 100 });
     } catch (e) {
-      fail(`tab ${k}: E-STOP did not get through in 5 s`);
+      const said = await tab.evaluate(() => document.getElementById("banner").textContent);
+      fail(`tab ${k}: E-STOP did not get through in 5 s (the page: "${said}")`);
     }
     await tab.evaluate(async (t) => fetch("/api/reset", { method: "POST", body: "{}",
       headers: { Authorization: "Bearer " + t, "Content-Type": "application/json" } }), token);
