@@ -16,15 +16,18 @@ planegrip_add_benchmark(plane_detection_bench
 planegrip_add_benchmark(planning_bench DEPENDS planegrip::io planegrip::planning planegrip::sim)
 planegrip_add_benchmark(mission_bench DEPENDS planegrip::io planegrip::mission planegrip::sim)
 
-# The console under 20 event watchers (a plain program: whole missions through the server).
-add_executable(console_load_bench console_load_bench.cpp)
-target_include_directories(console_load_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(console_load_bench PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(console_load_bench PRIVATE PLANEGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           PLANEGRIP_BINARY="$<TARGET_FILE:planegrip>")
-add_dependencies(console_load_bench planegrip)
-planegrip_configure_target(console_load_bench)
-set_target_properties(console_load_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+# The console under 20 event watchers, and its E-STOP under a crowd of connections (plain
+# programs: whole missions through the server).
+foreach(bench console_load_bench console_estop_bench)
+  add_executable(${bench} ${bench}.cpp)
+  target_include_directories(${bench} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${bench} PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(${bench} PRIVATE PLANEGRIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             PLANEGRIP_BINARY="$<TARGET_FILE:planegrip>")
+  add_dependencies(${bench} planegrip)
+  planegrip_configure_target(${bench})
+  set_target_properties(${bench} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endforeach()
 
 if(PLANEGRIP_WITH_PCL)
   find_package(PCL 1.10 REQUIRED COMPONENTS common features segmentation)

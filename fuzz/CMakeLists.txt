@@ -1,8 +1,13 @@
-# libFuzzer targets (PLANEGRIP_FUZZ=ON, clang only): the link's frame decoder, and one binary
+# libFuzzer targets (PLANEGRIP_FUZZ=ON, clang only): the link's frame decoder, the console's
+# HTTP request parser, and one binary
 # per file reader from reader_fuzz.cpp. Run them with scripts/run-fuzzer.sh (make fuzz).
 add_executable(frame_decoder_fuzz frame_decoder_fuzz.cpp)
 target_link_libraries(frame_decoder_fuzz PRIVATE planegrip::link)
 target_link_options(frame_decoder_fuzz PRIVATE -fsanitize=fuzzer)
+
+add_executable(http_request_fuzz http_request_fuzz.cpp)
+target_link_libraries(http_request_fuzz PRIVATE planegrip::net)
+target_link_options(http_request_fuzz PRIVATE -fsanitize=fuzzer)
 
 foreach(reader png pcd segcomp_range segcomp_truth scene sensor urdf planes_json runs_csv)
   add_executable(${reader}_fuzz reader_fuzz.cpp)

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   }
   const fs::path source = argv[1], out = argv[2];
   for (const char* reader : {"png", "pcd", "segcomp_range", "segcomp_truth", "scene", "sensor",
-                             "urdf", "planes_json", "runs_csv", "frame_decoder"}) {
+                             "urdf", "planes_json", "runs_csv", "frame_decoder", "http_request"}) {
     fs::create_directories(out / reader);
   }
   std::vector<uint16_t> depth(8 * 6);
@@ -86,6 +86,14 @@ int main(int argc, char** argv) {
   mission::TrialRecord failed = carried;
   failed.run = 2, failed.terminal_state = "no_contact", failed.success = false;
   io::WriteRunsCsv((out / "runs_csv/runs.csv").string(), {carried, failed});
+  // The console's requests as the page and scripts send them.
+  Write(out / "http_request/get.txt",
+        std::string("GET /api/events?poll=1&run=2&since=5&token=abc HTTP/1.1\r\nHost: "
+                    "127.0.0.1:8080\r\nCookie: a=1; planegrip_token=abc\r\n\r\n"));
+  Write(out / "http_request/post.txt",
+        std::string("POST /api/drive HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer "
+                    "abc\r\nContent-Type: application/json\r\nContent-Length: 17\r\n\r\n"
+                    "{\"forward_m\":0.1}GET / HTTP/1.0\n\n"));
   std::printf("make_corpus: seeds in %s\n", out.c_str());
   return 0;
 }

@@ -11,7 +11,6 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libpng-dev libcairo2-dev
   liburdfdom-dev liborocos-kdl-dev libmujoco-dev libgl-dev libqhull-dev
-  libcivetweb-dev
   libgtest-dev libbenchmark-dev
 )
 # The console's browser test: Debian's chromium, and Node.js with npm for puppeteer-core (a

@@ -18,3 +18,5 @@ done
 # The console: the mission's computation alone and with 20 event watchers (whole missions, on
 # both cores: the watchers are the server's threads).
 "$build/bench/console_load_bench" 10
+# The emergency stop over the link with 300 idle and 200 streaming connections open.
+"$build/bench/console_estop_bench" 20

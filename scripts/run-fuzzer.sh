@@ -12,7 +12,7 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 if ((${#targets[@]} == 0)); then
-  targets=(frame_decoder png pcd segcomp_range segcomp_truth scene sensor urdf planes_json runs_csv)
+  targets=(frame_decoder http_request png pcd segcomp_range segcomp_truth scene sensor urdf planes_json runs_csv)
 fi
 out=build-fuzz
 started=$(date +%s)

@@ -63,6 +63,12 @@ foreach(portable planegrip_link planegrip_controller)
   target_compile_options(${portable} PRIVATE -fno-exceptions -fno-rtti)
 endforeach()
 
+# The console's HTTP server: POSIX sockets and epoll, nothing else.
+planegrip_add_library(net
+  SOURCES net/http.cpp net/http_server.cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(planegrip_net PUBLIC Threads::Threads)
+
 planegrip_add_library(hw
   SOURCES hw/serial.cpp hw/link_robot.cpp hw/serve.cpp
   DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::mission planegrip::link)

@@ -88,6 +88,10 @@ target_compile_options(controller_ubsan_test PRIVATE
   -fsanitize=undefined -fno-sanitize-recover=undefined -Wno-mismatched-new-delete)
 target_link_options(controller_ubsan_test PRIVATE -fsanitize=undefined)
 # The host's end of the link against a scripted controller on a socket pair.
+planegrip_add_test(net_test
+  SOURCES net/http_test.cpp net/http_server_test.cpp
+  DEPENDS planegrip::net)
+
 planegrip_add_test(hw_test
   SOURCES hw/link_robot_test.cpp
   DEPENDS planegrip::hw planegrip::io)

@@ -1,11 +1,9 @@
-// planegrip serve: the operator's station, a web page served by the program (CivetWeb).
+// planegrip serve: the operator's station, a web page served by the program (net::HttpServer).
 // The operator faces the robot to the object (drive commands, the camera's view), starts the
 // autonomous mission, watches it (phases, views, poses, the estimate, the end), and can abort
 // it or stop the robot at once. Every request needs the token; commands are POST with JSON
 // bodies. docs/console.md has the API.
-#include <civetweb.h>
 #include <sys/resource.h>
-#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -34,6 +32,7 @@
 #include "planegrip/io/robot_loader.hpp"
 #include "planegrip/io/yaml_config.hpp"
 #include "planegrip/mission/mission.hpp"
+#include "planegrip/net/http_server.hpp"
 #include "planegrip/perception/plane_detector.hpp"
 #include "planegrip/sim/scene.hpp"
 #include "planegrip/sim/sim_robot.hpp"
@@ -175,13 +174,21 @@ class Console {
     }
   }
   ~Console() { JoinMission(); }
-  // The port the server listens on (known once it does).
-  void SetPort(int port) { port_ = port; }
+  // The server, once it listens: its port, and its event streams.
+  void SetServer(net::HttpServer* server) {
+    port_ = server->port();
+    server_ = server;
+  }
 
-  int Handle(mg_connection* conn);
+  net::HttpResponse Handle(const net::HttpRequest& request);
   void JoinMission() {
     abort_ = true;
     if (mission_.joinable()) mission_.join();
+  }
+  // No mission starts after this (the server is about to stop).
+  void Close() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_ = true;
   }
   // Called from the mission's thread.
   void ViewArrived(const sensor::DepthImage& depth, const Pose2& odometry, const Pose2& truth);
@@ -189,21 +196,22 @@ class Console {
   void Event(nlohmann::json event);
 
  private:
-  struct Request {
-    std::string method, path, query, body;
-  };
-  int Reply(mg_connection* conn, int status, const nlohmann::json& body);
-  int ReplyBytes(mg_connection* conn, const std::string& type, const std::vector<uint8_t>& bytes);
-  bool Authorised(mg_connection* conn, const Request& request) const;
+  using Request = net::HttpRequest;
+  using Response = net::HttpResponse;
+  static Response Reply(int status, const nlohmann::json& body);
+  static Response ReplyBytes(const std::string& type, const std::vector<uint8_t>& bytes);
+  bool Authorised(const Request& request) const;
   // Empty when the request may change the robot's state, else why not (the status in
   // `status`): the token in the Authorization header, a JSON body, the page's own origin.
-  std::string RefusedCommand(mg_connection* conn, int* status) const;
+  std::string RefusedCommand(const Request& request, int* status) const;
   // Whether a Host header names this console: the bound address, localhost on the loopback,
   // any IPv4 address when bound to all, or a name given with --allow-host.
   bool HostAllowed(const std::string& host_header) const;
-  int Static(mg_connection* conn, const std::string& name);
-  int Events(mg_connection* conn, const Request& request);
-  int Command(mg_connection* conn, const Request& request, const nlohmann::json& body);
+  Response Static(const std::string& name);
+  Response Events(const Request& request);
+  Response Command(const Request& request, const nlohmann::json& body);
+  // An event to every stream and the list, with mutex_ held.
+  void Append(nlohmann::json event);
   nlohmann::json State() const;  // with mutex_ held
   std::vector<uint8_t> Preview();
   void RunMission(unsigned seed);
@@ -215,12 +223,15 @@ class Console {
   const ServeOptions options_;
   const RunSetup setup_;
   const std::string token_;
-  int port_ = 0;
+  std::atomic<int> port_{0};
+  std::atomic<net::HttpServer*> server_{nullptr};
   // The link's robot of the running mission, told of an emergency stop at once (not at the
-  // mission's next call, which a base move may keep for seconds). Guarded by mutex_.
+  // mission's next call, which a base move may keep for seconds). Guarded by link_mutex_,
+  // which the mission holds while it forgets the robot: a stop that takes the link's time
+  // (up to its retries) holds up nothing else of the console.
+  std::mutex link_mutex_;
   hw::LinkRobot* link_robot_ = nullptr;
   mutable std::mutex mutex_;
-  std::condition_variable changed_;
   std::string status_ = "idle";  // idle, running, finished, stopped
   Pose2 start_pose_;
   std::vector<nlohmann::json> events_;     // of the current or last mission
@@ -231,14 +242,8 @@ class Console {
   std::thread mission_;
   // The operator's requests to the mission under way (cleared as each one starts).
   std::atomic<bool> abort_{false}, estop_{false};
+  bool closing_ = false;                                 // mutex_
   std::unique_ptr<perception::PlaneDetector> detector_;  // for the views shown (mutex_)
-  std::atomic<bool> stopping_{false};
-
- public:
-  void Stop() {
-    stopping_ = true;
-    changed_.notify_all();
-  }
 };
 
 sensor::DepthImage ConsoleRobot::Observe() {
@@ -266,10 +271,14 @@ Pose2 ConsoleRobot::MoveTo(const Pose2& target) {
 
 void Console::Event(nlohmann::json event) {
   std::lock_guard<std::mutex> lock(mutex_);
+  Append(std::move(event));
+}
+
+void Console::Append(nlohmann::json event) {
   event["seq"] = static_cast<int>(events_.size());
   event_chunks_.push_back("data: " + event.dump() + "\n\n");
+  if (server_ != nullptr) server_.load()->Publish(event_chunks_.back());
   events_.push_back(std::move(event));
-  changed_.notify_all();
 }
 
 void Console::ViewArrived(const sensor::DepthImage& depth, const Pose2& odometry,
@@ -317,41 +326,34 @@ nlohmann::json Console::State() const {
                                                                          : events_.back()}};
 }
 
-int Console::Reply(mg_connection* conn, int status, const nlohmann::json& body) {
-  const std::string text = body.dump();
-  mg_response_header_start(conn, status);
-  mg_response_header_add(conn, "Content-Type", "application/json", -1);
-  mg_response_header_add(conn, "Cache-Control", "no-store", -1);
-  mg_response_header_add(conn, "Content-Length", std::to_string(text.size()).c_str(), -1);
-  mg_response_header_send(conn);
-  mg_write(conn, text.data(), text.size());
-  return status;
+net::HttpResponse Console::Reply(int status, const nlohmann::json& body) {
+  Response r;
+  r.status = status;
+  r.headers = {{"Cache-Control", "no-store"}};
+  r.body = body.dump();
+  return r;
 }
 
-int Console::ReplyBytes(mg_connection* conn, const std::string& type,
-                        const std::vector<uint8_t>& bytes) {
-  mg_response_header_start(conn, 200);
-  mg_response_header_add(conn, "Content-Type", type.c_str(), -1);
-  mg_response_header_add(conn, "Cache-Control", "no-store", -1);
-  mg_response_header_add(conn, "Content-Length", std::to_string(bytes.size()).c_str(), -1);
-  mg_response_header_send(conn);
-  mg_write(conn, bytes.data(), bytes.size());
-  return 200;
+net::HttpResponse Console::ReplyBytes(const std::string& type, const std::vector<uint8_t>& bytes) {
+  Response r;
+  r.content_type = type;
+  r.headers = {{"Cache-Control", "no-store"}};
+  r.body.assign(bytes.begin(), bytes.end());
+  return r;
 }
 
-bool Console::Authorised(mg_connection* conn, const Request& request) const {
-  const char* header = mg_get_header(conn, "Authorization");
-  if (header != nullptr && std::strncmp(header, "Bearer ", 7) == 0) {
-    return SameToken(header + 7, token_);
+bool Console::Authorised(const Request& request) const {
+  const std::string* header = request.Header("authorization");
+  if (header != nullptr && header->rfind("Bearer ", 0) == 0) {
+    return SameToken(header->substr(7), token_);
   }
-  char given[128] = "";
-  if (mg_get_var(request.query.c_str(), request.query.size(), "token", given, sizeof given) > 0) {
-    return SameToken(given, token_);
-  }
+  if (const auto given = net::QueryValue(request.query, "token")) return SameToken(*given, token_);
   // The page's own files and streams: the browser sends the cookie the page was given.
-  const char* cookie = mg_get_header(conn, "Cookie");
-  if (cookie != nullptr && mg_get_cookie(cookie, "planegrip_token", given, sizeof given) > 0) {
-    return SameToken(given, token_);
+  const std::string* cookie = request.Header("cookie");
+  if (cookie != nullptr) {
+    if (const auto given = net::CookieValue(*cookie, "planegrip_token")) {
+      return SameToken(*given, token_);
+    }
   }
   return false;
 }
@@ -377,126 +379,96 @@ bool Console::HostAllowed(const std::string& host_header) const {
   return false;
 }
 
-std::string Console::RefusedCommand(mg_connection* conn, int* status) const {
+std::string Console::RefusedCommand(const Request& request, int* status) const {
   // The token in the Authorization header: a page of another origin cannot set it on a
   // request the browser sends without asking (no-cors fetch, a form, sendBeacon), while the
   // cookie and the URL's token go along with such requests.
-  const char* header = mg_get_header(conn, "Authorization");
-  if (header == nullptr || std::strncmp(header, "Bearer ", 7) != 0 ||
-      !SameToken(header + 7, token_)) {
+  const std::string* header = request.Header("authorization");
+  if (header == nullptr || header->rfind("Bearer ", 0) != 0 ||
+      !SameToken(header->substr(7), token_)) {
     *status = 401;
     return "a command needs the token in the Authorization header (Bearer)";
   }
   // A JSON body: a form's or a beacon's content types are refused.
-  const char* type = mg_get_header(conn, "Content-Type");
-  const std::string content_type = type != nullptr ? type : "";
+  const std::string* type = request.Header("content-type");
+  const std::string content_type = type != nullptr ? *type : "";
   if (content_type.substr(0, content_type.find(';')) != "application/json") {
     *status = 415;
     return "a command's body must be Content-Type: application/json";
   }
   // The page's own origin, when the browser says where the request comes from.
-  const char* origin = mg_get_header(conn, "Origin");
-  const char* host = mg_get_header(conn, "Host");
-  if (origin != nullptr &&
-      (host == nullptr || std::string(origin) != "http://" + std::string(host))) {
+  const std::string* origin = request.Header("origin");
+  const std::string* host = request.Header("host");
+  if (origin != nullptr && (host == nullptr || *origin != "http://" + *host)) {
     *status = 403;
-    return std::string("a command from another origin (") + origin + ") is refused";
+    return "a command from another origin (" + *origin + ") is refused";
   }
-  const char* site = mg_get_header(conn, "Sec-Fetch-Site");
-  if (site != nullptr && std::strcmp(site, "same-origin") != 0 && std::strcmp(site, "none") != 0) {
+  const std::string* site = request.Header("sec-fetch-site");
+  if (site != nullptr && *site != "same-origin" && *site != "none") {
     *status = 403;
-    return std::string("a command from another site (Sec-Fetch-Site: ") + site + ") is refused";
+    return "a command from another site (Sec-Fetch-Site: " + *site + ") is refused";
   }
   return "";
 }
 
 // A file of the page: one name, letters, digits, '-', '_' and one extension, from the web
 // folder only (a path that could leave it is no file of ours: 404).
-int Console::Static(mg_connection* conn, const std::string& name) {
+net::HttpResponse Console::Static(const std::string& name) {
   static const std::regex kName(R"([A-Za-z0-9_-]{1,64}\.(html|js|css|png|svg))");
-  if (!std::regex_match(name, kName)) return Reply(conn, 404, {{"error", "no such page"}});
+  if (!std::regex_match(name, kName)) return Reply(404, {{"error", "no such page"}});
   const fs::path path = fs::path(options_.web_root) / name;
   std::error_code error;
-  if (!fs::is_regular_file(path, error)) return Reply(conn, 404, {{"error", "no such page"}});
+  if (!fs::is_regular_file(path, error)) return Reply(404, {{"error", "no such page"}});
   const std::string ext = path.extension().string();
   const std::string type = ext == ".html"  ? "text/html; charset=utf-8"
                            : ext == ".js"  ? "text/javascript; charset=utf-8"
                            : ext == ".css" ? "text/css; charset=utf-8"
                            : ext == ".png" ? "image/png"
                                            : "image/svg+xml";
-  const std::vector<uint8_t> bytes = io::ReadFileBytes(path.string(), 8u << 20);
-  mg_response_header_start(conn, 200);
-  mg_response_header_add(conn, "Content-Type", type.c_str(), -1);
-  mg_response_header_add(conn, "Cache-Control", "no-store", -1);
+  Response r = ReplyBytes(type, io::ReadFileBytes(path.string(), 8u << 20));
   if (ext == ".html") {  // the page's scripts, styles and streams then carry the token
-    const std::string cookie = "planegrip_token=" + token_ + "; Path=/; HttpOnly; SameSite=Strict";
-    mg_response_header_add(conn, "Set-Cookie", cookie.c_str(), -1);
+    r.headers.emplace_back("Set-Cookie",
+                           "planegrip_token=" + token_ + "; Path=/; HttpOnly; SameSite=Strict");
   }
-  mg_response_header_add(conn, "Content-Length", std::to_string(bytes.size()).c_str(), -1);
-  mg_response_header_send(conn);
-  mg_write(conn, bytes.data(), bytes.size());
-  return 200;
+  return r;
 }
 
-// Server-sent events: every event of the mission from `since` on, as each arrives, until the
-// client goes or the server stops; a comment every second keeps the connection alive.
-int Console::Events(mg_connection* conn, const Request& request) {
-  char since_text[16] = "0", run_text[16] = "-1", poll_text[4] = "";
-  mg_get_var(request.query.c_str(), request.query.size(), "since", since_text, sizeof since_text);
-  mg_get_var(request.query.c_str(), request.query.size(), "run", run_text, sizeof run_text);
-  mg_get_var(request.query.c_str(), request.query.size(), "poll", poll_text, sizeof poll_text);
-  if (std::strcmp(poll_text, "1") == 0) {
+// Server-sent events: every event of the mission from `since` on, then each as it arrives
+// (the server sends what Append publishes), until the client goes or the server stops;
+// `event: reset` when a new mission starts; a comment each quiet second keeps it alive.
+net::HttpResponse Console::Events(const Request& request) {
+  const auto number = [&](const char* name, long fallback) {
+    const std::optional<std::string> text = net::QueryValue(request.query, name);
+    return text ? std::strtol(text->c_str(), nullptr, 10) : fallback;
+  };
+  const long since = std::max(0L, number("since", 0));
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (net::QueryValue(request.query, "poll") == std::optional<std::string>("1")) {
     // The page's way: the events since `since` of run `run`, answered at once. It holds no
     // connection open, so any number of tabs fits a browser's six connections to a host (six
     // streams held them all, and a seventh tab's E-STOP waited for ever).
-    const long since = std::max(0L, std::strtol(since_text, nullptr, 10));
-    const long run = std::strtol(run_text, nullptr, 10);
-    std::lock_guard<std::mutex> lock(mutex_);
+    const long run = number("run", -1);
     const bool reset = run != runs_;
     nlohmann::json events = nlohmann::json::array();
     for (size_t k = reset ? 0 : static_cast<size_t>(since); k < events_.size(); ++k) {
       events.push_back(events_[k]);
     }
-    return Reply(conn, 200, {{"run", runs_}, {"reset", reset}, {"events", events}});
+    return Reply(200, {{"run", runs_}, {"reset", reset}, {"events", events}});
   }
-  // Watching yields to the mission: this thread runs at a lower priority (nice 10) while it
-  // streams, so twenty watchers waking at each event do not hold the mission's thread off the
-  // cores (docs/BENCHMARK.md: console_load_bench). Back to its own after, where allowed.
-  const pid_t thread = static_cast<pid_t>(syscall(SYS_gettid));
-  const int own_nice = getpriority(PRIO_PROCESS, thread);
-  setpriority(PRIO_PROCESS, thread, 10);
-  struct Restore {
-    pid_t thread;
-    int nice;
-    ~Restore() { setpriority(PRIO_PROCESS, thread, nice); }
-  } restore{thread, own_nice};
-  size_t next = static_cast<size_t>(std::max(0L, std::strtol(since_text, nullptr, 10)));
-  mg_response_header_start(conn, 200);
-  mg_response_header_add(conn, "Content-Type", "text/event-stream", -1);
-  mg_response_header_add(conn, "Cache-Control", "no-store", -1);
-  mg_response_header_send(conn);
-  int generation = -1;
-  for (;;) {
-    std::vector<std::string> out;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      if (generation < 0) generation = runs_;
-      changed_.wait_for(lock, std::chrono::seconds(1), [&] {
-        return stopping_.load() || events_.size() > next || runs_ != generation;
-      });
-      if (stopping_) return 200;
-      if (runs_ != generation) {  // a new mission: start its events from the first
-        generation = runs_;
-        next = 0;
-        out.push_back("event: reset\ndata: {}\n\n");
-      }
-      for (; next < event_chunks_.size(); ++next) out.push_back(event_chunks_[next]);
-    }
-    if (out.empty()) out.push_back(": alive\n\n");
-    for (const std::string& chunk : out) {
-      if (mg_write(conn, chunk.data(), chunk.size()) <= 0) return 200;  // the client went
-    }
+  net::HttpServer* server = server_;
+  if (server == nullptr) return Reply(503, {{"error", "the server is starting"}});
+  Response r;
+  r.content_type = "text/event-stream";
+  r.headers = {{"Cache-Control", "no-store"}};
+  // Opened under mutex_, where Append publishes: no event is missed or sent twice.
+  r.stream_id = server->OpenStream();
+  if (r.stream_id < 0) {
+    return Reply(503, {{"error", "too many event streams open (the page polls instead)"}});
   }
+  for (size_t k = static_cast<size_t>(since); k < event_chunks_.size(); ++k) {
+    r.body += event_chunks_[k];
+  }
+  return r;
 }
 
 RobotSession Console::OpenRobot(const Pose2& start, unsigned seed) const {
@@ -551,7 +523,9 @@ void Console::RunMission(unsigned seed) {
     fs::create_directories(out_dir);
     const RobotSession session = OpenRobot(scene.robot_start, seed);
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      // An emergency stop sets estop_ before it looks for the robot here: one of the two
+      // sends the stop.
+      std::lock_guard<std::mutex> lock(link_mutex_);
       link_robot_ = session.link.get();
       if (link_robot_ != nullptr && estop_.load()) link_robot_->EmergencyStop();
     }
@@ -559,7 +533,7 @@ void Console::RunMission(unsigned seed) {
     struct Forget {
       Console* console;
       ~Forget() {
-        std::lock_guard<std::mutex> lock(console->mutex_);
+        std::lock_guard<std::mutex> lock(console->link_mutex_);
         console->link_robot_ = nullptr;
       }
     } forget{this};
@@ -618,28 +592,25 @@ void Console::RunMission(unsigned seed) {
   // An emergency stop that came at any time during the mission, its last moment included,
   // keeps the console stopped until a reset.
   std::lock_guard<std::mutex> lock(mutex_);
-  link_robot_ = nullptr;
   run_dir_ = out_dir;
   status_ = estop_.load() ? "stopped" : "finished";
-  done["seq"] = static_cast<int>(events_.size());
-  event_chunks_.push_back("data: " + done.dump() + "\n\n");
-  events_.push_back(std::move(done));
-  changed_.notify_all();
+  Append(std::move(done));
 }
 
-int Console::Command(mg_connection* conn, const Request& request, const nlohmann::json& body) {
+net::HttpResponse Console::Command(const Request& request, const nlohmann::json& body) {
   const std::string& path = request.path;
   std::unique_lock<std::mutex> lock(mutex_);
   const bool running = status_ == "running";
   if (path == "/api/start") {
-    if (running) return Reply(conn, 409, {{"error", "a mission is running"}});
+    if (running) return Reply(409, {{"error", "a mission is running"}});
+    if (closing_) return Reply(503, {{"error", "the console is stopping"}});
     if (status_ == "stopped") {
-      return Reply(conn, 409, {{"error", "emergency-stopped: reset first (POST /api/reset)"}});
+      return Reply(409, {{"error", "emergency-stopped: reset first (POST /api/reset)"}});
     }
     unsigned seed = setup_.settings.scene.seed;
     if (body.contains("seed")) {
       if (!body["seed"].is_number_unsigned() || body["seed"].get<uint64_t>() > 4294967295ull) {
-        return Reply(conn, 400, {{"error", "seed must be an integer in [0, 2^32)"}});
+        return Reply(400, {{"error", "seed must be an integer in [0, 2^32)"}});
       }
       seed = body["seed"].get<unsigned>();
     }
@@ -650,42 +621,44 @@ int Console::Command(mg_connection* conn, const Request& request, const nlohmann
     events_.clear();
     event_chunks_.clear();
     view_pngs_.clear();
-    changed_.notify_all();
+    if (server_ != nullptr) server_.load()->Publish("event: reset\ndata: {}\n\n");
     lock.unlock();
     if (mission_.joinable()) mission_.join();
     mission_ = std::thread(&Console::RunMission, this, seed);
-    return Reply(conn, 202, {{"status", "running"}, {"run", run}});
+    return Reply(202, {{"status", "running"}, {"run", run}});
   }
   if (path == "/api/abort") {
-    if (!running) return Reply(conn, 409, {{"error", "no mission is running"}});
+    if (!running) return Reply(409, {{"error", "no mission is running"}});
     abort_ = true;
-    return Reply(conn, 202, {{"status", "aborting"}});
+    return Reply(202, {{"status", "aborting"}});
   }
   if (path == "/api/estop") {
     // Latched until a reset, whenever it comes: while idle, running, or as a mission ends
     // (the mission's end reads estop_ under this lock and keeps the status stopped).
     estop_ = true;
     if (!running) status_ = "stopped";
-    if (link_robot_ != nullptr) link_robot_->EmergencyStop();  // now, from this thread
-    return Reply(conn, 200, {{"status", "stopped"}});
+    lock.unlock();
+    // Now, from this thread (the server's urgent lane), and outside mutex_: the link's STOP
+    // may wait for its acknowledgement while the page goes on reading the state.
+    std::lock_guard<std::mutex> link_lock(link_mutex_);
+    if (link_robot_ != nullptr) link_robot_->EmergencyStop();
+    return Reply(200, {{"status", "stopped"}});
   }
   if (path == "/api/reset") {
-    if (running) return Reply(conn, 409, {{"error", "a mission is running"}});
+    if (running) return Reply(409, {{"error", "a mission is running"}});
     status_ = "idle";
     estop_ = false;
-    return Reply(conn, 200, {{"status", "idle"}});
+    return Reply(200, {{"status", "idle"}});
   }
   if (path == "/api/drive") {
-    if (running) return Reply(conn, 409, {{"error", "a mission is running"}});
-    if (status_ == "stopped")
-      return Reply(conn, 409, {{"error", "emergency-stopped: reset first"}});
+    if (running) return Reply(409, {{"error", "a mission is running"}});
+    if (status_ == "stopped") return Reply(409, {{"error", "emergency-stopped: reset first"}});
     // {"forward_m": d} or {"turn_deg": a}: one of them, small steps.
     const bool forward = body.contains("forward_m"), turn = body.contains("turn_deg");
     const char* key = forward ? "forward_m" : "turn_deg";
     if (forward == turn || !body[key].is_number() || !std::isfinite(body[key].get<double>()) ||
         std::abs(body[key].get<double>()) > (forward ? 0.5 : 90.0)) {
-      return Reply(conn, 400,
-                   {{"error", "give forward_m in [-0.5, 0.5] or turn_deg in [-90, 90]"}});
+      return Reply(400, {{"error", "give forward_m in [-0.5, 0.5] or turn_deg in [-90, 90]"}});
     }
     if (OverLink()) {  // the real robot moves: its odometry is the next mission's frame
       const double step = body[key].get<double>();
@@ -695,9 +668,9 @@ int Console::Command(mg_connection* conn, const Request& request, const nlohmann
         const Pose2 at = session.robot()->Odometry();
         const Pose2 to =
             forward ? at * Pose2{{step, 0.0}, 0.0} : at * Pose2{{0, 0}, step / kRadToDeg};
-        return Reply(conn, 200, {{"moved_to", PoseJson(session.robot()->MoveTo(to))}});
+        return Reply(200, {{"moved_to", PoseJson(session.robot()->MoveTo(to))}});
       } catch (const std::exception& e) {
-        return Reply(conn, 503, {{"error", e.what()}});
+        return Reply(503, {{"error", e.what()}});
       }
     }
     Pose2 moved = start_pose_;
@@ -712,59 +685,52 @@ int Console::Command(mg_connection* conn, const Request& request, const nlohmann
     try {
       sim::CheckSceneAgainstRobot(check, setup_.model, "drive");
     } catch (const InputError&) {
-      return Reply(conn, 409, {{"error", "the robot would run into the object"}});
+      return Reply(409, {{"error", "the robot would run into the object"}});
     }
     start_pose_ = moved;
-    return Reply(conn, 200, {{"start", PoseJson(start_pose_)}});
+    return Reply(200, {{"start", PoseJson(start_pose_)}});
   }
-  return Reply(conn, 404, {{"error", "no such command"}});
+  return Reply(404, {{"error", "no such command"}});
 }
 
-int Console::Handle(mg_connection* conn) {
-  const mg_request_info* info = mg_get_request_info(conn);
-  Request request;
-  request.method = info->request_method ? info->request_method : "";
-  request.path = info->local_uri ? info->local_uri : "";
-  request.query = info->query_string ? info->query_string : "";
+net::HttpResponse Console::Handle(const Request& request) {
   // A Host that is not this console's: a page of a rebound DNS name. Nothing is served.
-  const char* host = mg_get_header(conn, "Host");
-  if (host == nullptr || !HostAllowed(host)) {
-    return Reply(conn, 421,
-                 {{"error", "this console does not answer to that Host (see --allow-host)"}});
+  const std::string* host = request.Header("host");
+  if (host == nullptr || !HostAllowed(*host)) {
+    return Reply(421, {{"error", "this console does not answer to that Host (see --allow-host)"}});
   }
-  if (!Authorised(conn, request)) {
+  if (!Authorised(request)) {
     if (request.method == "GET" && (request.path == "/" || request.path == "/index.html")) {
       // The page itself says so, for a browser opened without the token.
       static const std::string page =
           "<!doctype html><title>planegrip: access refused</title><h1>Access refused</h1>"
           "<p id=refused>This console needs its token: open the URL that <code>planegrip "
           "serve</code> printed (it ends in <code>?token=...</code>).</p>";
-      mg_response_header_start(conn, 401);
-      mg_response_header_add(conn, "Content-Type", "text/html; charset=utf-8", -1);
-      mg_response_header_add(conn, "Content-Length", std::to_string(page.size()).c_str(), -1);
-      mg_response_header_send(conn);
-      mg_write(conn, page.data(), page.size());
-      return 401;
+      Response r;
+      r.status = 401;
+      r.content_type = "text/html; charset=utf-8";
+      r.body = page;
+      return r;
     }
-    return Reply(conn, 401, {{"error", "a missing or wrong token"}});
+    return Reply(401, {{"error", "a missing or wrong token"}});
   }
   if (request.method == "GET") {
-    if (request.path == "/" || request.path == "/index.html") return Static(conn, "index.html");
-    if (request.path.rfind("/static/", 0) == 0) return Static(conn, request.path.substr(8));
+    if (request.path == "/" || request.path == "/index.html") return Static("index.html");
+    if (request.path.rfind("/static/", 0) == 0) return Static(request.path.substr(8));
     if (request.path == "/api/state") {
       std::lock_guard<std::mutex> lock(mutex_);
-      return Reply(conn, 200, State());
+      return Reply(200, State());
     }
-    if (request.path == "/api/events") return Events(conn, request);
+    if (request.path == "/api/events") return Events(request);
     if (request.path == "/api/preview.png") {
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (status_ == "running") return Reply(conn, 409, {{"error", "a mission is running"}});
+        if (status_ == "running") return Reply(409, {{"error", "a mission is running"}});
       }
       try {
-        return ReplyBytes(conn, "image/png", Preview());
+        return ReplyBytes("image/png", Preview());
       } catch (const std::runtime_error& e) {  // the link's robot did not answer
-        return Reply(conn, 503, {{"error", e.what()}});
+        return Reply(503, {{"error", e.what()}});
       }
     }
     static const std::regex kView(R"(/api/views/([0-9]{1,3})\.png)");
@@ -776,8 +742,8 @@ int Console::Handle(mg_connection* conn) {
         const size_t k = std::stoul(m[1]);
         if (k < view_pngs_.size()) png = view_pngs_[k];
       }
-      if (png.empty()) return Reply(conn, 404, {{"error", "no such view"}});
-      return ReplyBytes(conn, "image/png", png);
+      if (png.empty()) return Reply(404, {{"error", "no such view"}});
+      return ReplyBytes("image/png", png);
     }
     static const std::regex kFile(R"(/api/files/([A-Za-z0-9_-]{1,64}\.(json|png|svg|ply|csv)))");
     if (std::regex_match(request.path, m, kFile)) {
@@ -789,49 +755,30 @@ int Console::Handle(mg_connection* conn) {
       const fs::path path = fs::path(dir) / m[1].str();
       std::error_code error;
       if (dir.empty() || !fs::is_regular_file(path, error)) {
-        return Reply(conn, 404, {{"error", "no such file of the last mission"}});
+        return Reply(404, {{"error", "no such file of the last mission"}});
       }
       const std::string ext = m[2];
       const std::string type = ext == "json"  ? "application/json"
                                : ext == "png" ? "image/png"
                                : ext == "svg" ? "image/svg+xml"
                                               : "text/plain";
-      return ReplyBytes(conn, type, io::ReadFileBytes(path.string(), 64u << 20));
+      return ReplyBytes(type, io::ReadFileBytes(path.string(), 64u << 20));
     }
-    return Reply(conn, 404, {{"error", "no such path"}});
+    return Reply(404, {{"error", "no such path"}});
   }
-  if (request.method != "POST") return Reply(conn, 405, {{"error", "GET or POST only"}});
-  if (request.path.rfind("/api/", 0) != 0) return Reply(conn, 404, {{"error", "no such command"}});
+  if (request.method != "POST") return Reply(405, {{"error", "GET or POST only"}});
+  if (request.path.rfind("/api/", 0) != 0) return Reply(404, {{"error", "no such command"}});
   int refused_status = 0;
-  const std::string refused = RefusedCommand(conn, &refused_status);
-  if (!refused.empty()) return Reply(conn, refused_status, {{"error", refused}});
-  if (info->content_length > static_cast<long long>(kMaxBodyBytes)) {
-    return Reply(conn, 413, {{"error", "a command's body is at most 4096 bytes"}});
-  }
-  std::string body(kMaxBodyBytes + 1, '\0');
-  size_t have = 0;
-  for (int n; have < body.size() && (n = mg_read(conn, &body[have], body.size() - have)) > 0;) {
-    have += static_cast<size_t>(n);
-  }
-  if (have > kMaxBodyBytes)
-    return Reply(conn, 413, {{"error", "a command's body is at most 4096 bytes"}});
-  body.resize(have);
-  const nlohmann::json json =
-      body.empty() ? nlohmann::json::object() : nlohmann::json::parse(body, nullptr, false);
+  const std::string refused = RefusedCommand(request, &refused_status);
+  if (!refused.empty()) return Reply(refused_status, {{"error", refused}});
+  // The body's size was bounded by the server (413 beyond kMaxBodyBytes).
+  const nlohmann::json json = request.body.empty()
+                                  ? nlohmann::json::object()
+                                  : nlohmann::json::parse(request.body, nullptr, false);
   if (json.is_discarded() || !json.is_object()) {
-    return Reply(conn, 400, {{"error", "the body must be a JSON object"}});
+    return Reply(400, {{"error", "the body must be a JSON object"}});
   }
-  return Command(conn, request, json);
-}
-
-int HandleRequest(mg_connection* conn, void* console) {
-  try {
-    return static_cast<Console*>(console)->Handle(conn);
-  } catch (const std::exception& e) {  // never out of CivetWeb's thread
-    std::fprintf(stderr, "planegrip serve: request failed: %s\n", e.what());
-    mg_send_http_error(conn, 500, "%s", "internal error");
-    return 500;
-  }
+  return Command(request, json);
 }
 
 }  // namespace
@@ -885,22 +832,32 @@ int RunServe(const ServeOptions& options) {
   if (error) throw InputError(options.out_dir + ": cannot create (" + error.message() + ")");
 
   Console console(options, setup, token);
-  mg_init_library(0);
-  const std::string ports = host + ":" + bind[2].str();
-  const char* civet_options[] = {
-      "listening_ports",   ports.c_str(), "num_threads", "64", "request_timeout_ms", "10000",
-      "max_request_size",  "16384",  // headers
-      "enable_keep_alive", "no",          nullptr};
-  mg_callbacks callbacks{};
-  mg_context* ctx = mg_start(&callbacks, nullptr, civet_options);
-  if (ctx == nullptr) {
-    mg_exit_library();
-    throw InputError("--bind: cannot listen on " + ports + " (in use, or not this machine's)");
+  // Every connection is a descriptor: the soft limit raised to the hard one (up to 8192), so
+  // that the server's connection limit, not the process's, decides (docs/console.md).
+  rlimit files{};
+  if (getrlimit(RLIMIT_NOFILE, &files) == 0 && files.rlim_cur < files.rlim_max) {
+    files.rlim_cur = std::min<rlim_t>(files.rlim_max, 8192);
+    setrlimit(RLIMIT_NOFILE, &files);
   }
-  mg_set_request_handler(ctx, "/", HandleRequest, &console);
-  mg_server_port port{};
-  mg_get_server_ports(ctx, 1, &port);
-  console.SetPort(port.port);
+  net::HttpServerConfig server_config;
+  server_config.host = host;
+  server_config.port = std::stoi(bind[2]);
+  server_config.limits.max_body_bytes = kMaxBodyBytes;
+  const std::string ports = host + ":" + bind[2].str();
+  std::unique_ptr<net::HttpServer> server;
+  try {
+    server = std::make_unique<net::HttpServer>(
+        server_config, [&console](const net::HttpRequest& r) { return console.Handle(r); },
+        [](const net::HttpRequest& r) {  // E-STOP and abort: ahead of anything slow
+          return r.method == "POST" && (r.path == "/api/estop" || r.path == "/api/abort");
+        });
+  } catch (const std::runtime_error& e) {
+    throw InputError("--bind: " + std::string(e.what()) + " (in use, or not this machine's)");
+  }
+  console.SetServer(server.get());
+  struct {
+    int port;
+  } port{server->port()};
   if (host != "127.0.0.1") {
     std::fprintf(stderr,
                  "planegrip serve: warning: listening on %s, not only this machine: anyone "
@@ -915,10 +872,9 @@ int RunServe(const ServeOptions& options) {
   std::signal(SIGINT, OnServeSignal);
   std::signal(SIGTERM, OnServeSignal);
   while (!g_serve_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  console.Stop();
+  console.Close();
   console.JoinMission();
-  mg_stop(ctx);
-  mg_exit_library();
+  server->Stop();
   std::printf("planegrip serve: stopped\n");
   return 0;
 }

@@ -390,6 +390,62 @@ TEST(Console, TwentyWatchersEachSeeTheWholeMission) {
   }
 }
 
+// A crowd of connections holds nothing E-STOP needs: with 300 idle or half-sent connections
+// and 200 event streams open during a mission, an authorised E-STOP is answered before any
+// of them has timed out (the server closes a half-sent request after 3 s; with CivetWeb's
+// thread per connection it was answered after 25-37 s), the mission ends robot_stopped, and
+// the streams in the crowd were served to its end. The latency itself is
+// bench/console_estop_bench's (over the link, the answer being the controller stopped).
+TEST(Console, AnEmergencyStopGetsThroughACrowdOfIdleAndStreamingConnections) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 1");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  ASSERT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 202);
+  std::vector<int> crowd;
+  for (int i = 0; i < 300; ++i) {
+    const int fd = Connect(server.port);
+    ASSERT_GE(fd, 0) << i;
+    if (i % 2 == 1) send(fd, "POST /api/estop HTTP/1.1\r\nHost: 127.0.0.1\r\nCo", 44, MSG_NOSIGNAL);
+    crowd.push_back(fd);
+  }
+  const std::string watch = "GET /api/events?token=" + t + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  std::vector<int> streams;
+  for (int i = 0; i < 200; ++i) {
+    const int fd = Connect(server.port);
+    ASSERT_GE(fd, 0) << i;
+    send(fd, watch.data(), watch.size(), MSG_NOSIGNAL);
+    streams.push_back(fd);
+  }
+  for (int fd : streams) {  // each stream's answer has begun: all 200 are open
+    char head[16] = {};
+    ASSERT_GT(recv(fd, head, sizeof head - 1, 0), 0);
+    EXPECT_EQ(std::string(head).rfind("HTTP/1.1 200", 0), 0u) << head;
+  }
+  const auto sent = std::chrono::steady_clock::now();
+  const Http estop = Request(server.port, "POST", "/api/estop", t, "{}");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  EXPECT_EQ(estop.status, 200) << estop.body;
+  EXPECT_LT(seconds, 2.5) << "the E-STOP waited for the crowd to time out";
+  const nlohmann::json end = server.WaitForEnd();
+  EXPECT_EQ(end["status"], "stopped");
+  EXPECT_EQ(end["result"]["state"], "robot_stopped") << end.dump();
+  int saw_the_end = 0;
+  for (int fd : streams) {
+    std::string text;
+    char buffer[4096];
+    for (ssize_t n; text.find("\"type\":\"done\"") == std::string::npos &&
+                    (n = recv(fd, buffer, sizeof buffer, 0)) > 0;) {
+      text.append(buffer, static_cast<size_t>(n));
+    }
+    saw_the_end += text.find("robot_stopped") != std::string::npos;
+    close(fd);
+  }
+  EXPECT_EQ(saw_the_end, 200);
+  for (int fd : crowd) close(fd);
+}
+
 // The page's way to follow a mission: the events since N of run R, answered at once (no
 // connection held), the whole of a new run when R is not the current one.
 TEST(Console, EventsArePolledWithoutHoldingAConnection) {

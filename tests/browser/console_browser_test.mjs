@@ -33,7 +33,7 @@ const url = await new Promise((resolve, reject) => {
   server.on("exit", (code) => reject(new Error("planegrip serve exited " + code)));
   setTimeout(() => reject(new Error("planegrip serve printed no URL in 30 s")), 30000);
 });
-const base = url.split("?")[0];
+const base = url.split("?")[0].replace(/\/$/, "");  // no trailing slash: base + "/x"
 const browser = await puppeteer.launch({
   executablePath: "/usr/bin/chromium",
   headless: "new",
