@@ -9,6 +9,9 @@ let run = -1, since = 0;  // the events polled so far: of which mission, how man
 let missionStart = null; // when the page saw the mission start (its clock)
 let lastPhase = "";
 let lostSince = null;    // when the server stopped answering
+// The control lock's id while this page holds it (kept over a reload of this tab only).
+let control = sessionStorage.getItem("planegrip_control") || "";
+let yours = false;       // the server says this page controls the robot
 
 function withToken(path) { return path + (path.includes("?") ? "&" : "?") + "token=" + encodeURIComponent(token); }
 
@@ -21,7 +24,8 @@ async function api(method, path, body, timeout_ms = 3000) {
   try {
     response = await fetch(path, {
       method,
-      headers: { "Authorization": "Bearer " + token, "Content-Type": "application/json" },
+      headers: { "Authorization": "Bearer " + token, "Content-Type": "application/json",
+                 ...(control ? { "X-Planegrip-Control": control } : {}) },
       body: body === undefined ? undefined : JSON.stringify(body),
       signal: abort.signal,
     });
@@ -71,9 +75,24 @@ function setStatus(status) {
   const failed = status === "finished" && result && result.state !== "carried";
   $("status").className = "status " + status + (failed ? " failed" : "");
   const running = status === "running";
-  for (const id of ["back", "forward", "left", "right", "start"]) $(id).disabled = running || status === "stopped";
-  $("abort").disabled = !running;
-  $("reset").disabled = status !== "stopped";
+  // Only the page in control commands; E-STOP is every page's.
+  for (const id of ["back", "forward", "left", "right", "start"]) $(id).disabled = !yours || running || status === "stopped";
+  $("abort").disabled = !yours || !running;
+  $("reset").disabled = !yours || status !== "stopped";
+}
+
+// Who controls the robot, from the state: this page, another (by name), or nobody.
+function showControl(c) {
+  yours = !!(c && c.yours);
+  if (!yours && control) { control = ""; sessionStorage.removeItem("planegrip_control"); }
+  $("control").textContent = yours ? `you control the robot (since ${c.since})`
+    : c && c.held ? `watching: ${c.by} controls the robot (since ${c.since})`
+    : "nobody controls the robot: take control to drive or start";
+  $("control").className = yours ? "yours" : c && c.held ? "other" : "";
+  $("take").textContent = c && c.held && !yours ? "Take over" : "Take control";
+  $("take").hidden = yours;
+  $("operator").hidden = yours;
+  $("release").hidden = !yours;
 }
 
 async function refresh() {
@@ -84,6 +103,7 @@ async function refresh() {
   connected();
   state = json;
   $("scene").textContent = "scene " + json.scene;
+  showControl(json.control);
   setStatus(json.status);
   // Before a mission (or after a drive), the camera's view from where the robot stands;
   // after one, its last view stays.
@@ -256,6 +276,24 @@ document.addEventListener("keydown", (e) => {
   if (!e.repeat) estop();
 });
 document.addEventListener("keyup", (e) => { if (e.code === "Space") e.preventDefault(); });
+$("take").onclick = async () => {
+  const over = $("take").textContent === "Take over";
+  if (over && !confirm("Another operator controls the robot. Take control from them?")) return;
+  const { status, json } = await api("POST", "/api/control",
+                                     { take: true, name: $("operator").value || "operator", force: over });
+  if (status === 200) {
+    control = json.control.id;
+    sessionStorage.setItem("planegrip_control", control);
+  }
+  $("message").textContent = status === 200 ? "" : json.error;
+  refresh();
+};
+$("release").onclick = async () => {
+  await api("POST", "/api/control", { release: true });
+  control = "";
+  sessionStorage.removeItem("planegrip_control");
+  refresh();
+};
 $("reset").onclick = async () => { await api("POST", "/api/reset", {}); $("message").textContent = ""; refresh(); };
 
 refresh().then(() => { if (!$("refused").hidden) return; poll(); });
@@ -263,7 +301,7 @@ refresh().then(() => { if (!$("refused").hidden) return; poll(); });
 setInterval(async () => {
   try {
     const { json } = await api("GET", "/api/state", undefined, 1500);
-    if (json.status) { state = json; setStatus(json.status); connected(); }
+    if (json.status) { state = json; showControl(json.control); setStatus(json.status); connected(); }
   } catch (e) { lost(e.message); }
   showPhase();
 }, 1000);

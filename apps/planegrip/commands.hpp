@@ -135,6 +135,12 @@ struct ServeOptions {
   /// Host names (besides the bound address) a request's Host header may give: the names the
   /// operator reaches the robot's PC by. Any other Host is refused (DNS rebinding).
   std::vector<std::string> allow_hosts;
+  /// The control lock lapses when its holder sends nothing for this long (its page polls
+  /// several times a second), so a closed laptop does not keep everyone else from driving.
+  double control_lapse_s = 15.0;
+  /// Over the link: how far the drive commands may move the robot in all between two
+  /// missions (the sum of their distances; turns are free).
+  double link_drive_limit_m = 3.0;
 };
 
 struct ConfigDumpOptions {

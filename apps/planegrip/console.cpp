@@ -13,9 +13,11 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -23,6 +25,7 @@
 
 #include "commands.hpp"
 #include "planegrip/core/error.hpp"
+#include "planegrip/core/polygon.hpp"
 #include "planegrip/hw/link_robot.hpp"
 #include "planegrip/hw/serial.hpp"
 #include "planegrip/io/file_bytes.hpp"
@@ -42,6 +45,11 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr size_t kMaxBodyBytes = 4096;  // every command is a small JSON object
+// Drive bounds: in the simulator the robot stays within this of the object's centre (the
+// camera's useful range; the scenes' starts are 0.5-1 m away); over the link the drive
+// commands between two missions move it at most --drive-limit in all (the operator faces it
+// to the object: a script that keeps driving is stopped there, not somewhere out of sight).
+constexpr double kMaxDriveFromObjectM = 3.0;
 constexpr double kRadToDeg = 180.0 / M_PI;
 
 std::atomic<bool> g_serve_stop{false};
@@ -181,6 +189,13 @@ class Console {
   }
 
   net::HttpResponse Handle(const net::HttpRequest& request);
+  // One operator controls (start, abort, drive, reset); any number watch. E-STOP is anyone's
+  // who holds the token. While nobody holds the lock, commands need none (a script alone).
+  struct ControlLock {
+    std::string id, name;
+    std::chrono::steady_clock::time_point seen;
+    std::string since;  // wall-clock time it was taken, for the others' pages
+  };
   void JoinMission() {
     abort_ = true;
     if (mission_.joinable()) mission_.join();
@@ -212,6 +227,11 @@ class Console {
   Response Command(const Request& request, const nlohmann::json& body);
   // An event to every stream and the list, with mutex_ held.
   void Append(nlohmann::json event);
+  // With mutex_ held: the lock (lapsed ones dropped), and whether `request` is its holder's
+  // (which keeps it alive).
+  bool HoldsControl(const Request& request);
+  nlohmann::json ControlJson(const Request& request);
+  Response Control(const Request& request, const nlohmann::json& body);
   nlohmann::json State() const;  // with mutex_ held
   std::vector<uint8_t> Preview();
   void RunMission(unsigned seed);
@@ -242,7 +262,9 @@ class Console {
   std::thread mission_;
   // The operator's requests to the mission under way (cleared as each one starts).
   std::atomic<bool> abort_{false}, estop_{false};
-  bool closing_ = false;                                 // mutex_
+  bool closing_ = false;                // mutex_
+  std::optional<ControlLock> control_;  // mutex_
+  double link_driven_m_ = 0.0;          // over the link, since the last mission (mutex_)
   std::unique_ptr<perception::PlaneDetector> detector_;  // for the views shown (mutex_)
 };
 
@@ -597,10 +619,73 @@ void Console::RunMission(unsigned seed) {
   Append(std::move(done));
 }
 
+bool Console::HoldsControl(const Request& request) {
+  if (!control_) return false;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - control_->seen > std::chrono::duration<double>(options_.control_lapse_s)) {
+    control_.reset();  // its holder has sent nothing for the lapse: gone
+    return false;
+  }
+  const std::string* given = request.Header("x-planegrip-control");
+  if (given == nullptr || !SameToken(*given, control_->id)) return false;
+  control_->seen = now;
+  return true;
+}
+
+nlohmann::json Console::ControlJson(const Request& request) {
+  const bool yours = HoldsControl(request);
+  if (!control_) return {{"held", false}};
+  return {{"held", true}, {"by", control_->name}, {"since", control_->since}, {"yours", yours}};
+}
+
+// POST /api/control: {"take": true, "name": "...", "force": false} or {"release": true}.
+net::HttpResponse Console::Control(const Request& request, const nlohmann::json& body) {
+  const bool yours = HoldsControl(request);
+  if (body.value("release", false) == true) {
+    if (!yours) return Reply(409, {{"error", "this page does not hold control"}});
+    control_.reset();
+    return Reply(200, {{"control", ControlJson(request)}});
+  }
+  if (!body.contains("take") || body["take"] != true) {
+    return Reply(400, {{"error", "give {\"take\": true} or {\"release\": true}"}});
+  }
+  if (body.contains("name") &&
+      (!body["name"].is_string() || body["name"].get<std::string>().empty() ||
+       body["name"].get<std::string>().size() > 40)) {
+    return Reply(400, {{"error", "name: a text of 1 to 40 characters"}});
+  }
+  const bool force = body.value("force", false) == true;
+  if (control_ && !yours && !force) {
+    return Reply(409, {{"error", "controlled by " + control_->name + " since " + control_->since +
+                                     " (take it over with \"force\": true)"}});
+  }
+  ControlLock taken;
+  taken.id = RandomToken();
+  taken.name = body.value("name", std::string("an operator"));
+  taken.seen = std::chrono::steady_clock::now();
+  const std::time_t now = std::time(nullptr);
+  char since[16];
+  std::strftime(since, sizeof since, "%H:%M:%S", std::localtime(&now));
+  taken.since = since;
+  control_ = taken;
+  return Reply(200, {{"control",
+                      {{"held", true},
+                       {"by", taken.name},
+                       {"since", taken.since},
+                       {"yours", true},
+                       {"id", taken.id}}}});
+}
+
 net::HttpResponse Console::Command(const Request& request, const nlohmann::json& body) {
   const std::string& path = request.path;
   std::unique_lock<std::mutex> lock(mutex_);
   const bool running = status_ == "running";
+  if (path == "/api/control") return Control(request, body);
+  // Everything but E-STOP is the controlling operator's, when one holds the lock.
+  if (path != "/api/estop" && !HoldsControl(request) && control_) {
+    return Reply(423, {{"error", "controlled by " + control_->name + " since " + control_->since +
+                                     ": take control first (POST /api/control)"}});
+  }
   if (path == "/api/start") {
     if (running) return Reply(409, {{"error", "a mission is running"}});
     if (closing_) return Reply(503, {{"error", "the console is stopping"}});
@@ -615,6 +700,7 @@ net::HttpResponse Console::Command(const Request& request, const nlohmann::json&
       seed = body["seed"].get<unsigned>();
     }
     status_ = "running";
+    link_driven_m_ = 0.0;
     const int run = ++runs_;
     abort_ = false;
     estop_ = false;
@@ -662,6 +748,15 @@ net::HttpResponse Console::Command(const Request& request, const nlohmann::json&
     }
     if (OverLink()) {  // the real robot moves: its odometry is the next mission's frame
       const double step = body[key].get<double>();
+      if (forward && link_driven_m_ + std::abs(step) > options_.link_drive_limit_m + 1e-9) {
+        char why[200];
+        std::snprintf(why, sizeof why,
+                      "drive: at most %.2f m in all between missions over the link (%.2f m "
+                      "driven): start a mission, or go to the robot",
+                      options_.link_drive_limit_m, link_driven_m_);
+        return Reply(409, {{"error", why}});
+      }
+      if (forward) link_driven_m_ += std::abs(step);
       lock.unlock();
       try {
         const RobotSession session = OpenRobot(Pose2{}, 0);
@@ -679,6 +774,11 @@ net::HttpResponse Console::Command(const Request& request, const nlohmann::json&
                           Eigen::Vector2d(std::cos(moved.yaw_rad), std::sin(moved.yaw_rad));
     } else {
       moved.yaw_rad = WrapAngle(moved.yaw_rad + body[key].get<double>() / kRadToDeg);
+    }
+    const Eigen::Vector2d object =
+        PolygonCentroid(sim::ObjectFootprint(setup_.settings.scene.object));
+    if ((moved.position_m - object).norm() > kMaxDriveFromObjectM) {
+      return Reply(409, {{"error", "drive: the robot would be more than 3 m from the object"}});
     }
     sim::Scene check = setup_.settings.scene;
     check.robot_start = moved;
@@ -715,11 +815,17 @@ net::HttpResponse Console::Handle(const Request& request) {
     return Reply(401, {{"error", "a missing or wrong token"}});
   }
   if (request.method == "GET") {
+    if (request.path == "/api/events") {  // the holder's polls keep its lock alive
+      std::lock_guard<std::mutex> lock(mutex_);
+      HoldsControl(request);
+    }
     if (request.path == "/" || request.path == "/index.html") return Static("index.html");
     if (request.path.rfind("/static/", 0) == 0) return Static(request.path.substr(8));
     if (request.path == "/api/state") {
       std::lock_guard<std::mutex> lock(mutex_);
-      return Reply(200, State());
+      nlohmann::json state = State();
+      state["control"] = ControlJson(request);
+      return Reply(200, state);
     }
     if (request.path == "/api/events") return Events(request);
     if (request.path == "/api/preview.png") {

@@ -227,6 +227,17 @@ int main(int argc, char** argv) {
                         "(repeatable; any other Host header is refused)");
   serve_cmd->add_option("--out", serve.out_dir, "Each mission's outputs, in run-N/");
   serve_cmd
+      ->add_option("--control-lapse", serve.control_lapse_s,
+                   "Seconds without a request from the operator in control before the control "
+                   "lock lapses (default 15)")
+      ->check(FiniteIn(0.5, 3600.0));
+  serve_cmd
+      ->add_option("--drive-limit", serve.link_drive_limit_m,
+                   "Over the link: metres the drive commands may move the robot in all between "
+                   "two missions (default 3)")
+      ->check(FiniteIn(0.0, 100.0))
+      ->needs(serve_link);
+  serve_cmd
       ->add_option("--pace", serve.pace,
                    "The simulated robot's speed against real time (default 1; 0: flat out)")
       ->check(FiniteIn(0.0, 100.0));

@@ -166,7 +166,7 @@ void LinkRobot::Run() {
       const auto type = static_cast<link::MessageType>(frame.type);
       if (type == link::MessageType::kTelemetry) {
         link::Telemetry t;
-        if (!link::Decode(frame.body, frame.body_length, &t) || lost_) continue;
+        if (!link::Decode(frame.body, frame.body_length, &t) || lost_ || !hello_acked_) continue;
         // Once the host has sent STOP nothing more is commanded (and the emulator's base
         // reports a stopped move's end at once).
         const std::string implausible = stopped_ ? std::string() : Implausible(t);
@@ -197,6 +197,8 @@ void LinkRobot::Run() {
             pending_type_ == static_cast<uint8_t>(link::MessageType::kHello) &&
             (h.version != link::kProtocolVersion || h.hello_seq == pending_seq_)) {
           hello_ack_ = h;
+          hello_acked_ = true;
+          have_telemetry_ = false;  // the next telemetry starts the checks afresh
           answered_ = true;
           answer_ = h.version == link::kProtocolVersion ? link::AckResult::kOk
                                                         : link::AckResult::kBadVersion;
@@ -291,11 +293,17 @@ Pose2 LinkRobot::Odometry() const {
 }
 
 Pose2 LinkRobot::MoveTo(const Pose2& target) {
-  // Turn towards the target, drive to it, turn to its heading: from where odometry is.
+  // Turn towards the target, drive to it, turn to its heading: from where odometry is. A
+  // target behind is reached backing up (a negative distance), not by turning round twice:
+  // the operator's "back 5 cm" took 13 s of turning.
   const Pose2 here = Odometry();
   const Eigen::Vector2d d = target.position_m - here.position_m;
-  const double distance = d.norm();
-  const double heading = distance > 1e-6 ? std::atan2(d.y(), d.x()) : here.yaw_rad;
+  double distance = d.norm();
+  double heading = distance > 1e-6 ? std::atan2(d.y(), d.x()) : here.yaw_rad;
+  if (std::abs(WrapAngle(heading - here.yaw_rad)) > M_PI / 2) {
+    heading = WrapAngle(heading + M_PI);
+    distance = -distance;
+  }
   link::Move move;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -321,7 +329,7 @@ Pose2 LinkRobot::MoveTo(const Pose2& target) {
   }
   // Wait until the move is done, as long as the motion takes and a few seconds more.
   const double expected_s = (std::abs(first) + std::abs(last)) / config_.turn_rate_rad_s +
-                            distance / config_.move_speed_m_s;
+                            std::abs(distance) / config_.move_speed_m_s;
   std::unique_lock<std::mutex> lock(mutex_);
   const bool done = telemetry_arrived_.wait_for(
       lock, std::chrono::milliseconds(static_cast<int64_t>(1000 * expected_s) + 3000), [&] {

@@ -173,6 +173,96 @@ TEST(Console, AForeignHostIsServedNothing) {
   }
 }
 
+// One operator controls, the others watch: with the lock taken, another page's start,
+// drive, abort and reset are refused 423 and change nothing, its E-STOP is taken; the holder
+// commands; a take-over needs "force"; the lock lapses when its holder goes quiet.
+TEST(Console, TheControlLockLetsOneOperatorCommandAndEveryoneStop) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 0 --control-lapse 1");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  const auto post = [&](const std::string& path, const std::string& body,
+                        const std::string& control = "") {
+    std::string headers = "Host: 127.0.0.1\r\nAuthorization: Bearer " + t +
+                          "\r\nContent-Type: application/json\r\n";
+    if (!control.empty()) headers += "X-Planegrip-Control: " + control + "\r\n";
+    return testing::WithHeaders(server.port, "POST", path, headers, body);
+  };
+  const auto state = [&](const std::string& control = "") {
+    std::string headers = "Host: 127.0.0.1\r\nAuthorization: Bearer " + t + "\r\n";
+    if (!control.empty()) headers += "X-Planegrip-Control: " + control + "\r\n";
+    return Json(testing::WithHeaders(server.port, "GET", "/api/state", headers));
+  };
+  EXPECT_EQ(state()["control"]["held"], false);
+  // Nobody holds it: a script alone commands without one.
+  EXPECT_EQ(post("/api/drive", R"({"turn_deg": 2})").status, 200);
+  const Http taken = post("/api/control", R"({"take": true, "name": "laptop"})");
+  ASSERT_EQ(taken.status, 200) << taken.body;
+  const std::string id = Json(taken)["control"]["id"];
+  ASSERT_EQ(id.size(), 32u);
+  const nlohmann::json start = state()["start"];
+  for (const char* path : {"/api/start", "/api/abort", "/api/reset"}) {
+    const Http r = post(path, "{}");
+    EXPECT_EQ(r.status, 423) << path << ": " << r.body;
+    EXPECT_NE(r.body.find("laptop"), std::string::npos) << r.body;
+  }
+  EXPECT_EQ(post("/api/drive", R"({"forward_m": 0.05})").status, 423);
+  EXPECT_EQ(post("/api/drive", R"({"forward_m": 0.05})", "0123456789abcdef0123456789abcdef").status,
+            423);  // a guessed id
+  EXPECT_EQ(state()["start"], start);  // nothing moved
+  EXPECT_EQ(state()["status"], "idle");
+  // The watcher sees who controls; the holder sees that it does.
+  EXPECT_EQ(state()["control"]["by"], "laptop");
+  EXPECT_EQ(state()["control"]["yours"], false);
+  EXPECT_EQ(state(id)["control"]["yours"], true);
+  // A second take is refused without force, and takes over with it.
+  EXPECT_EQ(post("/api/control", R"({"take": true, "name": "phone"})").status, 409);
+  EXPECT_EQ(post("/api/control", R"({"take": true, "name": ""})").status, 400);
+  EXPECT_EQ(post("/api/control", R"({"take": "yes"})").status, 400);
+  // E-STOP is anyone's, and the stop is the holder's to reset.
+  EXPECT_EQ(post("/api/estop", "{}").status, 200);
+  EXPECT_EQ(post("/api/reset", "{}").status, 423);
+  EXPECT_EQ(post("/api/reset", "{}", id).status, 200);
+  EXPECT_EQ(post("/api/drive", R"({"forward_m": 0.05})", id).status, 200);
+  const Http over = post("/api/control", R"({"take": true, "name": "phone", "force": true})");
+  ASSERT_EQ(over.status, 200);
+  const std::string phone = Json(over)["control"]["id"];
+  EXPECT_EQ(post("/api/drive", R"({"forward_m": 0.05})", id).status, 423);  // the laptop lost it
+  EXPECT_EQ(post("/api/control", R"({"release": true})", id).status, 409);
+  EXPECT_EQ(post("/api/drive", R"({"forward_m": -0.05})", phone).status, 200);
+  EXPECT_EQ(post("/api/control", R"({"release": true})", phone).status, 200);
+  EXPECT_EQ(state()["control"]["held"], false);
+  // Taken again, then left quiet beyond the lapse (1 s here): gone.
+  ASSERT_EQ(post("/api/control", R"({"take": true})").status, 200);
+  EXPECT_EQ(post("/api/drive", R"({"turn_deg": 1})").status, 423);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_EQ(state()["control"]["held"], false);
+  EXPECT_EQ(post("/api/drive", R"({"turn_deg": 1})").status, 200);
+}
+
+// Driving is bounded by the scene: the robot stays within 3 m of the object.
+TEST(Console, DrivingIsBoundedByTheScene) {
+  testing::TempDir dir;
+  Server server(dir, "--pace 0");
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  ASSERT_EQ(Request(server.port, "POST", "/api/drive", t, R"({"turn_deg": 90})").status, 200);
+  ASSERT_EQ(Request(server.port, "POST", "/api/drive", t, R"({"turn_deg": 90})").status, 200);
+  int moved = 0;
+  Http last;
+  for (int i = 0; i < 40; ++i) {  // away from the object, 0.5 m at a time
+    last = Request(server.port, "POST", "/api/drive", t, R"({"forward_m": 0.5})");
+    if (last.status != 200) break;
+    ++moved;
+  }
+  EXPECT_EQ(last.status, 409);
+  EXPECT_NE(last.body.find("3 m from the object"), std::string::npos) << last.body;
+  EXPECT_GE(moved, 3);
+  EXPECT_LE(moved, 8);
+  const nlohmann::json start = Json(Request(server.port, "GET", "/api/state", t))["start"];
+  EXPECT_LT(std::hypot(start["x_m"].get<double>(), start["y_m"].get<double>()), 4.0);
+}
+
 // An emergency stop is latched whenever it comes: while idle nothing starts until a reset.
 TEST(Console, AnEmergencyStopWhileIdleIsLatchedUntilAReset) {
   testing::TempDir dir;

@@ -160,5 +160,31 @@ TEST(ConsoleOverTheLink, ItsEmergencyStopReachesTheController) {
   EXPECT_FALSE(truth["physics"]["carried"].get<bool>());
 }
 
+// Over the link the drive commands move the real robot; between two missions they move it
+// at most --drive-limit in all (3 m unless told; 0.25 m here), and the one beyond is refused
+// before anything is sent.
+TEST(ConsoleOverTheLink, DrivingIsBoundedBetweenMissions) {
+  testing::TempDir dir;
+  Emulator emulator(dir, "");
+  testing::Server server(dir, "--drive-limit 0.25", "--link " + emulator.Pty());
+  ASSERT_GT(server.port, 0) << server.Log();
+  const std::string& t = server.token;
+  for (const char* step : {"0.1", "-0.1"}) {
+    const testing::Http r = testing::Request(server.port, "POST", "/api/drive", t,
+                                             std::string("{\"forward_m\": ") + step + "}");
+    ASSERT_EQ(r.status, 200) << step << ": " << r.body;
+  }
+  const testing::Http beyond =
+      testing::Request(server.port, "POST", "/api/drive", t, R"({"forward_m": 0.1})");
+  EXPECT_EQ(beyond.status, 409);
+  EXPECT_NE(
+      beyond.body.find("at most 0.25 m in all between missions over the link (0.20 m driven)"),
+      std::string::npos)
+      << beyond.body;
+  // Turning in place is not travel.
+  EXPECT_EQ(testing::Request(server.port, "POST", "/api/drive", t, R"({"turn_deg": 5})").status,
+            200);
+}
+
 }  // namespace
 }  // namespace planegrip

@@ -66,6 +66,14 @@ try {
   // With it: start, watch to the end.
   await page.goto(url);
   await page.waitForFunction(() => document.getElementById("status").textContent === "idle", { timeout: 20000 });
+  // Nobody controls: nothing but E-STOP may be pressed until this page takes control.
+  if (!(await page.evaluate(() => document.getElementById("start").disabled))) {
+    fail("start was enabled before the page took control");
+  }
+  await page.evaluate(() => { document.getElementById("operator").value = "laptop"; });
+  await page.click("#take");
+  await page.waitForFunction(() => document.getElementById("control").textContent.startsWith("you control") &&
+    !document.getElementById("start").disabled, { timeout: 5000 });
   await page.click("#start");
   await page.waitForFunction(() => document.getElementById("status").textContent === "running", { timeout: 20000 });
   if (confirmed !== 1) fail("no confirmation was asked before the start");
@@ -129,6 +137,17 @@ try {
     await tab.goto(url);
     tabs.push(tab);
   }
+  // The first tab controls the robot; every other one watches, and says who controls.
+  {
+    await tabs[1].bringToFront();
+    await tabs[1].waitForFunction(() => document.getElementById("control").textContent.includes("laptop controls"), { timeout: 5000, polling: 100 })
+      .catch(() => fail("a second tab did not say that the laptop controls the robot"));
+    const locked = await tabs[1].evaluate(() => ["start", "forward", "reset"].filter((id) => !document.getElementById(id).disabled));
+    if (locked.length) fail("a watching tab could press " + locked);
+    const refused = await tabs[1].evaluate(async (t) => (await fetch("/api/start", { method: "POST", body: "{}",
+      headers: { Authorization: "Bearer " + t, "Content-Type": "application/json" } })).status, token);
+    if (refused !== 423) fail("a start from a watching tab was answered " + refused);
+  }
   for (let k = 0; k < tabs.length; k++) {
     const tab = tabs[k];
     await tab.bringToFront();  // a background tab draws no frames, which waitForFunction polls by
@@ -140,9 +159,11 @@ try {
       const said = await tab.evaluate(() => document.getElementById("banner").textContent);
       fail(`tab ${k}: E-STOP did not get through in 5 s (the page: "${said}")`);
     }
-    await tab.evaluate(async (t) => fetch("/api/reset", { method: "POST", body: "{}",
-      headers: { Authorization: "Bearer " + t, "Content-Type": "application/json" } }), token);
   }
+  await page.bringToFront();
+  await page.evaluate(() => document.getElementById("reset").click());
+  await page.waitForFunction(() => document.getElementById("status").textContent === "idle", { timeout: 10000, polling: 100 })
+    .catch(() => fail("the controlling page's reset did not bring the console back to idle"));
   for (const tab of tabs) await tab.close();
   await page.bringToFront();
   await page.waitForFunction(() => document.getElementById("status").textContent === "idle", { timeout: 10000, polling: 100 });

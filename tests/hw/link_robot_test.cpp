@@ -313,6 +313,59 @@ TEST(LinkRobot, PlausibleTelemetryIsBelieved) {
   EXPECT_GT(dut->Odometry().position_m.x(), 0.1);
 }
 
+// Telemetry that came before the HELLO_ACK is not believed, nor checked: a serial line or a
+// pty holds frames the controller sent while no host read, seconds older than the ones after
+// the handshake (the console's second connection to the emulator saw its clock "go from
+// 1679 to 5012 ms" and gave the link up before its first drive).
+TEST(LinkRobot, TelemetryBufferedBeforeTheHandshakeIsNotHeldAgainstTheController) {
+  Peer peer;
+  peer.answer = [](const link::Frame& f, Peer* p) {
+    if (f.type == static_cast<uint8_t>(MessageType::kHello)) {
+      std::lock_guard<std::mutex> lock(p->mutex);
+      p->telemetry.time_ms += 4000;  // the frames after the handshake: 4 s later,
+      p->telemetry.x_um += 1500000;  // and the base 1.5 m on (driven while no host read)
+    }
+    return true;
+  };
+  peer.Start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // old frames wait in the socket
+  auto dut = Robot(&peer);
+  ASSERT_TRUE(dut->Connect()) << dut->message();
+  for (int c = 0; c < 20; ++c) ASSERT_TRUE(dut->Cycle()) << dut->message();
+  EXPECT_EQ(dut->StopReason(), mission::RobotStop::kNone) << dut->message();
+  EXPECT_NEAR(dut->Odometry().position_m.x(), 1.5, 1e-6);
+}
+
+// A target behind the robot is reached backing up: one MOVE with a negative distance and no
+// turns (turning round twice took the console's "back 5 cm" 13 s).
+TEST(LinkRobot, ATargetBehindIsReachedBackingUp) {
+  Peer peer;
+  std::vector<link::Move> moves;
+  peer.answer = [&](const link::Frame& f, Peer*) {
+    link::Move m;
+    if (f.type == static_cast<uint8_t>(MessageType::kMove) &&
+        link::Decode(f.body, f.body_length, &m)) {
+      moves.push_back(m);
+    }
+    return true;
+  };
+  peer.Start();
+  auto dut = Robot(&peer);
+  ASSERT_TRUE(dut->Connect()) << dut->message();
+  dut->MoveTo(Pose2{{-0.05, 0.0}, 0.0});
+  // (the scripted peer's odometry stays at the origin)
+  dut->MoveTo(Pose2{{0.30, 0.0}, 0.0});    // ahead: forward
+  dut->MoveTo(Pose2{{-0.20, 0.02}, 0.0});  // behind and a little aside: back, turns small
+  ASSERT_EQ(moves.size(), 3u);
+  EXPECT_EQ(moves[0].distance_um, -50000);
+  EXPECT_EQ(moves[0].first_turn_urad, 0);
+  EXPECT_EQ(moves[0].last_turn_urad, 0);
+  EXPECT_GT(moves[1].distance_um, 0);
+  EXPECT_LT(moves[2].distance_um, 0);
+  EXPECT_LT(std::abs(moves[2].first_turn_urad), 300000);
+  EXPECT_LT(std::abs(moves[2].last_turn_urad), 300000);
+}
+
 // Setpoints at the control rate (100 Hz) whenever the host is armed, the mission cycling or
 // not (moving and looking it does not): over a second of each, at least 80 of the 100 (a
 // bound loose enough for a loaded machine; the heartbeat's skip gave 59).

@@ -107,6 +107,10 @@ class LinkRobot : public mission::Robot {
   uint64_t consumed_ = 0;         // the last one a Cycle() waited for
   std::chrono::steady_clock::time_point last_telemetry_, last_setpoint_;
   bool have_telemetry_ = false;
+  // Telemetry is believed (and checked) only after the controller's HELLO_ACK: what came
+  // before may be frames a serial line or pty buffered while no host read (docs/protocol.md,
+  // "Telemetry before HELLO"), seconds old.
+  bool hello_acked_ = false;
   // The command in flight.
   bool pending_ = false, answered_ = false;
   uint8_t pending_type_ = 0, pending_seq_ = 0;
