@@ -95,6 +95,43 @@ function showControl(c) {
   $("release").hidden = !yours;
 }
 
+// The robot panel: the link's health, the pose, the arms' joints; how old the news is.
+function showRobot(r, overLink) {
+  if (!r || !r.pose) {
+    $("robot-age").textContent = "(no mission yet)";
+    $("link").textContent = overLink ? "link: connects for each mission, drive and preview" : "simulator";
+    return;
+  }
+  $("robot-age").textContent = r.age_s > 1 ? `(as of ${r.age_s.toFixed(0)} s ago)` : "(live)";
+  const l = r.link;
+  if (l) {
+    const bad = l.lost || l.stopped || l.watchdog_tripped || (r.link_connected && l.telemetry_age_ms > 200);
+    $("link").textContent = (r.link_connected ? "link: connected" : "link: not connected") +
+      `, telemetry ${l.telemetry_age_ms.toFixed(0)} ms old, ${l.telemetry_received} received, ` +
+      `${l.frames_dropped} lost here and ${l.controller_frames_dropped} at the controller, ` +
+      `${l.commands_retried} resends, watchdog trips ${l.watchdog_trips}` +
+      (l.stopped ? ", STOPPED" : "") + (l.lost ? ", LOST" : "") + (l.armed ? ", armed" : ", disarmed");
+    $("link").className = "link" + (bad ? " bad" : "");
+  } else {
+    $("link").textContent = "simulator";
+    $("link").className = "link";
+  }
+  const p = r.pose;
+  $("pose").textContent = `pose (odometry): x ${p.x_m.toFixed(3)} m, y ${p.y_m.toFixed(3)} m, ` +
+                          `heading ${p.yaw_deg.toFixed(1)} deg`;
+  const body = $("joints").tBodies[0];
+  body.innerHTML = "";
+  r.arms.names.forEach((name, i) => {
+    const tr = body.insertRow();
+    tr.insertCell().textContent = name;
+    tr.insertCell().textContent = r.arms.position_deg[i].toFixed(1) + " deg";
+    const e = r.arms.effort_nm[i];
+    const cell = tr.insertCell();
+    cell.textContent = e.toFixed(2) + " N m";
+    if (Math.abs(e) > 18) cell.className = "high";  // the URDF's limit is 20
+  });
+}
+
 async function refresh() {
   let answer;
   try { answer = await api("GET", "/api/state"); } catch (e) { lost(e.message); return; }
@@ -104,6 +141,7 @@ async function refresh() {
   state = json;
   $("scene").textContent = "scene " + json.scene;
   showControl(json.control);
+  showRobot(json.robot, json.over_link);
   setStatus(json.status);
   // Before a mission (or after a drive), the camera's view from where the robot stands;
   // after one, its last view stays.
@@ -212,6 +250,7 @@ function draw() {
   const points = [...state.object_footprint, [state.start.x_m, state.start.y_m]];
   for (const p of poses) points.push([p.truth.x_m, p.truth.y_m], [p.odometry.x_m, p.odometry.y_m]);
   if (result && result.grip_pose) points.push([result.grip_pose.x_m, result.grip_pose.y_m]);
+  if (result && result.carry_end) points.push([result.carry_end.x_m, result.carry_end.y_m]);
   let [x0, x1, y0, y1] = [Infinity, -Infinity, Infinity, -Infinity];
   for (const [x, y] of points) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); }
   const margin = 0.35, scale = Math.min(canvas.width / (x1 - x0 + 2 * margin), canvas.height / (y1 - y0 + 2 * margin));
@@ -224,12 +263,40 @@ function draw() {
     if (fill) { g.fillStyle = fill; g.fill(); }
     g.strokeStyle = colour; g.lineWidth = 2; g.stroke();
   };
-  const pose = (p, colour, label) => {
+  // Labels go where no earlier label is (tried around the point in turn).
+  const placed = [];
+  const label = (text, u, v) => {
+    g.font = "12px sans-serif";
+    const w = g.measureText(text).width + 2, h = 13;
+    const spots = [[7, -7], [7, 16], [-w - 7, -7], [-w - 7, 16], [7, -20], [-w - 7, 29]];
+    let [x, y] = [u + 7, v - 7];
+    for (const [du, dv] of spots) {
+      const [cx, cy] = [u + du, v + dv];
+      if (!placed.some((b) => cx < b[0] + b[2] && cx + w > b[0] && cy - h < b[1] && cy > b[1] - b[3])) {
+        [x, y] = [cx, cy];
+        break;
+      }
+    }
+    placed.push([x, y, w, h]);
+    g.fillStyle = "#222";
+    g.fillText(text, x, y);
+  };
+  const pose = (p, colour, text) => {
     const [u, v] = px(p.x_m, p.y_m), a = -p.yaw_deg * Math.PI / 180;
     g.fillStyle = colour; g.beginPath(); g.arc(u, v, 5, 0, 2 * Math.PI); g.fill();
     g.strokeStyle = colour; g.beginPath(); g.moveTo(u, v); g.lineTo(u + 18 * Math.cos(a), v + 18 * Math.sin(a)); g.stroke();
-    if (label) { g.fillStyle = "#222"; g.font = "12px sans-serif"; g.fillText(label, u + 7, v - 7); }
+    if (text) label(text, u, v);
   };
+  // A scale bar: the round length nearest a fifth of the canvas.
+  {
+    const metres = [0.1, 0.2, 0.25, 0.5, 1, 2, 5].reduce((best, m) =>
+      Math.abs(m * scale - canvas.width / 5) < Math.abs(best * scale - canvas.width / 5) ? m : best);
+    const [u, v] = [12, canvas.height - 12];
+    g.strokeStyle = "#222"; g.lineWidth = 2;
+    g.beginPath(); g.moveTo(u, v - 4); g.lineTo(u, v); g.lineTo(u + metres * scale, v); g.lineTo(u + metres * scale, v - 4); g.stroke();
+    g.fillStyle = "#222"; g.font = "12px sans-serif";
+    g.fillText(metres >= 1 ? `${metres} m` : `${Math.round(metres * 100)} cm`, u + 4, v - 6);
+  }
   polygon(state.object_footprint, "#c3b", "rgba(204, 51, 187, 0.15)");
   if (result) for (const face of result.fused_faces || []) polygon(face, "#e80");
   pose(state.start, "#555", "start");
@@ -238,6 +305,11 @@ function draw() {
     pose(p.odometry, "#27a", p.kind === "view" ? p.label || "" : "");
   }
   if (result && result.grip_pose) pose(result.grip_pose, "#2a7", "R");
+  if (result && result.grip_pose && result.carry_end && result.state === "carried") {
+    const [a, b] = [px(result.grip_pose.x_m, result.grip_pose.y_m), px(result.carry_end.x_m, result.carry_end.y_m)];
+    g.strokeStyle = "#2a7"; g.setLineDash([6, 4]); g.beginPath(); g.moveTo(...a); g.lineTo(...b); g.stroke(); g.setLineDash([]);
+    pose(result.carry_end, "#2a7", "carried to");
+  }
 }
 
 for (const button of document.querySelectorAll("[data-drive]")) {
@@ -301,7 +373,19 @@ refresh().then(() => { if (!$("refused").hidden) return; poll(); });
 setInterval(async () => {
   try {
     const { json } = await api("GET", "/api/state", undefined, 1500);
-    if (json.status) { state = json; showControl(json.control); setStatus(json.status); connected(); }
+    if (json.status) {
+      state = json;
+      showControl(json.control);
+      showRobot(json.robot, json.over_link);
+      setStatus(json.status);
+      connected();
+    }
   } catch (e) { lost(e.message); }
   showPhase();
 }, 1000);
+// The camera while idle, every 2 s while this page is shown (the simulator renders it; over
+// the link it is the camera alone, the controller not connected).
+setInterval(() => {
+  if (document.hidden || !state || state.status === "running" || poses.length > 0) return;
+  showPreview();
+}, 2000);

@@ -79,6 +79,39 @@ std::string RandomToken() {
 
 class Console;
 
+// The arms' joints as the robot panel shows them: names, angles (deg) and efforts (N m).
+nlohmann::json ArmsJson(const mission::ArmState& arms) {
+  static const char* kJoint[4] = {"yaw", "shoulder", "elbow", "wrist"};
+  nlohmann::json names = nlohmann::json::array(), position = nlohmann::json::array(),
+                 effort = nlohmann::json::array();
+  for (int side = 0; side < 2; ++side) {
+    const auto& q = side == 0 ? arms.position_rad.left : arms.position_rad.right;
+    const auto& e = side == 0 ? arms.effort_nm.left : arms.effort_nm.right;
+    for (int j = 0; j < 4; ++j) {
+      names.push_back(std::string(side == 0 ? "left " : "right ") + kJoint[j]);
+      position.push_back(std::round(q[j] * kRadToDeg * 10.0) / 10.0);
+      effort.push_back(std::round(e[j] * 100.0) / 100.0);
+    }
+  }
+  return {{"names", names}, {"position_deg", position}, {"effort_nm", effort}};
+}
+
+nlohmann::json LinkHealthJson(const hw::LinkHealth& h) {
+  return {{"telemetry_age_ms", std::round(h.telemetry_age_ms)},
+          {"telemetry_received", h.counters.telemetry_received},
+          {"setpoints_sent", h.counters.setpoints_sent},
+          {"commands_retried", h.counters.commands_retried},
+          {"frames_dropped", h.counters.frames_dropped},
+          {"controller_frames_dropped", h.counters.controller_frames_dropped},
+          {"watchdog_trips", h.counters.watchdog_trips},
+          {"controller_errors", h.controller_errors},
+          {"armed", h.armed},
+          {"stopped", h.stopped},
+          {"watchdog_tripped", h.watchdog_tripped},
+          {"moving", h.moving},
+          {"lost", h.lost}};
+}
+
 // The robot as the console drives it (the simulator, or the real one over the serial link):
 // the operator's abort and emergency stop reach the mission through it, from the mission's
 // own thread (the simulator moves only inside these calls, and the link's controller is sent
@@ -87,9 +120,9 @@ class ConsoleRobot : public mission::Robot {
  public:
   // `abort` and `estop` are the console's requests, which may come before this robot exists
   // (a request right after the start) and are read at every call.
-  ConsoleRobot(mission::Robot* robot, const sim::SimRobot* sim, Console* console,
-               const std::atomic<bool>& abort, const std::atomic<bool>& estop)
-      : abort(abort), estop(estop), robot_(robot), sim_(sim), console_(console) {}
+  ConsoleRobot(mission::Robot* robot, const sim::SimRobot* sim, const hw::LinkRobot* link,
+               Console* console, const std::atomic<bool>& abort, const std::atomic<bool>& estop)
+      : abort(abort), estop(estop), robot_(robot), sim_(sim), link_(link), console_(console) {}
   sensor::DepthImage Observe() override;
   Pose2 MoveTo(const Pose2& target) override;
   Pose2 Odometry() const override { return robot_->Odometry(); }
@@ -110,8 +143,13 @@ class ConsoleRobot : public mission::Robot {
       return false;
     }
     if (sim_ != nullptr) Pace(ControlPeriod());  // the link's robot keeps its own time
-    return robot_->Cycle();
+    const bool going = robot_->Cycle();
+    Seen(false);
+    return going;
   }
+  // The robot panel's snapshot: the pose, the arms and the link, at most every 100 ms
+  // (`now`: whatever the time since the last).
+  void Seen(bool now);
   void EmergencyStop() override { robot_->EmergencyStop(); }
   mission::RobotStop StopReason() const override {
     if (robot_->StopReason() != mission::RobotStop::kNone) return robot_->StopReason();
@@ -147,7 +185,9 @@ class ConsoleRobot : public mission::Robot {
   }
   mission::Robot* robot_;
   const sim::SimRobot* sim_;
+  const hw::LinkRobot* link_;
   Console* console_;
+  std::chrono::steady_clock::time_point seen_{};
   bool abort_told_ = false, estop_sent_ = false;
   std::chrono::steady_clock::time_point next_ = std::chrono::steady_clock::now();
 };
@@ -209,6 +249,7 @@ class Console {
   void ViewArrived(const sensor::DepthImage& depth, const Pose2& odometry, const Pose2& truth);
   void Moved(const Pose2& target, const Pose2& odometry, const Pose2& truth);
   void Event(nlohmann::json event);
+  void RobotSeen(nlohmann::json robot);
 
  private:
   using Request = net::HttpRequest;
@@ -232,7 +273,8 @@ class Console {
   bool HoldsControl(const Request& request);
   nlohmann::json ControlJson(const Request& request);
   Response Control(const Request& request, const nlohmann::json& body);
-  nlohmann::json State() const;  // with mutex_ held
+  nlohmann::json State() const;      // with mutex_ held
+  nlohmann::json RobotJson() const;  // with mutex_ held: the panel's, live over the link
   std::vector<uint8_t> Preview();
   void RunMission(unsigned seed);
   bool OverLink() const { return !options_.link.empty(); }
@@ -249,7 +291,7 @@ class Console {
   // mission's next call, which a base move may keep for seconds). Guarded by link_mutex_,
   // which the mission holds while it forgets the robot: a stop that takes the link's time
   // (up to its retries) holds up nothing else of the console.
-  std::mutex link_mutex_;
+  mutable std::mutex link_mutex_;
   hw::LinkRobot* link_robot_ = nullptr;
   mutable std::mutex mutex_;
   std::string status_ = "idle";  // idle, running, finished, stopped
@@ -264,7 +306,10 @@ class Console {
   std::atomic<bool> abort_{false}, estop_{false};
   bool closing_ = false;                // mutex_
   std::optional<ControlLock> control_;  // mutex_
-  double link_driven_m_ = 0.0;          // over the link, since the last mission (mutex_)
+  // The robot panel: the last snapshot (pose, arms, link) and when it was taken (mutex_).
+  nlohmann::json robot_seen_;
+  std::chrono::steady_clock::time_point robot_seen_at_{};
+  double link_driven_m_ = 0.0;  // over the link, since the last mission (mutex_)
   std::unique_ptr<perception::PlaneDetector> detector_;  // for the views shown (mutex_)
 };
 
@@ -272,7 +317,19 @@ sensor::DepthImage ConsoleRobot::Observe() {
   Apply();
   sensor::DepthImage depth = robot_->Observe();
   console_->ViewArrived(depth, robot_->Odometry(), Truth());
+  Seen(true);
   return depth;
+}
+
+void ConsoleRobot::Seen(bool now) {
+  const auto t = std::chrono::steady_clock::now();
+  if (!now && t - seen_ < std::chrono::milliseconds(100)) return;
+  seen_ = t;
+  nlohmann::json robot = {{"pose", PoseJson(robot_->Odometry())},
+                          {"arms", ArmsJson(robot_->ReadArms())}};
+  if (sim_ != nullptr) robot["truth"] = PoseJson(sim_->truth());
+  if (link_ != nullptr) robot["link"] = LinkHealthJson(link_->Health());
+  console_->RobotSeen(std::move(robot));
 }
 
 Pose2 ConsoleRobot::MoveTo(const Pose2& target) {
@@ -288,6 +345,7 @@ Pose2 ConsoleRobot::MoveTo(const Pose2& target) {
   }
   const Pose2 reached = robot_->MoveTo(target);
   console_->Moved(target, robot_->Odometry(), Truth());
+  Seen(true);
   return reached;
 }
 
@@ -327,11 +385,38 @@ void Console::ViewArrived(const sensor::DepthImage& depth, const Pose2& odometry
          {"truth", PoseJson(truth)}});
 }
 
+void Console::RobotSeen(nlohmann::json robot) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  robot_seen_ = std::move(robot);
+  robot_seen_at_ = std::chrono::steady_clock::now();
+}
+
 void Console::Moved(const Pose2& target, const Pose2& odometry, const Pose2& truth) {
   Event({{"type", "move"},
          {"target", PoseJson(target)},
          {"odometry", PoseJson(odometry)},
          {"truth", PoseJson(truth)}});
+}
+
+nlohmann::json Console::RobotJson() const {
+  nlohmann::json robot = robot_seen_.is_null() ? nlohmann::json::object() : robot_seen_;
+  if (!robot_seen_.is_null()) {
+    const double age =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - robot_seen_at_).count();
+    robot["age_s"] = std::round(age * 10.0) / 10.0;
+  }
+  // Over the link, while a mission holds it, the link itself (a base move keeps the mission
+  // from taking snapshots for seconds); not while an E-STOP is sending (it has the lock).
+  std::unique_lock<std::mutex> link(link_mutex_, std::try_to_lock);
+  const bool live = link.owns_lock() && link_robot_ != nullptr;
+  if (live) {
+    robot["pose"] = PoseJson(link_robot_->Odometry());
+    robot["arms"] = ArmsJson(link_robot_->ReadArms());
+    robot["link"] = LinkHealthJson(link_robot_->Health());
+    robot["age_s"] = 0.0;
+  }
+  if (OverLink()) robot["link_connected"] = live;  // the console connects for each mission
+  return robot;
 }
 
 nlohmann::json Console::State() const {
@@ -344,6 +429,7 @@ nlohmann::json Console::State() const {
            OverLink() ? nlohmann::json::array() : OutlineJson(sim::ObjectFootprint(scene.object))},
           {"runs", runs_},
           {"events", events_.size()},
+          {"robot", RobotJson()},
           {"result", events_.empty() || events_.back()["type"] != "done" ? nlohmann::json()
                                                                          : events_.back()}};
 }
@@ -519,8 +605,15 @@ std::vector<uint8_t> Console::Preview() {
     std::lock_guard<std::mutex> lock(mutex_);
     start = start_pose_;
   }
-  const RobotSession session = OpenRobot(start, setup_.settings.scene.seed);
-  const sensor::DepthImage depth = session.robot()->Observe();
+  // Over the link the camera alone: a preview neither connects to nor arms the controller,
+  // so the page may show the camera while idle, a few frames a second.
+  sensor::DepthImage depth;
+  if (OverLink()) {
+    depth = hw::SocketCamera(options_.link + ".camera")();
+    if (depth.data.empty()) throw std::runtime_error("the robot's camera gave no frame");
+  } else {
+    depth = OpenRobot(start, setup_.settings.scene.seed).robot()->Observe();
+  }
   sensor::OrganizedCloud cloud;
   sensor::BackProject(depth, setup_.sensor.camera, setup_.sensor.depth_scale_m, &cloud);
   perception::PlaneDetection detection;
@@ -559,7 +652,8 @@ void Console::RunMission(unsigned seed) {
         console->link_robot_ = nullptr;
       }
     } forget{this};
-    ConsoleRobot robot(session.robot(), session.sim.get(), this, abort_, estop_);
+    ConsoleRobot robot(session.robot(), session.sim.get(), session.link.get(), this, abort_,
+                       estop_);
     robot.pace = options_.pace;
     mission::MissionConfig config = setup_.settings.mission;
     config.on_phase = [this](const mission::PhaseRecord& phase) {
@@ -600,6 +694,14 @@ void Console::RunMission(unsigned seed) {
     done["fused_faces"] = faces;
     done["grip_pose"] = report.grip.status == planning::GripStatus::kOk ? PoseJson(report.grip.X_WR)
                                                                         : nlohmann::json();
+    // Where the carry took the robot: from the grip pose R, carry_m along its heading (the
+    // report's final pose is R's, paired with the simulator's truth there).
+    if (report.state == mission::MissionState::kCarried) {
+      Pose2 end = report.grip_pose_believed;
+      end.position_m += report.motion.config.carry_m *
+                        Eigen::Vector2d(std::cos(end.yaw_rad), std::sin(end.yaw_rad));
+      done["carry_end"] = PoseJson(end);
+    }
     nlohmann::json files = nlohmann::json::array();
     for (const auto& entry : fs::directory_iterator(out_dir)) {
       files.push_back(entry.path().filename().string());

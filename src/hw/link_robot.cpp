@@ -451,6 +451,23 @@ std::string LinkRobot::Implausible(const link::Telemetry& t) const {
   return "";
 }
 
+LinkHealth LinkRobot::Health() const {
+  LinkHealth h;
+  h.counters = counters();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (telemetry_count_ > 0) {
+    h.telemetry_age_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - last_telemetry_).count();
+  }
+  h.armed = telemetry_.flags & link::kArmed;
+  h.stopped = telemetry_.flags & link::kStopped;
+  h.watchdog_tripped = telemetry_.flags & link::kWatchdogTripped;
+  h.moving = telemetry_.flags & link::kMoving;
+  h.lost = lost_;
+  h.controller_errors = telemetry_.error_count;
+  return h;
+}
+
 LinkCounters LinkRobot::counters() const {
   std::lock_guard<std::mutex> lock(mutex_);
   LinkCounters c = counters_;

@@ -377,6 +377,21 @@ TEST(Console, CarriesThePaperBoxAndOffersItsOutputs) {
   EXPECT_EQ(end["result"]["state"], "carried") << end["result"]["message"];
   EXPECT_NEAR(end["result"]["estimate"]["width_m"].get<double>(), 0.270, 0.020);
   EXPECT_FALSE(end["result"]["grip_pose"].is_null());
+  // The carry drawn: from R, the motion's carry (1 m) ahead.
+  ASSERT_FALSE(end["result"]["carry_end"].is_null());
+  EXPECT_NEAR(end["result"]["carry_end"]["x_m"].get<double>() -
+                  end["result"]["grip_pose"]["x_m"].get<double>(),
+              1.0, 0.05);
+  // The robot panel: the last snapshot, the arms' eight joints (a carry's efforts in them).
+  const nlohmann::json& robot = end["robot"];
+  ASSERT_TRUE(robot.contains("arms")) << robot.dump();
+  ASSERT_EQ(robot["arms"]["names"].size(), 8u);
+  EXPECT_EQ(robot["arms"]["names"][2], "left elbow");
+  EXPECT_EQ(robot["arms"]["position_deg"].size(), 8u);
+  EXPECT_EQ(robot["arms"]["effort_nm"].size(), 8u);
+  EXPECT_TRUE(robot.contains("pose") && robot.contains("truth"));
+  EXPECT_GE(robot["age_s"].get<double>(), 0.0);
+  EXPECT_FALSE(robot.contains("link"));  // the simulator has none
   const Http report = Request(server.port, "GET", "/api/files/report.json", t);
   ASSERT_EQ(report.status, 200);
   EXPECT_EQ(Json(report)["terminal_state"], "carried");

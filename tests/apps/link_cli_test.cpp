@@ -126,10 +126,25 @@ TEST(ConsoleOverTheLink, CarriesThePaperBox) {
   EXPECT_TRUE(idle["over_link"].get<bool>());
   const testing::Http preview = testing::Request(server.port, "GET", "/api/preview.png", t);
   EXPECT_EQ(preview.status, 200) << preview.body;
+  EXPECT_EQ(idle["robot"]["link_connected"], false);
   ASSERT_EQ(testing::Request(server.port, "POST", "/api/start", t, "{}").status, 202);
+  // While the mission holds the link, the panel reads it live: fresh telemetry, armed.
+  nlohmann::json live;
+  for (int i = 0; i < 100; ++i) {
+    live = testing::Json(testing::Request(server.port, "GET", "/api/state", t))["robot"];
+    if (live.value("link_connected", false)) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(live.value("link_connected", false)) << live.dump();
+  EXPECT_LT(live["link"]["telemetry_age_ms"].get<double>(), 500.0);
+  EXPECT_GT(live["link"]["telemetry_received"].get<int>(), 0);
+  EXPECT_TRUE(live["link"]["armed"].get<bool>());
+  EXPECT_EQ(live["arms"]["names"].size(), 8u);
   const nlohmann::json end = server.WaitForEnd(180);
   ASSERT_TRUE(end.is_object()) << server.Log();
   EXPECT_EQ(end["result"]["state"], "carried") << end["result"]["message"];
+  EXPECT_EQ(end["robot"]["link_connected"], false);  // the last snapshot, kept
+  EXPECT_GT(end["robot"]["link"]["telemetry_received"].get<int>(), 1000);
   const testing::Http report = testing::Request(server.port, "GET", "/api/files/report.json", t);
   EXPECT_EQ(testing::Json(report)["terminal_state"], "carried");
   EXPECT_EQ(testing::Json(report).count("object_truth"), 0u);  // the host knows no scene

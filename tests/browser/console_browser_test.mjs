@@ -78,6 +78,10 @@ try {
   await page.waitForFunction(() => document.getElementById("status").textContent === "running", { timeout: 20000 });
   if (confirmed !== 1) fail("no confirmation was asked before the start");
   await page.waitForFunction(() => document.getElementById("phase").textContent.includes("after"), { timeout: 60000 });
+  // The robot panel: the arms' eight joints and the pose, as the mission runs.
+  await page.waitForFunction(() => document.querySelectorAll("#joints tbody tr").length === 8 &&
+    document.getElementById("pose").textContent.startsWith("pose"), { timeout: 10000 })
+    .catch(() => fail("the robot panel showed no joints or pose during the mission"));
   for (const [width, height, name] of [[1280, 720, "console-1280x720.png"], [390, 844, "console-390x844.png"]]) {
     await page.setViewport({ width, height });
     await page.evaluate(() => window.scrollTo(0, 0));

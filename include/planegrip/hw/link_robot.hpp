@@ -43,6 +43,15 @@ struct LinkCounters {
   uint32_t watchdog_trips = 0;             ///< the controller's, from its telemetry
 };
 
+/// The link as the operator watches it (the console's robot panel).
+struct LinkHealth {
+  double telemetry_age_ms = -1.0;  ///< since the last TELEMETRY believed; -1 before any
+  LinkCounters counters;
+  bool armed = false, stopped = false, watchdog_tripped = false, moving = false;
+  bool lost = false;       ///< the host has given the link up (message() says why)
+  uint16_t controller_errors = 0;  ///< the controller's error_count
+};
+
 /// A depth camera as the host sees it: one frame per call (empty when none came).
 using DepthCamera = std::function<sensor::DepthImage()>;
 
@@ -81,6 +90,8 @@ class LinkRobot : public mission::Robot {
 
   const std::string& message() const { return message_; }
   LinkCounters counters() const;
+  /// Any thread, at any time.
+  LinkHealth Health() const;
 
  private:
   void Run();
