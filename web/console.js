@@ -12,6 +12,7 @@ let lostSince = null;    // when the server stopped answering
 // The control lock's id while this page holds it (kept over a reload of this tab only).
 let control = sessionStorage.getItem("planegrip_control") || "";
 let yours = false;       // the server says this page controls the robot
+let linkBanner = false;  // the banner is saying the link is gone
 
 function withToken(path) { return path + (path.includes("?") ? "&" : "?") + "token=" + encodeURIComponent(token); }
 
@@ -112,6 +113,16 @@ function showRobot(r, overLink) {
       `${l.commands_retried} resends, watchdog trips ${l.watchdog_trips}` +
       (l.stopped ? ", STOPPED" : "") + (l.lost ? ", LOST" : "") + (l.armed ? ", armed" : ", disarmed");
     $("link").className = "link" + (bad ? " bad" : "");
+    // The link gone during a mission: a banner (the page's 1 s state poll shows it in 2 s).
+    const silent = r.link_connected && l.telemetry_age_ms > 500;
+    if (l.lost || silent) {  // a lost link stays said until the next mission
+      banner(`The link to the robot is ${l.lost ? "LOST" : "silent for " + l.telemetry_age_ms.toFixed(0) + " ms"}` +
+             ": its controller's watchdog stops it, and the mission ends link_lost.", "link");
+      linkBanner = true;
+    } else if (linkBanner) {
+      linkBanner = false;
+      banner("");
+    }
   } else {
     $("link").textContent = "simulator";
     $("link").className = "link";
@@ -383,9 +394,9 @@ setInterval(async () => {
   } catch (e) { lost(e.message); }
   showPhase();
 }, 1000);
-// The camera while idle, every 2 s while this page is shown (the simulator renders it; over
+// The camera while idle, every second while this page is shown (the simulator renders it; over
 // the link it is the camera alone, the controller not connected).
 setInterval(() => {
   if (document.hidden || !state || state.status === "running" || poses.length > 0) return;
   showPreview();
-}, 2000);
+}, 1000);

@@ -144,7 +144,7 @@ class ConsoleRobot : public mission::Robot {
     }
     if (sim_ != nullptr) Pace(ControlPeriod());  // the link's robot keeps its own time
     const bool going = robot_->Cycle();
-    Seen(false);
+    Seen(!going);  // a stop or a lost link: told at once
     return going;
   }
   // The robot panel's snapshot: the pose, the arms and the link, at most every 100 ms
@@ -664,6 +664,7 @@ void Console::RunMission(unsigned seed) {
     };
     const mission::MissionReport report = mission::RunMission(
         &robot, setup_.model, setup_.sensor.camera, setup_.sensor.depth_scale_m, config);
+    robot.Seen(true);  // the robot as the mission left it
     if (session.sim) {
       WriteSimMissionOutputs(out_dir, report, scene, *session.sim, setup_.model, setup_.sensor,
                              config);

@@ -8,7 +8,7 @@
 // the arms stowed; from each of ten tabs at once E-STOP gets through; and with the server
 // killed mid-mission the page says so within 2 s, and that an E-STOP did not get through.
 import { spawn } from "node:child_process";
-import { mkdirSync, writeFileSync } from "node:fs";
+import { existsSync, mkdirSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { createRequire } from "node:module";
 
@@ -195,10 +195,55 @@ try {
     fail("an E-STOP to a killed server was not shown as failed");
   }
   await page.screenshot({ path: path.join(out, "console-server-lost.png") });
+
+  step("the link lost");
+  // Over the link (the emulator standing in for the robot): the emulator killed mid-mission,
+  // the page says within 2 s that the link is lost.
+  const pty = path.join(out, "robot");
+  const emulator = spawn(planegrip, ["emulator", "--scene", scene, "--pty", pty]);
+  for (let i = 0; i < 300 && !existsSync(pty + ".camera"); i++) await new Promise((r) => setTimeout(r, 100));
+  const linked = spawn(planegrip, ["serve", "--link", pty, "--bind", "127.0.0.1:0",
+    "--token-file", path.join(out, "token"), "--out", path.join(out, "link-runs")]);
+  const linkUrl = await new Promise((resolve, reject) => {
+    let text = "";
+    linked.stdout.on("data", (d) => {
+      text += d;
+      const m = text.match(/http:\/\/127\.0\.0\.1:\d+\/\?token=\S+/);
+      if (m) resolve(m[0]);
+    });
+    setTimeout(() => reject(new Error("serve --link printed no URL in 30 s")), 30000);
+  });
+  let linkShownAfter = -1;
+  try {
+    await page.goto(linkUrl);
+    await page.waitForFunction(() => document.getElementById("status").textContent === "idle", { timeout: 20000 });
+    await page.click("#take");
+    await page.waitForFunction(() => !document.getElementById("start").disabled, { timeout: 5000 });
+    await page.click("#start");
+    await page.waitForFunction(() => document.getElementById("link").textContent.startsWith("link: connected"),
+                               { timeout: 30000, polling: 100 });
+    emulator.kill("SIGKILL");
+    const cut = Date.now();
+    try {
+      await page.waitForFunction(() => !document.getElementById("banner").hidden &&
+        document.getElementById("banner").textContent.includes("link to the robot is LOST"), { timeout: 2000, polling: 100 });
+      linkShownAfter = Date.now() - cut;
+    } catch (e) {
+      fail("2 s after the link was cut the page did not say so (banner: \"" +
+           (await page.evaluate(() => document.getElementById("banner").textContent)) + "\")");
+    }
+    await page.waitForFunction(() => document.getElementById("terminal").dataset.state, { timeout: 20000 });
+    const lostState = await page.evaluate(() => document.getElementById("terminal").dataset.state);
+    if (lostState !== "link_lost") fail("the mission with its link cut ended " + lostState);
+    await page.screenshot({ path: path.join(out, "console-link-lost.png") });
+  } finally {
+    emulator.kill("SIGKILL");
+    linked.kill("SIGTERM");
+  }
   if (!process.exitCode) {
     console.log("browser test: passed: refused without the token; carried (" + ended.phases.length +
       " phases, 3 views); aborted with the arms stowed; E-STOP from each of 10 tabs; the server's " +
-      `loss shown in ${shownAfter} ms; screenshot ` + path.join(out, "console.png"));
+      `loss shown in ${shownAfter} ms; the link's in ${linkShownAfter} ms; screenshot ` + path.join(out, "console.png"));
   }
 } catch (e) {
   fail(e.message);
