@@ -62,6 +62,7 @@ class Emulator::Hardware final : public controller::Hardware {
     robot_->SetBaseVelocity(forward_mm_s * 1e-3, yaw_mrad_s * 1e-3);
   }
   void StartMove(const link::Move& m) override {
+    if (MoveActive()) robot_->CutLastMoveShort(OdometryDuringMove());  // a newer move: from here
     const Pose2 here = robot_->Odometry();
     move_start_ = here;
     move_ = m;
@@ -84,8 +85,9 @@ class Emulator::Hardware final : public controller::Hardware {
   }
   bool MoveActive() override { return now_s < move_end_s_; }
   void StopMove() override {
-    // The simulated base has already moved (SimRobot::MoveTo is one step): a stop mid-move
-    // reports where the move ends, not where a real base would have stopped.
+    // The simulated base moved to the move's end at its start (SimRobot::MoveTo is one step):
+    // a stop mid-move puts it where the base had got to, and there it stays.
+    if (MoveActive()) robot_->CutLastMoveShort(OdometryDuringMove());
     move_end_s_ = 0.0;
   }
   void ReadJoints(int16_t position[link::kJoints], int16_t effort[link::kJoints]) override {

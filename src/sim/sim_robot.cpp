@@ -37,6 +37,7 @@ SimRobot::SimRobot(const Scene& scene, const kinematics::RobotModel& model,
       physics_config_(physics),
       sensor_(camera, noise),
       base_(scene.robot_start, slip, scene.seed * 2654435761u + 1u),
+      base_before_move_(base_),
       truth_after_move_(scene.robot_start),
       solids_{ObjectSolid(scene.object)},
       rng_(scene.seed),
@@ -66,7 +67,15 @@ sensor::DepthImage SimRobot::RenderView(const View& view) {
 Pose2 SimRobot::MoveTo(const Pose2& target) {
   if (stopped_) return base_.believed();
   EndPhysics();
+  base_before_move_ = base_;
   base_.MoveTo(target);
+  truth_after_move_ = base_.truth();
+  return base_.believed();
+}
+
+Pose2 SimRobot::CutLastMoveShort(const Pose2& reached) {
+  base_ = base_before_move_;
+  base_.MoveTo(reached);
   truth_after_move_ = base_.truth();
   return base_.believed();
 }

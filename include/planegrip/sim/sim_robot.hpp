@@ -42,6 +42,11 @@ class SimRobot : public mission::Robot {
   View PrepareView();
   sensor::DepthImage RenderView(const View& view);
   Pose2 MoveTo(const Pose2& target) override;
+  /// The last MoveTo cut short (a stop, or a newer move, while a real base would still be on
+  /// its way): the base as it was before it, moved to `reached` instead (a pose in the
+  /// believed world on the way to that move's target), with the shorter move's slip. Done
+  /// after an emergency stop too: it says where the base stopped.
+  Pose2 CutLastMoveShort(const Pose2& reached);
   Pose2 Odometry() const override;
   void SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) override;
   bool SetArmTargets(const kinematics::ArmPosture& targets) override;
@@ -74,6 +79,7 @@ class SimRobot : public mission::Robot {
   PhysicsResult physics_result_;          // the last physics' verdict
   SimulatedDepthSensor sensor_;
   TrackedBase base_;
+  TrackedBase base_before_move_;  // as it was before the last MoveTo
   Pose2 truth_after_move_;
   double forward_m_s_ = 0.0, yaw_rate_rad_s_ = 0.0;
   bool stopped_ = false;
