@@ -7,7 +7,7 @@ DATA_DIR ?= ../shared/data
 CMAKE_FLAGS ?=
 MAKEFLAGS += --no-print-directory
 
-.PHONY: all deps configure build test demo bench bench-pcl debug fresh-check fuzz firmware-check format mutate clean
+.PHONY: all deps configure build test demo bench bench-pcl debug fresh-check fuzz firmware-check hil-check format mutate clean
 
 all: build
 
@@ -57,6 +57,11 @@ firmware-check:
 	@scripts/install-deps.sh --only gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib libstdc++-arm-none-eabi-dev
 	@scripts/firmware-check.sh
 
+# Hardware in the loop, in emulation: the firmware in QEMU (MPS2 AN385), its drivers answered
+# by the simulator; the spec host and a mission through it (docs/firmware.md; about 1 min).
+hil-check: build
+	@scripts/hil-check.sh $(BUILD_DIR)
+
 # The mutation check (scripts/mutate.sh): each listed bug planted alone, caught by a test or
 # not, in build-mutate/. By hand, on a checkout you are not editing; 18 to 34 minutes here.
 mutate: deps
@@ -66,4 +71,4 @@ format:
 	@git ls-files '*.hpp' '*.cpp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR) build-debug build-pcl build-fuzz build-firmware build-mutate out
+	rm -rf $(BUILD_DIR) build-debug build-pcl build-fuzz build-firmware build-hil build-mutate out

@@ -59,7 +59,7 @@ planegrip_add_test(mission_test
   DEPENDS planegrip::mission planegrip::sim planegrip::io)
 planegrip_add_test(sim_test
   SOURCES sim/scene_test.cpp sim/depth_sensor_test.cpp sim/tracked_base_test.cpp
-          sim/grip_physics_test.cpp sim/emulator_test.cpp
+          sim/grip_physics_test.cpp sim/emulator_test.cpp sim/plant_test.cpp
   DEPENDS planegrip::sim planegrip::io)
 planegrip_add_test(app_test
   SOURCES apps/planegrip_cli_test.cpp

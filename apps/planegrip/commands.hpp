@@ -97,6 +97,10 @@ struct EmulatorOptions {
   std::string truth_file;  ///< default: PATH.truth.json
   long long seed = -1;
   sim::LinkFaults faults;
+  /// Hardware in the loop: no controller here; the firmware's drivers are answered over this
+  /// serial device (the plant link, docs/firmware.md), and the camera is served at --pty
+  /// PATH.camera (PATH: the firmware's host UART, which the caller links there).
+  std::string plant_device;
 };
 
 struct TrialsOptions {

@@ -150,6 +150,66 @@ OverLinkRun RunMissionOverPty(const RunSetup& setup, const sim::Scene& scene,
   return run;
 }
 
+// Hardware in the loop: the firmware runs the controller; here the simulated robot answers
+// its drivers over the plant link, one SENSE for each ACTUATE, and the camera is served.
+int RunPlant(const EmulatorOptions& options, const RunSetup& setup, const sim::Scene& scene) {
+  sim::Plant plant(scene, setup.model, setup.sensor.camera, setup.settings.noise,
+                   setup.settings.slip, setup.settings.physics);
+  hw::SerialPort port(options.plant_device, 460800);
+  hw::CameraServer camera(
+      options.pty_path + ".camera", [&] { return plant.Frame(); }, setup.sensor.depth_scale_m);
+  const std::string truth_file =
+      options.truth_file.empty() ? options.pty_path + ".truth.json" : options.truth_file;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::printf("emulator: scene %s, seed %u; the plant of the firmware on %s, camera on %s.camera\n",
+              scene.name.c_str(), scene.seed, options.plant_device.c_str(),
+              options.pty_path.c_str());
+  std::fflush(stdout);
+  // The plant keeps real time, as a robot's motors and encoders do: every control period it
+  // applies the latest ACTUATE (a start or stop repeats in each until it is seen applied, so
+  // none is lost with the ones skipped) and answers one SENSE. ACTUATEs that queued up while
+  // nothing read the line (before this started) are not replayed as if time had passed.
+  link::FrameDecoder decoder(link::PlantBodyLength);
+  link::Frame frame;
+  link::Actuate latest;
+  bool have = false;
+  uint8_t seq = 0;
+  uint64_t cycles = 0;
+  const auto start = std::chrono::steady_clock::now();
+  hw::ServeInRealTime(
+      &port, plant.control_period_s(),
+      [&](const uint8_t* in, size_t n, double now_s, std::vector<uint8_t>* out) {
+        for (size_t i = 0; i < n; ++i) {
+          link::Actuate a;
+          if (decoder.Push(in[i], &frame) &&
+              frame.type == static_cast<uint8_t>(link::PlantType::kActuate) &&
+              link::Decode(frame.body, frame.body_length, &a)) {
+            latest = a;
+            have = true;
+          }
+        }
+        if (!have) return;
+        const link::Sense sense = plant.Step(latest, now_s);
+        latest.move_op = link::MoveOp::kNone;  // applied; the firmware repeats it if unseen
+        uint8_t body[link::kMaxBody], bytes[link::kMaxEncoded];
+        const size_t length =
+            link::EncodeFrame(static_cast<uint8_t>(link::PlantType::kSense), seq++, body,
+                              link::Encode(sense, body), bytes, sizeof bytes);
+        out->insert(out->end(), bytes, bytes + length);
+        ++cycles;
+      },
+      g_stop);
+  io::WriteJson(truth_file, TruthJson(plant.Truth()));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("emulator: stopped after %llu plant cycles in %.1f s (%.1f Hz), %u frames dropped; "
+              "wrote %s\n",
+              static_cast<unsigned long long>(cycles), seconds, cycles / std::max(seconds, 1e-9),
+              decoder.counters().dropped(), truth_file.c_str());
+  return 0;
+}
+
 int RunEmulator(const EmulatorOptions& options) {
   if (options.scene_file.empty() || options.pty_path.empty()) {
     throw InputError("emulator needs --scene FILE and --pty PATH");
@@ -157,6 +217,7 @@ int RunEmulator(const EmulatorOptions& options) {
   const RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
   sim::Scene scene = setup.settings.scene;
   if (options.seed >= 0) scene.seed = static_cast<unsigned>(options.seed);
+  if (!options.plant_device.empty()) return RunPlant(options, setup, scene);
   sim::Emulator emulator(scene, setup.model, setup.sensor.camera, setup.settings.noise,
                          setup.settings.slip, setup.settings.physics, options.faults);
   std::error_code error;

@@ -172,6 +172,10 @@ int main(int argc, char** argv) {
                    "socket is PATH.camera)")
       ->required();
   emulator_cmd->add_option("--robot", emulator.robot_file, "Robot URDF");
+  emulator_cmd->add_option("--plant", emulator.plant_device,
+                           "Hardware in the loop: answer the firmware's drivers on this serial "
+                           "device (the plant link); --pty then names the firmware's host link, "
+                           "beside which the camera is served");
   emulator_cmd->add_option("--seed", emulator.seed, "Seed (default: the scene's)")
       ->check(CLI::Range(0LL, 4294967295LL));
   emulator_cmd->add_option("--truth", emulator.truth_file,

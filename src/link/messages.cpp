@@ -45,6 +45,8 @@ constexpr int kMoveLength = 17;
 constexpr int kSetpointLength = 2 * kJoints + 4;
 constexpr int kAckLength = 3;
 constexpr int kTelemetryLength = 4 + 2 + 1 + 1 + 12 + 4 * kJoints + 1 + 1 + 2 + 4 + 4;
+constexpr int kActuateLength = 2 + 2 * kJoints + 4 + 1 + kMoveLength;
+constexpr int kSenseLength = 2 + 4 * kJoints + 12 + 1;
 
 }  // namespace
 
@@ -199,6 +201,64 @@ bool Decode(const uint8_t* body, size_t n, Telemetry* m) {
   m->watchdog_trips = r.U32();
   m->frames_dropped = r.U32();
   return true;
+}
+
+int PlantBodyLength(uint8_t type) {
+  switch (static_cast<PlantType>(type)) {
+    case PlantType::kActuate:
+      return kActuateLength;
+    case PlantType::kSense:
+      return kSenseLength;
+  }
+  return -1;
+}
+
+size_t Encode(const Actuate& m, uint8_t* out) {
+  Writer w(out);
+  w.U16(m.id);
+  for (int16_t t : m.joint_target) w.I16(t);
+  w.I16(m.forward_mm_s);
+  w.I16(m.yaw_mrad_s);
+  w.U8(static_cast<uint8_t>(m.move_op));
+  return w.size() + Encode(m.move, out + w.size());
+}
+
+size_t Encode(const Sense& m, uint8_t* out) {
+  Writer w(out);
+  w.U16(m.actuate_id);
+  for (int16_t p : m.joint_position) w.I16(p);
+  for (int16_t e : m.joint_effort) w.I16(e);
+  w.I32(m.x_um);
+  w.I32(m.y_um);
+  w.I32(m.yaw_urad);
+  w.U8(m.move_active);
+  return w.size();
+}
+
+bool Decode(const uint8_t* body, size_t n, Actuate* m) {
+  if (n != static_cast<size_t>(kActuateLength)) return false;
+  Reader r(body);
+  m->id = r.U16();
+  for (int16_t& t : m->joint_target) t = r.I16();
+  m->forward_mm_s = r.I16();
+  m->yaw_mrad_s = r.I16();
+  const uint8_t op = r.U8();
+  if (op > static_cast<uint8_t>(MoveOp::kStop)) return false;
+  m->move_op = static_cast<MoveOp>(op);
+  return Decode(body + (kActuateLength - kMoveLength), kMoveLength, &m->move);
+}
+
+bool Decode(const uint8_t* body, size_t n, Sense* m) {
+  if (n != static_cast<size_t>(kSenseLength)) return false;
+  Reader r(body);
+  m->actuate_id = r.U16();
+  for (int16_t& p : m->joint_position) p = r.I16();
+  for (int16_t& e : m->joint_effort) e = r.I16();
+  m->x_um = r.I32();
+  m->y_um = r.I32();
+  m->yaw_urad = r.I32();
+  m->move_active = r.U8();
+  return m->move_active <= 1;
 }
 
 }  // namespace planegrip::link

@@ -31,9 +31,9 @@ void ValidateFaults(const LinkFaults& f) {
 // The controller's Hardware on the simulated robot: the hands' joints are the simulated
 // arms, the hind legs stay stowed, a MOVE is the tracked base's move (with its slip), taking
 // as long as the motion would.
-class Emulator::Hardware final : public controller::Hardware {
+class SimHardware final : public controller::Hardware {
  public:
-  Hardware(SimRobot* robot, const kinematics::RobotModel& model) : robot_(robot), model_(model) {
+  SimHardware(SimRobot* robot, const kinematics::RobotModel& model) : robot_(robot), model_(model) {
     const std::array<int, 4> legs = kinematics::LegsInProtocolOrder(model);
     for (int k = 0; k < 4; ++k) {
       if (legs[k] == model.left_hand) first_[0] = 4 * k;
@@ -160,7 +160,7 @@ Emulator::Emulator(const Scene& scene, const kinematics::RobotModel& model,
                    const SlipConfig& slip, const PhysicsConfig& physics, const LinkFaults& faults)
     : robot_(scene, model, camera, noise, slip, physics), faults_(faults), rng_(faults.seed) {
   ValidateFaults(faults);
-  hardware_ = std::make_unique<Hardware>(&robot_, model);
+  hardware_ = std::make_unique<SimHardware>(&robot_, model);
   controller::ControllerConfig config = controller::DefaultControllerConfig();
   const std::array<int, 4> legs = kinematics::LegsInProtocolOrder(model);
   for (int k = 0; k < 4; ++k) {
@@ -267,6 +267,58 @@ EmulatorTruth Emulator::Truth() const {
   t.physics = robot_.physics();
   t.emergency_stopped = controller_->stopped();
   t.controller_frames = controller_->counters();
+  return t;
+}
+
+Plant::Plant(const Scene& scene, const kinematics::RobotModel& model,
+             const sensor::PinholeCamera& camera, const TofNoiseConfig& noise,
+             const SlipConfig& slip, const PhysicsConfig& physics)
+    : robot_(scene, model, camera, noise, slip, physics),
+      hardware_(std::make_unique<SimHardware>(&robot_, model)) {}
+
+Plant::~Plant() = default;
+
+double Plant::control_period_s() const { return robot_.ControlPeriod(); }
+
+link::Sense Plant::Step(const link::Actuate& a, double now_s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  hardware_->now_s = now_s;
+  if (a.move_op == link::MoveOp::kStop) {
+    hardware_->StopMove();
+    last_started_ = -1;
+  }
+  if (a.move_op == link::MoveOp::kStart && a.move.move_id != last_started_) {
+    hardware_->StartMove(a.move);
+    last_started_ = a.move.move_id;
+  }
+  hardware_->SetJointTargets(a.joint_target);
+  hardware_->SetBaseVelocity(a.forward_mm_s, a.yaw_mrad_s);
+  robot_.Cycle();
+  link::Sense s;
+  s.actuate_id = a.id;
+  hardware_->ReadJoints(s.joint_position, s.joint_effort);
+  hardware_->ReadOdometry(&s.x_um, &s.y_um, &s.yaw_urad);
+  s.move_active = hardware_->MoveActive() ? 1 : 0;
+  return s;
+}
+
+sensor::DepthImage Plant::Frame() {
+  SimRobot::View view;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    view = robot_.PrepareView();
+  }
+  std::lock_guard<std::mutex> camera(camera_mutex_);
+  return robot_.RenderView(view);
+}
+
+EmulatorTruth Plant::Truth() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  EmulatorTruth t;
+  t.observed_from = robot_.observed_from();
+  t.truth_after_move = robot_.truth_after_move();
+  t.final_truth = robot_.truth();
+  t.physics = robot_.physics();
   return t;
 }
 

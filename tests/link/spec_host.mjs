@@ -4,14 +4,19 @@
 // STOP, and the watchdog. Each step asserts what the spec promises; a difference between the
 // spec and the C++ fails it. Run by ctest (SpecHost):
 //   node tests/link/spec_host.mjs PLANEGRIP_BINARY SCENE.yaml WORK_DIR
+// With SPEC_HOST_LINK=PATH it drives the controller already on PATH instead of starting the
+// emulator (make hil-check: the firmware in QEMU).
 import { spawn } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
 
 const [binary, scene, work] = process.argv.slice(2);
-fs.rmSync(work, { recursive: true, force: true });
-fs.mkdirSync(work, { recursive: true });
-const pty = path.join(work, "robot");
+const given = process.env.SPEC_HOST_LINK || "";
+if (!given) {
+  fs.rmSync(work, { recursive: true, force: true });
+  fs.mkdirSync(work, { recursive: true });
+}
+const pty = given || path.join(work, "robot");
 
 let failures = 0;
 function check(ok, what) {
@@ -100,12 +105,12 @@ function parseTelemetry(b) {
 const ARMED = 1, TRIPPED = 2, STOPPED = 4, MOVING = 8;
 
 // --- The link ----------------------------------------------------------------------------------
-const emulator = spawn(binary, ["emulator", "--scene", scene, "--pty", pty], {
+const emulator = given ? null : spawn(binary, ["emulator", "--scene", scene, "--pty", pty], {
   stdio: ["ignore", "pipe", "pipe"],
 });
 let emulatorLog = "";
-emulator.stdout.on("data", (d) => (emulatorLog += d));
-emulator.stderr.on("data", (d) => (emulatorLog += d));
+emulator?.stdout.on("data", (d) => (emulatorLog += d));
+emulator?.stderr.on("data", (d) => (emulatorLog += d));
 for (let i = 0; i < 400 && !fs.existsSync(pty + ".camera"); i++) await sleep(50);
 check(fs.existsSync(pty), "the emulator made its pseudo-terminal");
 
@@ -195,6 +200,7 @@ const x0 = last().x_um;
 const driveEnd = Date.now() + 1000;
 while (Date.now() < driveEnd) { setpoint(100); await sleep(10); }
 for (let k = 0; k < 40; k++) { setpoint(0); await sleep(10); }  // and ramped down to rest
+await sleep(50);  // the telemetry that followed the last setpoint (over QEMU's pty, later)
 const driven = (last().x_um - x0) / 1000;
 check(driven > 85 && driven < 115, `1 s at 100 mm/s drove ${driven.toFixed(1)} mm (ramped at 1 m/s^2)`);
 check(last().setpoint_seq === ((setpointSeq - 1) & 0xff), "telemetry echoes the last setpoint's seq");
@@ -270,8 +276,10 @@ await command(0x03);
 
 reading = false;
 fs.closeSync(fd);
-emulator.kill("SIGTERM");
-await new Promise((r) => emulator.on("exit", r));
+if (emulator) {
+  emulator.kill("SIGTERM");
+  await new Promise((r) => emulator.on("exit", r));
+}
 if (failures > 0) {
   console.log(`spec host: ${failures} checks failed\n--- emulator ---\n${emulatorLog}`);
   process.exit(1);

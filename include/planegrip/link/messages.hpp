@@ -129,4 +129,38 @@ bool Decode(const uint8_t* body, size_t n, Setpoint* m);
 bool Decode(const uint8_t* body, size_t n, Ack* m);
 bool Decode(const uint8_t* body, size_t n, Telemetry* m);
 
+// The plant link (docs/firmware.md): in hardware-in-the-loop emulation, the firmware's
+// drivers are answered by the simulator over a second serial line, with the same framing.
+// Each control cycle the firmware sends ACTUATE (what the drivers would be told) and the
+// simulator answers SENSE (what the encoders and current sensors would read). Not part of
+// the host's protocol: BodyLength() knows neither type, PlantBodyLength() both.
+enum class PlantType : uint8_t {
+  kActuate = 0x20,  ///< firmware to plant
+  kSense = 0xA0,    ///< plant to firmware
+};
+enum class MoveOp : uint8_t { kNone = 0, kStart = 1, kStop = 2 };
+
+struct Actuate {
+  uint16_t id = 0;  ///< +1 each cycle; SENSE echoes the last it applied (16 bits: a backlog
+                    ///< of stale ACTUATEs never wraps it)
+  int16_t joint_target[kJoints] = {};  ///< 1e-4 rad
+  int16_t forward_mm_s = 0, yaw_mrad_s = 0;
+  MoveOp move_op = MoveOp::kNone;  ///< a move started or stopped in this cycle
+  Move move;                       ///< the move started (kStart)
+};
+
+struct Sense {
+  uint16_t actuate_id = 0;  ///< the last ACTUATE applied
+  int16_t joint_position[kJoints] = {};
+  int16_t joint_effort[kJoints] = {};
+  int32_t x_um = 0, y_um = 0, yaw_urad = 0;
+  uint8_t move_active = 0;
+};
+
+int PlantBodyLength(uint8_t type);
+size_t Encode(const Actuate& m, uint8_t* out);
+size_t Encode(const Sense& m, uint8_t* out);
+bool Decode(const uint8_t* body, size_t n, Actuate* m);
+bool Decode(const uint8_t* body, size_t n, Sense* m);
+
 }  // namespace planegrip::link

@@ -41,6 +41,8 @@ struct EmulatorTruth {
   uint64_t frames_dropped_on_wire = 0, frames_corrupted_on_wire = 0;
 };
 
+class SimHardware;  // the controller's drivers on the simulated robot (emulator.cpp)
+
 /// The motor controller emulator: the portable controller library (the microcontroller's
 /// code) driving the simulated robot (tracked base with slip, MuJoCo arms and object), with
 /// faults on the wire. Step() is one control period; a front end calls it in real time with
@@ -63,7 +65,6 @@ class Emulator {
   double control_period_s() const;
 
  private:
-  class Hardware;
   struct Wire {
     std::vector<uint8_t> partial;
     std::deque<std::pair<double, std::vector<uint8_t>>> delayed;
@@ -73,7 +74,7 @@ class Emulator {
   mutable std::mutex mutex_;  // the controller and the robot's state
   std::mutex camera_mutex_;   // the camera's rendering (its own noise generator)
   SimRobot robot_;
-  std::unique_ptr<Hardware> hardware_;
+  std::unique_ptr<SimHardware> hardware_;
   std::unique_ptr<controller::Controller> controller_;
   LinkFaults faults_;
   std::mt19937 rng_;
@@ -83,6 +84,31 @@ class Emulator {
   double carry_start_s_ = -1.0;
   bool stepped_ = false;
   uint32_t last_ms_ = 0;
+};
+
+/// The simulated robot as the firmware's drivers see it in hardware-in-the-loop emulation
+/// (docs/firmware.md): the firmware runs the controller; each control period it sends what
+/// its drivers are told (ACTUATE), the plant applies it to the simulated robot for one
+/// period, and answers what the encoders and current sensors read (SENSE). The drivers are
+/// the emulator's (the same joints, base moves with slip, arms' physics). Thread-safe like
+/// Emulator.
+class Plant {
+ public:
+  Plant(const Scene& scene, const kinematics::RobotModel& model,
+        const sensor::PinholeCamera& camera, const TofNoiseConfig& noise, const SlipConfig& slip,
+        const PhysicsConfig& physics);
+  ~Plant();
+  link::Sense Step(const link::Actuate& actuate, double now_s);
+  sensor::DepthImage Frame();
+  EmulatorTruth Truth() const;  // without the controller's part (the firmware has it)
+  double control_period_s() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::mutex camera_mutex_;
+  SimRobot robot_;
+  std::unique_ptr<SimHardware> hardware_;
+  int last_started_ = -1;  // the move id of the last start applied (a repeat is not restarted)
 };
 
 }  // namespace planegrip::sim
