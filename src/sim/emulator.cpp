@@ -245,18 +245,24 @@ void Emulator::Step(const uint8_t* in, size_t n, double now_s, std::vector<uint8
   Pass(&to_host_, sent.data(), sent.size(), now_s, out);
 }
 
-sensor::DepthImage Emulator::Frame() {
-  // The view under the lock, the rendering outside it: a slow render (a debug build takes
-  // some 300 ms) must not hold up the controller's cycle, as a camera on its own USB link
-  // would not.
+namespace {
+
+// The view under the robot's lock, the rendering outside it: a slow render (a debug build
+// takes some 300 ms) must not hold up the controller's cycle, as a camera on its own USB link
+// would not.
+sensor::DepthImage RenderApart(SimRobot& robot, std::mutex& robot_mutex, std::mutex& camera_mutex) {
   SimRobot::View view;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
-    view = robot_.PrepareView();
+    std::lock_guard<std::mutex> lock(robot_mutex);
+    view = robot.PrepareView();
   }
-  std::lock_guard<std::mutex> camera(camera_mutex_);
-  return robot_.RenderView(view);
+  std::lock_guard<std::mutex> camera(camera_mutex);
+  return robot.RenderView(view);
 }
+
+}  // namespace
+
+sensor::DepthImage Emulator::Frame() { return RenderApart(robot_, mutex_, camera_mutex_); }
 
 EmulatorTruth Emulator::Truth() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -302,15 +308,7 @@ link::Sense Plant::Step(const link::Actuate& a, double now_s) {
   return s;
 }
 
-sensor::DepthImage Plant::Frame() {
-  SimRobot::View view;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    view = robot_.PrepareView();
-  }
-  std::lock_guard<std::mutex> camera(camera_mutex_);
-  return robot_.RenderView(view);
-}
+sensor::DepthImage Plant::Frame() { return RenderApart(robot_, mutex_, camera_mutex_); }
 
 EmulatorTruth Plant::Truth() const {
   std::lock_guard<std::mutex> lock(mutex_);
