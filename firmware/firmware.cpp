@@ -35,8 +35,9 @@ int main() {
       // Only what the transmit ring takes: the rest stays queued in the controller, whole
       // frames (a UART that cannot send, as a pty nobody reads, never cuts a frame).
       uint8_t out[128];
-      for (size_t room, n; (room = firmware::HostWriteSpace()) > 0 &&
-                           (n = controller.Transmit(out, room < sizeof out ? room : sizeof out)) > 0;) {
+      for (size_t room, n;
+           (room = firmware::HostWriteSpace()) > 0 &&
+           (n = controller.Transmit(out, room < sizeof out ? room : sizeof out)) > 0;) {
         firmware::HostWrite(out, n);
       }
       firmware::WatchdogFeed();

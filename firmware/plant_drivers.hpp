@@ -83,8 +83,8 @@ class PlantDrivers final : public controller::Hardware {
     uint8_t body[link::kMaxBody];
     uint8_t frame[link::kMaxEncoded];
     const size_t n = link::Encode(actuate_, body);
-    const size_t length = link::EncodeFrame(static_cast<uint8_t>(link::PlantType::kActuate),
-                                            seq_++, body, n, frame, sizeof frame);
+    const size_t length = link::EncodeFrame(static_cast<uint8_t>(link::PlantType::kActuate), seq_++,
+                                            body, n, frame, sizeof frame);
     write_(frame, length);
   }
   uint32_t senses() const { return senses_; }

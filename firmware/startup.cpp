@@ -1,8 +1,17 @@
 // Start-up common to the boards: the reset handler copies .data from flash, zeroes .bss, runs
 // the static constructors and calls main(); an unexpected fault or interrupt waits for the
-// chip's watchdog to reset it (its motor outputs then off). Each board's board.cpp holds the
+// chip's watchdog to reset it (its motor outputs then off); the SysTick interrupt (every
+// 1 ms, started by each board) counts the milliseconds. Each board's board.cpp holds the
 // vector table, which names these.
-#include <cstdint>
+#include "startup.hpp"
+
+#include "board.hpp"
+
+namespace {
+volatile uint32_t g_millis = 0;
+}  // namespace
+
+uint32_t planegrip::firmware::Millis() { return g_millis; }
 
 extern "C" {
 extern uint32_t __data_load__, __data_start__, __data_end__, __bss_start__, __bss_end__;
@@ -18,6 +27,8 @@ int main();
   for (;;) {
   }
 }
+
+void SysTick_Handler() { g_millis = g_millis + 1; }
 
 [[noreturn]] void Default_Handler() {
   for (;;) {  // the watchdog resets the chip

@@ -7,6 +7,7 @@
 #include "../board.hpp"
 #include "../cortex_m3.hpp"
 #include "../ring_buffer.hpp"
+#include "../startup.hpp"
 
 namespace planegrip::firmware {
 namespace {
@@ -33,7 +34,6 @@ constexpr unsigned kUart0Irq = 5;
 constexpr uint32_t kWdMod = 0x40000000, kWdTc = 0x40000004, kWdFeed = 0x40000008,
                    kWdClkSel = 0x40000010;
 
-volatile uint32_t g_millis = 0;
 RingBuffer<1024> g_rx;
 RingBuffer<2048> g_tx;
 
@@ -56,7 +56,7 @@ void StartClocks() {
   }
   Reg(kCclkCfg) = 4 - 1;
   Reg(kFlashCfg) = (Reg(kFlashCfg) & 0xFFF) | (4u << 12);  // 5 clocks: up to 100 MHz
-  Reg(kPll0Con) = 3;  // enable and connect
+  Reg(kPll0Con) = 3;                                       // enable and connect
   Feed(kPll0Feed);
 }
 
@@ -120,15 +120,13 @@ void BoardInit() {
   Reg(kFio2Dir) |= kMotorEnable;
   StartClocks();
   StartUart0();
-  Reg(kWdClkSel) = 0;       // the IRC: 4 MHz / 4 = 1 MHz
-  Reg(kWdTc) = 500000;      // 500 ms unfed: reset
-  Reg(kWdMod) = 0x3;        // enable, reset on timeout
+  Reg(kWdClkSel) = 0;   // the IRC: 4 MHz / 4 = 1 MHz
+  Reg(kWdTc) = 500000;  // 500 ms unfed: reset
+  Reg(kWdMod) = 0x3;    // enable, reset on timeout
   Feed(kWdFeed);
   m3::StartMillisecondTick(kCoreHz);
   m3::EnableInterrupts();
 }
-
-uint32_t Millis() { return g_millis; }
 
 size_t HostRead(uint8_t* out, size_t capacity) {
   size_t n = 0;
@@ -161,10 +159,6 @@ void WaitForInterrupt() { m3::Wfi(); }
 }  // namespace planegrip::firmware
 
 extern "C" {
-extern uint32_t __stack_top__;
-void Reset_Handler();
-void Default_Handler();
-void SysTick_Handler() { planegrip::firmware::g_millis = planegrip::firmware::g_millis + 1; }
 void Uart0_Handler() {
   using planegrip::firmware::m3::Reg;
   const uint32_t iir = Reg(planegrip::firmware::kU0Iir);  // reading it clears the TX interrupt
@@ -187,19 +181,48 @@ __attribute__((section(".vectors"), used)) void (*const g_vectors[16 + 35])() = 
     Default_Handler,  // bus fault
     Default_Handler,  // usage fault
     nullptr,          // the boot ROM's checksum
-    nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     Default_Handler,  // SVCall
     Default_Handler,  // debug monitor
     nullptr,
     Default_Handler,  // PendSV
     SysTick_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // 0-4
-    Uart0_Handler,                                                                       // 5
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,  // 6-10
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // 0-4
+    Uart0_Handler,    // 5
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,  // 6-10
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
 };
 }

@@ -7,6 +7,7 @@
 #include "../cortex_m3.hpp"
 #include "../plant_drivers.hpp"
 #include "../ring_buffer.hpp"
+#include "../startup.hpp"
 
 namespace planegrip::firmware {
 namespace {
@@ -28,8 +29,6 @@ constexpr unsigned kUart0RxIrq = 0, kUart0TxIrq = 1, kUart1RxIrq = 2, kUart1TxIr
 constexpr uint32_t kWdog = 0x40008000, kWdogLoad = 0x0, kWdogCtrl = 0x8, kWdogIntClr = 0xC,
                    kWdogLock = 0xC00, kWdogUnlock = 0x1ACCE551;
 
-volatile uint32_t g_millis = 0;
-
 // One UART: its rings, filled and drained by its interrupts.
 struct Uart {
   uint32_t base;
@@ -48,7 +47,8 @@ struct Uart {
   void Drain() {
     uint8_t b;
     while (!(Reg(base + kState) & kTxFull) && tx.Pop(&b)) Reg(base + kData) = b;
-    Reg(base + kCtrl) = tx.size() > 0 ? (kTxEn | kRxEn | kRxInt | kTxInt) : (kTxEn | kRxEn | kRxInt);
+    Reg(base + kCtrl) =
+        tx.size() > 0 ? (kTxEn | kRxEn | kRxInt | kTxInt) : (kTxEn | kRxEn | kRxInt);
   }
   void OnTx() {
     Reg(base + kIntClear) = 1;
@@ -93,7 +93,6 @@ void BoardInit() {
   m3::EnableInterrupts();
 }
 
-uint32_t Millis() { return g_millis; }
 size_t HostRead(uint8_t* out, size_t capacity) { return g_host.Read(out, capacity); }
 bool HostWrite(const uint8_t* data, size_t n) { return g_host.Write(data, n); }
 size_t HostWriteSpace() { return g_host.tx.space(); }
@@ -116,10 +115,6 @@ void WaitForInterrupt() { m3::Wfi(); }
 }  // namespace planegrip::firmware
 
 extern "C" {
-extern uint32_t __stack_top__;
-void Reset_Handler();
-void Default_Handler();
-void SysTick_Handler() { planegrip::firmware::g_millis = planegrip::firmware::g_millis + 1; }
 void Nmi_Handler() {}  // the watchdog's first warning; unfed, its second resets the chip
 void Uart0Rx_Handler() { planegrip::firmware::g_host.OnRx(); }
 void Uart0Tx_Handler() { planegrip::firmware::g_host.OnTx(); }
@@ -136,18 +131,46 @@ __attribute__((section(".vectors"), used)) void (*const g_vectors[16 + 32])() = 
     Default_Handler,  // memory management
     Default_Handler,  // bus fault
     Default_Handler,  // usage fault
-    nullptr, nullptr, nullptr, nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
+    nullptr,
     Default_Handler,  // SVCall
     Default_Handler,  // debug monitor
     nullptr,
     Default_Handler,  // PendSV
     SysTick_Handler,
-    Uart0Rx_Handler, Uart0Tx_Handler, Uart1Rx_Handler, Uart1Tx_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler,
+    Uart0Rx_Handler,
+    Uart0Tx_Handler,
+    Uart1Rx_Handler,
+    Uart1Tx_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
+    Default_Handler,
 };
 }

@@ -134,8 +134,7 @@ void HttpServer::Stop() {
 
 void HttpServer::Wake() {
   const uint64_t one = 1;
-  if (write(wake_fd_, &one, sizeof one) < 0) {
-  }  // the counter is full: the loop is awake already
+  (void)!write(wake_fd_, &one, sizeof one);  // fails only when the loop is awake already
 }
 
 int HttpServer::OpenStream() {
@@ -170,6 +169,7 @@ HttpServerStats HttpServer::Stats() const {
 
 void HttpServer::Loop() {
   std::vector<epoll_event> events(256);
+  Clock::time_point checked = Clock::now();
   while (!stop_) {
     const int n = epoll_wait(epoll_fd_, events.data(), static_cast<int>(events.size()), 100);
     for (int i = 0; i < n && !stop_; ++i) {
@@ -193,7 +193,12 @@ void HttpServer::Loop() {
       if (connections_.count(id) != 0 && (got & (EPOLLERR | EPOLLHUP))) Close(id);
     }
     Deliver();
-    CheckTimes();
+    // The timeouts need no finer grain than this; a busy loop (every event wakes it) does not
+    // walk all its connections at each wake.
+    if (Clock::now() - checked >= std::chrono::milliseconds(50)) {
+      checked = Clock::now();
+      CheckTimes();
+    }
   }
 }
 

@@ -87,6 +87,14 @@ bool ClosedWithin(int fd, int ms) {
   return false;
 }
 
+// Waits (up to 2 s) while `pending`: a liveness bound for what the server's own thread does.
+template <typename Pending>
+void WaitWhile(Pending pending) {
+  for (int i = 0; i < 200 && pending(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
 int Status(const std::string& answer) {
   return answer.rfind("HTTP/1.1 ", 0) == 0 ? std::stoi(answer.substr(9, 3)) : 0;
 }
@@ -197,9 +205,7 @@ TEST(HttpServer, AnUrgentRequestIsAnsweredWhileEveryWorkerIsBusy) {
     slow.push_back(Connect(server->port()));
     Send(slow.back(), Get("/slow"));
   }
-  for (int i = 0; i < 200 && f.slow_started < 2; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  WaitWhile([&] { return f.slow_started < 2; });
   ASSERT_EQ(f.slow_started.load(), 2);
   const int estop = Connect(server->port());
   Send(estop, "POST /estop HTTP/1.1\r\nContent-Length: 2\r\n\r\n{}");
@@ -236,9 +242,7 @@ TEST(HttpServer, ThreeHundredIdleOrHalfSentConnectionsHoldNothing) {
     ASSERT_GE(crowd.back(), 0);
     if (i % 2 == 1) Send(crowd.back(), "POST /echo HTTP/1.1\r\nContent-Le");  // half a head
   }
-  for (int i = 0; i < 200 && server->Stats().open_connections < 300; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  WaitWhile([&] { return server->Stats().open_connections < 300; });
   const int fd = Connect(server->port());
   Send(fd, Get("/echo"));
   EXPECT_EQ(Status(ReadAnswer(fd)), 200);
@@ -279,9 +283,7 @@ TEST(HttpServer, AtTheConnectionLimitTheLongestIdleMakesRoom) {
     idle.push_back(Connect(server->port()));
     std::this_thread::sleep_for(std::chrono::milliseconds(2));  // an order of age
   }
-  for (int i = 0; i < 200 && server->Stats().open_connections < 20; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  WaitWhile([&] { return server->Stats().open_connections < 20; });
   const int fd = Connect(server->port());
   Send(fd, Get("/echo"));
   EXPECT_EQ(Status(ReadAnswer(fd)), 200);
@@ -303,9 +305,7 @@ TEST(HttpServer, AStreamGetsItsBodyThenEveryPublishedChunkInOrder) {
     watchers.push_back(Connect(server->port()));
     Send(watchers.back(), Get("/stream"));
   }
-  for (int i = 0; i < 200 && server->Stats().open_streams < 3; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  WaitWhile([&] { return server->Stats().open_streams < 3; });
   ASSERT_EQ(server->Stats().open_streams, 3u);
   for (int k = 0; k < 50; ++k) server->Publish("data: " + std::to_string(k) + "\n\n");
   for (int fd : watchers) {
@@ -334,9 +334,7 @@ TEST(HttpServer, AStreamGetsItsBodyThenEveryPublishedChunkInOrder) {
     }
   }
   close(watchers[0]);
-  for (int i = 0; i < 200 && server->Stats().open_streams > 2; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  WaitWhile([&] { return server->Stats().open_streams > 2; });
   EXPECT_EQ(server->Stats().open_streams, 2u);
   for (size_t i = 1; i < watchers.size(); ++i) close(watchers[i]);
 }
@@ -353,9 +351,7 @@ TEST(HttpServer, StreamsBeyondTheLimitAreRefusedAndOneNobodyReadsIsClosed) {
   setsockopt(sleeper, SOL_SOCKET, SO_RCVBUF, &buffer_size, sizeof buffer_size);
   Send(reader, Get("/stream"));
   Send(sleeper, Get("/stream"));
-  for (int i = 0; i < 200 && server->Stats().open_streams < 2; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  WaitWhile([&] { return server->Stats().open_streams < 2; });
   const int third = Connect(server->port());
   Send(third, Get("/stream"));
   EXPECT_EQ(Status(ReadAnswer(third)), 503);

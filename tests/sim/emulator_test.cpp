@@ -8,11 +8,9 @@
 #include <cmath>
 #include <vector>
 
-#include "planegrip/io/robot_loader.hpp"
-#include "planegrip/io/scene_loader.hpp"
-#include "planegrip/io/yaml_config.hpp"
 #include "planegrip/link/frame.hpp"
 #include "planegrip/link/messages.hpp"
+#include "support/paper_setup.hpp"
 
 namespace planegrip::sim {
 namespace {
@@ -23,15 +21,11 @@ using link::MessageType;
 class Host {
  public:
   Host() {
-    const io::SceneSettings s =
-        io::LoadSceneSettings(PLANEGRIP_SOURCE_DIR "/config/scenes/paper_box.yaml");
-    const kinematics::RobotModel model =
-        io::LoadRobotModel(PLANEGRIP_SOURCE_DIR "/config/robot/planegrip_quadruped.urdf");
-    const sensor::DepthSensorConfig sensor =
-        io::LoadDepthSensorConfig(PLANEGRIP_SOURCE_DIR "/config/sensors/pico_flex.yaml");
+    const testing::PaperSetup paper;
+    const io::SceneSettings& s = paper.settings;
     start = s.scene.robot_start;
-    emulator = std::make_unique<Emulator>(s.scene, model, sensor.camera, s.noise, s.slip, s.physics,
-                                          LinkFaults{});
+    emulator = std::make_unique<Emulator>(s.scene, paper.model, paper.sensor.camera, s.noise,
+                                          s.slip, s.physics, LinkFaults{});
     const kinematics::ArmPosture stowed = kinematics::StowedPosture();
     for (int k = 0; k < link::kJoints; ++k) {
       setpoint.joint_target[k] = static_cast<int16_t>(std::lround(stowed.left[k % 4] * 1e4));

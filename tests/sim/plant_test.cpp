@@ -7,10 +7,8 @@
 
 #include "../../firmware/plant_drivers.hpp"
 #include "planegrip/controller/controller.hpp"
-#include "planegrip/io/robot_loader.hpp"
-#include "planegrip/io/scene_loader.hpp"
-#include "planegrip/io/yaml_config.hpp"
 #include "planegrip/sim/emulator.hpp"
+#include "support/paper_setup.hpp"
 
 namespace planegrip::sim {
 namespace {
@@ -22,13 +20,9 @@ bool ToPlant(const uint8_t* data, size_t n) {
 }
 
 TEST(Plant, AMoveThroughThePlantDriversEndsWithItsOdometry) {
-  const io::SceneSettings s =
-      io::LoadSceneSettings(PLANEGRIP_SOURCE_DIR "/config/scenes/paper_box.yaml");
-  const kinematics::RobotModel model =
-      io::LoadRobotModel(PLANEGRIP_SOURCE_DIR "/config/robot/planegrip_quadruped.urdf");
-  const sensor::DepthSensorConfig sensor =
-      io::LoadDepthSensorConfig(PLANEGRIP_SOURCE_DIR "/config/sensors/pico_flex.yaml");
-  Plant plant(s.scene, model, sensor.camera, s.noise, s.slip, s.physics);
+  const testing::PaperSetup paper;
+  const io::SceneSettings& s = paper.settings;
+  Plant plant(s.scene, paper.model, paper.sensor.camera, s.noise, s.slip, s.physics);
   firmware::PlantDrivers drivers(ToPlant);
   controller::Controller controller(&drivers, controller::DefaultControllerConfig());
   link::FrameDecoder from_controller(link::BodyLength), at_plant(link::PlantBodyLength);
