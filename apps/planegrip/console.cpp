@@ -266,6 +266,7 @@ class Console {
   Response Static(const std::string& name);
   Response Events(const Request& request);
   Response Command(const Request& request, const nlohmann::json& body);
+  Response Drive(const nlohmann::json& body, std::unique_lock<std::mutex>& lock);
   // An event to every stream and the list, with mutex_ held.
   void Append(nlohmann::json event);
   // With mutex_ held: the lock (lapsed ones dropped), and whether `request` is its holder's
@@ -779,6 +780,62 @@ net::HttpResponse Console::Control(const Request& request, const nlohmann::json&
                        {"id", taken.id}}}});
 }
 
+// POST /api/drive, with mutex_ held in `lock` (released before the link's robot moves):
+// {"forward_m": d} or {"turn_deg": a}, one of them, a small step, bounded by the scene or,
+// over the link, by --drive-limit between missions.
+net::HttpResponse Console::Drive(const nlohmann::json& body, std::unique_lock<std::mutex>& lock) {
+  // {"forward_m": d} or {"turn_deg": a}: one of them, small steps.
+  const bool forward = body.contains("forward_m"), turn = body.contains("turn_deg");
+  const char* key = forward ? "forward_m" : "turn_deg";
+  if (forward == turn || !body[key].is_number() || !std::isfinite(body[key].get<double>()) ||
+      std::abs(body[key].get<double>()) > (forward ? 0.5 : 90.0)) {
+    return Reply(400, {{"error", "give forward_m in [-0.5, 0.5] or turn_deg in [-90, 90]"}});
+  }
+  if (OverLink()) {  // the real robot moves: its odometry is the next mission's frame
+    const double step = body[key].get<double>();
+    if (forward && link_driven_m_ + std::abs(step) > options_.link_drive_limit_m + 1e-9) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "drive: at most %.2f m in all between missions over the link (%.2f m "
+                    "driven): start a mission, or go to the robot",
+                    options_.link_drive_limit_m, link_driven_m_);
+      return Reply(409, {{"error", why}});
+    }
+    if (forward) link_driven_m_ += std::abs(step);
+    lock.unlock();
+    try {
+      const RobotSession session = OpenRobot(Pose2{}, 0);
+      const Pose2 at = session.robot()->Odometry();
+      const Pose2 to =
+          forward ? at * Pose2{{step, 0.0}, 0.0} : at * Pose2{{0, 0}, step / kRadToDeg};
+      return Reply(200, {{"moved_to", PoseJson(session.robot()->MoveTo(to))}});
+    } catch (const std::exception& e) {
+      return Reply(503, {{"error", e.what()}});
+    }
+  }
+  Pose2 moved = start_pose_;
+  if (forward) {
+    moved.position_m +=
+        body[key].get<double>() * Eigen::Vector2d(std::cos(moved.yaw_rad), std::sin(moved.yaw_rad));
+  } else {
+    moved.yaw_rad = WrapAngle(moved.yaw_rad + body[key].get<double>() / kRadToDeg);
+  }
+  const Eigen::Vector2d object =
+      PolygonCentroid(sim::ObjectFootprint(setup_.settings.scene.object));
+  if ((moved.position_m - object).norm() > kMaxDriveFromObjectM) {
+    return Reply(409, {{"error", "drive: the robot would be more than 3 m from the object"}});
+  }
+  sim::Scene check = setup_.settings.scene;
+  check.robot_start = moved;
+  try {
+    sim::CheckSceneAgainstRobot(check, setup_.model, "drive");
+  } catch (const InputError&) {
+    return Reply(409, {{"error", "the robot would run into the object"}});
+  }
+  start_pose_ = moved;
+  return Reply(200, {{"start", PoseJson(start_pose_)}});
+}
+
 net::HttpResponse Console::Command(const Request& request, const nlohmann::json& body) {
   const std::string& path = request.path;
   std::unique_lock<std::mutex> lock(mutex_);
@@ -842,56 +899,7 @@ net::HttpResponse Console::Command(const Request& request, const nlohmann::json&
   if (path == "/api/drive") {
     if (running) return Reply(409, {{"error", "a mission is running"}});
     if (status_ == "stopped") return Reply(409, {{"error", "emergency-stopped: reset first"}});
-    // {"forward_m": d} or {"turn_deg": a}: one of them, small steps.
-    const bool forward = body.contains("forward_m"), turn = body.contains("turn_deg");
-    const char* key = forward ? "forward_m" : "turn_deg";
-    if (forward == turn || !body[key].is_number() || !std::isfinite(body[key].get<double>()) ||
-        std::abs(body[key].get<double>()) > (forward ? 0.5 : 90.0)) {
-      return Reply(400, {{"error", "give forward_m in [-0.5, 0.5] or turn_deg in [-90, 90]"}});
-    }
-    if (OverLink()) {  // the real robot moves: its odometry is the next mission's frame
-      const double step = body[key].get<double>();
-      if (forward && link_driven_m_ + std::abs(step) > options_.link_drive_limit_m + 1e-9) {
-        char why[200];
-        std::snprintf(why, sizeof why,
-                      "drive: at most %.2f m in all between missions over the link (%.2f m "
-                      "driven): start a mission, or go to the robot",
-                      options_.link_drive_limit_m, link_driven_m_);
-        return Reply(409, {{"error", why}});
-      }
-      if (forward) link_driven_m_ += std::abs(step);
-      lock.unlock();
-      try {
-        const RobotSession session = OpenRobot(Pose2{}, 0);
-        const Pose2 at = session.robot()->Odometry();
-        const Pose2 to =
-            forward ? at * Pose2{{step, 0.0}, 0.0} : at * Pose2{{0, 0}, step / kRadToDeg};
-        return Reply(200, {{"moved_to", PoseJson(session.robot()->MoveTo(to))}});
-      } catch (const std::exception& e) {
-        return Reply(503, {{"error", e.what()}});
-      }
-    }
-    Pose2 moved = start_pose_;
-    if (forward) {
-      moved.position_m += body[key].get<double>() *
-                          Eigen::Vector2d(std::cos(moved.yaw_rad), std::sin(moved.yaw_rad));
-    } else {
-      moved.yaw_rad = WrapAngle(moved.yaw_rad + body[key].get<double>() / kRadToDeg);
-    }
-    const Eigen::Vector2d object =
-        PolygonCentroid(sim::ObjectFootprint(setup_.settings.scene.object));
-    if ((moved.position_m - object).norm() > kMaxDriveFromObjectM) {
-      return Reply(409, {{"error", "drive: the robot would be more than 3 m from the object"}});
-    }
-    sim::Scene check = setup_.settings.scene;
-    check.robot_start = moved;
-    try {
-      sim::CheckSceneAgainstRobot(check, setup_.model, "drive");
-    } catch (const InputError&) {
-      return Reply(409, {{"error", "the robot would run into the object"}});
-    }
-    start_pose_ = moved;
-    return Reply(200, {{"start", PoseJson(start_pose_)}});
+    return Drive(body, lock);
   }
   return Reply(404, {{"error", "no such command"}});
 }

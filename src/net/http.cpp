@@ -68,6 +68,88 @@ std::optional<std::string> Decode(std::string_view s) {
   return out;
 }
 
+// Where the head ends: the first empty line (CRLF CRLF; a bare LF is taken for CRLF). The
+// head is [0, *head_end), the body starts at *body_start. False while no end is in sight.
+bool FindHeadEnd(std::string_view bytes, size_t limit, size_t* head_end, size_t* body_start) {
+  for (size_t i = bytes.find('\n'); i != std::string_view::npos; i = bytes.find('\n', i + 1)) {
+    const size_t gap = i + 1 < bytes.size() && bytes[i + 1] == '\n'                           ? 1
+                       : i + 2 < bytes.size() && bytes[i + 1] == '\r' && bytes[i + 2] == '\n' ? 2
+                                                                                              : 0;
+    if (gap > 0) {
+      *head_end = i + 1;
+      *body_start = i + 1 + gap;
+      return true;
+    }
+    if (i > limit) break;
+  }
+  return false;
+}
+
+// METHOD SP TARGET SP HTTP/1.x into `request`; an error, or kIncomplete when it is one.
+HttpParse ParseRequestLine(std::string_view line, HttpRequest* request) {
+  const size_t sp1 = line.find(' ');
+  const size_t sp2 = sp1 == std::string_view::npos ? sp1 : line.find(' ', sp1 + 1);
+  if (sp2 == std::string_view::npos || line.find(' ', sp2 + 1) != std::string_view::npos) {
+    return Error(400, "a request line is METHOD TARGET HTTP/1.x");
+  }
+  const std::string_view method = line.substr(0, sp1);
+  const std::string_view target = line.substr(sp1 + 1, sp2 - sp1 - 1);
+  const std::string_view version = line.substr(sp2 + 1);
+  if (method.empty() || method.size() > 16) return Error(400, "no method");
+  for (char c : method) {
+    if (c < 'A' || c > 'Z') return Error(400, "a method is upper-case letters");
+  }
+  if (target.empty() || target.front() != '/') {
+    return Error(400, "the request target must be a path (/...)");
+  }
+  if (version == "HTTP/1.1") {
+    request->minor_version = 1;
+  } else if (version == "HTTP/1.0") {
+    request->minor_version = 0;
+  } else if (version.substr(0, 5) == "HTTP/") {
+    return Error(505, "HTTP/1.0 and HTTP/1.1 only");
+  } else {
+    return Error(400, "a request line ends in HTTP/1.x");
+  }
+  request->method = method;
+  request->target = target;
+  const size_t q = target.find('?');
+  request->path = target.substr(0, q);
+  if (q != std::string_view::npos) request->query = target.substr(q + 1);
+  return HttpParse{};
+}
+
+// One header field line into `request` (and its Content-Length into *length, once seen).
+HttpParse ParseHeaderLine(std::string_view line, const HttpLimits& limits, HttpRequest* request,
+                          std::optional<size_t>* length) {
+  if (line.empty()) return Error(400, "an empty header line");
+  if (line.front() == ' ' || line.front() == '\t') {
+    return Error(400, "a folded header line");  // obsolete (RFC 9112 5.2)
+  }
+  const size_t colon = line.find(':');
+  if (colon == 0 || colon == std::string_view::npos) return Error(400, "a header without a name");
+  const std::string_view name = line.substr(0, colon);
+  for (char c : name) {
+    if (!IsTokenChar(c)) return Error(400, "a header name with a character it may not hold");
+  }
+  if (request->headers.size() >= limits.max_header_fields) {
+    return Error(431, "more than " + std::to_string(limits.max_header_fields) + " header fields");
+  }
+  request->headers.emplace_back(Lower(name), std::string(Trim(line.substr(colon + 1))));
+  const auto& [key, value] = request->headers.back();
+  if (key == "transfer-encoding") return Error(501, "no Transfer-Encoding: give Content-Length");
+  if (key == "content-length") {
+    if (value.empty() || value.size() > 18 ||
+        value.find_first_not_of("0123456789") != std::string::npos) {
+      return Error(400, "Content-Length is a number of bytes");
+    }
+    const size_t n = std::stoull(value);
+    if (length->has_value() && **length != n) return Error(400, "two Content-Lengths");
+    *length = n;
+  }
+  return HttpParse{};
+}
+
 }  // namespace
 
 const std::string* HttpRequest::Header(std::string_view lower_case_name) const {
@@ -78,34 +160,19 @@ const std::string* HttpRequest::Header(std::string_view lower_case_name) const {
 }
 
 HttpParse ParseHttpRequest(std::string_view bytes, const HttpLimits& limits, HttpRequest* out) {
-  // The head ends at the first empty line (CRLF CRLF; a bare LF is taken for CRLF).
-  size_t head_end = std::string_view::npos, body_start = 0;
-  for (size_t i = bytes.find('\n'); i != std::string_view::npos; i = bytes.find('\n', i + 1)) {
-    if (i + 1 < bytes.size() && bytes[i + 1] == '\n') {
-      head_end = i + 1;
-      body_start = i + 2;
-      break;
-    }
-    if (i + 2 < bytes.size() && bytes[i + 1] == '\r' && bytes[i + 2] == '\n') {
-      head_end = i + 1;
-      body_start = i + 3;
-      break;
-    }
-    if (i > limits.max_head_bytes) break;
-  }
-  if (head_end == std::string_view::npos || head_end > limits.max_head_bytes) {
-    if (bytes.size() > limits.max_head_bytes || head_end != std::string_view::npos) {
+  size_t head_end = 0, body_start = 0;
+  const bool ended = FindHeadEnd(bytes, limits.max_head_bytes, &head_end, &body_start);
+  if (!ended || head_end > limits.max_head_bytes) {
+    if (ended || bytes.size() > limits.max_head_bytes) {
       return Error(
           431, "the request's head is over " + std::to_string(limits.max_head_bytes) + " bytes");
     }
     return HttpParse{};
   }
   HttpRequest request;
+  std::optional<size_t> length;
   std::string_view head = bytes.substr(0, head_end);
-  bool first = true;
-  bool have_length = false;
-  size_t content_length = 0;
-  while (!head.empty()) {
+  for (bool first = true; !head.empty(); first = false) {
     const size_t nl = head.find('\n');
     std::string_view line = head.substr(0, nl);
     head.remove_prefix(nl == std::string_view::npos ? head.size() : nl + 1);
@@ -116,67 +183,11 @@ HttpParse ParseHttpRequest(std::string_view bytes, const HttpLimits& limits, Htt
         return Error(400, "a control character in the request's head");
       }
     }
-    if (first) {
-      first = false;
-      // METHOD SP TARGET SP HTTP/1.x
-      const size_t sp1 = line.find(' ');
-      const size_t sp2 = sp1 == std::string_view::npos ? sp1 : line.find(' ', sp1 + 1);
-      if (sp2 == std::string_view::npos || line.find(' ', sp2 + 1) != std::string_view::npos) {
-        return Error(400, "a request line is METHOD TARGET HTTP/1.x");
-      }
-      const std::string_view method = line.substr(0, sp1);
-      const std::string_view target = line.substr(sp1 + 1, sp2 - sp1 - 1);
-      const std::string_view version = line.substr(sp2 + 1);
-      if (method.empty() || method.size() > 16) return Error(400, "no method");
-      for (char c : method) {
-        if (c < 'A' || c > 'Z') return Error(400, "a method is upper-case letters");
-      }
-      if (target.empty() || target.front() != '/') {
-        return Error(400, "the request target must be a path (/...)");
-      }
-      if (version == "HTTP/1.1") {
-        request.minor_version = 1;
-      } else if (version == "HTTP/1.0") {
-        request.minor_version = 0;
-      } else if (version.substr(0, 5) == "HTTP/") {
-        return Error(505, "HTTP/1.0 and HTTP/1.1 only");
-      } else {
-        return Error(400, "a request line ends in HTTP/1.x");
-      }
-      request.method = method;
-      request.target = target;
-      const size_t q = target.find('?');
-      request.path = target.substr(0, q);
-      if (q != std::string_view::npos) request.query = target.substr(q + 1);
-      continue;
-    }
-    if (line.empty()) return Error(400, "an empty header line");
-    if (line.front() == ' ' || line.front() == '\t') {
-      return Error(400, "a folded header line");  // obsolete (RFC 9112 5.2)
-    }
-    const size_t colon = line.find(':');
-    if (colon == 0 || colon == std::string_view::npos) return Error(400, "a header without a name");
-    const std::string_view name = line.substr(0, colon);
-    for (char c : name) {
-      if (!IsTokenChar(c)) return Error(400, "a header name with a character it may not hold");
-    }
-    if (request.headers.size() >= limits.max_header_fields) {
-      return Error(431, "more than " + std::to_string(limits.max_header_fields) + " header fields");
-    }
-    request.headers.emplace_back(Lower(name), std::string(Trim(line.substr(colon + 1))));
-    const auto& [key, value] = request.headers.back();
-    if (key == "transfer-encoding") return Error(501, "no Transfer-Encoding: give Content-Length");
-    if (key == "content-length") {
-      if (value.empty() || value.size() > 18 ||
-          value.find_first_not_of("0123456789") != std::string::npos) {
-        return Error(400, "Content-Length is a number of bytes");
-      }
-      const size_t n = std::stoull(value);
-      if (have_length && n != content_length) return Error(400, "two Content-Lengths");
-      have_length = true;
-      content_length = n;
-    }
+    const HttpParse field =
+        first ? ParseRequestLine(line, &request) : ParseHeaderLine(line, limits, &request, &length);
+    if (field.status == HttpParse::Status::kError) return field;
   }
+  const size_t content_length = length.value_or(0);
   if (content_length > limits.max_body_bytes) {
     return Error(413, "a body is at most " + std::to_string(limits.max_body_bytes) + " bytes");
   }
