@@ -61,6 +61,7 @@ mutations=(
   'src/controller/controller.cpp@wanted_forward_ = static_cast<int16_t>(v < -max_v ? -max_v : v > max_v ? max_v : v);@wanted_forward_ = static_cast<int16_t>(v);@controller_test@*@controller: setpoint speed unclamped'
   'src/controller/controller.cpp@static_cast<int32_t>(accel * dt_ms / 1000)@static_cast<int32_t>(accel * dt_ms / 100)@controller_test@*@controller: ten times the acceleration limit'
   'src/controller/controller.cpp@  if (moving_) move_done_ = move_id_;@@controller_test@*@controller: a stopped move never reported done'
+  'src/controller/controller.cpp@  if (!have_targets_) {@  if (true) {@controller_test@*@controller: a stop lets a gripped object fall (joints held where they are)'
   'src/controller/controller.cpp@  if (dt_ms > 100) dt_ms = 100;\n@@controller_test@*@controller: after a stall the tracks jump to speed'
   # console
   'apps/planegrip/console.cpp@if (a.size() != b.size()) return false;@if (a.size() > b.size()) return false;@console_test@Console.ATokenOneCharacter*@console: a token'\''s prefix accepted'

@@ -31,13 +31,20 @@ void Controller::Error(link::ErrorCode code, uint8_t joint) {
   ++error_count_;
 }
 
-// Tracks stopped, joints held where they are.
+// Tracks stopped; the joints held at the last targets a SETPOINT gave them, or where they
+// are when none has since power-up. Not at their measured angles: a hand's squeeze is its
+// target's depth past the contact, so holding where the fingers are lets a gripped object
+// fall (found in the loop: the host's mission ended, the watchdog tripped, the carried box
+// slipped 28 mm). The host streams targets in steps of one cycle, so holding the last stops a
+// motion within one step. A joint held for over-current stays at its measured angle.
 void Controller::Hold() {
   hardware_->StopMove();
   hardware_->SetBaseVelocity(0, 0);
   wanted_forward_ = wanted_yaw_ = forward_ = yaw_ = 0;
-  int16_t effort[link::kJoints];
-  hardware_->ReadJoints(targets_, effort);
+  if (!have_targets_) {
+    int16_t effort[link::kJoints];
+    hardware_->ReadJoints(targets_, effort);
+  }
   hardware_->SetJointTargets(targets_);
   if (moving_) move_done_ = move_id_;  // a move ended by STOP, the watchdog or HELLO has ended
   moving_ = false;
@@ -88,6 +95,7 @@ void Controller::Handle(const link::Frame& frame, uint32_t now_ms) {
       // A joint held for over-current keeps its hold until the host re-arms.
       if (!over_[j]) targets_[j] = q;
     }
+    have_targets_ = true;
     hardware_->SetJointTargets(targets_);
     // The base's velocity within its limits; the tracks reach it at the limits' acceleration
     // (RampBase, each Tick).

@@ -165,6 +165,27 @@ TEST(Controller, HandshakesThenArmsAndAppliesSetpoints) {
   EXPECT_EQ(t.x_um, 1);
 }
 
+// What a stop holds the joints at: where they are until a SETPOINT has set targets (no joint
+// swings to 0 at a HELLO after power-up), then the last targets (a STOP while the hands
+// squeeze an object keeps the squeeze: the fingers stand short of their targets).
+TEST(Controller, AStopHoldsTheLastTargetsOrWhereTheJointsAreBeforeAny) {
+  Host host;
+  for (int16_t& p : host.hw.position) p = 1234;
+  host.Connect(0);  // HELLO and ARM hold: nothing set yet
+  for (int j = 0; j < link::kJoints; ++j) EXPECT_EQ(host.hw.targets[j], 1234) << j;
+  link::Setpoint squeeze;
+  for (int j = 0; j < link::kJoints; ++j) squeeze.joint_target[j] = 2000;  // past the contact
+  host.Drive(squeeze, 10, 50);
+  for (int16_t& p : host.hw.position) p = 1800;  // the fingers stopped by the object
+  host.Send(MessageType::kStop, nullptr, 0, 60);
+  host.Cycle(60);
+  EXPECT_TRUE(host.dut.stopped());
+  for (int j = 0; j < link::kJoints; ++j) EXPECT_EQ(host.hw.targets[j], 2000) << j;
+  host.Send(MessageType::kArm, nullptr, 0, 70);  // ARM holds too: still the targets
+  host.Cycle(70);
+  for (int j = 0; j < link::kJoints; ++j) EXPECT_EQ(host.hw.targets[j], 2000) << j;
+}
+
 TEST(Controller, TheWatchdogStopsTheRobotAndOnlyTheHostReArmsIt) {
   Host host;
   host.Connect(0);
@@ -183,17 +204,20 @@ TEST(Controller, TheWatchdogStopsTheRobotAndOnlyTheHostReArmsIt) {
   EXPECT_TRUE(host.dut.watchdog_tripped());
   EXPECT_FALSE(host.dut.armed());
   EXPECT_EQ(host.hw.forward, 0);
-  EXPECT_EQ(host.hw.targets[0], 777);  // held where it was
+  // Held at its last target, not where it is: a squeezing hand keeps its grip.
+  EXPECT_EQ(host.hw.targets[0], 500);
+  EXPECT_EQ(host.hw.targets[1], 0);  // the setpoint's too
   EXPECT_EQ(host.dut.trip_time_ms() - host.dut.last_valid_frame_ms(), 201u);
   const link::Telemetry& t = host.telemetry.back();
   EXPECT_TRUE(t.flags & link::kWatchdogTripped);
   EXPECT_EQ(t.last_error, link::ErrorCode::kWatchdog);
   EXPECT_EQ(t.watchdog_trips, 1u);
   // Setpoints no longer move anything: the trip is latched.
+  s.joint_target[0] = 900;
   host.Setpoint(s, 520);
   host.Cycle(520);
   EXPECT_EQ(host.hw.forward, 0);
-  EXPECT_EQ(host.hw.targets[0], 777);
+  EXPECT_EQ(host.hw.targets[0], 500);  // still the held target, not the ignored setpoint's
   EXPECT_EQ(host.telemetry.back().last_error, link::ErrorCode::kNotArmed);
   // ARM re-arms it, and the tracks ramp up again from rest.
   host.Send(MessageType::kArm, nullptr, 0, 530);

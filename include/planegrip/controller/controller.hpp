@@ -99,6 +99,7 @@ class Controller {
   bool heard_ = false;  // a valid frame arrived since start
   uint32_t last_frame_ms_ = 0, trip_time_ms_ = 0, watchdog_trips_ = 0;
   int16_t targets_[link::kJoints] = {};
+  bool have_targets_ = false;  // a SETPOINT has set targets_ since power-up
   uint32_t over_since_ms_[link::kJoints] = {};
   bool over_[link::kJoints] = {};
   uint8_t setpoint_seq_ = 0, move_id_ = 0, move_done_ = 0;
