@@ -287,10 +287,10 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
     ms = Ms(start);
     report.compute_ms += ms;
     add_phase({"plan grip", ms, planning::to_string(report.grip.status)});
-    if (report.grip.status == planning::GripStatus::kOk ||
-        report.grip.status == planning::GripStatus::kNoFeasiblePose || k >= further.max_views) {
-      break;
-    }
+    // A pair the arms cannot reach is no reason to stop looking: a side not yet seen may
+    // hold the partner of a face that gives a reachable pair (a box turned 40 deg: the pair
+    // the further view found squeezes along its long faces, out of reach).
+    if (report.grip.status == planning::GripStatus::kOk || k >= further.max_views) break;
     start = Clock::now();
     std::vector<planning::FaceOutline> outlines;
     for (const planning::GripFace& face : report.grip_faces) {

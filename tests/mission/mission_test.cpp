@@ -356,11 +356,54 @@ TEST(RunMission, AnObjectWhoseTopTheSensorNeverSeesIsNotPlannedFor) {
 TEST(RunMission, ANarrowBoxTheHandsCannotReachIsUnreachable) {
   sim::Scene scene;
   scene.object.size_m = {0.30, 0.12, 0.15};  // the hands cannot swing in to 120 mm
-  const Outcome run = RunScene(scene);
+  MissionConfig three_views;
+  three_views.further.max_views = 0;
+  const Outcome run = RunScene(scene, three_views);
   EXPECT_EQ(run.report.state, MissionState::kGripUnreachable)
       << to_string(run.report.state) << ": " << run.report.message;
   EXPECT_EQ(run.calls, kFusedButNoGrip);
   EXPECT_TRUE(run.report.arms_stowed);
+}
+
+TEST(RunMission, ANarrowBoxWhoseSidesAreOutOfReachIsGrippedByItsEnds) {
+  // The same box with further views: the side pair out of reach, it looks round for the
+  // front's partner, the back (300 mm behind it), and grips the box by its ends.
+  sim::Scene scene;
+  scene.object.size_m = {0.30, 0.12, 0.15};
+  const Outcome run = RunScene(scene);
+  ASSERT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
+  EXPECT_TRUE(run.physics.carried);
+  ASSERT_FALSE(run.report.further_views.empty());
+  EXPECT_GT(run.report.further_views[0].looks_along_W.x(), 0.9);  // the back, outward +X
+  const planning::GripFace& left = run.report.grip_faces[run.report.grip.face_left];
+  EXPECT_GT(std::abs(left.normal_W.x()), 0.99);  // a pad on an end, not a side
+}
+
+TEST(RunMission, ABoxTurned40DegLooksOnPastAnUnreachablePairForOneItCanGrip) {
+  // The paper's box turned 40 deg (seed from `trials --seed 1`, its run 0): O, P and Q see
+  // the 270 mm face towards P and the 205 mm face towards Q; F1 finds the first one's
+  // partner, a pair 205 mm apart whose grip would reach 135 mm along its faces (out of
+  // reach); F2 finds the second one's, the paper's own pair turned, and it is carried.
+  sim::Scene scene;
+  scene.object.X_WO = {{0.5725, 0.0}, 40.0 * kDeg};
+  scene.seed = 174003225u;
+  const Outcome run = RunScene(scene);
+  ASSERT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
+  EXPECT_TRUE(run.physics.carried);
+  ASSERT_EQ(run.report.further_views.size(), 2u);
+  std::vector<std::string> grips;
+  for (const PhaseRecord& phase : run.report.phases) {
+    if (phase.name == "plan grip") grips.push_back(phase.note);
+  }
+  EXPECT_EQ(grips, (std::vector<std::string>{"no_parallel_pair", "no_feasible_pose", "ok"}));
+  // F2 looked at the side of the box's -Y face (normal at -50 deg) and the hands squeeze
+  // across the box's Y: the pads' faces 270 mm apart, their normals along the box's Y.
+  const Eigen::Vector2d side = run.report.further_views[1].looks_along_W;
+  EXPECT_NEAR(std::atan2(side.y(), side.x()), -50.0 * kDeg, 5.0 * kDeg);
+  const planning::GripFace& left = run.report.grip_faces[run.report.grip.face_left];
+  EXPECT_NEAR(std::abs(left.normal_W.head<2>().normalized().dot(
+                  Eigen::Vector2d(std::cos(130.0 * kDeg), std::sin(130.0 * kDeg)))),
+              1.0, 0.01);
 }
 
 TEST(RunMission, ABoxTooHeavyForTheSqueezeSlipsAndTheArmsAreStowed) {
