@@ -134,6 +134,7 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
                {"min_clearance_carry_m", p.min_clearance_carry_m},
                {"max_off_hands_m", p.max_off_hands_m},
                {"max_slip_m", p.max_slip_m},
+               {"max_tilt_deg", p.max_tilt_rad * 180.0 / M_PI},
                {"carried_m", p.carried_m},
                {"squeeze_force_n", {p.squeeze_force_left_n, p.squeeze_force_right_n}},
                {"sim_time_s", p.sim_time_s}};

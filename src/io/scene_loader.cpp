@@ -135,12 +135,14 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
   }
   if (top.Has("physics")) {
     const Section n(path, "physics", top.Child("physics"),
-                    {"timestep_s", "servo_stiffness_nm_per_rad", "clearance_m", "slip_m"});
+                    {"timestep_s", "servo_stiffness_nm_per_rad", "clearance_m", "slip_m",
+                     "max_tilt_deg"});
     sim::PhysicsConfig& c = settings->physics;
     n.Read("timestep_s", &c.timestep_s);
     n.Read("servo_stiffness_nm_per_rad", &c.servo_stiffness_nm_per_rad);
     n.Read("clearance_m", &c.clearance_m);
     n.Read("slip_m", &c.slip_m);
+    if (n.Has("max_tilt_deg")) c.max_tilt_rad = n.Get<double>("max_tilt_deg") * M_PI / 180.0;
     Validate(path, "physics", c);
     // The controller knows its servos: the squeeze is computed for the same stiffness.
     m.motion.servo_stiffness_nm_per_rad = c.servo_stiffness_nm_per_rad;

@@ -132,6 +132,7 @@ void ValidateConfig(const PhysicsConfig& c) {
     fail("control_period_s", "in [timestep_s, 0.1]");
   if (!(c.clearance_m > 0.0 && c.clearance_m < 0.3)) fail("clearance_m", "in (0, 0.3)");
   if (!(c.slip_m > 0.0 && c.slip_m < 0.3)) fail("slip_m", "in (0, 0.3)");
+  if (!(c.max_tilt_rad > 0.0 && c.max_tilt_rad < M_PI / 2)) fail("max_tilt_deg", "in (0, 90)");
   if (!(c.contact_loss_s >= 0.0 && c.contact_loss_s <= 1.0)) fail("contact_loss_s", "in [0, 1]");
   if (!(c.trace_interval_s > 0.0)) fail("trace_interval_s", "positive");
 }
@@ -313,6 +314,11 @@ struct GripPhysics::Impl {
     return lowest;
   }
 
+  // The angle of the object's vertical axis (its frame's z) from W's.
+  double Tilt() const {
+    return std::acos(std::clamp(data->xmat[9 * object_body + 8], -1.0, 1.0));
+  }
+
   // The distance of the object's centre of mass from the segment between the two tips.
   double OffHands() const {
     const Eigen::Vector3d c(data->xipos[3 * object_body], data->xipos[3 * object_body + 1],
@@ -432,6 +438,7 @@ void GripPhysics::Judge() {
   o.clearance_m = sim.Clearance();
   o.force_n = sim.HandForces();
   o.off_hands_m = sim.OffHands();
+  o.tilt_rad = sim.Tilt();
   o.offset = sim.RelativeToHands(&o.along);
   o.base_moving = sim.forward_m_s != 0.0 || sim.yaw_rate_rad_s != 0.0;
   if (o.t_s + 1e-12 >= sim.next_sample) {
@@ -470,6 +477,8 @@ std::string to_string(HeldFailure failure) {
       return "lost_touch";
     case HeldFailure::kSlid:
       return "slid";
+    case HeldFailure::kTilted:
+      return "tilted";
     case HeldFailure::kUnstable:
       return "unstable";
     case HeldFailure::kNone:
@@ -481,6 +490,9 @@ std::string to_string(HeldFailure failure) {
 namespace {
 std::string Millimetres(double m) {
   return std::to_string(static_cast<int>(std::lround(m * 1000.0))) + " mm";
+}
+std::string Degrees(double rad) {
+  return std::to_string(static_cast<int>(std::lround(rad * 180.0 / M_PI))) + " deg";
 }
 }  // namespace
 
@@ -511,6 +523,7 @@ void HeldJudge::Observe(const HeldObservation& o) {
   const bool touching = untouched_steps_[0] <= allowed && untouched_steps_[1] <= allowed;
   const bool between = o.along > 0.0 && o.along < 1.0;
   const bool clear = o.clearance_m >= config_.clearance_m;
+  const bool upright = o.tilt_rad <= config_.max_tilt_rad;
   if (clear && touching && between) r.lifted = true;
   if (!r.carry_started) {
     r.clearance_after_lift_m = std::max(r.clearance_after_lift_m, o.clearance_m);
@@ -520,18 +533,21 @@ void HeldJudge::Observe(const HeldObservation& o) {
     r.clearance_after_lift_m = o.clearance_m;
     r.min_clearance_carry_m = o.clearance_m;
     r.max_off_hands_m = o.off_hands_m;
+    r.max_tilt_rad = o.tilt_rad;
     r.squeeze_force_left_n = o.force_n[0];
     r.squeeze_force_right_n = o.force_n[1];
     grip_offset_ = o.offset;
-    if (clear && touching && between) {
+    if (clear && touching && between && upright) {
       r.held = HeldFailure::kNone;
       r.carried = true;
       r.failure.clear();
     } else {
       Fail(HeldFailure::kNotLifted, o.t_s,
            "the object was not lifted when the carry began: its lowest point is " +
-               Millimetres(o.clearance_m) + " above the floor (held means at least " +
-               Millimetres(config_.clearance_m) + ", between and touching both hands)");
+               Millimetres(o.clearance_m) + " above the floor, it leans " + Degrees(o.tilt_rad) +
+               " (held means at least " + Millimetres(config_.clearance_m) +
+               ", between and touching both hands, within " + Degrees(config_.max_tilt_rad) +
+               " of upright)");
     }
     return;
   }
@@ -540,6 +556,7 @@ void HeldJudge::Observe(const HeldObservation& o) {
   r.min_clearance_carry_m = std::min(r.min_clearance_carry_m, o.clearance_m);
   r.max_off_hands_m = std::max(r.max_off_hands_m, o.off_hands_m);
   r.max_slip_m = std::max(r.max_slip_m, slip);
+  r.max_tilt_rad = std::max(r.max_tilt_rad, o.tilt_rad);
   if (!clear) {
     Fail(HeldFailure::kCameDown, o.t_s,
          "the object slipped: its lowest point came down to " + Millimetres(o.clearance_m) +
@@ -554,6 +571,10 @@ void HeldJudge::Observe(const HeldObservation& o) {
     Fail(HeldFailure::kSlid, o.t_s,
          "the object slipped: it moved " + Millimetres(slip) +
              " in the hands (held means less than " + Millimetres(config_.slip_m) + ")");
+  } else if (!upright) {
+    Fail(HeldFailure::kTilted, o.t_s,
+         "the object tipped in the hands: it leans " + Degrees(o.tilt_rad) +
+             " (held means within " + Degrees(config_.max_tilt_rad) + " of upright)");
   }
 }
 

@@ -307,6 +307,27 @@ TEST(HeldJudge, MovingMoreThanTheSlipLimitInTheHandsIsAFailure) {
   EXPECT_EQ(beyond.result.held, HeldFailure::kSlid);
 }
 
+TEST(HeldJudge, AnObjectLeaningInTheHandsIsNotHeld) {
+  // max_tilt_rad = 10 deg: a box pitched about the squeeze line, its lowest edge still clear.
+  constexpr double kDeg = M_PI / 180.0;
+  Script within, beyond, at_the_start;
+  HeldObservation leaning = Held();
+  leaning.tilt_rad = 9.0 * kDeg;
+  within.Steps(100, Held());
+  within.Steps(100, leaning);
+  EXPECT_EQ(within.result.held, HeldFailure::kNone);
+  EXPECT_NEAR(within.result.max_tilt_rad, 9.0 * kDeg, 1e-12);
+  leaning.tilt_rad = 11.0 * kDeg;
+  beyond.Steps(100, Held());
+  beyond.Steps(1, leaning);
+  EXPECT_EQ(beyond.result.held, HeldFailure::kTilted);
+  EXPECT_NE(beyond.result.failure.find("leans 11 deg"), std::string::npos)
+      << beyond.result.failure;
+  at_the_start.Steps(10, leaning);  // already leaning when the carry begins: never lifted
+  EXPECT_EQ(at_the_start.result.held, HeldFailure::kNotLifted);
+  EXPECT_FALSE(at_the_start.result.carried);
+}
+
 TEST(HeldJudge, TheFirstFailureIsTheVerdictAndACarryThatNeverBeganIsNone) {
   Script s;
   HeldObservation slid = Held();

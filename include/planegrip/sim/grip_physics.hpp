@@ -28,9 +28,11 @@ struct PhysicsConfig {
   /// the carry (the base's first motion with the object lifted) on, the object is this far
   /// clear of the floor, touches both hands, lies between them (its centre of mass projects
   /// between the tips), and moves less than slip_m in them (from where it sat when the carry
-  /// began).
+  /// began), and stands upright within max_tilt_rad (its vertical axis from W's: an object
+  /// pitched in the hands, one edge low, is not held even while it clears the floor).
   double clearance_m = 0.03;
   double slip_m = 0.03;
+  double max_tilt_rad = 10.0 * M_PI / 180.0;
   double contact_loss_s = 0.05;    ///< a hand off the object longer than this has let go
   double trace_interval_s = 0.02;  ///< how often the trace samples the run
 };
@@ -57,6 +59,7 @@ enum class HeldFailure {
   kOutOfHands,  ///< its centre of mass left the space between the tips
   kLostTouch,   ///< a hand was off it for longer than contact_loss_s
   kSlid,        ///< it moved more than slip_m in the hands
+  kTilted,      ///< it leaned more than max_tilt_rad from upright
   kUnstable,    ///< the physics became unstable
   kNone,        ///< held from the start of the carry on
 };
@@ -74,6 +77,7 @@ struct PhysicsResult {
   double min_clearance_carry_m = 0.0;
   double max_off_hands_m = 0.0;       ///< the centre of mass from the line between the tips
   double max_slip_m = 0.0;            ///< how far the object moved in the hands over the carry
+  double max_tilt_rad = 0.0;          ///< how far it leaned from upright over the carry
   double carried_m = 0.0;             ///< how far the base moved in the physics
   double squeeze_force_left_n = 0.0;  ///< the hands' normal forces when the carry began
   double squeeze_force_right_n = 0.0;
@@ -89,6 +93,7 @@ struct HeldObservation {
   /// left tip, 1 at the right; between the hands means strictly inside (0, 1).
   double along = 0.5;
   double off_hands_m = 0.0;  ///< its distance from that segment
+  double tilt_rad = 0.0;     ///< the angle of its vertical axis from W's
   /// The centre of mass relative to the tips' midpoint (W): its change is the slip.
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   std::array<double, 2> force_n{0.0, 0.0};  ///< the normal force on the left and right hand
