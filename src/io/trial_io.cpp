@@ -20,7 +20,8 @@ constexpr const char* kHeaderStart =
     "run,seed,terminal_state,success,false_carry,reached_grip_pose,width_error_mm,"
     "height_error_mm,observation_p_error_mm,observation_q_error_mm,grip_position_error_mm,"
     "lift_clearance_mm,squeeze_force_n,compute_ms,friction_margin_deg";
-constexpr size_t kFields = 15 + 9;
+constexpr const char* kHeaderEnd = ",measured_mass_kg,lift_rise_mm,squeeze_line_offset_mm";
+constexpr size_t kFields = 15 + 9 + 3;
 
 // The header: the fixed columns, then centre_error_mm_<face>_<view> for the nine pairs.
 std::string Header() {
@@ -30,7 +31,7 @@ std::string Header() {
       header += std::string(",centre_error_mm_") + face + "_" + view;
     }
   }
-  return header;
+  return header + kHeaderEnd;
 }
 
 nlohmann::json Json(const mission::MeanStd& s) {
@@ -53,6 +54,10 @@ std::string RunsCsvRow(const mission::TrialRecord& r) {
       out << ',';
       if (std::isfinite(e)) out << e;  // empty: the face was not detected in that view
     }
+  }
+  for (double v : {r.measured_mass_kg, r.lift_rise_mm, r.squeeze_line_offset_mm}) {
+    out << ',';
+    if (std::isfinite(v)) out << v;  // empty: no lift, or no grip plan
   }
   out << "\n";
   return out.str();
@@ -189,6 +194,12 @@ std::vector<mission::TrialRecord> ReadRunsCsv(const std::string& path) {
       double& centre = r.plane_centre_error_mm[k / 3][k % 3];
       centre = std::nan("");
       if (!e.empty() && !ParseNumber(e, &centre)) throw bad(15 + k, "is not a number or empty");
+    }
+    double* const optional[3] = {&r.measured_mass_kg, &r.lift_rise_mm, &r.squeeze_line_offset_mm};
+    for (size_t k = 0; k < 3; ++k) {
+      const std::string& e = f[24 + k];
+      *optional[k] = std::nan("");
+      if (!e.empty() && !ParseNumber(e, optional[k])) throw bad(24 + k, "is not a number or empty");
     }
     records.push_back(r);
   }

@@ -59,6 +59,13 @@ TrialRecord MakeTrialRecord(int run, unsigned seed, const MissionReport& report,
   r.compute_ms = report.compute_ms;
   if (report.grip.status == planning::GripStatus::kOk) {
     r.friction_margin_deg = report.grip.friction.margin_rad * 180.0 / M_PI;
+    r.squeeze_line_offset_mm = 1e3 * report.grip.squeeze_line_offset_m;  // NaN stays NaN
+  }
+  // The hands weighed the object once the lift was checked (lifted, or judged not to be).
+  const mission::GripOutcome& m = report.manipulation;
+  if (!m.lift_judgement.empty()) {
+    r.measured_mass_kg = m.measured_mass_kg;
+    r.lift_rise_mm = 1e3 * std::min(m.lift_rise_m[0], m.lift_rise_m[1]);
   }
   return r;
 }

@@ -246,7 +246,7 @@ sixty_five=$(for i in $(seq 1 65); do printf '%s%s' "$([[ $i == 1 ]] || echo ,)"
 bad_planes "{\"planes\": [$sixty_five]}" "at most 64"
 
 # --- runs.csv and series.json for trials merge ------------------------------------------------------
-header="run,seed,terminal_state,success,false_carry,reached_grip_pose,width_error_mm,height_error_mm,observation_p_error_mm,observation_q_error_mm,grip_position_error_mm,lift_clearance_mm,squeeze_force_n,compute_ms,friction_margin_deg,centre_error_mm_front_O,centre_error_mm_front_P,centre_error_mm_front_Q,centre_error_mm_left_O,centre_error_mm_left_P,centre_error_mm_left_Q,centre_error_mm_right_O,centre_error_mm_right_P,centre_error_mm_right_Q"
+header="run,seed,terminal_state,success,false_carry,reached_grip_pose,width_error_mm,height_error_mm,observation_p_error_mm,observation_q_error_mm,grip_position_error_mm,lift_clearance_mm,squeeze_force_n,compute_ms,friction_margin_deg,centre_error_mm_front_O,centre_error_mm_front_P,centre_error_mm_front_Q,centre_error_mm_left_O,centre_error_mm_left_P,centre_error_mm_left_Q,centre_error_mm_right_O,centre_error_mm_right_P,centre_error_mm_right_Q,measured_mass_kg,lift_rise_mm,squeeze_line_offset_mm"
 r=0
 bad_rows() {  # row expected-text
   r=$((r + 1))
@@ -255,13 +255,14 @@ bad_rows() {  # row expected-text
   printf '{"link_faults": "", "over_link": false, "robot": "", "runs": 1, "scene": "%s", "scene_fnv1a": "0", "seed": 1, "shard": "0/1"}\n' "$scene" >"in/shard_$r/series.json"
   add runs-csv 2 "$2" "trials merge in/shard_$r --out out/merged"
 }
-good_row="0,1,carried,1,0,1,1,1,1,1,1,57,15,2,18.4,1,1,1,1,1,1,1,1,1"
+good_row="0,1,carried,1,0,1,1,1,1,1,1,57,15,2,18.4,1,1,1,1,1,1,1,1,1,0.41,58.5,0.5"
 bad_rows "${good_row/0,1,carried/-1,1,carried}" "run '-1'"
 bad_rows "${good_row/carried,1/carried,yes}" "success 'yes'"
 bad_rows "${good_row/carried/teleported}" "'teleported' is not a mission state"
 bad_rows "${good_row/carried,1/no_contact,1}" "disagrees"
 bad_rows "${good_row/,57,/,x57,}" "lift_clearance_mm"
 bad_rows "${good_row/,18.4,/,wide,}" "friction_margin_deg"
+bad_rows "${good_row/,0.41,/,heavy,}" "measured_mass_kg"
 bad_rows "0,1,carried" "fields"
 bad_rows "${good_row/0,1,carried/0,99999999999,carried}" "seed"
 bad_rows "${good_row/0,1,carried/3,1,carried}" "not one of shard"

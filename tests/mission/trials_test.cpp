@@ -62,6 +62,27 @@ TEST(MakeTrialRecord, TheGripPositionErrorIsAtTheGripPoseNotAfterTheCarry) {
   EXPECT_NEAR(r.grip_position_error_mm, 10.0, 1e-9);
 }
 
+TEST(MakeTrialRecord, GivesTheMeasuredMassTheRiseAndTheSqueezeLinesOffsetWhereThereAreAny) {
+  MissionReport report;
+  report.state = MissionState::kTooHeavy;
+  report.grip.status = planning::GripStatus::kOk;
+  report.grip.squeeze_line_offset_m = 0.0015;
+  report.manipulation.lift_judgement = "hands rose 20 / 22 mm of 60";
+  report.manipulation.measured_mass_kg = 8.3;
+  report.manipulation.lift_rise_m = {0.022, 0.020};
+  const TrialRecord r = MakeTrialRecord(0, 1, report, TrialTruth{});
+  EXPECT_DOUBLE_EQ(r.measured_mass_kg, 8.3);
+  EXPECT_NEAR(r.lift_rise_mm, 20.0, 1e-9);  // the lower hand's
+  EXPECT_NEAR(r.squeeze_line_offset_mm, 1.5, 1e-9);
+  // A mission that never lifted, nor planned a grip, has none of them.
+  MissionReport refused;
+  refused.state = MissionState::kNoGrippablePair;
+  const TrialRecord none = MakeTrialRecord(0, 1, refused, TrialTruth{});
+  EXPECT_TRUE(std::isnan(none.measured_mass_kg));
+  EXPECT_TRUE(std::isnan(none.lift_rise_mm));
+  EXPECT_TRUE(std::isnan(none.squeeze_line_offset_mm));
+}
+
 // The robot's word against the judge's: carried and held is a success, carried and not held
 // a false carry (a failure, counted), any other end neither.
 TEST(MakeTrialRecord, ACarryTheJudgeDeniesIsAFalseCarry) {
@@ -117,6 +138,8 @@ TEST(RunsCsv, RoundTripsAndRejectsOtherFiles) {
   records[0].lift_clearance_mm = 52.5;
   records[0].plane_centre_error_mm[0][0] = 3.5;
   records[0].friction_margin_deg = 18.25;
+  records[0].measured_mass_kg = 0.4125;
+  records[0].lift_rise_mm = 58.5;
   io::WriteRunsCsv(dir.File("runs.csv"), records);
   const std::vector<TrialRecord> back = io::ReadRunsCsv(dir.File("runs.csv"));
   ASSERT_EQ(back.size(), 1u);
@@ -130,6 +153,9 @@ TEST(RunsCsv, RoundTripsAndRejectsOtherFiles) {
   EXPECT_DOUBLE_EQ(back[0].compute_ms, 1.75);
   EXPECT_DOUBLE_EQ(back[0].plane_centre_error_mm[0][0], 3.5);
   EXPECT_DOUBLE_EQ(back[0].friction_margin_deg, 18.25);
+  EXPECT_DOUBLE_EQ(back[0].measured_mass_kg, 0.4125);
+  EXPECT_DOUBLE_EQ(back[0].lift_rise_mm, 58.5);
+  EXPECT_TRUE(std::isnan(back[0].squeeze_line_offset_mm));  // empty stays empty
   // The summary takes the margin over the runs with a grip plan only.
   std::vector<TrialRecord> two = back;
   two.push_back(Record(5, "no_grippable_pair", false, 1.0, 0.0, 1.0));

@@ -48,6 +48,13 @@ struct TrialRecord {
   /// The chosen pair's friction margin (the angle left inside the cones, deg); NaN without
   /// a grip plan.
   double friction_margin_deg = std::nan("");
+  /// The robot's own word on its lift (NaN where it did not lift): the mass its hands
+  /// measured, and the lower of the two hands' rises by their joints' angles.
+  double measured_mass_kg = std::nan("");
+  double lift_rise_mm = std::nan("");
+  /// The planned squeeze line's distance from the estimated centre of mass (NaN without a
+  /// grip plan, or when the mission does not grip through the centre).
+  double squeeze_line_offset_mm = std::nan("");
 };
 
 /// What the simulator knows of one run.
