@@ -118,6 +118,8 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
                     {"measured_mass_kg", man.measured_mass_kg},
                     {"lift_rise_m", man.lift_rise_m},
                     {"lift_judgement", man.lift_judgement},
+                    {"commanded_squeeze_n", man.commanded_squeeze_n},
+                    {"resqueezes", man.resqueezes},
                     {"duration_s", man.duration_s},
                     {"cycles", man.cycles}};
   }

@@ -77,6 +77,12 @@ class Runner {
       lift_started_ = true;
       ok = PlanLift() && Segment("lift", lifted_, config_.posture_time_s) &&
            Segment("hold lifted", lifted_, config_.hold_time_s) && CheckLifted();
+      // Weighed: squeeze for the measured weight (or harder, a hand at the limit of
+      // friction), hold, and judge the lift again.
+      while (ok && NeedsHarderSqueeze()) {
+        ok = SqueezeHarder("weigh") && Segment("hold squeezed", lifted_, config_.hold_time_s) &&
+             CheckLifted();
+      }
     }
     if (ok) {
       const double carry_m = m.config.carry_m;
@@ -149,7 +155,8 @@ class Runner {
       if (carry_m != 0.0) {
         robot_->SetBaseVelocity(carry_m * (MinimumJerk(s) - MinimumJerk(s0)) / period_, 0.0);
       }
-      commanded_ = Lerp(from, to, Smooth(s));
+      // A holding segment holds `to` (a squeeze raised part-way takes effect at once).
+      commanded_ = holding ? to : Lerp(from, to, Smooth(s));
       if (!Tick(commanded_, phase)) return false;
       if (holding && !Held(phase)) {
         robot_->SetBaseVelocity(0.0, 0.0);
@@ -256,18 +263,93 @@ class Runner {
 
   // The lift's targets: the tips up from where they met their faces, pressing as in the squeeze.
   bool PlanLift() {
+    squeeze_n_ = motion_.config.squeeze_force_n;
+    out_.commanded_squeeze_n = squeeze_n_;
     for (int side = 0; side < 2; ++side) {
       const Eigen::Vector3d up = contact_tip_[side] + Eigen::Vector3d(0.0, 0.0, motion_.lift_m);
-      std::array<double, 4> q = Side(squeeze_, side);
+      std::array<double, 4>& q = lift_q_[side];
+      q = Side(squeeze_, side);
       if (!planning::NearestLegIk(Leg(side), up, Yaw(side), q, &q)) {
         return Fail(GripFailure::kLiftUnreachable, "lift",
                     std::string("the ") + HandName(side) + " hand cannot rise " +
                         Mm(motion_.lift_m) + " from where it met its face");
       }
-      Side(lifted_, side) = planning::SqueezeTargets(Leg(side), q, PushDirection(side),
-                                                     motion_.config.squeeze_force_n,
+      Side(lifted_, side) = planning::SqueezeTargets(Leg(side), q, PushDirection(side), squeeze_n_,
                                                      motion_.config.servo_stiffness_nm_per_rad);
     }
+    return true;
+  }
+
+  // Each hand's push the measured weight needs: its half, over the believed friction with
+  // the safety factor.
+  double NeededSqueeze() const {
+    return 0.5 * std::max(out_.lift_load_n, 0.0) * config_.friction_safety /
+           config_.friction_coefficient;
+  }
+
+  // The weaker hand's sensed push (N).
+  double SensedSqueeze(const ArmState& state) const {
+    return std::max(std::min(Push(0, state), Push(1, state)), 1e-6);
+  }
+
+  // After a good lift (no hand at the limit of friction): the hands push less than the
+  // measured weight needs with the safety factor.
+  bool NeedsHarderSqueeze() const {
+    return NeededSqueeze() > 1.05 * SensedSqueeze(robot_->ReadArms());  // 5 %: the load's noise
+  }
+
+  // Squeezes harder: for the measured weight, and at least resqueeze_factor times harder
+  // when a hand is at the limit of friction; the lifted targets are raised in place. Fails
+  // (too_heavy when weighing, slipping while carrying) after max_resqueezes, or when the
+  // efforts the new squeeze predicts (the measured ones plus J^T of the added push) pass
+  // saturated_fraction of the limit.
+  bool SqueezeHarder(const std::string& phase) {
+    const ArmState state = robot_->ReadArms();
+    // The commanded push scaled by what the weight needs over what the hands push now.
+    const double sensed = SensedSqueeze(state);
+    double factor = std::max(NeededSqueeze() / sensed, 1.0);
+    if (AtFrictionLimit(0, state) || AtFrictionLimit(1, state)) {
+      factor = std::max(factor, config_.resqueeze_factor);
+    }
+    const double force = factor * squeeze_n_;
+    const bool weighing = phase == "weigh";
+    const GripFailure failure = weighing ? GripFailure::kTooHeavy : GripFailure::kSlipping;
+    char why[160];
+    std::snprintf(why, sizeof why,
+                  "the hands push %.1f N, %.1f N needed for %.2f kg at friction %.2f", sensed,
+                  factor * sensed, out_.measured_mass_kg, config_.friction_coefficient);
+    if (out_.resqueezes >= config_.max_resqueezes) {
+      return Fail(weighing ? GripFailure::kNotLifted : GripFailure::kSlipping, phase,
+                  std::string(weighing ? "the grip is too light for the measured weight: "
+                                       : "the object slipped: ") +
+                      why + ", squeezed harder " + std::to_string(out_.resqueezes) +
+                      " times already");
+    }
+    const double limit = config_.saturated_fraction * config_.effort_limit_nm;
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Vector4d added =
+          planning::TipJacobian(Leg(side), Side(state.position_rad, side)).transpose() *
+          ((factor - 1.0) * Push(side, state) * PushDirection(side));
+      for (int j = 0; j < 4; ++j) {
+        const double predicted = std::abs(Side(state.effort_nm, side)[j] + added[j]);
+        if (predicted > limit) {
+          return Fail(failure, phase,
+                      std::string(weighing ? "too heavy for the arms: " : "the object slipped: ") +
+                          why + ", and the " + HandName(side) + " arm's joint " +
+                          std::to_string(j) + " would need " + Newtons(predicted) +
+                          " m of its " + Newtons(config_.effort_limit_nm) + " m");
+        }
+      }
+    }
+    squeeze_n_ = force;
+    ++out_.resqueezes;
+    out_.commanded_squeeze_n = force;
+    for (int side = 0; side < 2; ++side) {
+      Side(lifted_, side) = planning::SqueezeTargets(Leg(side), lift_q_[side], PushDirection(side),
+                                                     force,
+                                                     motion_.config.servo_stiffness_nm_per_rad);
+    }
+    for (int side = 0; side < 2; ++side) slipping_s_[side] = 0.0;
     return true;
   }
 
@@ -312,6 +394,9 @@ class Runner {
                   "the object was not lifted: the hands bear " + Newtons(load) + " (at least " +
                       Newtons(config_.min_lift_load_n) + " when holding)");
     }
+    // A hand at the limit of friction after the lift has slid up its face, or may have: the
+    // hands' rise then says nothing of the object's. Not lifted (squeezing harder now would
+    // hold the object wherever it is, perhaps still on the floor: a false carry, found so).
     for (int side = 0; side < 2; ++side) {
       if (AtFrictionLimit(side, state)) {
         return Fail(GripFailure::kNotLifted, "lift",
@@ -352,9 +437,12 @@ class Runner {
                         " hand lost its face (push " + Newtons(push) + ")");
       }
       if (lasting(AtFrictionLimit(side, state), &slipping_s_[side])) {
-        return Fail(GripFailure::kSlipping, phase,
-                    std::string("the object slipped: the ") + HandName(side) +
-                        " hand's grip reached the limit of friction");
+        // Felt slipping: squeeze harder while the efforts allow, else set it down.
+        if (!SqueezeHarder(phase)) {
+          out_.message = std::string("the ") + HandName(side) +
+                         " hand's grip reached the limit of friction; " + out_.message;
+          return false;
+        }
       }
     }
     if (lasting(load < config_.drop_fraction * out_.lift_load_n, &dropping_s_)) {
@@ -391,6 +479,8 @@ class Runner {
   kinematics::ArmPosture commanded_;
   std::array<Eigen::Vector3d, 2> contact_tip_;
   kinematics::ArmPosture squeeze_, lifted_;
+  std::array<std::array<double, 4>, 2> lift_q_{};  // each arm lifted, before the squeeze's offset
+  double squeeze_n_ = 0.0;                         // each hand's commanded push
   std::array<double, 2> squeeze_tip_z_{0.0, 0.0};  // each tip's measured height at the squeeze
   bool lift_started_ = false;
   std::array<double, 2> lost_s_{0.0, 0.0}, slipping_s_{0.0, 0.0};
@@ -416,6 +506,11 @@ void ValidateConfig(const GripControllerConfig& c) {
     fail("effort_limit_nm", "in (0, 1000]");
   if (!(c.saturated_fraction > 0.0 && c.saturated_fraction <= 1.0))
     fail("saturated_fraction", "in (0, 1]");
+  if (!(c.friction_safety >= 1.0 && c.friction_safety <= 10.0))
+    fail("friction_safety", "in [1, 10]");
+  if (!(c.resqueeze_factor > 1.0 && c.resqueeze_factor <= 4.0))
+    fail("resqueeze_factor", "in (1, 4]");
+  if (c.max_resqueezes < 0 || c.max_resqueezes > 10) fail("max_resqueezes", "in [0, 10]");
   if (!(c.lost_push_fraction >= 0.0 && c.lost_push_fraction < 1.0))
     fail("lost_push_fraction", "in [0, 1)");
   if (!(c.drop_fraction >= 0.0 && c.drop_fraction < 1.0)) fail("drop_fraction", "in [0, 1)");

@@ -72,6 +72,7 @@ void RunMissionSteps(Robot* robot, const kinematics::RobotModel& model,
   // The controller believes of the pads' friction what the grip was planned for.
   GripControllerConfig controller_config = config.controller;
   controller_config.friction_coefficient = config.grip.friction;
+  controller_config.friction_safety = config.grip.friction_safety;
   GripController controller(robot, model, controller_config);
   perception::PlaneDetector detector(config.detector);
   mapping::PlaneMap map(config.map);

@@ -57,6 +57,7 @@ class ScriptedRobot : public Robot {
   /// its push (< 0: never).
   double right_slips_after_s = -1.0;
   double right_weight_on_push = 0.0;
+  double right_weight_n = 0.0;  ///< or, when above 0, bears this many N whatever its push
   /// After the lift, each hand's vertical force is this instead (NaN: the weight's share).
   std::array<double, 2> lifted_z_n{std::nan(""), std::nan("")};
   /// Above where it met its face, each tip reports only this fraction of its rise (the weight
@@ -171,7 +172,7 @@ class ScriptedRobot : public Robot {
       double z = weight_on_push > 0.0 ? weight_on_push * push : 0.5 * weight_n;
       if (dropped) z *= drop_to_fraction;
       if (side == 1 && right_slips_after_s >= 0.0 && Carried() > right_slips_after_s) {
-        z = right_weight_on_push * push;
+        z = right_weight_n > 0.0 ? right_weight_n : right_weight_on_push * push;
       }
       if (!std::isnan(lifted_z_n[side])) z = lifted_z_n[side];
       f.z() += z;
@@ -193,8 +194,9 @@ struct Fixture {
   kinematics::RobotModel model = Model();
   planning::GripMotion motion = PaperBoxMotion(model);
   ScriptedRobot robot{model, motion};
+  GripControllerConfig config;
   GripOutcome Run() {
-    GripController dut(&robot, model, {});
+    GripController dut(&robot, model, config);
     return dut.Run(motion);
   }
 };
@@ -260,8 +262,9 @@ TEST(GripController, AGripAtTheLimitOfFrictionIsNotLifted) {
   GripOutcome out = f.Run();
   EXPECT_EQ(out.failure, GripFailure::kNotLifted);
   EXPECT_NE(out.message.find("friction"), std::string::npos) << out.message;
+  // Within friction with its safety factor (0.3 < 0.5 / 1.5): lifted, no harder squeeze.
   Fixture within;
-  within.robot.weight_on_push = 0.45;
+  within.robot.weight_on_push = 0.30;
   out = within.Run();
   EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
 }
@@ -324,6 +327,77 @@ TEST(GripController, ALostPushIsUnderAThirdOfTheSqueeze) {
 }
 
 // One hand at the limit of friction while the other holds: its own timer, not shared.
+// Slip felt in the carry is answered: the controller squeezes harder (resqueeze_factor 1.5)
+// while its predicted efforts allow, up to max_resqueezes (2) times, then sets it down.
+TEST(GripController, SlippingInTheCarryIsAnsweredBySqueezingHarder) {
+  Fixture plain;
+  const GripOutcome held = plain.Run();
+  ASSERT_EQ(held.failure, GripFailure::kNone) << held.message;
+  EXPECT_EQ(held.resqueezes, 0);
+  const double push = held.squeeze_force_n[1];  // the right hand's, as held
+  const double planned = held.commanded_squeeze_n;
+  // 0.6 N per N of push: over the 0.5 believed; 1.5 times the squeeze brings it to 0.4.
+  Fixture f;
+  f.robot.right_slips_after_s = 1.0;
+  f.robot.right_weight_n = 0.6 * push;
+  GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
+  EXPECT_EQ(out.resqueezes, 1);
+  EXPECT_NEAR(out.commanded_squeeze_n, 1.5 * planned, 1e-9);
+  EXPECT_TRUE(out.carried);
+  // Not allowed to squeeze harder: the slip sets it down, as before.
+  Fixture never;
+  never.config.max_resqueezes = 0;
+  never.robot.right_slips_after_s = 1.0;
+  never.robot.right_weight_n = 0.6 * push;
+  out = never.Run();
+  EXPECT_EQ(out.failure, GripFailure::kSlipping) << out.message;
+  EXPECT_NE(out.message.find("right hand"), std::string::npos) << out.message;
+  // 1.3 N per N: 0.58 after two raises (2.25 times), still slipping: set down after the
+  // second.
+  Fixture heavy;
+  heavy.robot.right_slips_after_s = 1.0;
+  heavy.robot.right_weight_n = 1.3 * push;
+  out = heavy.Run();
+  EXPECT_EQ(out.failure, GripFailure::kSlipping) << out.message;
+  EXPECT_EQ(out.resqueezes, 2);
+  EXPECT_NE(out.message.find("2 times already"), std::string::npos) << out.message;
+  EXPECT_TRUE(out.arms_stowed);
+}
+
+// Weighed after the lift: a load that the squeeze holds, but without the safety factor
+// (1.5 at friction 0.5), is squeezed for; one the arms cannot squeeze for is too heavy.
+TEST(GripController, TheHandsSqueezeForTheWeightTheyMeasure) {
+  Fixture plain;
+  const GripOutcome held = plain.Run();
+  ASSERT_EQ(held.failure, GripFailure::kNone) << held.message;
+  const double planned = held.commanded_squeeze_n;
+  const double push = std::min(held.squeeze_force_n[0], held.squeeze_force_n[1]);  // sensed
+  // Each hand bears 0.4 of its push: within friction, but the safety factor needs
+  // 0.5 x 0.8 x push x 1.5 / 0.5 = 1.2 times the push.
+  Fixture f;
+  f.robot.lifted_z_n = {0.4 * push, 0.4 * push};
+  GripOutcome out = f.Run();
+  EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
+  EXPECT_EQ(out.resqueezes, 1);
+  EXPECT_NEAR(out.commanded_squeeze_n, 1.2 * planned, 0.02 * planned);
+  EXPECT_NEAR(out.measured_mass_kg, 0.8 * push / 9.81, 0.01 * push);
+  // Within the safety factor already (0.3: 0.9 times the push): no raise.
+  Fixture light;
+  light.robot.lifted_z_n = {0.3 * push, 0.3 * push};
+  out = light.Run();
+  EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
+  EXPECT_EQ(out.resqueezes, 0);
+  // The raise the weight needs would take a joint past 90 % of its limit: too heavy, set down.
+  Fixture weak;
+  weak.robot.lifted_z_n = {0.4 * push, 0.4 * push};
+  weak.config.effort_limit_nm = 1.0;
+  out = weak.Run();
+  EXPECT_EQ(out.failure, GripFailure::kTooHeavy) << out.message;
+  EXPECT_NE(out.message.find("would need"), std::string::npos) << out.message;
+  EXPECT_TRUE(out.arms_stowed);
+}
+
 TEST(GripController, OneHandAloneAtTheLimitOfFrictionIsASlip) {
   for (const double k : {0.9, 1.1}) {
     Fixture f;

@@ -32,6 +32,17 @@ struct GripControllerConfig {
   /// object is too heavy for the arms, not merely not lifted.
   double effort_limit_nm = 20.0;
   double saturated_fraction = 0.9;
+  /// The safety factor on friction the squeeze is sized with (the grip planner's): after the
+  /// lift each hand must push at least friction_safety * (its half of the weight the hands
+  /// measured) / friction_coefficient.
+  double friction_safety = 1.5;
+  /// A hand at the limit of friction (after the lift, or slipping in the carry) makes the
+  /// controller squeeze harder by this factor, up to max_resqueezes times in all, while the
+  /// predicted efforts stay under saturated_fraction of the limit; then the object is set
+  /// down (object_slipped, or too_heavy when the measured weight needs more than the arms
+  /// can give).
+  double resqueeze_factor = 1.5;
+  int max_resqueezes = 2;
   /// A hand whose push falls below this fraction of the planned squeeze has let go.
   double lost_push_fraction = 0.3;
   /// The hands' load falling below this fraction of the load after the lift: dropped. (The
@@ -86,6 +97,10 @@ struct GripOutcome {
   std::array<double, 2> lift_rise_m{0.0, 0.0};
   /// Why the lift was judged good (or not), for a person: the rises, the load, the friction.
   std::string lift_judgement;
+  /// The push each hand was commanded at the end (N): the planned squeeze, raised for the
+  /// measured weight or a slip; and how many times it was raised.
+  double commanded_squeeze_n = 0.0;
+  int resqueezes = 0;
   double duration_s = 0.0;  ///< control time from start to end
   int cycles = 0;           ///< control cycles run
 };
