@@ -76,7 +76,8 @@ perception::PlaneDetectorConfig LoadDetectorConfig(const std::string& path,
       path, "detector", top.Child("detector"),
       {"cell_size_px", "normal_tolerance_deg", "max_noise_cells", "min_valid_fraction",
        "planarity_sigmas", "depth_jump_ratio", "merge_distance_sigmas", "pixel_distance_sigmas",
-       "refine_boundaries", "grow_pixels", "leftover_min_pixels", "fit_interior_pixels", "noise"});
+       "refine_boundaries", "grow_pixels", "leftover_min_pixels", "fit_interior_pixels",
+       "split_creases", "split_rms_sigmas", "split_gain", "noise"});
   perception::PlaneDetectorConfig config = base;
   d.Read("cell_size_px", &config.cell_size_px);
   if (d.Has("normal_tolerance_deg")) {
@@ -92,6 +93,9 @@ perception::PlaneDetectorConfig LoadDetectorConfig(const std::string& path,
   d.Read("grow_pixels", &config.grow_pixels);
   d.Read("leftover_min_pixels", &config.leftover_min_pixels);
   d.Read("fit_interior_pixels", &config.fit_interior_pixels);
+  d.Read("split_creases", &config.split_creases);
+  d.Read("split_rms_sigmas", &config.split_rms_sigmas);
+  d.Read("split_gain", &config.split_gain);
   if (d.Has("noise")) {
     config.noise = ReadNoise(Section(path, "detector.noise", d.Child("noise"),
                                      {"constant_m", "linear", "quadratic_per_m"}));
@@ -119,6 +123,9 @@ std::string DetectorConfigToYaml(const perception::PlaneDetectorConfig& c) {
   out << YAML::Key << "grow_pixels" << YAML::Value << c.grow_pixels;
   out << YAML::Key << "leftover_min_pixels" << YAML::Value << c.leftover_min_pixels;
   out << YAML::Key << "fit_interior_pixels" << YAML::Value << c.fit_interior_pixels;
+  out << YAML::Key << "split_creases" << YAML::Value << c.split_creases;
+  out << YAML::Key << "split_rms_sigmas" << YAML::Value << c.split_rms_sigmas;
+  out << YAML::Key << "split_gain" << YAML::Value << c.split_gain;
   out << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "constant_m" << YAML::Value << c.noise.constant_m;
   out << YAML::Key << "linear" << YAML::Value << c.noise.linear;

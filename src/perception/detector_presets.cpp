@@ -9,6 +9,8 @@ PlaneDetectorConfig DetectorPreset(const std::string& name) {
     config.noise.constant_m = 0.001;
     config.noise.linear = 0.01;
     config.noise.quadratic_per_m = 0.0;
+    // At 1 % noise the 5-px cells' normals cannot keep faces 36 deg apart (a decagon's).
+    config.split_creases = true;
   } else if (name == "kinect") {
     config.cell_size_px = 10;
     config.noise.constant_m = 0.0005;

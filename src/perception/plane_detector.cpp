@@ -24,6 +24,10 @@ void ValidateConfig(const PlaneDetectorConfig& c) {
     throw InputError("plane detector: " + field + " must be " + range);
   };
   if (c.cell_size_px < 2 || c.cell_size_px > 64) fail("cell_size_px", "in 2..64");
+  if (!(c.split_rms_sigmas > 0.0 && c.split_rms_sigmas <= 10.0)) {
+    fail("split_rms_sigmas", "in (0, 10]");
+  }
+  if (!(c.split_gain > 0.0 && c.split_gain < 1.0)) fail("split_gain", "in (0, 1)");
   if (!(c.normal_tolerance_rad > 0.0 && c.normal_tolerance_rad < M_PI / 2)) {
     fail("normal_tolerance_deg", "in (0, 90)");
   }

@@ -643,6 +643,9 @@ TEST(PlanegripConfigDump, PrintsAPresetThatLoadsBack) {
     EXPECT_EQ(dut.grow_pixels, want.grow_pixels);
     EXPECT_EQ(dut.leftover_min_pixels, want.leftover_min_pixels);
     EXPECT_EQ(dut.fit_interior_pixels, want.fit_interior_pixels);
+    EXPECT_EQ(dut.split_creases, want.split_creases);
+    EXPECT_DOUBLE_EQ(dut.split_rms_sigmas, want.split_rms_sigmas);
+    EXPECT_DOUBLE_EQ(dut.split_gain, want.split_gain);
     EXPECT_DOUBLE_EQ(dut.noise.constant_m, want.noise.constant_m);
     EXPECT_DOUBLE_EQ(dut.noise.linear, want.noise.linear);
     EXPECT_DOUBLE_EQ(dut.noise.quadratic_per_m, want.noise.quadratic_per_m);

@@ -58,12 +58,15 @@ TEST(LoadDetectorConfig, OverridesOnlyTheGivenKeysAndRoundTrips) {
   const perception::PlaneDetectorConfig dut = LoadDetectorConfig(
       dir.Write("d.yaml",
                 "detector:\n  normal_tolerance_deg: 20\n  leftover_min_pixels: 40\n"
-                "  fit_interior_pixels: true\n  noise: {linear: 0.02}\n"),
+                "  fit_interior_pixels: true\n  split_creases: true\n  split_gain: 0.5\n"
+                "  noise: {linear: 0.02}\n"),
       base);
   EXPECT_EQ(dut.cell_size_px, 7);
   EXPECT_TRUE(dut.grow_pixels);
   EXPECT_EQ(dut.leftover_min_pixels, 40);
   EXPECT_TRUE(dut.fit_interior_pixels);
+  EXPECT_TRUE(dut.split_creases);
+  EXPECT_DOUBLE_EQ(dut.split_gain, 0.5);
   EXPECT_NEAR(dut.normal_tolerance_rad, 20 * M_PI / 180, 1e-12);
   EXPECT_DOUBLE_EQ(dut.noise.linear, 0.02);
   EXPECT_DOUBLE_EQ(dut.noise.constant_m, base.noise.constant_m);

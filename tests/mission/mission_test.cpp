@@ -290,14 +290,18 @@ TEST(RunMission, AnOctagonWhoseThreeViewsShowNoPairIsCarriedAfterAFurtherView) {
   scene.object.circumradius_m = 0.13;
   scene.object.X_WO = {{0.60, 0.0}, 7.0 * kDeg};
   scene.seed = 174003225u;
-  MissionConfig three_views;
+  // Without the detector's crease split (with it, this seed's views cut a merged pair of
+  // faces apart and find a pair at once; the octagon's series is 20 of 20 either way).
+  MissionConfig config;
+  config.detector.split_creases = false;
+  MissionConfig three_views = config;
   three_views.further.max_views = 0;
   const Outcome before = RunScene(scene, three_views);
   EXPECT_EQ(before.report.state, MissionState::kNoGrippablePair) << before.report.message;
   EXPECT_EQ(before.report.grip.status, planning::GripStatus::kOutsideFrictionCones);
   EXPECT_EQ(before.calls, kFusedButNoGrip);
 
-  const Outcome run = RunScene(scene);
+  const Outcome run = RunScene(scene, config);
   ASSERT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
   EXPECT_TRUE(run.physics.carried);
   ASSERT_EQ(run.report.further_views.size(), 1u);

@@ -115,6 +115,17 @@ TEST(PlaneDetectorConfig, InvalidFieldsAreRejectedByName) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("leftover_min_pixels"), std::string::npos);
   }
+  for (const auto& [field, bad] : std::vector<std::pair<std::string, double>>{
+           {"split_gain", 1.0}, {"split_gain", 0.0}, {"split_rms_sigmas", 0.0}}) {
+    config = {};
+    (field == "split_gain" ? config.split_gain : config.split_rms_sigmas) = bad;
+    try {
+      PlaneDetector dut(config);
+      FAIL() << "expected InputError for " << field;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
   EXPECT_THROW(DetectorPreset("nonsense"), InputError);
 }
 
@@ -215,6 +226,54 @@ TEST(PlaneDetector, NoisyTimeOfFlightFrameStillGivesTheFacesWithinTolerance) {
   ExpectPlane(result, scene.X_WC, {0, 0, 1}, 0.0, 1.5, 0.005, "floor");
   ExpectPlane(result, scene.X_WC, {-1, 0, 0}, 0.470, 3.0, 0.006, "front");
   ExpectPlane(result, scene.X_WC, {0, 1, 0}, -0.135, 3.0, 0.006, "left");
+}
+
+// Two faces meeting in a crease 36 deg apart (a decagon's sides, as two boxes turned +-18
+// deg), 0.5 m away at 1 % noise: the paper's 5-px cells have normals too noisy to keep them
+// apart, and one region grows over both. The crease split cuts it along the crease.
+std::vector<Eigen::Vector3d> UprightNormals(const PlaneDetection& d, const Eigen::Isometry3d& X_WC) {
+  std::vector<Eigen::Vector3d> upright;
+  for (const DetectedPlane& p : d.planes) {
+    const Eigen::Vector3d n = X_WC.linear() * p.plane.normal;
+    if (std::abs(n.z()) < 0.3) upright.push_back(n);
+  }
+  return upright;
+}
+
+TEST(PlaneDetector, FacesMeetingInACreaseOf36DegAreCutApart) {
+  Scene scene;
+  // Each box's front face 80 mm wide, the two meeting at y = 0, x = 0.5.
+  const double half = 18.0 * kDeg;
+  for (const double sign : {1.0, -1.0}) {
+    const Eigen::Vector3d front_middle(0.5 + 0.04 * std::sin(half), sign * 0.04 * std::cos(half),
+                                       0.075);
+    const Eigen::Vector3d inward(std::cos(half), -sign * std::sin(half), 0.0);
+    scene.boxes.push_back(
+        Box{front_middle + 0.1 * inward, {0.2, 0.08, 0.15}, -sign * half});
+  }
+  scene.X_WC = testing::LookingForward({0.0, 0.0, 0.2}, -10 * kDeg, 0.0);
+  const sensor::PinholeCamera camera = PicoFlex();
+  const sensor::OrganizedCloud cloud = Cloud(testing::RenderDepth(scene, camera, 0.005, 3), camera);
+  PlaneDetectorConfig config = DetectorPreset("paper");
+  ASSERT_TRUE(config.split_creases);
+  PlaneDetection split, merged;
+  PlaneDetector(config).Detect(cloud, &split);
+  config.split_creases = false;
+  PlaneDetector(config).Detect(cloud, &merged);
+  // Without the split one upright plane spans both faces; with it, one on each, their
+  // normals about 36 deg apart (34 here: small faces' normals at 1 % noise).
+  EXPECT_EQ(UprightNormals(merged, scene.X_WC).size(), 1u);
+  const std::vector<Eigen::Vector3d> faces = UprightNormals(split, scene.X_WC);
+  ASSERT_EQ(faces.size(), 2u);
+  EXPECT_NEAR(std::acos(faces[0].dot(faces[1])) / kDeg, 36.0, 8.0);
+  for (const Eigen::Vector3d& n : faces) EXPECT_LT(n.x(), -0.9);  // both towards the camera
+  // The box's flat faces are never cut (the paper's box seen from Q, at 1 % noise).
+  const Scene box = BoxScene();
+  PlaneDetection flat, flat_unsplit;
+  const sensor::OrganizedCloud box_cloud = Cloud(testing::RenderDepth(box, camera, 0.005, 7), camera);
+  PlaneDetector(DetectorPreset("paper")).Detect(box_cloud, &flat);
+  PlaneDetector(config).Detect(box_cloud, &flat_unsplit);
+  EXPECT_EQ(flat.planes.size(), flat_unsplit.planes.size());
 }
 
 TEST(PlaneDetector, ParallelOffsetFacesStayApart) {

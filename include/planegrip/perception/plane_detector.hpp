@@ -64,6 +64,13 @@ struct PlaneDetectorConfig {
   /// (docs/plane_detection.md, stage 6). Costs a pass over the labels (its effect on ABW's
   /// orientation error and its cost per Kinect frame: docs/BENCHMARK.md).
   bool fit_interior_pixels = false;
+  /// Cut a region of cells that fits its points worse than split_rms_sigmas times the noise
+  /// in two along a crease, when two planes fit its cells to split_gain of the one's mean
+  /// square (docs/plane_detection.md: faces 36 deg apart at 1 % noise, whose small cells'
+  /// normals are too noisy for the normal test to keep them apart). (0, 10] and (0, 1).
+  bool split_creases = false;
+  double split_rms_sigmas = 1.0;
+  double split_gain = 0.7;
   /// The sensor's depth noise, which sets every distance threshold above.
   sensor::DepthNoiseModel noise;
 };

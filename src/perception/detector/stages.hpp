@@ -205,6 +205,7 @@ class RegionGrower {
  private:
   void Grow(const Frame& frame, const Cells& cells);
   void Merge(const Frame& frame, const Cells& cells);
+  void SplitCreases(const Frame& frame, const Cells& cells);
   void Select(const Frame& frame, const Cells& cells, Planes* out);
   int FindRoot(int region);
 
@@ -212,6 +213,8 @@ class RegionGrower {
   std::vector<int> cell_region_;  ///< region index per cell, -1 none
   std::vector<int> seed_order_, bucket_start_, queue_;
   std::vector<int> kept_;  ///< the kept regions, in label order
+  std::vector<int> split_members_;  ///< SplitCreases' cells of one region, and their sides
+  std::vector<uint8_t> split_side_, split_best_side_;
   std::vector<uint16_t> relabel_;
 };
 
