@@ -163,7 +163,7 @@ sim::Scene Shipped(const std::string& name) {
 TEST(RunMission, TheShippedScenesAreCarriedOrTheTooWideBoxRefused) {
   for (const char* name : {"rotated_box", "offset_box", "wide_box", "hex_prism", "wedge",
                            "pentagon_prism", "heptagon_prism", "octagon_prism", "irregular_prism",
-                           "low_friction_box", "slanted_prism", "turned_box"}) {
+                           "low_friction_box", "slanted_prism", "turned_box", "decagon_prism"}) {
     const sim::Scene scene = Shipped(name);
     const io::SceneSettings settings = io::LoadSceneSettings(std::string(PLANEGRIP_SOURCE_DIR) +
                                                              "/config/scenes/" + name + ".yaml");
