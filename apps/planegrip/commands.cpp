@@ -368,7 +368,7 @@ int RunPlanViews(const PlanViewsOptions& options) {
   config.sensor_pitch_rad = mount.pitch_rad;
   if (!options.camera_file.empty()) {  // else the paper's 2 x 31 deg by 45 deg
     const sensor::PinholeCamera camera = io::LoadDepthSensorConfig(options.camera_file).camera;
-    config.half_horizontal_fov_rad = std::atan(0.5 * camera.width_px / camera.fx_px);
+    config.half_horizontal_fov_rad = sensor::HalfHorizontalFov(camera);
     config.vertical_fov_rad = 2.0 * std::atan(0.5 * camera.height_px / camera.fy_px);
   }
   const planning::ObservationPlan plan = planning::PlanObservations(extent, config);

@@ -218,6 +218,21 @@ PreGripView PlanPreGripView(const Pose2& X_WR, const std::vector<FaceOutline>& f
   return view;
 }
 
+double BackOffForCutFront(const Eigen::Vector2d& l_W, const Eigen::Vector2d& r_W, double width_m,
+                          bool cut_left, bool cut_right, const Pose2& robot_W,
+                          const Eigen::Vector2d& sensor_W, double half_horizontal_fov_rad,
+                          double max_back_off_m) {
+  const Eigen::Vector2d heading = robot_W.Heading();
+  const Eigen::Vector2d left_of(-heading.y(), heading.x());
+  const double stretch = std::max(0.25 * width_m, 0.05);
+  const double lat_l = left_of.dot(l_W - sensor_W) + (cut_left ? stretch : 0.0);
+  const double lat_r = left_of.dot(r_W - sensor_W) - (cut_right ? stretch : 0.0);
+  const double ahead = 0.5 * heading.dot(l_W + r_W - 2.0 * sensor_W);
+  const double needed =
+      (std::max(std::abs(lat_l), std::abs(lat_r)) + 0.02) / std::tan(half_horizontal_fov_rad);
+  return std::clamp(needed - ahead, 0.05, max_back_off_m);
+}
+
 void ValidateConfig(const FurtherViewConfig& c) {
   const auto fail = [](const std::string& field, const std::string& range) {
     throw InputError("further views: " + field + " must be " + range);

@@ -7,6 +7,10 @@
 
 namespace planegrip::sensor {
 
+double HalfHorizontalFov(const PinholeCamera& camera) {
+  return std::atan(0.5 * camera.width_px / camera.fx_px);
+}
+
 PinholeCamera CameraFromFov(int width_px, int height_px, double horizontal_fov_rad,
                             double vertical_fov_rad) {
   if (width_px <= 0 || height_px <= 0) {

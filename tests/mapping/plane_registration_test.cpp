@@ -232,7 +232,9 @@ TEST(RegisterToMap, ADirectionIsFixedOnlyWithinMaxStd) {
     const PoseCorrection dut = RegisterToMap(map, {seen}, {0.0, 0.0}, config);
     EXPECT_EQ(dut.fixed_directions, k < 1.0 ? 1 : 0) << k;
     EXPECT_EQ(dut.valid, k < 1.0) << k << ": " << dut.refusal;
-    if (k < 1.0) EXPECT_NEAR(dut.delta.position_m.x(), -0.005, 1e-4);
+    if (k < 1.0) {
+      EXPECT_NEAR(dut.delta.position_m.x(), -0.005, 1e-4);
+    }
   }
 }
 

@@ -127,6 +127,15 @@ struct MissionReport {
   double compute_ms = 0.0;  ///< perception, fusion and planning, not the robot's motion
 };
 
+/// The object's faces (`faces`, indices into `planes`: ObjectEstimate::faces) as the grip
+/// planner takes them, each named by its index.
+std::vector<planning::GripFace> GripFacesOf(const std::vector<perception::WorldPlane>& planes,
+                                            const std::vector<int>& faces);
+/// The same faces as the view planners take them, each by its measured ends where it has them
+/// (its outline reaches past them along the floor crease), its top and bottom.
+std::vector<planning::FaceOutline> FaceOutlinesByTheirEnds(
+    const std::vector<perception::WorldPlane>& planes, const std::vector<int>& faces);
+
 /// The method of the paper (Sections 3-6) as one run: observe at O; estimate the object;
 /// plan P and Q; move to each and observe (O-P-Q or O-Q-P); fuse the planes of the three
 /// views in the (believed) world frame; estimate the object again; plan the grip from the

@@ -126,6 +126,15 @@ struct FaceOutline {
 PreGripView PlanPreGripView(const Pose2& X_WR, const std::vector<FaceOutline>& faces,
                             const ObservationPlannerConfig& sensor, const PreGripConfig& config);
 
+/// How far to back off along the robot's heading (from `robot_W`, its camera at `sensor_W`)
+/// so that an object's front seen from l_W to r_W (width_m), stretched on each side the image
+/// cut by a quarter of its width (at least 50 mm), fits the horizontal field of view with
+/// 20 mm to spare: in [0.05, max_back_off_m].
+double BackOffForCutFront(const Eigen::Vector2d& l_W, const Eigen::Vector2d& r_W, double width_m,
+                          bool cut_left, bool cut_right, const Pose2& robot_W,
+                          const Eigen::Vector2d& sensor_W, double half_horizontal_fov_rad,
+                          double max_back_off_m);
+
 /// Settings of the further views: where O, P and Q (and earlier further views) leave no
 /// grippable pair, look from around the object at a side none of them saw.
 struct FurtherViewConfig {

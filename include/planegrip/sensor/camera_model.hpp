@@ -21,6 +21,10 @@ struct PinholeCamera {
 PinholeCamera CameraFromFov(int width_px, int height_px, double horizontal_fov_rad,
                             double vertical_fov_rad);
 
+/// Half the horizontal field of view about the optical axis, atan(width / (2 fx)) (radians;
+/// a principal point at the image centre).
+double HalfHorizontalFov(const PinholeCamera& camera);
+
 /// Throws InputError naming `what` (a file or argument) when the camera is unusable: size
 /// not in 1..16384, non-finite or non-positive focal lengths, non-finite principal point.
 void ValidateCamera(const PinholeCamera& camera, const char* what);
