@@ -25,15 +25,23 @@ planegrip_add_library(planning
   SOURCES planning/observation_planner.cpp planning/grip_planner.cpp planning/grip_motion.cpp
   DEPENDS planegrip::core planegrip::kinematics)
 
+# The Robot interface the mission drives and the simulator and the robot's driver implement:
+# headers only, so that neither links the detector, the map or the planners.
+add_library(planegrip_robot INTERFACE)
+add_library(planegrip::robot ALIAS planegrip_robot)
+target_include_directories(planegrip_robot INTERFACE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(planegrip_robot INTERFACE planegrip::core planegrip::sensor
+                      planegrip::kinematics)
+
 planegrip_add_library(mission
   SOURCES mission/mission.cpp mission/grip_controller.cpp mission/trials.cpp
   DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::mapping
-          planegrip::kinematics planegrip::planning)
+          planegrip::kinematics planegrip::planning planegrip::robot)
 
 planegrip_add_library(sim
   SOURCES sim/scene.cpp sim/depth_sensor.cpp sim/tracked_base.cpp sim/sim_robot.cpp sim/grip_physics.cpp
           sim/emulator.cpp
-  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::mission
+  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::robot
           planegrip::controller mujoco::mujoco)
 
 planegrip_add_library(io
@@ -71,6 +79,6 @@ target_link_libraries(planegrip_net PUBLIC Threads::Threads)
 
 planegrip_add_library(hw
   SOURCES hw/serial.cpp hw/link_robot.cpp hw/serve.cpp
-  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::mission planegrip::link)
+  DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::robot planegrip::link)
 find_package(Threads REQUIRED)
 target_link_libraries(planegrip_hw PUBLIC Threads::Threads)

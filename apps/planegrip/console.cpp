@@ -80,7 +80,7 @@ std::string RandomToken() {
 class Console;
 
 // The arms' joints as the robot panel shows them: names, angles (deg) and efforts (N m).
-nlohmann::json ArmsJson(const mission::ArmState& arms) {
+nlohmann::json ArmsJson(const robot::ArmState& arms) {
   static const char* kJoint[4] = {"yaw", "shoulder", "elbow", "wrist"};
   nlohmann::json names = nlohmann::json::array(), position = nlohmann::json::array(),
                  effort = nlohmann::json::array();
@@ -116,11 +116,11 @@ nlohmann::json LinkHealthJson(const hw::LinkHealth& h) {
 // the operator's abort and emergency stop reach the mission through it, from the mission's
 // own thread (the simulator moves only inside these calls, and the link's controller is sent
 // the stop at once), and each view is shown as it arrives.
-class ConsoleRobot : public mission::Robot {
+class ConsoleRobot : public robot::Robot {
  public:
   // `abort` and `estop` are the console's requests, which may come before this robot exists
   // (a request right after the start) and are read at every call.
-  ConsoleRobot(mission::Robot* robot, const sim::SimRobot* sim, const hw::LinkRobot* link,
+  ConsoleRobot(robot::Robot* robot, const sim::SimRobot* sim, const hw::LinkRobot* link,
                Console* console, const std::atomic<bool>& abort, const std::atomic<bool>& estop)
       : abort(abort), estop(estop), robot_(robot), sim_(sim), link_(link), console_(console) {}
   sensor::DepthImage Observe() override;
@@ -134,7 +134,7 @@ class ConsoleRobot : public mission::Robot {
     Apply();
     return robot_->SetArmTargets(q);
   }
-  mission::ArmState ReadArms() const override { return robot_->ReadArms(); }
+  robot::ArmState ReadArms() const override { return robot_->ReadArms(); }
   double ControlPeriod() const override { return robot_->ControlPeriod(); }
   bool Cycle() override {
     Apply();
@@ -151,9 +151,9 @@ class ConsoleRobot : public mission::Robot {
   // (`now`: whatever the time since the last).
   void Seen(bool now);
   void EmergencyStop() override { robot_->EmergencyStop(); }
-  mission::RobotStop StopReason() const override {
-    if (robot_->StopReason() != mission::RobotStop::kNone) return robot_->StopReason();
-    return abort.load() ? mission::RobotStop::kAborted : mission::RobotStop::kNone;
+  robot::RobotStop StopReason() const override {
+    if (robot_->StopReason() != robot::RobotStop::kNone) return robot_->StopReason();
+    return abort.load() ? robot::RobotStop::kAborted : robot::RobotStop::kNone;
   }
   std::string StopMessage() const override { return robot_->StopMessage(); }
   /// Where the robot truly is: the simulator knows; over the link, the odometry.
@@ -183,7 +183,7 @@ class ConsoleRobot : public mission::Robot {
           std::min(next_, std::chrono::steady_clock::now() + std::chrono::milliseconds(20)));
     }
   }
-  mission::Robot* robot_;
+  robot::Robot* robot_;
   const sim::SimRobot* sim_;
   const hw::LinkRobot* link_;
   Console* console_;
@@ -197,9 +197,7 @@ class ConsoleRobot : public mission::Robot {
 struct RobotSession {
   std::unique_ptr<sim::SimRobot> sim;
   std::unique_ptr<hw::LinkRobot> link;
-  mission::Robot* robot() const {
-    return sim ? static_cast<mission::Robot*>(sim.get()) : link.get();
-  }
+  robot::Robot* robot() const { return sim ? static_cast<robot::Robot*>(sim.get()) : link.get(); }
 };
 
 // The server: its settings, the robot's start (moved by the drive commands), the mission

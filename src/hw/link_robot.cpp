@@ -359,9 +359,9 @@ bool LinkRobot::SetArmTargets(const kinematics::ArmPosture& targets) {
   return within;
 }
 
-mission::ArmState LinkRobot::ReadArms() const {
+robot::ArmState LinkRobot::ReadArms() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  mission::ArmState state;
+  robot::ArmState state;
   for (int j = 0; j < 4; ++j) {
     state.position_rad.left[j] = telemetry_.joint_position[hand_first_joint_[0] + j] * 1e-4;
     state.position_rad.right[j] = telemetry_.joint_position[hand_first_joint_[1] + j] * 1e-4;
@@ -403,12 +403,12 @@ void LinkRobot::EmergencyStop() {
   }
 }
 
-mission::RobotStop LinkRobot::StopReason() const {
+robot::RobotStop LinkRobot::StopReason() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (lost_) return mission::RobotStop::kLinkLost;
-  if (stopped_ || (telemetry_.flags & link::kStopped)) return mission::RobotStop::kEmergencyStop;
-  if (telemetry_.flags & link::kWatchdogTripped) return mission::RobotStop::kControllerStopped;
-  return mission::RobotStop::kNone;
+  if (lost_) return robot::RobotStop::kLinkLost;
+  if (stopped_ || (telemetry_.flags & link::kStopped)) return robot::RobotStop::kEmergencyStop;
+  if (telemetry_.flags & link::kWatchdogTripped) return robot::RobotStop::kControllerStopped;
+  return robot::RobotStop::kNone;
 }
 
 std::string LinkRobot::StopMessage() const {

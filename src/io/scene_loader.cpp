@@ -134,9 +134,9 @@ void ReadRunSettings(const std::string& path, const Section& top, SceneSettings*
     Validate(path, "mission", m.motion);
   }
   if (top.Has("physics")) {
-    const Section n(path, "physics", top.Child("physics"),
-                    {"timestep_s", "servo_stiffness_nm_per_rad", "clearance_m", "slip_m",
-                     "max_tilt_deg"});
+    const Section n(
+        path, "physics", top.Child("physics"),
+        {"timestep_s", "servo_stiffness_nm_per_rad", "clearance_m", "slip_m", "max_tilt_deg"});
     sim::PhysicsConfig& c = settings->physics;
     n.Read("timestep_s", &c.timestep_s);
     n.Read("servo_stiffness_nm_per_rad", &c.servo_stiffness_nm_per_rad);

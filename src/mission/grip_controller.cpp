@@ -336,8 +336,8 @@ class Runner {
           return Fail(failure, phase,
                       std::string(weighing ? "too heavy for the arms: " : "the object slipped: ") +
                           why + ", and the " + HandName(side) + " arm's joint " +
-                          std::to_string(j) + " would need " + Newtons(predicted) +
-                          " m of its " + Newtons(config_.effort_limit_nm) + " m");
+                          std::to_string(j) + " would need " + Newtons(predicted) + " m of its " +
+                          Newtons(config_.effort_limit_nm) + " m");
         }
       }
     }
@@ -345,9 +345,9 @@ class Runner {
     ++out_.resqueezes;
     out_.commanded_squeeze_n = force;
     for (int side = 0; side < 2; ++side) {
-      Side(lifted_, side) = planning::SqueezeTargets(Leg(side), lift_q_[side], PushDirection(side),
-                                                     force,
-                                                     motion_.config.servo_stiffness_nm_per_rad);
+      Side(lifted_, side) =
+          planning::SqueezeTargets(Leg(side), lift_q_[side], PushDirection(side), force,
+                                   motion_.config.servo_stiffness_nm_per_rad);
     }
     for (int side = 0; side < 2; ++side) slipping_s_[side] = 0.0;
     return true;

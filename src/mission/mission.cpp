@@ -63,9 +63,7 @@ bool MissionStateFromString(const std::string& name, MissionState* state) {
   return false;
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<planning::GripFace> GripFacesOf(const std::vector<perception::WorldPlane>& planes,
                                             const std::vector<int>& faces) {
@@ -212,8 +210,8 @@ class MissionRun {
       camera_fault_ =
           view.depth.data.empty()
               ? "view " + name + ": the camera gave no frame"
-              : "view " + name + ": the camera gave a " + std::to_string(view.depth.width) +
-                    " x " + std::to_string(view.depth.height) + " frame, not " +
+              : "view " + name + ": the camera gave a " + std::to_string(view.depth.width) + " x " +
+                    std::to_string(view.depth.height) + " frame, not " +
                     std::to_string(camera_.width_px) + " x " + std::to_string(camera_.height_px);
       return;
     }
@@ -310,8 +308,9 @@ class MissionRun {
     }
     const Pose2 right = report_.observation.right, left = report_.observation.left;
     for (const auto& [name, pose] :
-         config_.right_first ? std::vector<std::pair<std::string, Pose2>>{{"P", right}, {"Q", left}}
-                             : std::vector<std::pair<std::string, Pose2>>{{"Q", left}, {"P", right}}) {
+         config_.right_first
+             ? std::vector<std::pair<std::string, Pose2>>{{"P", right}, {"Q", left}}
+             : std::vector<std::pair<std::string, Pose2>>{{"Q", left}, {"P", right}}) {
       if (!MoveAndObserve({pose}, name)) return false;
     }
     return true;
@@ -331,14 +330,13 @@ class MissionRun {
     }
     report_.footprint = perception::BoundFootprint(report_.fused_planes, report_.fused_estimate,
                                                    sensors_W_, config_.footprint);
-    AddPhase({"fuse views", Computed(start),
-              std::to_string(report_.fused_planes.size()) + " planes"});
+    AddPhase(
+        {"fuse views", Computed(start), std::to_string(report_.fused_planes.size()) + " planes"});
   }
 
   void PlanGrip() {
     auto start = Clock::now();
-    report_.grip_faces =
-        GripFacesOf(report_.fused_planes, report_.fused_estimate.faces);
+    report_.grip_faces = GripFacesOf(report_.fused_planes, report_.fused_estimate.faces);
     planning::GripPlannerConfig grip_config = config_.grip;
     for (const ViewRecord& view : report_.views) {
       grip_config.seen_from_W.push_back(view.pose_believed.position_m);
@@ -397,8 +395,8 @@ class MissionRun {
 
   bool PlanArms() {
     const auto start = Clock::now();
-    report_.motion = planning::PlanGripMotion(report_.grip, report_.fused_estimate.top_z_m,
-                                              model_, config_.grip, config_.motion);
+    report_.motion = planning::PlanGripMotion(report_.grip, report_.fused_estimate.top_z_m, model_,
+                                              config_.grip, config_.motion);
     AddPhase({"plan arm motion", Computed(start), planning::to_string(report_.motion.status)});
     if (report_.motion.status != planning::GripMotionStatus::kOk) {
       return Fail(MissionState::kGripUnreachable, report_.motion.message);
@@ -414,12 +412,12 @@ class MissionRun {
     if (config_.pregrip.max_views > 0 && config_.correct_poses) {
       const auto start = Clock::now();
       report_.pregrip = planning::PlanPreGripView(
-          report_.grip.X_WR, FaceOutlinesByTheirEnds(report_.fused_planes,
-                                                               report_.fused_estimate.faces),
+          report_.grip.X_WR,
+          FaceOutlinesByTheirEnds(report_.fused_planes, report_.fused_estimate.faces),
           SensorConfig(), config_.pregrip);
       AddPhase({"plan pre-grip view", Computed(start),
-                report_.pregrip.ok ? std::to_string(static_cast<int>(std::lround(
-                                         1e3 * report_.pregrip.back_off_m))) +
+                report_.pregrip.ok ? std::to_string(static_cast<int>(
+                                         std::lround(1e3 * report_.pregrip.back_off_m))) +
                                          " mm behind R"
                                    : report_.pregrip.message});
       for (int k = 1; report_.pregrip.ok && k <= config_.pregrip.max_views; ++k) {
@@ -488,7 +486,7 @@ class MissionRun {
   perception::PlaneDetector detector_;
   mapping::PlaneMap map_;
   sensor::OrganizedCloud cloud_;
-  Pose2 X_WO_;               // the odometry frame in W: the corrections registration found
+  Pose2 X_WO_;                // the odometry frame in W: the corrections registration found
   std::string camera_fault_;  // what was wrong with the camera's last frame, empty while it works
   std::vector<Eigen::Vector2d> sensors_W_;  // where each view's camera stood (W)
   Clock::time_point first_look_start_;      // the first estimate's start, for "plan views"

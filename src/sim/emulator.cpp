@@ -96,7 +96,7 @@ class SimHardware final : public controller::Hardware {
       position[j] = Units(rest.left[j % 4], 1e-4);
       effort[j] = 0;
     }
-    const mission::ArmState arms = robot_->ReadArms();
+    const robot::ArmState arms = robot_->ReadArms();
     for (int j = 0; j < 4; ++j) {
       position[first_[0] + j] = Units(arms.position_rad.left[j], 1e-4);
       position[first_[1] + j] = Units(arms.position_rad.right[j], 1e-4);

@@ -315,9 +315,7 @@ struct GripPhysics::Impl {
   }
 
   // The angle of the object's vertical axis (its frame's z) from W's.
-  double Tilt() const {
-    return std::acos(std::clamp(data->xmat[9 * object_body + 8], -1.0, 1.0));
-  }
+  double Tilt() const { return std::acos(std::clamp(data->xmat[9 * object_body + 8], -1.0, 1.0)); }
 
   // The distance of the object's centre of mass from the segment between the two tips.
   double OffHands() const {
@@ -588,9 +586,9 @@ void HeldJudge::Finish() const {
                              Millimetres(config_.clearance_m) + ")";
 }
 
-mission::ArmState GripPhysics::ReadArms() const {
+robot::ArmState GripPhysics::ReadArms() const {
   const Impl& sim = *impl_;
-  mission::ArmState state;
+  robot::ArmState state;
   for (int j = 0; j < 4; ++j) {
     state.position_rad.left[j] = sim.data->qpos[sim.hands[0].qpos[j]];
     state.position_rad.right[j] = sim.data->qpos[sim.hands[1].qpos[j]];

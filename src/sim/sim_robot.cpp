@@ -103,9 +103,9 @@ bool SimRobot::SetArmTargets(const kinematics::ArmPosture& targets) {
   return within;
 }
 
-mission::ArmState SimRobot::ReadArms() const {
+robot::ArmState SimRobot::ReadArms() const {
   if (physics_) return physics_->ReadArms();
-  mission::ArmState state;  // at rest where the servos hold them, bearing nothing
+  robot::ArmState state;  // at rest where the servos hold them, bearing nothing
   state.position_rad = arms_;
   return state;
 }

@@ -210,7 +210,7 @@ TEST(LinkRobot, AnAckForAnotherSeqOrTypeIsNotTaken) {
     auto dut = Robot(&peer);
     ASSERT_TRUE(dut->Connect()) << dut->message();
     dut->MoveTo({{0.05, 0.0}, 0.0});
-    EXPECT_EQ(dut->StopReason(), mission::RobotStop::kNone) << dut->message();
+    EXPECT_EQ(dut->StopReason(), robot::RobotStop::kNone) << dut->message();
     EXPECT_EQ(dut->counters().commands_retried, 1u) << (wrong_seq ? "another seq" : "another type");
     const std::vector<Peer::Received> commands = peer.Commands();
     ASSERT_EQ(commands.size(), 4u);  // HELLO, ARM, MOVE, the MOVE resent with its seq
@@ -233,7 +233,7 @@ TEST(LinkRobot, AHelloAckMustEchoTheHellosSeq) {
   peer.Start();
   auto dut = Robot(&peer);
   EXPECT_FALSE(dut->Connect());
-  EXPECT_EQ(dut->StopReason(), mission::RobotStop::kLinkLost);
+  EXPECT_EQ(dut->StopReason(), robot::RobotStop::kLinkLost);
   EXPECT_NE(dut->message().find("11 tries"), std::string::npos) << dut->message();
   EXPECT_EQ(peer.Commands().size(), 11u);
 }
@@ -277,9 +277,9 @@ TEST(LinkRobot, ImplausibleTelemetryIsALinkFault) {
       };
     }
     const auto start = Clock::now();
-    ASSERT_TRUE(WaitFor([&] { return dut->StopReason() != mission::RobotStop::kNone; })) << k.what;
+    ASSERT_TRUE(WaitFor([&] { return dut->StopReason() != robot::RobotStop::kNone; })) << k.what;
     EXPECT_LT(Clock::now() - start, std::chrono::milliseconds(250)) << k.what;
-    EXPECT_EQ(dut->StopReason(), mission::RobotStop::kLinkLost) << k.what;
+    EXPECT_EQ(dut->StopReason(), robot::RobotStop::kLinkLost) << k.what;
     EXPECT_NE(dut->message().find("implausible"), std::string::npos) << dut->message();
     EXPECT_NE(dut->message().find(k.reason), std::string::npos) << k.what << ": " << dut->message();
     EXPECT_FALSE(dut->Cycle());
@@ -309,7 +309,7 @@ TEST(LinkRobot, PlausibleTelemetryIsBelieved) {
   auto dut = Robot(&peer);
   ASSERT_TRUE(dut->Connect()) << dut->message();
   for (int c = 0; c < 50; ++c) ASSERT_TRUE(dut->Cycle()) << dut->message();
-  EXPECT_EQ(dut->StopReason(), mission::RobotStop::kNone);
+  EXPECT_EQ(dut->StopReason(), robot::RobotStop::kNone);
   EXPECT_GT(dut->Odometry().position_m.x(), 0.1);
 }
 
@@ -332,7 +332,7 @@ TEST(LinkRobot, TelemetryBufferedBeforeTheHandshakeIsNotHeldAgainstTheController
   auto dut = Robot(&peer);
   ASSERT_TRUE(dut->Connect()) << dut->message();
   for (int c = 0; c < 20; ++c) ASSERT_TRUE(dut->Cycle()) << dut->message();
-  EXPECT_EQ(dut->StopReason(), mission::RobotStop::kNone) << dut->message();
+  EXPECT_EQ(dut->StopReason(), robot::RobotStop::kNone) << dut->message();
   EXPECT_NEAR(dut->Odometry().position_m.x(), 1.5, 1e-6);
 }
 

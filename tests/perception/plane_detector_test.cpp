@@ -231,7 +231,8 @@ TEST(PlaneDetector, NoisyTimeOfFlightFrameStillGivesTheFacesWithinTolerance) {
 // Two faces meeting in a crease 36 deg apart (a decagon's sides, as two boxes turned +-18
 // deg), 0.5 m away at 1 % noise: the paper's 5-px cells have normals too noisy to keep them
 // apart, and one region grows over both. The crease split cuts it along the crease.
-std::vector<Eigen::Vector3d> UprightNormals(const PlaneDetection& d, const Eigen::Isometry3d& X_WC) {
+std::vector<Eigen::Vector3d> UprightNormals(const PlaneDetection& d,
+                                            const Eigen::Isometry3d& X_WC) {
   std::vector<Eigen::Vector3d> upright;
   for (const DetectedPlane& p : d.planes) {
     const Eigen::Vector3d n = X_WC.linear() * p.plane.normal;
@@ -248,8 +249,7 @@ TEST(PlaneDetector, FacesMeetingInACreaseOf36DegAreCutApart) {
     const Eigen::Vector3d front_middle(0.5 + 0.04 * std::sin(half), sign * 0.04 * std::cos(half),
                                        0.075);
     const Eigen::Vector3d inward(std::cos(half), -sign * std::sin(half), 0.0);
-    scene.boxes.push_back(
-        Box{front_middle + 0.1 * inward, {0.2, 0.08, 0.15}, -sign * half});
+    scene.boxes.push_back(Box{front_middle + 0.1 * inward, {0.2, 0.08, 0.15}, -sign * half});
   }
   scene.X_WC = testing::LookingForward({0.0, 0.0, 0.2}, -10 * kDeg, 0.0);
   const sensor::PinholeCamera camera = PicoFlex();
@@ -270,7 +270,8 @@ TEST(PlaneDetector, FacesMeetingInACreaseOf36DegAreCutApart) {
   // The box's flat faces are never cut (the paper's box seen from Q, at 1 % noise).
   const Scene box = BoxScene();
   PlaneDetection flat, flat_unsplit;
-  const sensor::OrganizedCloud box_cloud = Cloud(testing::RenderDepth(box, camera, 0.005, 7), camera);
+  const sensor::OrganizedCloud box_cloud =
+      Cloud(testing::RenderDepth(box, camera, 0.005, 7), camera);
   PlaneDetector(DetectorPreset("paper")).Detect(box_cloud, &flat);
   PlaneDetector(config).Detect(box_cloud, &flat_unsplit);
   EXPECT_EQ(flat.planes.size(), flat_unsplit.planes.size());

@@ -153,7 +153,7 @@ TEST(GripPhysics, ReadsTheServosTorquesAndTheBaseMovesWithItsVelocity) {
   far.X_WO = {{3.0, 0.0}, 0.0};  // out of the arms' way
   GripPhysics physics(far, robot, Pose2{}, kinematics::StowedPosture(), {});
   physics.Advance(0.2);
-  const mission::ArmState at_rest = physics.ReadArms();
+  const robot::ArmState at_rest = physics.ReadArms();
   // Gravity-compensated arms at rest: the servos hold them with next to no torque.
   for (int j = 0; j < 4; ++j) {
     EXPECT_NEAR(at_rest.position_rad.left[j], kinematics::StowedPosture().left[j], 0.01);
@@ -321,8 +321,7 @@ TEST(HeldJudge, AnObjectLeaningInTheHandsIsNotHeld) {
   beyond.Steps(100, Held());
   beyond.Steps(1, leaning);
   EXPECT_EQ(beyond.result.held, HeldFailure::kTilted);
-  EXPECT_NE(beyond.result.failure.find("leans 11 deg"), std::string::npos)
-      << beyond.result.failure;
+  EXPECT_NE(beyond.result.failure.find("leans 11 deg"), std::string::npos) << beyond.result.failure;
   at_the_start.Steps(10, leaning);  // already leaning when the carry begins: never lifted
   EXPECT_EQ(at_the_start.result.held, HeldFailure::kNotLifted);
   EXPECT_FALSE(at_the_start.result.carried);

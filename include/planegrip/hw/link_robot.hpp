@@ -11,7 +11,7 @@
 #include "planegrip/kinematics/robot_model.hpp"
 #include "planegrip/link/frame.hpp"
 #include "planegrip/link/messages.hpp"
-#include "planegrip/mission/robot.hpp"
+#include "planegrip/robot/robot.hpp"
 
 namespace planegrip::hw {
 
@@ -48,7 +48,7 @@ struct LinkHealth {
   double telemetry_age_ms = -1.0;  ///< since the last TELEMETRY believed; -1 before any
   LinkCounters counters;
   bool armed = false, stopped = false, watchdog_tripped = false, moving = false;
-  bool lost = false;       ///< the host has given the link up (message() says why)
+  bool lost = false;               ///< the host has given the link up (message() says why)
   uint16_t controller_errors = 0;  ///< the controller's error_count
 };
 
@@ -62,11 +62,11 @@ using DepthCamera = std::function<sensor::DepthImage()>;
 DepthCamera SocketCamera(const std::string& path, int timeout_ms = 2000);
 
 /// The real robot, or the controller emulator, through the serial link: the host's end of
-/// the protocol as a mission::Robot. Each Cycle() sends the latest joint targets and base
+/// the protocol as a robot::Robot. Each Cycle() sends the latest joint targets and base
 /// velocity as a SETPOINT and waits for the next TELEMETRY; an I/O thread keeps the
 /// heartbeat (a SETPOINT in every control period the mission sends none), reads
 /// TELEMETRY and acknowledgements, resends unacknowledged commands, and notices a lost link.
-class LinkRobot : public mission::Robot {
+class LinkRobot : public robot::Robot {
  public:
   LinkRobot(std::unique_ptr<SerialPort> port, DepthCamera camera,
             const kinematics::RobotModel& model, const LinkConfig& config = {});
@@ -81,11 +81,11 @@ class LinkRobot : public mission::Robot {
   Pose2 Odometry() const override;
   void SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) override;
   bool SetArmTargets(const kinematics::ArmPosture& targets) override;
-  mission::ArmState ReadArms() const override;
+  robot::ArmState ReadArms() const override;
   double ControlPeriod() const override { return config_.control_period_s; }
   bool Cycle() override;
   void EmergencyStop() override;
-  mission::RobotStop StopReason() const override;
+  robot::RobotStop StopReason() const override;
   std::string StopMessage() const override;
 
   const std::string& message() const { return message_; }

@@ -5,10 +5,15 @@
 #include <string>
 
 #include "planegrip/kinematics/robot_model.hpp"
-#include "planegrip/mission/robot.hpp"
 #include "planegrip/planning/grip_motion.hpp"
+#include "planegrip/robot/robot.hpp"
 
 namespace planegrip::mission {
+
+// The robot the mission drives (planegrip/robot/robot.hpp), by its short names here.
+using robot::ArmState;
+using robot::Robot;
+using robot::RobotStop;
 
 /// Settings of the grip, lift and carry controller. SI units.
 struct GripControllerConfig {

@@ -8,12 +8,12 @@
 #include "planegrip/mapping/plane_map.hpp"
 #include "planegrip/mapping/plane_registration.hpp"
 #include "planegrip/mission/grip_controller.hpp"
-#include "planegrip/mission/robot.hpp"
 #include "planegrip/perception/object_estimator.hpp"
 #include "planegrip/perception/plane_detector.hpp"
 #include "planegrip/planning/grip_motion.hpp"
 #include "planegrip/planning/grip_planner.hpp"
 #include "planegrip/planning/observation_planner.hpp"
+#include "planegrip/robot/robot.hpp"
 
 namespace planegrip::mission {
 

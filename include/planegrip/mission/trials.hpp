@@ -93,7 +93,7 @@ struct TrialSummary {
   int reached_grip_pose = 0;
   MeanStd width_error_mm, height_error_mm, observation_p_error_mm, observation_q_error_mm,
       grip_position_error_mm, lift_clearance_mm, squeeze_force_n, compute_ms,
-      friction_margin_deg;  ///< over the runs with a grip plan
+      friction_margin_deg;                                      ///< over the runs with a grip plan
   std::array<std::array<MeanStd, 3>, 3> plane_centre_error_mm;  ///< [face][view]
   std::vector<std::pair<std::string, int>> terminal_states;     ///< each state and its count
 };

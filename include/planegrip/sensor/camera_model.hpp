@@ -33,8 +33,8 @@ void ValidateCamera(const PinholeCamera& camera, const char* what);
 /// sigma(r) = constant_m + linear * r + quadratic_per_m * r^2.
 /// Kinect-type structured light: about 1.4e-3 / m quadratic; time of flight: about 1 % linear.
 struct DepthNoiseModel {
-  double constant_m = 0.0005;   ///< floor of the noise (quantisation, multipath)
-  double linear = 0.0;          ///< fraction of the range (ToF sensors: ~0.01)
+  double constant_m = 0.0005;       ///< floor of the noise (quantisation, multipath)
+  double linear = 0.0;              ///< fraction of the range (ToF sensors: ~0.01)
   double quadratic_per_m = 0.0015;  ///< structured-light triangulation error, 1/m
 
   double Sigma(double range_m) const {

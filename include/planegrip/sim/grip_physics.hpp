@@ -8,7 +8,7 @@
 
 #include "planegrip/core/pose.hpp"
 #include "planegrip/kinematics/robot_model.hpp"
-#include "planegrip/mission/robot.hpp"
+#include "planegrip/robot/robot.hpp"
 #include "planegrip/sim/scene.hpp"
 
 namespace planegrip::sim {
@@ -147,7 +147,7 @@ class GripPhysics {
   void Advance(double duration_s);
 
   /// The hand joints' angles and the servos' torques.
-  mission::ArmState ReadArms() const;
+  robot::ArmState ReadArms() const;
   /// Where the base truly is.
   Pose2 BasePose() const;
   bool unstable() const { return unstable_; }

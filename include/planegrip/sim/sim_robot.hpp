@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "planegrip/kinematics/robot_model.hpp"
-#include "planegrip/mission/robot.hpp"
+#include "planegrip/robot/robot.hpp"
 #include "planegrip/sim/depth_sensor.hpp"
 #include "planegrip/sim/grip_physics.hpp"
 #include "planegrip/sim/scene.hpp"
@@ -24,7 +24,7 @@ std::vector<ConvexSolid> RobotSolids(const kinematics::RobotModel& model, const 
 /// arms, the base and the object in MuJoCo from where the base truly stands (a move ends
 /// that physics). It keeps the true poses and the physics judge's verdict, for reports and
 /// tests; the mission sees only what the Robot interface reports.
-class SimRobot : public mission::Robot {
+class SimRobot : public robot::Robot {
  public:
   SimRobot(const Scene& scene, const kinematics::RobotModel& model,
            const sensor::PinholeCamera& camera, const TofNoiseConfig& noise, const SlipConfig& slip,
@@ -50,12 +50,12 @@ class SimRobot : public mission::Robot {
   Pose2 Odometry() const override;
   void SetBaseVelocity(double forward_m_s, double yaw_rate_rad_s) override;
   bool SetArmTargets(const kinematics::ArmPosture& targets) override;
-  mission::ArmState ReadArms() const override;
+  robot::ArmState ReadArms() const override;
   double ControlPeriod() const override { return physics_config_.control_period_s; }
   bool Cycle() override;
   void EmergencyStop() override;
-  mission::RobotStop StopReason() const override {
-    return stopped_ ? mission::RobotStop::kEmergencyStop : mission::RobotStop::kNone;
+  robot::RobotStop StopReason() const override {
+    return stopped_ ? robot::RobotStop::kEmergencyStop : robot::RobotStop::kNone;
   }
 
   /// The judge's verdict on the physics so far (the last one, after a move; empty before).

@@ -2,9 +2,9 @@
 // are integrated), regions that describe one plane merge, and planes of few cells are noise.
 
 #include <Eigen/Eigenvalues>
-#include <limits>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "stages.hpp"
 

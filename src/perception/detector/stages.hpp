@@ -212,7 +212,7 @@ class RegionGrower {
   std::vector<Region> regions_;
   std::vector<int> cell_region_;  ///< region index per cell, -1 none
   std::vector<int> seed_order_, bucket_start_, queue_;
-  std::vector<int> kept_;  ///< the kept regions, in label order
+  std::vector<int> kept_;           ///< the kept regions, in label order
   std::vector<int> split_members_;  ///< SplitCreases' cells of one region, and their sides
   std::vector<uint8_t> split_side_, split_best_side_;
   std::vector<uint16_t> relabel_;

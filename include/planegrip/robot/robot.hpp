@@ -4,7 +4,7 @@
 #include "planegrip/kinematics/robot_model.hpp"
 #include "planegrip/sensor/organized_cloud.hpp"
 
-namespace planegrip::mission {
+namespace planegrip::robot {
 
 /// What the hand legs' joints report: for each hand's four actuated joints (hip yaw,
 /// shoulder, elbow, wrist), the measured angle (rad) and the servo's effort (N m, positive
@@ -70,4 +70,4 @@ class Robot {
   virtual std::string StopMessage() const { return ""; }
 };
 
-}  // namespace planegrip::mission
+}  // namespace planegrip::robot
