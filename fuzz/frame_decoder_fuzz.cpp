@@ -31,13 +31,26 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!decoder.Push(data[i], &f)) continue;
     if (BodyLength(f.type) != static_cast<int>(f.body_length)) std::abort();
     switch (static_cast<MessageType>(f.type)) {
-      case MessageType::kHello: CheckRoundTrip<Hello>(f); break;
-      case MessageType::kHelloAck: CheckRoundTrip<HelloAck>(f); break;
-      case MessageType::kMove: CheckRoundTrip<Move>(f); break;
-      case MessageType::kSetpoint: CheckRoundTrip<Setpoint>(f); break;
-      case MessageType::kAck: CheckRoundTrip<Ack>(f); break;
-      case MessageType::kTelemetry: CheckRoundTrip<Telemetry>(f); break;
-      default: break;
+      case MessageType::kHello:
+        CheckRoundTrip<Hello>(f);
+        break;
+      case MessageType::kHelloAck:
+        CheckRoundTrip<HelloAck>(f);
+        break;
+      case MessageType::kMove:
+        CheckRoundTrip<Move>(f);
+        break;
+      case MessageType::kSetpoint:
+        CheckRoundTrip<Setpoint>(f);
+        break;
+      case MessageType::kAck:
+        CheckRoundTrip<Ack>(f);
+        break;
+      case MessageType::kTelemetry:
+        CheckRoundTrip<Telemetry>(f);
+        break;
+      default:
+        break;
     }
   }
   // COBS on its own: decode anything, and what decodes re-encodes to the same block.

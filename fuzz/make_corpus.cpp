@@ -63,9 +63,10 @@ int main(int argc, char** argv) {
 
   for (const char* dir : {"scenes", "sensors"}) {
     for (const auto& entry : fs::directory_iterator(source / "config" / dir)) {
-      fs::copy_file(entry.path(), out / (dir == std::string("scenes") ? "scene" : "sensor") /
-                                      entry.path().filename(),
-                    fs::copy_options::overwrite_existing);
+      fs::copy_file(
+          entry.path(),
+          out / (dir == std::string("scenes") ? "scene" : "sensor") / entry.path().filename(),
+          fs::copy_options::overwrite_existing);
     }
   }
   fs::copy_file(source / "config/robot/planegrip_quadruped.urdf", out / "urdf/robot.urdf",

@@ -70,8 +70,8 @@ void Read(const std::string& reader, const std::string& path) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // One file per process, rewritten for each input (the readers read files, and only
   // regular ones).
-  static const std::string path = "/tmp/planegrip-fuzz-" + std::to_string(getpid()) +
-                                  "/abw.test.7." + Extension(kReader);
+  static const std::string path =
+      "/tmp/planegrip-fuzz-" + std::to_string(getpid()) + "/abw.test.7." + Extension(kReader);
   static const bool made = [] {
     const std::string dir = path.substr(0, path.rfind('/'));
     return std::system(("mkdir -p " + dir).c_str()) == 0;

@@ -16,6 +16,8 @@ packages=(
 # The console's browser test: Debian's chromium, and Node.js with npm for puppeteer-core (a
 # machine that has its own Node.js and npm keeps them).
 packages+=(chromium)
+# The formatting check in make test (scripts/check-format.sh).
+packages+=(clang-format)
 command -v npm >/dev/null || packages+=(nodejs npm)
 if [[ ${1:-} == --only ]]; then
   shift

@@ -108,6 +108,9 @@ planegrip_add_test(console_test
 add_dependencies(console_test planegrip)
 target_link_libraries(console_test PRIVATE nlohmann_json::nlohmann_json)
 # The console in a real browser (chromium and puppeteer-core; skipped, saying why, without them).
+# Every C++ source as .clang-format writes it (clang-format from install-deps).
+add_test(NAME Format.SourcesAreClangFormatted COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+
 add_test(NAME BrowserConsole COMMAND ${PROJECT_SOURCE_DIR}/scripts/browser-test.sh ${CMAKE_BINARY_DIR})
 # Alone (RUN_SERIAL): ten tabs' E-STOPs must each be answered within the page's 2 s, which a
 # MuJoCo mission and twenty watchers beside it on two cores once delayed (tab 4 of 10).

@@ -208,10 +208,11 @@ int RunPlant(const EmulatorOptions& options, const RunSetup& setup, const sim::S
   io::WriteJson(truth_file, TruthJson(plant.Truth()));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("emulator: stopped after %llu plant cycles in %.1f s (%.1f Hz), %u frames dropped; "
-              "wrote %s\n",
-              static_cast<unsigned long long>(cycles), seconds, cycles / std::max(seconds, 1e-9),
-              decoder.counters().dropped(), truth_file.c_str());
+  std::printf(
+      "emulator: stopped after %llu plant cycles in %.1f s (%.1f Hz), %u frames dropped; "
+      "wrote %s\n",
+      static_cast<unsigned long long>(cycles), seconds, cycles / std::max(seconds, 1e-9),
+      decoder.counters().dropped(), truth_file.c_str());
   return 0;
 }
 

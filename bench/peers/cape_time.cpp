@@ -10,8 +10,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <string>
 #include <opencv2/opencv.hpp>
+#include <string>
 #include <vector>
 
 #include "CAPE.h"
@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
   cv::Mat_<int> map(height, width);
   for (int r = 0; r < height; r++) {
     for (int c = 0; c < width; c++) {
-      map(r, c) = ((r / patch) * hcells + c / patch) * patch * patch + (r % patch) * patch + c % patch;
+      map(r, c) =
+          ((r / patch) * hcells + c / patch) * patch * patch + (r % patch) * patch + c % patch;
     }
   }
   CAPE cape(height, width, patch, patch, cylinders, std::cos(M_PI / 12), 50.0f);

@@ -49,8 +49,10 @@ LegIkResult SolveLegIk(const LegModel& leg, const Eigen::Vector3d& p_BT, double 
       s.elbow_up = up;
       s.reaching_back = back;
       s.within_limits = true;
-      for (int j = 0; j < 4; ++j) s.within_limits = s.within_limits && leg.limits[j].Contains(s.q[j]);
-      if (s.within_limits && result.best < 0) result.best = static_cast<int>(result.solutions.size());
+      for (int j = 0; j < 4; ++j)
+        s.within_limits = s.within_limits && leg.limits[j].Contains(s.q[j]);
+      if (s.within_limits && result.best < 0)
+        result.best = static_cast<int>(result.solutions.size());
       result.solutions.push_back(s);
       if (elbow_magnitude < 1e-12) break;  // straight: up and down coincide
     }

@@ -48,7 +48,8 @@ PoseCorrection RegisterToMap(const PlaneMap& map, const std::vector<perception::
     double best_offset = config.offset_tolerance_m;
     for (const MapPlane& m : map.planes()) {
       const perception::WorldPlane& q = m.plane;
-      if (std::abs(q.plane.normal.z()) > sin_upright || v.plane.normal.dot(q.plane.normal) < cos_normal) {
+      if (std::abs(q.plane.normal.z()) > sin_upright ||
+          v.plane.normal.dot(q.plane.normal) < cos_normal) {
         continue;
       }
       const double offset = std::abs(q.plane.SignedDistance(v.centroid_W));
@@ -113,8 +114,10 @@ PoseCorrection RegisterToMap(const PlaneMap& map, const std::vector<perception::
     // A small plane is a piece of a face (the detector splits a noisy one): its ends are
     // where it was split, no edges.
     const bool whole = std::min(m.view->area_m2, m.map->area_m2) >= config.min_edge_face_area_m2;
-    const bool lo = whole && !m.view->cut_lo && !m.map->cut_lo && std::abs(r_lo) < config.max_shift_m;
-    const bool hi = whole && !m.view->cut_hi && !m.map->cut_hi && std::abs(r_hi) < config.max_shift_m;
+    const bool lo =
+        whole && !m.view->cut_lo && !m.map->cut_lo && std::abs(r_lo) < config.max_shift_m;
+    const bool hi =
+        whole && !m.view->cut_hi && !m.map->cut_hi && std::abs(r_hi) < config.max_shift_m;
     const int plane = static_cast<int>(m.view - view.data());
     const auto record = [&](bool high, double r) {
       result.edge_matches.push_back({plane, high, r, false});

@@ -97,9 +97,9 @@ void MeasureFaceEnds(const PlaneDetection& detection, const sensor::OrganizedClo
   std::vector<std::vector<bool>> piece(count, std::vector<bool>(count, false));
   for (size_t k = 0; k < count; ++k) {
     for (size_t j = 0; j < count; ++j) {
-      piece[k][j] = j != k && upright[k] && upright[j] &&
-                    detection.planes[k].plane.normal.dot(detection.planes[j].plane.normal) >
-                        cos_piece;
+      piece[k][j] =
+          j != k && upright[k] && upright[j] &&
+          detection.planes[k].plane.normal.dot(detection.planes[j].plane.normal) > cos_piece;
     }
   }
   // Per image row, each face's outermost pixels both ways; the face's end is the outer

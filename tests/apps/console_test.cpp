@@ -183,8 +183,8 @@ TEST(Console, TheControlLockLetsOneOperatorCommandAndEveryoneStop) {
   const std::string& t = server.token;
   const auto post = [&](const std::string& path, const std::string& body,
                         const std::string& control = "") {
-    std::string headers = "Host: 127.0.0.1\r\nAuthorization: Bearer " + t +
-                          "\r\nContent-Type: application/json\r\n";
+    std::string headers =
+        "Host: 127.0.0.1\r\nAuthorization: Bearer " + t + "\r\nContent-Type: application/json\r\n";
     if (!control.empty()) headers += "X-Planegrip-Control: " + control + "\r\n";
     return testing::WithHeaders(server.port, "POST", path, headers, body);
   };
@@ -208,7 +208,7 @@ TEST(Console, TheControlLockLetsOneOperatorCommandAndEveryoneStop) {
   }
   EXPECT_EQ(post("/api/drive", R"({"forward_m": 0.05})").status, 423);
   EXPECT_EQ(post("/api/drive", R"({"forward_m": 0.05})", "0123456789abcdef0123456789abcdef").status,
-            423);  // a guessed id
+            423);                      // a guessed id
   EXPECT_EQ(state()["start"], start);  // nothing moved
   EXPECT_EQ(state()["status"], "idle");
   // The watcher sees who controls; the holder sees that it does.

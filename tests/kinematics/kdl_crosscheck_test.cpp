@@ -15,11 +15,13 @@
 namespace planegrip::kinematics {
 namespace {
 
-const std::string kUrdf = std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf";
+const std::string kUrdf =
+    std::string(PLANEGRIP_SOURCE_DIR) + "/config/robot/planegrip_quadruped.urdf";
 
 KDL::Frame ToKdl(const urdf::Pose& p) {
-  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
-                    KDL::Vector(p.position.x, p.position.y, p.position.z));
+  return KDL::Frame(
+      KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+      KDL::Vector(p.position.x, p.position.y, p.position.z));
 }
 
 // A KDL chain from base_link to `tip`, and for each of its joints the URDF joint.
@@ -37,8 +39,8 @@ KDL::Chain KdlChain(const urdf::ModelInterface& model, const std::string& tip,
       chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), origin));
     } else {
       const KDL::Vector axis = origin.M * KDL::Vector(j->axis.x, j->axis.y, j->axis.z);
-      chain.addSegment(KDL::Segment(KDL::Joint(j->name, origin.p, axis, KDL::Joint::RotAxis),
-                                    origin));
+      chain.addSegment(
+          KDL::Segment(KDL::Joint(j->name, origin.p, axis, KDL::Joint::RotAxis), origin));
       movable->push_back(j);
     }
   }
@@ -53,8 +55,9 @@ KDL::JntArray KdlValues(const LegModel& leg, const std::vector<urdf::JointConstS
   for (size_t i = 0; i < movable.size(); ++i) {
     const auto& j = movable[i];
     const std::string source = j->mimic ? j->mimic->joint_name : j->name;
-    const size_t index = static_cast<size_t>(
-        std::find(leg.joint_names.begin(), leg.joint_names.end(), source) - leg.joint_names.begin());
+    const size_t index =
+        static_cast<size_t>(std::find(leg.joint_names.begin(), leg.joint_names.end(), source) -
+                            leg.joint_names.begin());
     EXPECT_LT(index, 4u) << source;
     values(i) = j->mimic ? j->mimic->multiplier * q[index] + j->mimic->offset : q[index];
   }
@@ -83,14 +86,16 @@ TEST(KdlCrossCheck, ForwardKinematicsAgreeAndIkTargetsAreReachedInKdl) {
       KDL::Frame tip;
       ASSERT_GE(fk.JntToCart(values, tip), 0);
       const Eigen::Isometry3d ours = ForwardKinematics(leg, q);
-      EXPECT_LT((ours.translation() - Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z())).norm(), 1e-12);
+      EXPECT_LT((ours.translation() - Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z())).norm(),
+                1e-12);
       // And the closed-form IK of that target, run through KDL, lands on it.
       const Eigen::Vector3d x = ours.linear().col(0);
       const LegIkResult ik = SolveLegIk(leg, ours.translation(), std::atan2(x.y(), x.x()));
       ASSERT_EQ(ik.status, IkStatus::kOk);
       values = KdlValues(leg, movable, ik.solutions[ik.best].q);
       ASSERT_GE(fk.JntToCart(values, tip), 0);
-      EXPECT_LT((Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z()) - ours.translation()).norm(), 1e-9);
+      EXPECT_LT((Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z()) - ours.translation()).norm(),
+                1e-9);
     }
   }
 }

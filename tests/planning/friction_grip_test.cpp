@@ -57,7 +57,8 @@ TEST(FrictionGripOf, FacesEitherSideOfTheConesLimit) {
 
 TEST(FrictionGripOf, ConesThatNeverOverlap) {
   // Two faces at right angles (a box's front and side): 45 deg off any line between them.
-  const FrictionGrip corner = FrictionGripOf(Normal(M_PI), Normal(M_PI / 2), Friction(0.6, 1.5, 0.4));
+  const FrictionGrip corner =
+      FrictionGripOf(Normal(M_PI), Normal(M_PI / 2), Friction(0.6, 1.5, 0.4));
   EXPECT_FALSE(corner.holds);
   EXPECT_NEAR(corner.deviation_rad, 45.0 * kDeg, 1e-9);
   // Even friction 0.9 without a safety factor (cones of 42 deg) does not reach.

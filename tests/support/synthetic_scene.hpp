@@ -30,7 +30,7 @@ struct Scene {
 // Z forward).
 inline Eigen::Isometry3d LookingForward(const Eigen::Vector3d& p_WC, double pitch_rad,
                                         double yaw_rad = 0.0) {
-  Eigen::Matrix3d R_WC0;  // camera axes for a level camera looking along +X
+  Eigen::Matrix3d R_WC0;                     // camera axes for a level camera looking along +X
   R_WC0.col(0) = -Eigen::Vector3d::UnitY();  // right
   R_WC0.col(1) = -Eigen::Vector3d::UnitZ();  // down
   R_WC0.col(2) = Eigen::Vector3d::UnitX();   // forward
@@ -48,7 +48,8 @@ inline std::vector<sim::ConvexSolid> Solids(const Scene& scene) {
   std::vector<sim::ConvexSolid> solids;
   for (size_t b = 0; b < scene.boxes.size(); ++b) {
     Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
-    X_WP.linear() = Eigen::AngleAxisd(scene.boxes[b].yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X_WP.linear() =
+        Eigen::AngleAxisd(scene.boxes[b].yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     X_WP.translation() = scene.boxes[b].center_W;
     solids.push_back(sim::BoxSolid(X_WP, scene.boxes[b].size, 2 + 6 * static_cast<int>(b)));
   }

@@ -21,7 +21,7 @@ inline std::string DataFile(const std::string& relative) { return DataDir() + "/
 // Skips the test, with the reason, when the shared data file is not there.
 #define PLANEGRIP_REQUIRE_DATA(relative)                                                    \
   do {                                                                                      \
-    if (!std::filesystem::exists(::planegrip::testing::DataFile(relative))) {              \
+    if (!std::filesystem::exists(::planegrip::testing::DataFile(relative))) {               \
       GTEST_SKIP() << "shared data not found: " << ::planegrip::testing::DataFile(relative) \
                    << " (set PLANEGRIP_DATA_DIR)";                                          \
     }                                                                                       \

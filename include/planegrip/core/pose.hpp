@@ -39,9 +39,7 @@ struct Pose2 {
     return {*this * X_BC.position_m, WrapAngle(yaw_rad + X_BC.yaw_rad)};
   }
   /// X_BA from X_AB.
-  Pose2 Inverse() const {
-    return {-(Rotation2(-yaw_rad) * position_m), WrapAngle(-yaw_rad)};
-  }
+  Pose2 Inverse() const { return {-(Rotation2(-yaw_rad) * position_m), WrapAngle(-yaw_rad)}; }
 };
 
 /// The floor pose as a 3-D transform: a turn about Z and a shift in the floor plane (z = 0).

@@ -18,15 +18,15 @@ std::string to_string(IkStatus status);
 
 struct LegIkSolution {
   std::array<double, 4> q{};
-  bool elbow_up = false;      ///< the elbow above the shoulder-wrist line
-  bool reaching_back = false; ///< the hip turned half a turn, the leg reaching over
+  bool elbow_up = false;       ///< the elbow above the shoulder-wrist line
+  bool reaching_back = false;  ///< the hip turned half a turn, the leg reaching over
   bool within_limits = false;
 };
 
 struct LegIkResult {
   IkStatus status = IkStatus::kUnreachable;
   std::vector<LegIkSolution> solutions;  ///< every branch that reaches, in or out of limits
-  int best = -1;  ///< the first within limits (elbow up before down, forward before back)
+  int best = -1;       ///< the first within limits (elbow up before down, forward before back)
   std::string reason;  ///< for a status other than kOk
 };
 

@@ -11,13 +11,13 @@ namespace planegrip::mapping {
 /// Settings of the registration of a view's planes to the map. Lengths in metres, angles in
 /// radians; the sigmas are the measurement's standard deviations, which weigh it.
 struct RegistrationConfig {
-  double normal_tolerance_rad = 10.0 * M_PI / 180.0;  ///< a match: normals within
-  double offset_tolerance_m = 0.10;                   ///< offsets within (odometry's error)
-  double upright_tolerance_rad = 20.0 * M_PI / 180.0; ///< planes used: this close to upright
-  double max_turn_rad = 8.0 * M_PI / 180.0;           ///< larger corrections are refused
+  double normal_tolerance_rad = 10.0 * M_PI / 180.0;   ///< a match: normals within
+  double offset_tolerance_m = 0.10;                    ///< offsets within (odometry's error)
+  double upright_tolerance_rad = 20.0 * M_PI / 180.0;  ///< planes used: this close to upright
+  double max_turn_rad = 8.0 * M_PI / 180.0;            ///< larger corrections are refused
   double max_shift_m = 0.20;
-  double plane_sigma_m = 0.003;   ///< a face's offset along its normal
-  double edge_sigma_m = 0.006;    ///< a face's edge along the face (about two pixels at 0.5 m)
+  double plane_sigma_m = 0.003;  ///< a face's offset along its normal
+  double edge_sigma_m = 0.006;   ///< a face's edge along the face (about two pixels at 0.5 m)
   /// A lone edge (the face's other end cut) this far from the map's is not the same edge;
   /// two ends that agree on the face's width may be as far as max_shift_m.
   double edge_tolerance_m = 0.08;
@@ -49,8 +49,8 @@ struct PoseCorrection {
   /// A direction (unit, in W) the matches do not fix: the correction leaves it alone (zero
   /// when both directions are fixed; with no fixed direction, the shift is refused whole).
   Eigen::Vector2d refused_along = Eigen::Vector2d::Zero();
-  int fixed_directions = 0;  ///< 0, 1 or 2 directions of the shift fixed
-  std::string refusal;       ///< why it is not valid ("" when it is)
+  int fixed_directions = 0;             ///< 0, 1 or 2 directions of the shift fixed
+  std::string refusal;                  ///< why it is not valid ("" when it is)
   std::vector<EdgeMatch> edge_matches;  ///< every end both saw as an edge, used or not
 };
 

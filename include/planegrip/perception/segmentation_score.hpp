@@ -15,8 +15,8 @@ struct SegmentationScore {
   int truth_regions = 0;
   int machine_regions = 0;
   int correct = 0;
-  int over = 0;    ///< ground-truth regions split into several machine regions
-  int under = 0;   ///< machine regions that merge several ground-truth regions
+  int over = 0;   ///< ground-truth regions split into several machine regions
+  int under = 0;  ///< machine regions that merge several ground-truth regions
   int missed = 0;
   int noise = 0;
   /// Each ground-truth region: its label, its pixel count, and whether it was found correctly.
