@@ -519,7 +519,7 @@ RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_fi
   setup.settings = io::LoadSceneSettings(scene_file);
   std::string robot = robot_file;
   if (robot.empty()) robot = setup.settings.robot_file;
-  if (robot.empty()) robot = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
+  if (robot.empty()) robot = kDefaultRobotFile;
   setup.model = io::LoadRobotModel(robot);
   sim::CheckSceneAgainstRobot(setup.settings.scene, setup.model, scene_file);
   // The physics model, built once before anything runs: what MuJoCo refuses is found now,
@@ -532,9 +532,8 @@ RunSetup LoadRunSetup(const std::string& scene_file, const std::string& robot_fi
     throw InputError(scene_file + " with " + robot +
                      ": the simulator cannot model this object and robot: " + e.what());
   }
-  const std::string sensor = setup.settings.sensor_file.empty()
-                                 ? std::string(PLANEGRIP_CONFIG_DIR) + "/sensors/pico_flex.yaml"
-                                 : setup.settings.sensor_file;
+  const std::string sensor =
+      setup.settings.sensor_file.empty() ? kDefaultSensorFile : setup.settings.sensor_file;
   setup.sensor = io::LoadDepthSensorConfig(sensor);
   return setup;
 }

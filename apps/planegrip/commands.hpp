@@ -14,6 +14,11 @@
 
 namespace planegrip::app {
 
+/// The shipped robot and depth sensor: the defaults wherever a command takes --robot or
+/// --camera.
+constexpr const char* kDefaultRobotFile = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
+constexpr const char* kDefaultSensorFile = PLANEGRIP_CONFIG_DIR "/sensors/pico_flex.yaml";
+
 /// A scene with its run settings; the command line's robot overrides the scene's, and the
 /// scene's the default.
 struct RunSetup {
@@ -59,7 +64,7 @@ struct EvalSegCompOptions {
 
 struct PlanViewsOptions {
   std::string scene_file;
-  std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
+  std::string robot_file = kDefaultRobotFile;
   std::string json_file;
   std::string camera_file;    ///< sensor YAML for the field of view (default: the paper's)
   std::string figure_prefix;  ///< writes PREFIX.png and PREFIX.svg (Fig. 5)
@@ -71,7 +76,7 @@ struct PlanGripOptions {
   std::string from;         ///< "x_m,y_m,yaw_deg": where the robot is
   std::string planes_file;  ///< or: detected planes (camera frame) ...
   std::string pose;         ///< ... seen from this robot pose, "x_m,y_m,yaw_deg"
-  std::string robot_file = PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf";
+  std::string robot_file = kDefaultRobotFile;
   std::string json_file;
   std::string figure_prefix;  ///< writes PREFIX.png and PREFIX.svg (Figs. 9 and 10)
 };

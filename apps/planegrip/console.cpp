@@ -668,8 +668,7 @@ void Console::RunMission(unsigned seed) {
       WriteSimMissionOutputs(out_dir, report, scene, *session.sim, setup_.model, setup_.sensor,
                              config);
     } else {  // the host knows no truth: the report and the views, as mission --link writes
-      nlohmann::json json = io::MissionReportToJson(report, io::MissionTruth{});
-      json.erase("object_truth");
+      nlohmann::json json = io::MissionReportToJson(report);
       io::WriteJson((fs::path(out_dir) / "report.json").string(), json);
       for (const auto& view : report.views) {
         io::WriteGray16Png((fs::path(out_dir) / ("view_" + view.name + "_depth.png")).string(),
@@ -1007,11 +1006,9 @@ int RunServe(const ServeOptions& options) {
     if (!options.scene_file.empty()) {
       throw InputError("serve --link: the host knows no scene; give --link PATH without --scene");
     }
-    setup.model = io::LoadRobotModel(options.robot_file.empty() ? PLANEGRIP_CONFIG_DIR
-                                         "/robot/planegrip_quadruped.urdf"
-                                                                : options.robot_file);
-    setup.sensor = io::LoadDepthSensorConfig(options.camera_file.empty() ? PLANEGRIP_CONFIG_DIR
-                                                 "/sensors/pico_flex.yaml"
+    setup.model =
+        io::LoadRobotModel(options.robot_file.empty() ? kDefaultRobotFile : options.robot_file);
+    setup.sensor = io::LoadDepthSensorConfig(options.camera_file.empty() ? kDefaultSensorFile
                                                                          : options.camera_file);
     setup.settings.scene.name = "link";
     hw::SerialPort check(options.link, options.baud);  // the device's errors name it, now

@@ -274,12 +274,10 @@ int RunMissionOverLink(const MissionOptions& options) {
     throw InputError("mission --link: the host knows no scene; give --link PATH without --scene");
   }
   if (options.out_dir.empty()) throw InputError("mission --link needs --out DIR");
-  const kinematics::RobotModel model = io::LoadRobotModel(
-      options.robot_file.empty() ? PLANEGRIP_CONFIG_DIR "/robot/planegrip_quadruped.urdf"
-                                 : options.robot_file);
+  const kinematics::RobotModel model =
+      io::LoadRobotModel(options.robot_file.empty() ? kDefaultRobotFile : options.robot_file);
   const sensor::DepthSensorConfig sensor = io::LoadDepthSensorConfig(
-      options.camera_file.empty() ? PLANEGRIP_CONFIG_DIR "/sensors/pico_flex.yaml"
-                                  : options.camera_file);
+      options.camera_file.empty() ? kDefaultSensorFile : options.camera_file);
   // Before the robot moves: its report must have somewhere to go.
   io::MakeWritableDirectory(options.out_dir);
   // The device first (its errors name it), then the camera beside it.
@@ -302,8 +300,7 @@ int RunMissionOverLink(const MissionOptions& options) {
     report.message += " (" + robot.message() + ")";
   }
   const fs::path out(options.out_dir);
-  nlohmann::json json = io::MissionReportToJson(report, io::MissionTruth{});
-  json.erase("object_truth");
+  nlohmann::json json = io::MissionReportToJson(report);
   json["link"] = CountersJson(robot.counters());
   io::WriteJson((out / "report.json").string(), json);
   for (const auto& view : report.views) {

@@ -188,6 +188,12 @@ nlohmann::json MissionReportToJson(const mission::MissionReport& report,
   return json;
 }
 
+nlohmann::json MissionReportToJson(const mission::MissionReport& report) {
+  nlohmann::json json = MissionReportToJson(report, MissionTruth{});
+  json.erase("object_truth");
+  return json;
+}
+
 void WritePhysicsTraceCsv(const std::string& path, const sim::PhysicsResult& physics) {
   std::ostringstream out;
   out.precision(6);

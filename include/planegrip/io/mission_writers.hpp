@@ -23,6 +23,8 @@ struct MissionTruth {
 /// "grip": {...}, "motion": {...}, "manipulation": {...}, "physics": {...}, "arms_stowed",
 /// "final_pose": {"believed", "true"}, "compute_ms"}.
 nlohmann::json MissionReportToJson(const mission::MissionReport& report, const MissionTruth& truth);
+/// The same as a host that knows no truth writes it (over the link): no "object_truth".
+nlohmann::json MissionReportToJson(const mission::MissionReport& report);
 
 /// The physics run, one row per trace sample: t_s, the object's centre, the tips,
 /// the clearance, the distance off the hands' line and the hands' forces.
