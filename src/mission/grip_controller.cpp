@@ -80,8 +80,8 @@ class Runner {
       // Weighed: squeeze for the measured weight (or harder, a hand at the limit of
       // friction), hold, and judge the lift again.
       while (ok && NeedsHarderSqueeze()) {
-        ok = SqueezeHarder("weigh") && Segment("hold squeezed", lifted_, config_.hold_time_s) &&
-             CheckLifted();
+        ok = SqueezeHarder("weigh", true) &&
+             Segment("hold squeezed", lifted_, config_.hold_time_s) && CheckLifted();
       }
     }
     if (ok) {
@@ -300,10 +300,10 @@ class Runner {
 
   // Squeezes harder: for the measured weight, and at least resqueeze_factor times harder
   // when a hand is at the limit of friction; the lifted targets are raised in place. Fails
-  // (too_heavy when weighing, slipping while carrying) after max_resqueezes, or when the
-  // efforts the new squeeze predicts (the measured ones plus J^T of the added push) pass
+  // (too_heavy when `weighing` after the lift, slipping while carrying) after max_resqueezes, or
+  // when the efforts the new squeeze predicts (the measured ones plus J^T of the added push) pass
   // saturated_fraction of the limit.
-  bool SqueezeHarder(const std::string& phase) {
+  bool SqueezeHarder(const std::string& phase, bool weighing) {
     const ArmState state = robot_->ReadArms();
     // The commanded push scaled by what the weight needs over what the hands push now.
     const double sensed = SensedSqueeze(state);
@@ -312,7 +312,6 @@ class Runner {
       factor = std::max(factor, config_.resqueeze_factor);
     }
     const double force = factor * squeeze_n_;
-    const bool weighing = phase == "weigh";
     const GripFailure failure = weighing ? GripFailure::kTooHeavy : GripFailure::kSlipping;
     char why[160];
     std::snprintf(why, sizeof why,
@@ -438,7 +437,7 @@ class Runner {
       }
       if (lasting(AtFrictionLimit(side, state), &slipping_s_[side])) {
         // Felt slipping: squeeze harder while the efforts allow, else set it down.
-        if (!SqueezeHarder(phase)) {
+        if (!SqueezeHarder(phase, false)) {
           out_.message = std::string("the ") + HandName(side) +
                          " hand's grip reached the limit of friction; " + out_.message;
           return false;
