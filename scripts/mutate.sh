@@ -41,6 +41,7 @@ mutations=(
   'src/mission/grip_controller.cpp@return NeededSqueeze() > 1.05 * SensedSqueeze(robot_->ReadArms());@return false;@mission_test@GripController.*@s17 mission: the measured weight never squeezed for'
   'src/mission/grip_controller.cpp@factor = std::max(factor, config_.resqueeze_factor);@factor = factor;@mission_test@GripController.*@s17 mission: a slip answered by no harder squeeze'
   'src/mission/grip_controller.cpp@if (out_.resqueezes >= config_.max_resqueezes) {@if (false) {@mission_test@GripController.*@s17 mission: squeezing harder without end'
+  'include/planegrip/perception/plane_detector.hpp@double split_rms_sigmas = 0.7;@double split_rms_sigmas = 1.0;@mission_test@RunMission.ADecagonSide*@s18 perception: a decagon side merged with its neighbour at 0.96 sigma left whole'
   'src/mission/grip_controller.cpp@if (predicted > limit) {@if (false) {@mission_test@GripController.*@s17 mission: a harder squeeze past the effort limit'
   'src/mission/mission.cpp@if (report_.grip.status == planning::GripStatus::kOk || k >= further.max_views) break;@if (report_.grip.status == planning::GripStatus::kOk || report_.grip.status == planning::GripStatus::kNoFeasiblePose || k >= further.max_views) break;@mission_test@RunMission.ABoxTurned40Deg*:RunMission.ANarrowBoxWhose*@s17 mission: an unreachable pair ends the looking'
   'src/mission/trials.cpp@r.measured_mass_kg = m.measured_mass_kg;@r.measured_mass_kg = 0.0;@mission_test@MakeTrialRecord.*@s17 trials: the measured mass not recorded'

@@ -207,6 +207,35 @@ TEST(RunMission, TheShippedScenesAreCarriedOrTheTooWideBoxRefused) {
   }
 }
 
+TEST(RunMission, ADecagonSideSeenMergedWithItsNeighbourIsCutApartAndGrippedAcrossParallelSides) {
+  // The four false carries of a 100-run series (`trials --seed 1`, runs 30, 31, 65, 86) with
+  // the crease split at 1.0 sigma: a side view kept a side and its neighbour as one plane
+  // (RMS 0.96 sigma), whose normal lay 9 deg off the side's; the planner took it and the far
+  // side for a wedge (margin 9 to 15 deg of 18.4), the squeeze line crossed two sides that are
+  // not opposite, and the prism tipped 9 deg in the hands, a corner down to 30 mm. Cut apart,
+  // every side has its true partner: the pair chosen is parallel (within the planner's
+  // tolerance; the wedges' normals were 16 to 20 deg apart) and the prism stays upright.
+  const sim::Scene shipped = Shipped("decagon_prism");
+  const io::SceneSettings settings = io::LoadSceneSettings(std::string(PLANEGRIP_SOURCE_DIR) +
+                                                           "/config/scenes/decagon_prism.yaml");
+  const double full_margin =
+      std::atan(settings.mission.grip.friction / settings.mission.grip.friction_safety);
+  for (const unsigned seed : {3711049982u, 1967839966u, 877322897u, 2118921325u}) {
+    sim::Scene scene = shipped;
+    scene.seed = seed;
+    const Outcome run = RunScene(scene, settings.mission);
+    ASSERT_EQ(run.report.state, MissionState::kCarried) << seed << ": " << run.report.message;
+    EXPECT_TRUE(run.physics.carried) << seed << ": " << run.physics.failure;
+    EXPECT_LT(run.physics.max_tilt_rad, 3.0 * kDeg) << seed;
+    const planning::GripFace& left = run.report.grip_faces[run.report.grip.face_left];
+    const planning::GripFace& right = run.report.grip_faces[run.report.grip.face_right];
+    EXPECT_LT(left.normal_W.normalized().dot(right.normal_W.normalized()),
+              -std::cos(settings.mission.grip.parallel_tolerance_rad))
+        << seed;
+    EXPECT_GT(run.report.grip.friction.margin_rad, full_margin - 5.0 * kDeg) << seed;
+  }
+}
+
 TEST(RunMission, RegularPrismsAtOtherYawsAndOffsetsAreCarriedOrRefused) {
   // Beside the shipped scenes' poses: 33 deg off the axis and 50 mm to the right.
   for (const int sides : {3, 5, 7, 8}) {
@@ -268,7 +297,9 @@ TEST(RunMission, AHeptagonSeenHigherOnOneSideIsGrippedLevelAndRisesLevel) {
   const double seen_left = run.report.grip_faces[plan.face_left].centre_W.z();
   const double seen_right = run.report.grip_faces[plan.face_right].centre_W.z();
   EXPECT_GT(std::abs(seen_left - seen_right), 0.02);
-  EXPECT_GT(plan.friction.deviation_rad, 10 * kDeg);  // not parallel: the pads turned flat
+  // Not parallel (a heptagon's sides lean 12.9 deg off the line; seen, at least half the
+  // planner's parallel tolerance): the pads turned flat.
+  EXPECT_GT(plan.friction.deviation_rad, 5 * kDeg);
   const kinematics::RobotModel model = Model();
   const double z_left =
       kinematics::ForwardKinematics(model.legs[model.left_hand], plan.q_left).translation().z();

@@ -68,8 +68,11 @@ struct PlaneDetectorConfig {
   /// in two along a crease, when two planes fit its cells to split_gain of the one's mean
   /// square (docs/plane_detection.md: faces 36 deg apart at 1 % noise, whose small cells'
   /// normals are too noisy for the normal test to keep them apart). (0, 10] and (0, 1).
+  /// Flat faces fit at about 0.4 sigma, regions across a decagon's crease at 0.94 to 1.42:
+  /// 0.7 lies between (at 1.0 a side merged with its neighbour at 0.96 was kept whole, and
+  /// the grip planner took it for a wedge's face: 4 false carries in 100 runs).
   bool split_creases = false;
-  double split_rms_sigmas = 1.0;
+  double split_rms_sigmas = 0.7;
   double split_gain = 0.7;
   /// The sensor's depth noise, which sets every distance threshold above.
   sensor::DepthNoiseModel noise;
