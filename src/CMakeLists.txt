@@ -53,6 +53,12 @@ planegrip_add_library(io
           planegrip::kinematics planegrip::mission urdfdom::urdfdom_model
           yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::Cairo)
 
+# Series of missions: series.json, the pool of runs with runs.csv in run order, the shards'
+# merge, the series' outputs (the trials command is a front end to it).
+planegrip_add_library(trials
+  SOURCES trials/series.cpp
+  DEPENDS planegrip::core planegrip::mission planegrip::io nlohmann_json::nlohmann_json)
+
 # The detector's per-pixel loops sum floats; letting the compiler reorder those sums is what
 # lets it vectorise them. NaN tests stay valid (no -ffinite-math-only).
 set_source_files_properties(perception/plane_detector.cpp perception/detector/cells.cpp

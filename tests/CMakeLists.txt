@@ -57,6 +57,9 @@ planegrip_add_test(mapping_test
 planegrip_add_test(mission_test
   SOURCES mission/mission_test.cpp mission/trials_test.cpp mission/grip_controller_test.cpp
   DEPENDS planegrip::mission planegrip::sim planegrip::io)
+planegrip_add_test(trials_test
+  SOURCES trials/series_test.cpp
+  DEPENDS planegrip::trials)
 planegrip_add_test(sim_test
   SOURCES sim/scene_test.cpp sim/depth_sensor_test.cpp sim/tracked_base_test.cpp
           sim/grip_physics_test.cpp sim/emulator_test.cpp sim/plant_test.cpp

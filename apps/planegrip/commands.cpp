@@ -43,6 +43,7 @@
 #include "planegrip/sim/grip_physics.hpp"
 #include "planegrip/sim/scene.hpp"
 #include "planegrip/sim/sim_robot.hpp"
+#include "planegrip/trials/series.hpp"
 
 namespace planegrip::app {
 namespace {
@@ -674,38 +675,11 @@ std::vector<mission::TrueFace> TrueFaces(const sim::Scene& scene) {
   return faces;
 }
 
+// The series' outputs (trials::WriteSeriesOutputs) and what they say, printed.
 void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord> records,
-                       const TrialsOptions& series, bool interrupted = false) {
-  std::sort(records.begin(), records.end(),
-            [](const auto& a, const auto& b) { return a.run < b.run; });
-  const fs::path out(dir);
-  io::WriteRunsCsv((out / "runs.csv").string(), records);
-  const mission::TrialSummary summary = mission::Summarize(records);
-  nlohmann::json summary_json = io::TrialSummaryToJson(summary);
-  summary_json["interrupted"] = interrupted;
-  summary_json["slip_scale"] = series.slip_scale;
-  summary_json["pose_correction"] = !series.no_pose_correction;
-  summary_json["pregrip_view"] = !series.no_pregrip_view;
-  io::WriteJson((out / "summary.json").string(), summary_json);
-  // Figs. 13 and 14: the plane centres' errors per face and view, and the robot's position
-  // errors at P, Q and R.
-  std::vector<io::Bar> centres;
-  for (size_t f = 0; f < mission::kTrialFaces.size(); ++f) {
-    for (size_t v = 0; v < mission::kTrialViews.size(); ++v) {
-      const mission::MeanStd& m = summary.plane_centre_error_mm[f][v];
-      if (m.count == 0) continue;
-      centres.push_back({std::string(mission::kTrialFaces[f]) + "@" + mission::kTrialViews[v],
-                         m.mean, m.std, m.count});
-    }
-  }
-  io::DrawBarChart((out / "fig13_plane_centres").string(), "plane centre errors", "mm", centres);
-  io::DrawBarChart((out / "fig14_positions").string(), "robot position errors", "mm",
-                   {{"P", summary.observation_p_error_mm.mean, summary.observation_p_error_mm.std,
-                     summary.observation_p_error_mm.count},
-                    {"Q", summary.observation_q_error_mm.mean, summary.observation_q_error_mm.std,
-                     summary.observation_q_error_mm.count},
-                    {"R (grip)", summary.grip_position_error_mm.mean,
-                     summary.grip_position_error_mm.std, summary.grip_position_error_mm.count}});
+                       const trials::SeriesSpec& series, bool interrupted = false) {
+  const mission::TrialSummary summary =
+      trials::WriteSeriesOutputs(dir, std::move(records), series, interrupted);
   std::printf("%d runs: %d reached the grip pose, %d gripped and carried\n", summary.runs,
               summary.reached_grip_pose, summary.successes);
   for (const auto& [state, count] : summary.terminal_states) {
@@ -727,112 +701,60 @@ void WriteTrialOutputs(const std::string& dir, std::vector<mission::TrialRecord>
       dir.c_str());
 }
 
-}  // namespace
-
-namespace {
-
 std::atomic<bool> g_trials_interrupted{false};
 void OnTrialsSignal(int) { g_trials_interrupted = true; }
 
-// series.json: what a series is, so that --resume can complete it.
-// The scene file's bytes, as FNV-1a 64 in hex: the shards of a series and a resumed series
-// must run the same scene, not only one of the same name.
-std::string SceneFingerprint(const std::string& scene_file) {
-  uint64_t hash = 1469598103934665603ull;
-  for (uint8_t byte : io::ReadFileBytes(scene_file, 1 << 20)) {
-    hash = (hash ^ byte) * 1099511628211ull;
-  }
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return text;
-}
-
-// "i/n" with 0 <= i < n <= 100000, digits only, nothing after.
-void ParseShard(const std::string& text, int* index, int* count) {
-  static const std::regex kShard(R"(([0-9]{1,6})/([0-9]{1,6}))");
-  std::smatch m;
-  if (std::regex_match(text, m, kShard)) {
-    *index = std::stoi(m[1]);
-    *count = std::stoi(m[2]);
-    if (*count >= 1 && *count <= 100000 && *index < *count) return;
-  }
-  throw InputError("--shard: expected i/n with 0 <= i < n <= 100000, not '" + text + "'");
-}
-
-void WriteSeries(const TrialsOptions& o) {
-  io::WriteJson((fs::path(o.out_dir) / "series.json").string(),
-                {{"scene", fs::absolute(o.scene_file).string()},
-                 {"scene_fnv1a", SceneFingerprint(o.scene_file)},
-                 {"runs", o.runs},
-                 {"seed", o.seed},
-                 {"shard", o.shard},
-                 {"robot", o.robot_file.empty() ? "" : fs::absolute(o.robot_file).string()},
-                 {"over_link", o.over_link},
-                 {"link_faults", o.link_faults},
-                 {"slip_scale", o.slip_scale},
-                 {"pose_correction", !o.no_pose_correction},
-                 {"pregrip_view", !o.no_pregrip_view}});
-}
-
-TrialsOptions ReadSeries(const std::string& dir) {
-  const std::string path = (fs::path(dir) / "series.json").string();
-  const std::vector<uint8_t> bytes = io::ReadFileBytes(path, 1 << 20);
-  const nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
-  TrialsOptions o;
-  try {
-    o.scene_file = j.at("scene").get<std::string>();
-    o.runs = j.at("runs").get<int>();
-    o.seed = j.at("seed").get<long long>();
-    o.shard = j.at("shard").get<std::string>();
-    o.robot_file = j.at("robot").get<std::string>();
-    o.over_link = j.at("over_link").get<bool>();
-    o.link_faults = j.at("link_faults").get<std::string>();
-    o.scene_fingerprint = j.at("scene_fnv1a").get<std::string>();
-    o.slip_scale = j.value("slip_scale", 1.0);  // series begun before the option: 1
-    o.no_pose_correction = !j.value("pose_correction", true);
-    o.no_pregrip_view = !j.value("pregrip_view", true);
-  } catch (const std::exception&) {
-    throw InputError(path + ": not a series.json of planegrip trials");
-  }
-  o.out_dir = dir;
-  return o;
+trials::SeriesSpec SpecOf(const TrialsOptions& o) {
+  trials::SeriesSpec spec;
+  spec.scene_file = o.scene_file;
+  spec.runs = o.runs;
+  spec.seed = o.seed;
+  spec.shard = o.shard;
+  spec.robot_file = o.robot_file;
+  spec.over_link = o.over_link;
+  spec.link_faults = o.link_faults;
+  spec.slip_scale = o.slip_scale;
+  spec.pose_correction = !o.no_pose_correction;
+  spec.pregrip_view = !o.no_pregrip_view;
+  return spec;
 }
 
 }  // namespace
 
 int RunTrials(const TrialsOptions& given) {
   const bool resuming = !given.resume_dir.empty();
-  TrialsOptions options = resuming ? ReadSeries(given.resume_dir) : given;
-  options.jobs = given.jobs;  // how to run the rest is the caller's, not the series
-  if (options.scene_file.empty() || options.runs <= 0 || options.out_dir.empty()) {
+  // A resumed series is what its series.json says; the rest of the options are the caller's.
+  const trials::SeriesSpec spec =
+      resuming ? trials::ReadSeriesJson(given.resume_dir) : SpecOf(given);
+  const std::string out_dir = resuming ? given.resume_dir : given.out_dir;
+  if (spec.scene_file.empty() || spec.runs <= 0 || out_dir.empty()) {
     throw InputError("trials needs --scene FILE, --runs N and --out DIR (or --resume DIR)");
   }
-  int index = -1, count = -1;
-  ParseShard(options.shard, &index, &count);
-  if (resuming && SceneFingerprint(options.scene_file) != options.scene_fingerprint) {
-    throw InputError(options.scene_file + ": changed since the series in " + given.resume_dir +
+  const trials::Shard shard = trials::ParseShard(spec.shard);
+  if (resuming && trials::SceneFingerprint(spec.scene_file) != spec.scene_fnv1a) {
+    throw InputError(spec.scene_file + ": changed since the series in " + given.resume_dir +
                      " began; resume needs the same scene");
   }
-  RunSetup setup = LoadRunSetup(options.scene_file, options.robot_file);
+  RunSetup setup = LoadRunSetup(spec.scene_file, spec.robot_file);
   // --slip-scale: every slip sigma of the scene's (or the default) slip times K.
-  setup.settings.slip = sim::ScaledSlip(setup.settings.slip, options.slip_scale);
-  if (options.no_pose_correction) setup.settings.mission.correct_poses = false;
-  if (options.no_pregrip_view) setup.settings.mission.pregrip.max_views = 0;
+  setup.settings.slip = sim::ScaledSlip(setup.settings.slip, spec.slip_scale);
+  if (!spec.pose_correction) setup.settings.mission.correct_poses = false;
+  if (!spec.pregrip_view) setup.settings.mission.pregrip.max_views = 0;
   const sim::Scene& base = setup.settings.scene;
   const kinematics::RobotModel& model = setup.model;
   const sensor::DepthSensorConfig& sensor = setup.sensor;
   // Writable (a read-only --resume stops here, before any run), and this series' alone.
-  io::MakeWritableDirectory(options.out_dir);
-  const SeriesLock lock(options.out_dir);
+  io::MakeWritableDirectory(out_dir);
+  const SeriesLock lock(out_dir);
   const sim::FrontExtent front = sim::TrueFrontExtent(base.object, base.robot_start);
   const double true_width = (front.l_W - front.r_W).norm();
   const double true_height = front.top_z_m - front.bottom_z_m;
   const std::vector<mission::TrueFace> true_faces = TrueFaces(base);
-  const std::vector<int> all_runs = mission::ShardRuns(options.runs, index, count);
-  const sim::LinkFaults faults = ParseLinkFaults(options.link_faults);
+  const std::vector<int> all_runs = mission::ShardRuns(spec.runs, shard.index, shard.count);
+  const sim::LinkFaults faults = ParseLinkFaults(spec.link_faults);
   // Nothing lost: runs.csv gets each run as it ends (written now, so that an unwritable
   // directory stops the series before its first run); --resume keeps the runs there.
-  const std::string runs_csv = (fs::path(options.out_dir) / "runs.csv").string();
+  const std::string runs_csv = (fs::path(out_dir) / "runs.csv").string();
   std::vector<mission::TrialRecord> records;
   if (resuming && fs::exists(runs_csv)) {
     if (io::DropTornLastRow(runs_csv)) {
@@ -842,7 +764,7 @@ int RunTrials(const TrialsOptions& given) {
     }
     records = io::ReadRunsCsv(runs_csv);
   } else {
-    WriteSeries(options);
+    trials::WriteSeriesJson(out_dir, spec);
     io::WriteRunsCsv(runs_csv, {});
   }
   std::vector<int> runs;
@@ -851,24 +773,24 @@ int RunTrials(const TrialsOptions& given) {
       runs.push_back(run);
   }
   if (resuming) {
-    std::printf("trials: resuming %s: %zu runs done, %zu to go\n", options.out_dir.c_str(),
-                records.size(), runs.size());
+    std::printf("trials: resuming %s: %zu runs done, %zu to go\n", out_dir.c_str(), records.size(),
+                runs.size());
   }
   g_trials_interrupted = false;
   std::signal(SIGINT, OnTrialsSignal);
   std::signal(SIGTERM, OnTrialsSignal);
-  uint64_t link_dropped = 0, link_retries = 0, wire_dropped = 0, wire_corrupted = 0;
+  std::atomic<uint64_t> link_dropped{0}, link_retries{0}, wire_dropped{0}, wire_corrupted{0};
   // One run: its own scene seed and robot, nothing shared with the others, so that runs in
   // parallel give what they give one by one.
   const auto run_one = [&](int run) {
     sim::Scene scene = base;
-    scene.seed = mission::TrialSeed(static_cast<unsigned>(options.seed), run);
+    scene.seed = mission::TrialSeed(static_cast<unsigned>(spec.seed), run);
     mission::MissionReport report;
     mission::TrialTruth truth;
     truth.width_m = true_width;
     truth.height_m = true_height;
     truth.faces = true_faces;
-    if (options.over_link) {
+    if (spec.over_link) {
       const OverLinkRun link_run = RunMissionOverPty(setup, scene, setup.settings.mission, faults);
       report = link_run.report;
       truth.view_poses = link_run.truth.observed_from;
@@ -896,168 +818,57 @@ int RunTrials(const TrialsOptions& given) {
     }
     return mission::MakeTrialRecord(run, scene.seed, report, truth);
   };
-  // --jobs workers take the runs in order; runs.csv gets them in that order too (a run that
-  // ends early waits for those before it), so it is the same file as --jobs 1 writes. The
-  // link's real-time missions run one at a time. A signal: no run starts, those under way end
-  // and are kept.
+  // runs.csv gets the runs in order whatever --jobs (trials::RunPool). The link's real-time
+  // missions run one at a time. A signal: no run starts, those under way end and are kept.
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const size_t jobs =
-      options.over_link
-          ? 1
-          : std::min(runs.size(), static_cast<size_t>(options.jobs > 0 ? options.jobs : cores));
-  std::mutex mutex;
-  std::map<size_t, mission::TrialRecord> finished;  // ended, waiting for the runs before them
-  size_t next = 0, written = 0, ended = 0;
-  std::string failure;
-  bool failure_is_input = true;  // a file's (exit 2), or something else's (exit 3)
-  const auto worker = [&] {
-    for (;;) {
-      size_t k = 0;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (g_trials_interrupted || !failure.empty() || next >= runs.size()) return;
-        k = next++;
-      }
-      mission::TrialRecord record;
-      try {
-        record = run_one(runs[k]);
-      } catch (const std::exception& e) {  // kept for the main thread to report
-        std::lock_guard<std::mutex> lock(mutex);
-        if (failure.empty()) failure = e.what(), failure_is_input = false;
-        return;
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      finished.emplace(k, record);
-      for (auto at = finished.find(written); at != finished.end(); at = finished.find(written)) {
-        try {
-          io::AppendRunsCsv(runs_csv, at->second);
-        } catch (const InputError& e) {  // a full disk: no run starts, the others end
-          if (failure.empty()) failure = e.what();
-          return;
-        }
-        records.push_back(at->second);
-        finished.erase(at);
-        ++written;
-      }
-      ++ended;  // the progress bar counts every run that ended
-      const int width = 40, done = static_cast<int>(width * ended / runs.size());
-      std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(done, '#').c_str(),
-                   std::string(width - done, ' ').c_str(), ended, runs.size());
-    }
-  };
-  if (jobs <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> workers;
-    for (size_t j = 0; j < jobs; ++j) workers.emplace_back(worker);
-    for (std::thread& w : workers) w.join();
-  }
-  if (!failure.empty() && !failure_is_input) throw std::runtime_error(failure);
-  if (!failure.empty()) {
+  const size_t jobs = spec.over_link ? 1 : static_cast<size_t>(given.jobs > 0 ? given.jobs : cores);
+  const trials::PoolResult pool = trials::RunPool(
+      runs, jobs, run_one,
+      [&](const mission::TrialRecord& record) {
+        io::AppendRunsCsv(runs_csv, record);
+        records.push_back(record);
+      },
+      g_trials_interrupted,
+      [](size_t ended, size_t total) {  // the progress bar counts every run that ended
+        const int width = 40, done = static_cast<int>(width * ended / total);
+        std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(done, '#').c_str(),
+                     std::string(width - done, ' ').c_str(), ended, total);
+      });
+  if (!pool.failure.empty() && !pool.failure_is_input) throw std::runtime_error(pool.failure);
+  if (!pool.failure.empty()) {
     // What runs.csv holds is whole; the series resumes from it once the cause is mended.
-    throw InputError(failure + "; " + std::to_string(written) + " runs of this start kept, " +
-                     "complete the series with planegrip trials --resume " + options.out_dir);
+    throw InputError(pool.failure + "; " + std::to_string(pool.kept) +
+                     " runs of this start kept, " +
+                     "complete the series with planegrip trials --resume " + out_dir);
   }
   std::fprintf(stderr, "\n");
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   const bool interrupted = g_trials_interrupted;
-  WriteTrialOutputs(options.out_dir, records, options, interrupted);
+  WriteTrialOutputs(out_dir, records, spec, interrupted);
   if (interrupted) {
     std::printf(
         "trials: interrupted after %zu of %zu runs; complete them with "
         "planegrip trials --resume %s\n",
-        records.size(), all_runs.size(), options.out_dir.c_str());
+        records.size(), all_runs.size(), out_dir.c_str());
     return 1;
   }
-  if (options.over_link) {
+  if (spec.over_link) {
     std::printf(
         "over the link: %llu frames lost and %llu corrupted on the wire; %llu frames "
         "dropped by the decoders (none acted on), %llu commands resent\n",
-        static_cast<unsigned long long>(wire_dropped),
-        static_cast<unsigned long long>(wire_corrupted),
-        static_cast<unsigned long long>(link_dropped),
-        static_cast<unsigned long long>(link_retries));
+        static_cast<unsigned long long>(wire_dropped.load()),
+        static_cast<unsigned long long>(wire_corrupted.load()),
+        static_cast<unsigned long long>(link_dropped.load()),
+        static_cast<unsigned long long>(link_retries.load()));
   }
   return 0;
 }
 
 int RunTrialsMerge(const TrialsMergeOptions& options) {
-  // The shards must be one series: the same scene (by its bytes), robot, seed, number of
-  // runs and link settings, each shard i/n once and all n present, each complete, and every
-  // row one of its shard's runs with that run's seed.
-  std::vector<mission::TrialRecord> all;
-  std::vector<std::string> shard_dirs;
-  TrialsOptions first;
-  int shards = 0;
-  for (const std::string& dir : options.dirs) {
-    const TrialsOptions series = ReadSeries(dir);
-    const std::string where = (fs::path(dir) / "series.json").string();
-    int index = -1, count = -1;
-    ParseShard(series.shard, &index, &count);
-    if (shard_dirs.empty()) {
-      first = series;
-      shards = count;
-      shard_dirs.assign(count, "");
-    } else {
-      const auto differs = [&](const char* what, const std::string& mine,
-                               const std::string& theirs) {
-        if (mine != theirs) {
-          throw InputError(where + ": " + what + " '" + mine + "' differs from '" + theirs +
-                           "' of " + options.dirs.front() + ": not shards of one series");
-        }
-      };
-      differs("scene", series.scene_file, first.scene_file);
-      differs("scene contents (fnv1a)", series.scene_fingerprint, first.scene_fingerprint);
-      differs("robot", series.robot_file, first.robot_file);
-      differs("seed", std::to_string(series.seed), std::to_string(first.seed));
-      differs("runs", std::to_string(series.runs), std::to_string(first.runs));
-      differs("over_link", series.over_link ? "true" : "false", first.over_link ? "true" : "false");
-      differs("link_faults", series.link_faults, first.link_faults);
-      differs("slip_scale", std::to_string(series.slip_scale), std::to_string(first.slip_scale));
-      differs("pose_correction", series.no_pose_correction ? "false" : "true",
-              first.no_pose_correction ? "false" : "true");
-      differs("pregrip_view", series.no_pregrip_view ? "false" : "true",
-              first.no_pregrip_view ? "false" : "true");
-      differs("number of shards", std::to_string(count), std::to_string(shards));
-    }
-    if (!shard_dirs[index].empty()) {
-      throw InputError(where + ": shard " + series.shard + " is also " + shard_dirs[index]);
-    }
-    shard_dirs[index] = dir;
-    const std::string runs_csv = (fs::path(dir) / "runs.csv").string();
-    const std::vector<int> expected = mission::ShardRuns(series.runs, index, count);
-    std::vector<bool> have(expected.size(), false);
-    for (const mission::TrialRecord& r : io::ReadRunsCsv(runs_csv)) {
-      const auto at = std::lower_bound(expected.begin(), expected.end(), r.run);
-      if (at == expected.end() || *at != r.run) {
-        throw InputError(runs_csv + ": run " + std::to_string(r.run) + " is not one of shard " +
-                         series.shard + "'s runs");
-      }
-      const size_t k = static_cast<size_t>(at - expected.begin());
-      if (have[k]) throw InputError(runs_csv + ": run " + std::to_string(r.run) + " twice");
-      have[k] = true;
-      if (r.seed != mission::TrialSeed(static_cast<unsigned>(series.seed), r.run)) {
-        throw InputError(runs_csv + ": run " + std::to_string(r.run) + " has seed " +
-                         std::to_string(r.seed) + ", not the series' seed for it");
-      }
-      all.push_back(r);
-    }
-    const long done = std::count(have.begin(), have.end(), true);
-    if (done != static_cast<long>(expected.size())) {
-      throw InputError(runs_csv + ": shard " + series.shard + " holds " + std::to_string(done) +
-                       " of its " + std::to_string(expected.size()) +
-                       " runs; complete it with planegrip trials --resume " + dir);
-    }
-  }
-  for (int i = 0; i < shards; ++i) {
-    if (shard_dirs[i].empty()) {
-      throw InputError("trials merge: shard " + std::to_string(i) + "/" + std::to_string(shards) +
-                       " is missing");
-    }
-  }
+  trials::MergedSeries merged = trials::MergeShards(options.dirs);
   MakeDirectory(options.out_dir);
-  WriteTrialOutputs(options.out_dir, all, first);
+  WriteTrialOutputs(options.out_dir, std::move(merged.records), merged.spec);
   return 0;
 }
 

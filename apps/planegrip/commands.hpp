@@ -122,7 +122,6 @@ struct TrialsOptions {
   bool no_pose_correction = false;  ///< the missions fuse views on odometry alone
   bool no_pregrip_view = false;     ///< the missions drive to R blind
   int jobs = 0;                     ///< missions at once; 0: one per core (over the link: 1)
-  std::string scene_fingerprint;    ///< read from a series.json: the scene's bytes when it began
 };
 
 struct TrialsMergeOptions {
