@@ -235,7 +235,13 @@ TEST(Console, TheControlLockLetsOneOperatorCommandAndEveryoneStop) {
   // Taken again, then left quiet beyond the lapse (1 s here): gone.
   ASSERT_EQ(post("/api/control", R"({"take": true})").status, 200);
   EXPECT_EQ(post("/api/drive", R"({"turn_deg": 1})").status, 423);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Polled: released within a bound after the lapse, not timed to it.
+  const auto quiet = std::chrono::steady_clock::now();
+  while (state()["control"]["held"] == true &&
+         std::chrono::steady_clock::now() - quiet < std::chrono::seconds(30)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_GE(std::chrono::steady_clock::now() - quiet, std::chrono::milliseconds(900));
   EXPECT_EQ(state()["control"]["held"], false);
   EXPECT_EQ(post("/api/drive", R"({"turn_deg": 1})").status, 200);
 }
@@ -415,7 +421,7 @@ TEST(Console, AbortEndsTheMissionWithTheArmsStowedAndAStopNeedsAReset) {
   EXPECT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 409);
   EXPECT_EQ(Request(server.port, "POST", "/api/drive", t, R"({"forward_m": 0.1})").status, 409);
   EXPECT_EQ(Request(server.port, "POST", "/api/reset", t, "{}").status, 409);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // on its way to P
+  ASSERT_TRUE(server.WaitForEvents(1)) << server.Log();  // O seen: on its way to P
   EXPECT_EQ(Request(server.port, "POST", "/api/abort", t, "{}").status, 202);
   nlohmann::json end = server.WaitForEnd();
   ASSERT_TRUE(end.is_object()) << server.Log();
@@ -426,7 +432,7 @@ TEST(Console, AbortEndsTheMissionWithTheArmsStowedAndAStopNeedsAReset) {
   // An emergency stop: the robot stops, the mission ends robot_stopped, and nothing starts
   // again before a reset.
   ASSERT_EQ(Request(server.port, "POST", "/api/start", t, "{}").status, 202);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(server.WaitForEvents(1)) << server.Log();
   EXPECT_EQ(Request(server.port, "POST", "/api/estop", t, "{}").status, 200);
   end = server.WaitForEnd();
   ASSERT_TRUE(end.is_object()) << server.Log();

@@ -162,7 +162,7 @@ TEST(ConsoleOverTheLink, ItsEmergencyStopReachesTheController) {
   ASSERT_GT(server.port, 0) << server.Log();
   const std::string& t = server.token;
   ASSERT_EQ(testing::Request(server.port, "POST", "/api/start", t, "{}").status, 202);
-  std::this_thread::sleep_for(std::chrono::seconds(3));  // on the way to P
+  ASSERT_TRUE(server.WaitForEvents(1, 60)) << server.Log();  // O seen: on the way to P
   EXPECT_EQ(testing::Request(server.port, "POST", "/api/estop", t, "{}").status, 200);
   const nlohmann::json end = server.WaitForEnd(60);
   ASSERT_TRUE(end.is_object()) << server.Log();

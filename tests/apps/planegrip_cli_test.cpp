@@ -716,13 +716,16 @@ int Rows(const std::string& runs_csv) {
 TEST(PlanegripTrials, AnInterruptKeepsTheRunsDoneAndResumeCompletesTheSameSeries) {
   testing::TempDir dir;
   const std::string scene = std::string(PLANEGRIP_SOURCE_DIR) + "/config/scenes/paper_box.yaml";
-  const std::string series = "trials --scene " + scene + " --runs 8 --seed 4 --out ";
+  // Two jobs whatever the machine's cores: a signal once two runs are in runs.csv leaves at
+  // most two under way, so the series is cut short on any machine (with a job per core, 8
+  // cores would have all 8 runs under way and nothing left to cut).
+  const std::string series = "trials --scene " + scene + " --runs 8 --seed 4 --jobs 2 --out ";
   ASSERT_EQ(RunPlanegrip(series + dir.File("whole"), dir).exit_code, 0);
-  // The same series, interrupted (SIGINT) once two runs are in runs.csv.
+  // The same series, interrupted (SIGINT) once two runs are in runs.csv. The shell has
+  // written the pid when system() returns.
   const std::string command = std::string(PLANEGRIP_BINARY) + " " + series + dir.File("cut") +
                               " > " + dir.File("cut.log") + " 2>&1 & echo $! > " + dir.File("pid");
   ASSERT_EQ(std::system(command.c_str()), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const int pid = std::stoi(ReadText(dir.File("pid")));
   // A bound on waiting, not a timing goal: generous enough for a sanitizer build.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(900);

@@ -142,6 +142,22 @@ class Server {
     return {};
   }
 
+  // Polls the state until the mission under way has published `count` events (the first
+  // view is the first: the robot is then on its way to P); false if it ends or the bound
+  // passes first.
+  bool WaitForEvents(size_t count, int seconds = 120) const {
+    for (int i = 0; i < 10 * seconds; ++i) {
+      const nlohmann::json state = Json(Request(port, "GET", "/api/state", token));
+      if (state.is_object() && state["status"] == "running" &&
+          state.value("events", size_t{0}) >= count) {
+        return true;
+      }
+      if (state.is_object() && !state["result"].is_null()) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  }
+
   const std::string token = "test-token-0123456789abcdef";
   int port = 0;
   std::string url;
