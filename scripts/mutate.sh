@@ -41,6 +41,8 @@ mutations=(
   'src/mission/grip_controller.cpp@return NeededSqueeze() > 1.05 * SensedSqueeze(robot_->ReadArms());@return false;@mission_test@GripController.*@s17 mission: the measured weight never squeezed for'
   'src/mission/grip_controller.cpp@factor = std::max(factor, config_.resqueeze_factor);@factor = factor;@mission_test@GripController.*@s17 mission: a slip answered by no harder squeeze'
   'src/mission/grip_controller.cpp@if (out_.resqueezes >= config_.max_resqueezes) {@if (false) {@mission_test@GripController.*@s17 mission: squeezing harder without end'
+  'src/trials/series.cpp@if (stop || !result.failure.empty() || next >= runs.size()) return;@if (!result.failure.empty() || next >= runs.size()) return;@trials_test@RunPool.*@s18 trials: a signal does not stop the pool'
+  'src/trials/series.cpp@for (auto at = finished.find(result.kept); at != finished.end();@for (auto at = finished.begin(); at != finished.end();@trials_test@RunPool.*@s18 trials: runs kept in the order they end, not the order of the runs'
   'include/planegrip/perception/plane_detector.hpp@double split_rms_sigmas = 0.7;@double split_rms_sigmas = 1.0;@mission_test@RunMission.ADecagonSide*@s18 perception: a decagon side merged with its neighbour at 0.96 sigma left whole'
   'src/mission/grip_controller.cpp@if (predicted > limit) {@if (false) {@mission_test@GripController.*@s17 mission: a harder squeeze past the effort limit'
   'src/mission/mission.cpp@if (report_.grip.status == planning::GripStatus::kOk || k >= further.max_views) break;@if (report_.grip.status == planning::GripStatus::kOk || report_.grip.status == planning::GripStatus::kNoFeasiblePose || k >= further.max_views) break;@mission_test@RunMission.ABoxTurned40Deg*:RunMission.ANarrowBoxWhose*@s17 mission: an unreachable pair ends the looking'
@@ -90,7 +92,7 @@ mutations=(
   'src/net/http_server.cpp@        if (now > c->deadline) late.push_back(id);@        if (false) late.push_back(id);@net_test@HttpServer.AHalfSent*@net: a half-sent request held for ever'
   'src/sim/emulator.cpp@    if (MoveActive()) robot_->CutLastMoveShort(OdometryDuringMove());\n    move_end_s_ = 0.0;@    move_end_s_ = 0.0;@sim_test@Emulator.*@emulator: a stopped move ends at its planned end'
   # trials
-  'apps/planegrip/commands.cpp@std::to_string(series.slip_scale), std::to_string(first.slip_scale)@std::to_string(series.slip_scale), std::to_string(series.slip_scale)@app_test@PlanegripTrials.MergeRefuses*@trials: merge compares a slip scale with itself'
+  'src/trials/series.cpp@std::to_string(series.slip_scale), std::to_string(first.slip_scale)@std::to_string(series.slip_scale), std::to_string(series.slip_scale)@app_test@PlanegripTrials.MergeRefuses*@trials: merge compares a slip scale with itself'
   'src/io/trial_io.cpp@if (r.false_carry && (!carried || r.success)) {@if (r.false_carry && (!carried || r.reached_grip_pose)) {@mission_test@RunsCsv.*@trials: false_carry checked against the wrong field'
   'apps/planegrip/commands.cpp@if (io::DropTornLastRow(runs_csv)) {@if (false) {@app_test@PlanegripTrials.ATornLastRow*@trials: a torn last row kept'
   'apps/planegrip/commands.cpp@if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {@if (false) {@app_test@PlanegripTrials.ASecondTrials*@trials: no lock on --out'
