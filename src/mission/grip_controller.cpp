@@ -393,14 +393,15 @@ class Runner {
                   "the object was not lifted: the hands bear " + Newtons(load) + " (at least " +
                       Newtons(config_.min_lift_load_n) + " when holding)");
     }
-    // A hand at the limit of friction after the lift has slid up its face, or may have: the
-    // hands' rise then says nothing of the object's. Not lifted (squeezing harder now would
-    // hold the object wherever it is, perhaps still on the floor: a false carry, found so).
+    // A hand at or near the limit of friction after the lift has slid up its face, or may
+    // have: the hands' rise then says nothing of the object's. Not lifted (squeezing harder
+    // now would hold the object wherever it is, perhaps still on the floor: a false carry,
+    // found so).
     for (int side = 0; side < 2; ++side) {
-      if (AtFrictionLimit(side, state)) {
+      if (AtFrictionLimit(side, state, config_.lift_friction_margin)) {
         return Fail(GripFailure::kNotLifted, "lift",
                     std::string("the object was not lifted: the ") + HandName(side) +
-                        " hand's grip is at the limit of friction (slipping)");
+                        " hand's grip is at or near the limit of friction (it may have slid)");
       }
     }
     out_.lifted = true;
@@ -411,10 +412,11 @@ class Runner {
   // its push, and the object slides down. (Only the vertical share counts: a hand pressing
   // near an edge of its face, or on a face not square to its push, also feels horizontal
   // force that the object's geometry holds, not friction.)
-  bool AtFrictionLimit(int side, const ArmState& state) const {
+  // With a margin above 1: within friction_coefficient / margin of it.
+  bool AtFrictionLimit(int side, const ArmState& state, double margin = 1.0) const {
     const Eigen::Vector3d f = Force(side, state);
     const double push = f.dot(PushDirection(side));
-    return std::abs(f.z()) > config_.friction_coefficient * std::max(push, 0.0);
+    return std::abs(f.z()) > config_.friction_coefficient / margin * std::max(push, 0.0);
   }
 
   // While holding: each hand still pushes and within friction, and the load stays. A fault
@@ -497,6 +499,8 @@ void ValidateConfig(const GripControllerConfig& c) {
   if (!(c.carry_speed_m_s > 0.0 && c.carry_speed_m_s <= 2.0)) fail("carry_speed_m_s", "in (0, 2]");
   if (!(c.friction_coefficient > 0.0 && c.friction_coefficient <= 2.0))
     fail("friction_coefficient", "in (0, 2]");
+  if (!(c.lift_friction_margin >= 1.0 && c.lift_friction_margin <= 3.0))
+    fail("lift_friction_margin", "in [1, 3]");
   if (!(c.min_lift_load_n >= 0.0 && c.min_lift_load_n <= 1000.0))
     fail("min_lift_load_n", "in [0, 1000]");
   if (!(c.min_rise_fraction >= 0.0 && c.min_rise_fraction <= 1.0))

@@ -269,6 +269,26 @@ TEST(GripController, AGripAtTheLimitOfFrictionIsNotLifted) {
   EXPECT_EQ(out.failure, GripFailure::kNone) << out.message;
 }
 
+// Near the limit of friction after the lift is not proven: a hand bearing 1.1 x
+// friction_coefficient / lift_friction_margin (1.2) of its push may have slid up its face,
+// 0.9 x is lifted (the safety factor 1: no harder squeeze asked for either).
+TEST(GripController, ALiftNearTheLimitOfFrictionIsNotProven) {
+  for (const double k : {0.9, 1.1}) {
+    Fixture f;
+    f.config.friction_safety = 1.0;
+    EXPECT_EQ(f.config.lift_friction_margin, 1.2);  // the default, pinned
+    f.robot.weight_on_push = k * f.config.friction_coefficient / 1.2;
+    const GripOutcome out = f.Run();
+    EXPECT_EQ(out.failure, k < 1.0 ? GripFailure::kNone : GripFailure::kNotLifted)
+        << k << ": " << out.message;
+    if (k > 1.0) {
+      EXPECT_NE(out.message.find("near the limit of friction"), std::string::npos) << out.message;
+      EXPECT_FALSE(out.lifted);
+      EXPECT_TRUE(out.arms_stowed);
+    }
+  }
+}
+
 TEST(GripController, AHandThatLosesItsFaceInTheCarryLetsGo) {
   Fixture f;
   f.robot.lose_right_hand_after_s = 1.0;
@@ -503,6 +523,16 @@ TEST(GripController, RejectsBadSettingsByName) {
     FAIL() << "accepted a zero friction coefficient";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("friction_coefficient"), std::string::npos) << e.what();
+  }
+  for (const double margin : {0.9, 3.5}) {  // below 1 would trust a grip past the limit
+    GripControllerConfig bad;
+    bad.lift_friction_margin = margin;
+    try {
+      GripController dut(&robot, model, bad);
+      FAIL() << "accepted a lift friction margin of " << margin;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("lift_friction_margin"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -459,6 +459,26 @@ TEST(RunMission, ABoxTooHeavyForTheSqueezeSlipsAndTheArmsAreStowed) {
 // 0.35 while the robot believes 0.6: gripped 19.5 mm ahead of its centre (the seen faces'
 // centres) it pitched in the hands onto an edge and was dragged, yet called carried; gripped
 // through the seen footprint's centroid it is carried, and the judge agrees.
+TEST(RunMission, ABoxTooHeavyForItsBeliefWhoseHandsSlidUpItsFacesIsNotLiftedNotDragged) {
+  // 3 kg, the robot told 0.4 kg and friction 0.6 (the truth): 29 N against some 20 N of
+  // friction. The pads slid up the faces, bearing 96 % of the friction limit, and the box
+  // never left the floor; judged lifted, it was dragged 0.7 m until the load fell. Near the
+  // limit (lift_friction_margin) the lift is not proven: set down, never carried.
+  sim::Scene scene;
+  scene.object.mass_kg = 3.0;
+  scene.seed = 1;
+  MissionConfig config;
+  config.grip.friction = 0.6;
+  config.grip.believed_mass_kg = 0.4;
+  const Outcome run = RunScene(scene, config);
+  EXPECT_EQ(run.report.state, MissionState::kNotLifted) << run.report.message;
+  EXPECT_NE(run.report.message.find("near the limit of friction"), std::string::npos)
+      << run.report.message;
+  EXPECT_FALSE(run.physics.lifted);
+  EXPECT_FALSE(run.physics.carry_started);  // the base never moved with the arms out
+  EXPECT_TRUE(run.report.arms_stowed);
+}
+
 TEST(RunMission, ALowFrictionBoxGrippedThroughItsCentreIsTrulyCarried) {
   sim::Scene scene;
   scene.object.mass_kg = 1.0;

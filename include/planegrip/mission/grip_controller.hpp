@@ -27,6 +27,12 @@ struct GripControllerConfig {
   /// After the lift the hands together must bear at least this much weight (N): less, and
   /// they hold nothing.
   double min_lift_load_n = 0.5;
+  /// After the lift each hand must bear less than friction_coefficient / lift_friction_margin
+  /// times its push. Nearer the limit its pad may have slid up the face while the object
+  /// stayed on the floor (sliding, friction holds the sensed load at the limit, and the joints
+  /// cannot tell a slide from a lift: a 3 kg box gripped for 0.4 kg bore 96 % of the limit and
+  /// was dragged along the floor), so the lift is not proven: not_lifted. Above 1.
+  double lift_friction_margin = 1.2;
   /// After the lift each hand's tip, where its joints' measured angles put it, must have
   /// risen at least this fraction of the planned lift above where it was at the squeeze: a
   /// heavy object holds the servos down (each sags by its torque over its stiffness), and an
