@@ -334,9 +334,8 @@ void ConsoleRobot::Seen(bool now) {
 Pose2 ConsoleRobot::MoveTo(const Pose2& target) {
   Apply();
   const Pose2 from = robot_->Odometry();
-  if (sim_ != nullptr) {  // at 0.2 m/s and 45 deg/s, as the tracks would (it moves at once)
-    Pace((target.position_m - from.position_m).norm() / 0.2 +
-         std::abs(WrapAngle(target.yaw_rad - from.yaw_rad)) / (M_PI / 4));
+  if (sim_ != nullptr) {  // as long as the tracks would take (the simulator moves at once)
+    Pace(robot::MoveDuration(robot::PlanBaseMove(from, target), robot::BaseSpeeds{}));
   }
   if (abort.load() || estop.load()) {
     Apply();

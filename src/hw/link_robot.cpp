@@ -293,28 +293,20 @@ Pose2 LinkRobot::Odometry() const {
 }
 
 Pose2 LinkRobot::MoveTo(const Pose2& target) {
-  // Turn towards the target, drive to it, turn to its heading: from where odometry is. A
-  // target behind is reached backing up (a negative distance), not by turning round twice:
-  // the operator's "back 5 cm" took 13 s of turning.
+  // Turn towards the target, drive to it, turn to its heading: from where odometry is
+  // (robot::PlanBaseMove: a target behind is reached backing up; the operator's "back 5 cm"
+  // took 13 s of turning before).
   const Pose2 here = Odometry();
-  const Eigen::Vector2d d = target.position_m - here.position_m;
-  double distance = d.norm();
-  double heading = distance > 1e-6 ? std::atan2(d.y(), d.x()) : here.yaw_rad;
-  if (std::abs(WrapAngle(heading - here.yaw_rad)) > M_PI / 2) {
-    heading = WrapAngle(heading + M_PI);
-    distance = -distance;
-  }
+  const robot::BaseMove plan = robot::PlanBaseMove(here, target);
   link::Move move;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     move.move_id = ++move_id_;
     if (move_id_ == 0) move.move_id = move_id_ = 1;
   }
-  const double first = WrapAngle(heading - here.yaw_rad),
-               last = WrapAngle(target.yaw_rad - heading);
-  move.first_turn_urad = static_cast<int32_t>(std::lround(first * 1e6));
-  move.distance_um = static_cast<int32_t>(std::lround(distance * 1e6));
-  move.last_turn_urad = static_cast<int32_t>(std::lround(last * 1e6));
+  move.first_turn_urad = static_cast<int32_t>(std::lround(plan.first_turn_rad * 1e6));
+  move.distance_um = static_cast<int32_t>(std::lround(plan.distance_m * 1e6));
+  move.last_turn_urad = static_cast<int32_t>(std::lround(plan.last_turn_rad * 1e6));
   move.speed_mm_s = static_cast<uint16_t>(std::lround(config_.move_speed_m_s * 1e3));
   move.turn_mrad_s = static_cast<uint16_t>(std::lround(config_.turn_rate_rad_s * 1e3));
   uint8_t body[link::kMaxBody];
@@ -328,8 +320,8 @@ Pose2 LinkRobot::MoveTo(const Pose2& target) {
     return here;
   }
   // Wait until the move is done, as long as the motion takes and a few seconds more.
-  const double expected_s = (std::abs(first) + std::abs(last)) / config_.turn_rate_rad_s +
-                            std::abs(distance) / config_.move_speed_m_s;
+  const double expected_s =
+      robot::MoveDuration(plan, {config_.move_speed_m_s, config_.turn_rate_rad_s});
   std::unique_lock<std::mutex> lock(mutex_);
   const bool done = telemetry_arrived_.wait_for(
       lock, std::chrono::milliseconds(static_cast<int64_t>(1000 * expected_s) + 3000), [&] {

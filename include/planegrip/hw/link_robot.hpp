@@ -21,8 +21,8 @@ struct LinkConfig {
   int loss_timeout_ms = 250;       ///< no valid TELEMETRY this long: the link is lost
   int retry_ms = 50;               ///< an unacknowledged command is sent again after this
   int retries = 10;                ///< and given up (the link lost) after this many
-  double move_speed_m_s = 0.2;     ///< MOVE's driving speed
-  double turn_rate_rad_s = 0.5;    ///< and turning speed
+  double move_speed_m_s = robot::BaseSpeeds{}.forward_m_s;  ///< MOVE's driving speed
+  double turn_rate_rad_s = robot::BaseSpeeds{}.turn_rad_s;  ///< and turning speed
   // What telemetry can plausibly say (docs/protocol.md, "What the host believes"): beyond
   // it, the telemetry is a link fault, the robot is stopped and the link given up.
   double plausible_speed_m_s = 1.0;          ///< odometry's step over the controller's clock

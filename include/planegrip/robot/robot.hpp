@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include "planegrip/core/pose.hpp"
 #include "planegrip/kinematics/robot_model.hpp"
 #include "planegrip/sensor/organized_cloud.hpp"
@@ -25,6 +27,40 @@ enum class RobotStop {
   /// Cycle() returns false once, when the request arrives, then runs again for the stow.
   kAborted,
 };
+
+/// A base move on tracks (Robot::MoveTo): turn towards the target, drive to it, turn to its
+/// heading. A target behind is reached backing up (a negative distance), not by turning
+/// round twice.
+struct BaseMove {
+  double first_turn_rad = 0.0;
+  double distance_m = 0.0;
+  double last_turn_rad = 0.0;
+};
+inline BaseMove PlanBaseMove(const Pose2& from, const Pose2& to) {
+  const Eigen::Vector2d d = to.position_m - from.position_m;
+  BaseMove move;
+  move.distance_m = d.norm();
+  double heading = move.distance_m > 1e-6 ? std::atan2(d.y(), d.x()) : from.yaw_rad;
+  if (std::abs(WrapAngle(heading - from.yaw_rad)) > M_PI / 2) {
+    heading = WrapAngle(heading + M_PI);
+    move.distance_m = -move.distance_m;
+  }
+  move.first_turn_rad = WrapAngle(heading - from.yaw_rad);
+  move.last_turn_rad = WrapAngle(to.yaw_rad - heading);
+  return move;
+}
+
+/// The tracks' speeds in a base move: what the protocol's MOVE asks the controller for
+/// (hw::LinkConfig), and the pace at which a console shows a simulated move.
+struct BaseSpeeds {
+  double forward_m_s = 0.2;
+  double turn_rad_s = 0.5;
+};
+/// How long `move` takes at `speeds` (s).
+inline double MoveDuration(const BaseMove& move, const BaseSpeeds& speeds = {}) {
+  return (std::abs(move.first_turn_rad) + std::abs(move.last_turn_rad)) / speeds.turn_rad_s +
+         std::abs(move.distance_m) / speeds.forward_m_s;
+}
 
 /// What the mission drives, at the level a robot's motor controller offers: the simulator
 /// (sim::SimRobot) or the real robot over its serial link. Nothing here says what really
