@@ -96,7 +96,7 @@ planegrip_add_test(net_test
   DEPENDS planegrip::net)
 
 planegrip_add_test(hw_test
-  SOURCES hw/link_robot_test.cpp hw/base_move_test.cpp
+  SOURCES hw/link_robot_test.cpp hw/base_move_test.cpp hw/byte_port_test.cpp
   DEPENDS planegrip::hw planegrip::io)
 # The hostile-input suite (tests/hostile/make_cases.sh): several hundred bad inputs across
 # every command, run as a user would run them.

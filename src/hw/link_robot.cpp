@@ -84,7 +84,7 @@ DepthCamera SocketCamera(const std::string& path, int timeout_ms) {
   };
 }
 
-LinkRobot::LinkRobot(std::unique_ptr<SerialPort> port, DepthCamera camera,
+LinkRobot::LinkRobot(std::unique_ptr<BytePort> port, DepthCamera camera,
                      const kinematics::RobotModel& model, const LinkConfig& config)
     : port_(std::move(port)), camera_(std::move(camera)), model_(model), config_(config) {
   if (model.left_hand < 0 || model.right_hand < 0) throw InputError("link: the robot has no hands");

@@ -15,7 +15,7 @@
 
 namespace planegrip::hw {
 
-void ServeInRealTime(SerialPort* port, double period_s, const DeviceStep& step,
+void ServeInRealTime(BytePort* port, double period_s, const DeviceStep& step,
                      const std::atomic<bool>& stop) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();

@@ -68,8 +68,8 @@ DepthCamera SocketCamera(const std::string& path, int timeout_ms = 2000);
 /// TELEMETRY and acknowledgements, resends unacknowledged commands, and notices a lost link.
 class LinkRobot : public robot::Robot {
  public:
-  LinkRobot(std::unique_ptr<SerialPort> port, DepthCamera camera,
-            const kinematics::RobotModel& model, const LinkConfig& config = {});
+  LinkRobot(std::unique_ptr<BytePort> port, DepthCamera camera, const kinematics::RobotModel& model,
+            const LinkConfig& config = {});
   ~LinkRobot() override;
 
   /// The handshake: HELLO (versions must agree), then ARM. False, with the reason in
@@ -103,7 +103,7 @@ class LinkRobot : public robot::Robot {
   // Empty when `t` is what the robot could report after `previous`, else why not.
   std::string Implausible(const link::Telemetry& t) const;
 
-  std::unique_ptr<SerialPort> port_;
+  std::unique_ptr<BytePort> port_;
   DepthCamera camera_;
   kinematics::RobotModel model_;
   LinkConfig config_;

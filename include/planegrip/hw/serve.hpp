@@ -18,7 +18,7 @@ using DeviceStep =
 
 /// Runs `step` once per `period_s` of wall-clock time with what arrived on `port`, writing
 /// what it returns, until `stop` is set. A period that overruns is not made up for.
-void ServeInRealTime(SerialPort* port, double period_s, const DeviceStep& step,
+void ServeInRealTime(BytePort* port, double period_s, const DeviceStep& step,
                      const std::atomic<bool>& stop);
 
 /// Serves depth frames on a Unix socket (docs/protocol.md, "Depth frames"): each client byte
