@@ -12,9 +12,9 @@ function(planegrip_add_benchmark name)
 endfunction()
 
 planegrip_add_benchmark(plane_detection_bench
-  DEPENDS planegrip::io planegrip::perception planegrip::sim)
-planegrip_add_benchmark(planning_bench DEPENDS planegrip::io planegrip::planning planegrip::sim)
-planegrip_add_benchmark(mission_bench DEPENDS planegrip::io planegrip::mission planegrip::sim)
+  DEPENDS planegrip::simio planegrip::perception planegrip::sim)
+planegrip_add_benchmark(planning_bench DEPENDS planegrip::simio planegrip::planning planegrip::sim)
+planegrip_add_benchmark(mission_bench DEPENDS planegrip::simio planegrip::mission planegrip::sim)
 
 # The console under 20 event watchers, and its E-STOP under a crowd of connections (plain
 # programs: whole missions through the server).

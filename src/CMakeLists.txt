@@ -44,20 +44,27 @@ planegrip_add_library(sim
   DEPENDS planegrip::core planegrip::sensor planegrip::kinematics planegrip::robot
           planegrip::controller mujoco::mujoco)
 
+# File formats, below the simulator: reading a depth PNG, a PCD or a SegComp image, a detector
+# or sensor YAML, a URDF, and writing planes and plans links neither MuJoCo nor Cairo.
 planegrip_add_library(io
   SOURCES io/file_bytes.cpp io/png_io.cpp io/pcd_reader.cpp io/segcomp_reader.cpp
-          io/yaml_config.cpp io/plane_writers.cpp io/scene_loader.cpp
-          io/plan_writers.cpp io/robot_loader.cpp io/figures.cpp io/mission_writers.cpp
-          io/trial_io.cpp
-  DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::sim planegrip::planning
-          planegrip::kinematics planegrip::mission urdfdom::urdfdom_model
-          yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::Cairo)
+          io/yaml_config.cpp io/plane_writers.cpp io/plan_writers.cpp io/robot_loader.cpp
+  DEPENDS planegrip::core planegrip::sensor planegrip::perception planegrip::planning
+          planegrip::kinematics urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json
+          PNG::PNG)
+
+# The simulator's and the mission's files: scenes, mission reports, runs.csv, the figures
+# (Cairo). Headers in planegrip/io/ too.
+planegrip_add_library(simio
+  SOURCES io/scene_loader.cpp io/mission_writers.cpp io/trial_io.cpp io/figures.cpp
+  DEPENDS planegrip::io planegrip::sim planegrip::mission yaml-cpp nlohmann_json::nlohmann_json
+          PkgConfig::Cairo)
 
 # Series of missions: series.json, the pool of runs with runs.csv in run order, the shards'
 # merge, the series' outputs (the trials command is a front end to it).
 planegrip_add_library(trials
   SOURCES trials/series.cpp
-  DEPENDS planegrip::core planegrip::mission planegrip::io nlohmann_json::nlohmann_json)
+  DEPENDS planegrip::core planegrip::mission planegrip::simio nlohmann_json::nlohmann_json)
 
 # The detector's per-pixel loops sum floats; letting the compiler reorder those sums is what
 # lets it vectorise them. NaN tests stay valid (no -ffinite-math-only).

@@ -34,18 +34,18 @@ planegrip_add_test(perception_test
           perception/merge_tolerance_test.cpp
           perception/segmentation_score_test.cpp
           perception/real_data_test.cpp perception/object_estimator_test.cpp
-  DEPENDS planegrip::perception planegrip::io planegrip::sim)
+  DEPENDS planegrip::perception planegrip::simio planegrip::sim)
 # The stages' test reads the detector's private header (src/perception/detector/stages.hpp).
 target_include_directories(perception_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 planegrip_add_test(io_test
   SOURCES io/png_io_test.cpp io/pcd_reader_test.cpp io/segcomp_reader_test.cpp
           io/yaml_config_test.cpp io/plane_writers_test.cpp io/bad_input_test.cpp
           io/scene_loader_test.cpp io/robot_loader_test.cpp io/figures_test.cpp
-  DEPENDS planegrip::io PkgConfig::Cairo)
+  DEPENDS planegrip::simio PkgConfig::Cairo)
 planegrip_add_test(planning_test
   SOURCES planning/observation_planner_test.cpp planning/grip_planner_test.cpp planning/pregrip_view_test.cpp planning/further_view_test.cpp
           planning/friction_grip_test.cpp
-  DEPENDS planegrip::planning planegrip::sim planegrip::io)
+  DEPENDS planegrip::planning planegrip::sim planegrip::simio)
 find_package(orocos_kdl REQUIRED)
 planegrip_add_test(kinematics_test
   SOURCES kinematics/leg_ik_test.cpp kinematics/kdl_crosscheck_test.cpp
@@ -56,17 +56,17 @@ planegrip_add_test(mapping_test
   DEPENDS planegrip::mapping)
 planegrip_add_test(mission_test
   SOURCES mission/mission_test.cpp mission/trials_test.cpp mission/grip_controller_test.cpp
-  DEPENDS planegrip::mission planegrip::sim planegrip::io)
+  DEPENDS planegrip::mission planegrip::sim planegrip::simio)
 planegrip_add_test(trials_test
   SOURCES trials/series_test.cpp
   DEPENDS planegrip::trials)
 planegrip_add_test(sim_test
   SOURCES sim/scene_test.cpp sim/depth_sensor_test.cpp sim/tracked_base_test.cpp
           sim/grip_physics_test.cpp sim/emulator_test.cpp sim/plant_test.cpp
-  DEPENDS planegrip::sim planegrip::io)
+  DEPENDS planegrip::sim planegrip::simio)
 planegrip_add_test(app_test
   SOURCES apps/planegrip_cli_test.cpp
-  DEPENDS planegrip::io planegrip::sim planegrip::mission)
+  DEPENDS planegrip::simio planegrip::sim planegrip::mission)
 add_dependencies(app_test planegrip)
 planegrip_add_test(link_cli_test SERIAL
   SOURCES apps/link_cli_test.cpp

@@ -1,5 +1,5 @@
 add_executable(planegrip main.cpp commands.cpp link_commands.cpp console.cpp)
-target_link_libraries(planegrip PRIVATE planegrip::io planegrip::perception planegrip::planning
+target_link_libraries(planegrip PRIVATE planegrip::simio planegrip::perception planegrip::planning
                       planegrip::sim planegrip::kinematics planegrip::mission planegrip::trials planegrip::hw
                       planegrip::net CLI11::CLI11)
 planegrip_configure_target(planegrip)
