@@ -236,6 +236,30 @@ TEST(RunMission, ADecagonSideSeenMergedWithItsNeighbourIsCutApartAndGrippedAcros
   }
 }
 
+TEST(RunMission, ADecagonSeenAcrossTwoCreasesIsCutTwiceAndHeldUpright) {
+  // A 10-gon of 0.8 kg whose pads' friction (0.45) is below the belief (0.6), told 0.4 kg
+  // (a scene of session 18's, run 1 of `trials --seed 1`): a view kept three sides as two
+  // planes, one cut short of the third; its pair sat off the centre of mass and the prism
+  // pitched 21 deg with an edge on the floor, dragged 1 m while called carried. Each part of
+  // a cut is tried again: cut twice, it is held upright.
+  sim::Scene scene;
+  scene.object.shape = sim::ObjectShape::kPrism;
+  scene.object.sides = 10;
+  scene.object.circumradius_m = 0.125;
+  scene.object.height_m = 0.14;
+  scene.object.X_WO = {{0.60, 0.02}, 5.0 * kDeg};
+  scene.object.mass_kg = 0.8;
+  scene.object.friction = 0.45;
+  scene.seed = 2882921735u;
+  MissionConfig config;
+  config.grip.friction = 0.6;
+  config.grip.believed_mass_kg = 0.4;
+  const Outcome run = RunScene(scene, config);
+  ASSERT_EQ(run.report.state, MissionState::kCarried) << run.report.message;
+  EXPECT_TRUE(run.physics.carried) << run.physics.failure;
+  EXPECT_LT(run.physics.max_tilt_rad, 5.0 * kDeg);
+}
+
 TEST(RunMission, RegularPrismsAtOtherYawsAndOffsetsAreCarriedOrRefused) {
   // Beside the shipped scenes' poses: 33 deg off the axis and 50 mm to the right.
   for (const int sides : {3, 5, 7, 8}) {

@@ -187,15 +187,26 @@ void RegionGrower::Merge(const Frame& frame, const Cells& grid) {
 // max_noise_cells cells each), their normals differ by more than normal_tolerance_rad, and
 // the two fits' pooled mean square is at most split_gain of the one's.
 void RegionGrower::SplitCreases(const Frame& frame, const Cells& grid) {
+  // Each part is tried again, and so are the new regions (regions_ grows as it goes): a
+  // region grown across two creases, three faces, takes two cuts. Every cut leaves both parts
+  // more than max_noise_cells cells, so the cuts end.
+  for (size_t r = 0; r < regions_.size(); ++r) {
+    while (SplitOnce(frame, grid, r)) {
+    }
+  }
+}
+
+// One cut of region r, if it fits its points worse than the noise and two planes fit it
+// better (SplitCreases); true when it was cut.
+bool RegionGrower::SplitOnce(const Frame& frame, const Cells& grid, size_t r) {
   const std::vector<Cell>& cells = grid.cells;
   const int min_cells = 2 * (frame.config.max_noise_cells + 1);
-  const size_t count = regions_.size();
   std::vector<int>& members = split_members_;
-  for (size_t r = 0; r < count; ++r) {
-    if (regions_[r].parent != static_cast<int>(r) || regions_[r].cells < min_cells) continue;
+  {
+    if (regions_[r].parent != static_cast<int>(r) || regions_[r].cells < min_cells) return false;
     Region& whole = regions_[r];
     Refit(frame.viewpoint_m, &whole);
-    if (Quality(frame, whole).rms_sigmas < frame.config.split_rms_sigmas) continue;
+    if (Quality(frame, whole).rms_sigmas < frame.config.split_rms_sigmas) return false;
     members.clear();
     for (size_t c = 0; c < cells.size(); ++c) {
       if (cell_region_[c] >= 0 && FindRoot(cell_region_[c]) == static_cast<int>(r)) {
@@ -263,12 +274,12 @@ void RegionGrower::SplitCreases(const Frame& frame, const Cells& grid) {
                             (part[0].moments.count + part[1].moments.count);
       if (pooled < best_pooled) best_pooled = pooled, best_part = part, best_side = side;
     }
-    if (!std::isfinite(best_pooled)) continue;
+    if (!std::isfinite(best_pooled)) return false;
     part = best_part;
     side = best_side;
     if (part[0].normal.dot(part[1].normal) > std::cos(frame.config.normal_tolerance_rad) ||
         best_pooled > frame.config.split_gain * whole.mean_square) {
-      continue;
+      return false;
     }
     // Keep the first part in r, the second a new region.
     const int added = static_cast<int>(regions_.size());
@@ -279,6 +290,7 @@ void RegionGrower::SplitCreases(const Frame& frame, const Cells& grid) {
       cell_region_[members[k]] = side[k] == 0 ? static_cast<int>(r) : added;
     }
   }
+  return true;
 }
 
 // Planes of max_noise_cells or fewer cells are noise (paper, Section 6.1).

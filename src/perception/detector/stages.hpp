@@ -206,6 +206,7 @@ class RegionGrower {
   void Grow(const Frame& frame, const Cells& cells);
   void Merge(const Frame& frame, const Cells& cells);
   void SplitCreases(const Frame& frame, const Cells& cells);
+  bool SplitOnce(const Frame& frame, const Cells& cells, size_t r);
   void Select(const Frame& frame, const Cells& cells, Planes* out);
   int FindRoot(int region);
 
