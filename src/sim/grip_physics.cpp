@@ -111,6 +111,31 @@ std::string ObjectGeom(const ObjectSpec& object, std::string* assets) {
   }
   s << " mass=\"" << Num(object.mass_kg) << "\" friction=\"" << Num(object.friction)
     << " 0.005 0.0001\" priority=\"1\" condim=\"4\" " << kObjectBits << "/>";
+  if (object.shape != ObjectShape::kBox) {
+    // Feet: a small sphere inside each corner of the base, touching the floor alone (with the
+    // object's friction and priority, as the mesh's own contacts). MuJoCo
+    // finds few points between a mesh and the floor plane: a prism rested on them sank 1 to
+    // 4 mm and crept over the floor by itself (a 1.1 kg octagon 11 mm in 5 s), out from
+    // under the grip planned for it; on its corners it stands as a box does.
+    ObjectSpec at_origin = object;
+    at_origin.X_WO = Pose2();
+    std::vector<Eigen::Vector3d> base;
+    for (const Eigen::Vector3d& p : ObjectVerticesInWorld(at_origin))
+      if (p.z() < 1e-6) base.push_back(p);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : base) centre += p;
+    if (!base.empty()) centre /= static_cast<double>(base.size());
+    constexpr double kFoot = 0.002;
+    for (size_t k = 0; k < base.size(); ++k) {
+      Eigen::Vector3d at = base[k];
+      const Eigen::Vector3d in = centre - at;
+      if (in.norm() > 2.0 * kFoot) at += kFoot * in.normalized();
+      at.z() = kFoot;
+      s << "<geom name=\"object_foot" << k << "\" type=\"sphere\" size=\"" << Num(kFoot)
+        << "\" pos=\"" << Vec(at) << "\" mass=\"0.0001\" friction=\"" << Num(object.friction)
+        << " 0.005 0.0001\" priority=\"1\" condim=\"4\" contype=\"1\" conaffinity=\"0\"/>";
+    }
+  }
   return s.str();
 }
 

@@ -136,6 +136,28 @@ TEST(GripPhysics, APrismIsAMeshStandingOnTheFloorAndIsCarried) {
   EXPECT_EQ(g.outcome.failure, mission::GripFailure::kNone) << g.outcome.message;
 }
 
+// A prism at rest stays where it was put: standing on its corners' feet, a 1.1 kg octagon
+// turned 22 deg neither sinks nor creeps (on the mesh's few contact points alone it sank
+// 1.8 mm and crept 11 mm in 5 s, out from under the grip planned for it), nor does a
+// 0.8 kg decagon (which sank 4 mm).
+TEST(GripPhysics, APrismAtRestNeitherSinksNorCreeps) {
+  const kinematics::RobotModel robot = Robot();
+  for (const int sides : {8, 10}) {
+    ObjectSpec prism;
+    prism.shape = ObjectShape::kPrism;
+    prism.sides = sides;
+    prism.mass_kg = sides == 8 ? 1.1 : 0.8;
+    prism.friction = 0.5;
+    prism.X_WO = {{0.59, 0.03}, 22.0 * M_PI / 180.0};
+    GripPhysics physics(prism, robot, Pose2{}, kinematics::StowedPosture(), {});
+    EXPECT_NE(physics.mjcf().find("object_foot"), std::string::npos);
+    physics.Advance(5.0);
+    const Eigen::Vector3d at = physics.result().trace.back().object_W;
+    EXPECT_NEAR(at.z(), 0.5 * prism.height_m, 0.0005) << sides;  // sunk under 0.5 mm
+    EXPECT_LT((at.head<2>() - prism.X_WO.position_m).norm(), 0.0005) << sides;
+  }
+}
+
 TEST(GripPhysics, AHeavierBoxThanTheSqueezeHoldsSlipsDuringTheLift) {
   ObjectSpec box;
   box.mass_kg = 3.0;  // 29 N of weight against 2 x 0.6 x 15 N = 18 N of friction
