@@ -318,8 +318,7 @@ class GripSearch {
   // faces, one per placement of its pads; none: the plan's status and message say why.
   std::vector<PairGeometry> Pairs(const std::vector<int>& usable) {
     // Where each face takes a pad: the heights at which all of its width lies on the face.
-    const double pad_half_width = std::max(PadHalfWidth(robot.legs[robot.left_hand]),
-                                           PadHalfWidth(robot.legs[robot.right_hand]));
+    const double pad_half_width = std::max(PadHalfWidth(left_leg), PadHalfWidth(right_leg));
     std::vector<Heights> pad_heights(faces.size());
     for (const int i : usable)
       pad_heights[i] = PadHeights(faces[i], pad_half_width, config.hand_margin_m, top_z);

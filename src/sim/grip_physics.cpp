@@ -94,6 +94,10 @@ std::string LegBodies(const kinematics::LegModel& leg, const PhysicsConfig& conf
 
 // The object's geometry in its frame O (origin on the floor under its centre).
 std::string ObjectGeom(const ObjectSpec& object, std::string* assets) {
+  // The object's contacts, its own and its feet's: its friction, and priority over the floor's
+  // and the hands' (so that the scene's friction is every contact's).
+  const std::string contact =
+      "friction=\"" + Num(object.friction) + " 0.005 0.0001\" priority=\"1\" condim=\"4\" ";
   std::ostringstream s;
   s << "<geom name=\"object\" ";
   if (object.shape == ObjectShape::kBox) {
@@ -109,8 +113,7 @@ std::string ObjectGeom(const ObjectSpec& object, std::string* assets) {
     *assets = "<asset><mesh name=\"object\" vertex=\"" + v.str() + "\"/></asset>";
     s << "type=\"mesh\" mesh=\"object\"";
   }
-  s << " mass=\"" << Num(object.mass_kg) << "\" friction=\"" << Num(object.friction)
-    << " 0.005 0.0001\" priority=\"1\" condim=\"4\" " << kObjectBits << "/>";
+  s << " mass=\"" << Num(object.mass_kg) << "\" " << contact << kObjectBits << "/>";
   if (object.shape != ObjectShape::kBox) {
     // Feet: a small sphere inside each corner of the base, touching the floor alone (with the
     // object's friction and priority, as the mesh's own contacts). MuJoCo
@@ -132,8 +135,8 @@ std::string ObjectGeom(const ObjectSpec& object, std::string* assets) {
       if (in.norm() > 2.0 * kFoot) at += kFoot * in.normalized();
       at.z() = kFoot;
       s << "<geom name=\"object_foot" << k << "\" type=\"sphere\" size=\"" << Num(kFoot)
-        << "\" pos=\"" << Vec(at) << "\" mass=\"0.0001\" friction=\"" << Num(object.friction)
-        << " 0.005 0.0001\" priority=\"1\" condim=\"4\" contype=\"1\" conaffinity=\"0\"/>";
+        << "\" pos=\"" << Vec(at) << "\" mass=\"0.0001\" " << contact
+        << "contype=\"1\" conaffinity=\"0\"/>";
     }
   }
   return s.str();

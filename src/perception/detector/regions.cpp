@@ -202,93 +202,91 @@ bool RegionGrower::SplitOnce(const Frame& frame, const Cells& grid, size_t r) {
   const std::vector<Cell>& cells = grid.cells;
   const int min_cells = 2 * (frame.config.max_noise_cells + 1);
   std::vector<int>& members = split_members_;
-  {
-    if (regions_[r].parent != static_cast<int>(r) || regions_[r].cells < min_cells) return false;
-    Region& whole = regions_[r];
-    Refit(frame.viewpoint_m, &whole);
-    if (Quality(frame, whole).rms_sigmas < frame.config.split_rms_sigmas) return false;
-    members.clear();
-    for (size_t c = 0; c < cells.size(); ++c) {
-      if (cell_region_[c] >= 0 && FindRoot(cell_region_[c]) == static_cast<int>(r)) {
-        members.push_back(static_cast<int>(c));
-      }
+  if (regions_[r].parent != static_cast<int>(r) || regions_[r].cells < min_cells) return false;
+  Region& whole = regions_[r];
+  Refit(frame.viewpoint_m, &whole);
+  if (Quality(frame, whole).rms_sigmas < frame.config.split_rms_sigmas) return false;
+  members.clear();
+  for (size_t c = 0; c < cells.size(); ++c) {
+    if (cell_region_[c] >= 0 && FindRoot(cell_region_[c]) == static_cast<int>(r)) {
+      members.push_back(static_cast<int>(c));
     }
-    // Three seeds of the cut: by the sign of each cell's normal along the direction the
-    // cells' normals vary most, and by the side of each cell's centre along either of the
-    // plane's two axes (the region's in-plane spread); the best cut of the three is kept.
-    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
-    for (int c : members) {
-      Eigen::Vector3d d = cells[c].normal.cast<double>();
-      if (d.dot(whole.normal) < 0.0) d = -d;
-      d -= whole.normal;
-      spread += d * d.transpose();
-    }
-    const Eigen::Vector3d varies =
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(spread).eigenvectors().col(2);
-    const Eigen::Matrix3d axes =
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(whole.moments.scatter).eigenvectors();
-    std::array<Region, 2> part;
-    std::vector<uint8_t>& side = split_side_;
-    std::vector<uint8_t>& best_side = split_best_side_;
-    side.resize(members.size());
-    double best_pooled = std::numeric_limits<double>::infinity();
-    std::array<Region, 2> best_part;
-    for (int seed = 0; seed < 3; ++seed) {
-      for (size_t k = 0; k < members.size(); ++k) {
-        const Cell& cell = cells[members[k]];
-        if (seed == 0) {
-          Eigen::Vector3d d = cell.normal.cast<double>();
-          if (d.dot(whole.normal) < 0.0) d = -d;
-          side[k] = (d - whole.normal).dot(varies) > 0.0;
-        } else {
-          side[k] = (cell.moments.mean - whole.moments.mean).dot(axes.col(3 - seed)) > 0.0;
-        }
-      }
-      bool ok = false;
-      for (int iteration = 0; iteration < 5; ++iteration) {
-        part = {};
-        std::array<int, 2> n{0, 0};
-        for (size_t k = 0; k < members.size(); ++k) {
-          part[side[k]].moments.Merge(cells[members[k]].moments);
-          ++n[side[k]];
-        }
-        ok = n[0] > frame.config.max_noise_cells && n[1] > frame.config.max_noise_cells &&
-             Refit(frame.viewpoint_m, &part[0]) && Refit(frame.viewpoint_m, &part[1]);
-        if (!ok) break;
-        part[0].cells = n[0], part[1].cells = n[1];
-        bool moved = false;
-        for (size_t k = 0; k < members.size(); ++k) {
-          const PointMoments& m = cells[members[k]].moments;
-          const auto distance = [&](const Region& p) {
-            return m.MeanSquaredDistance(Plane{p.normal, p.offset});
-          };
-          const uint8_t nearer = distance(part[1]) < distance(part[0]) ? 1 : 0;
-          moved = moved || nearer != side[k];
-          side[k] = nearer;
-        }
-        if (!moved) break;
-      }
-      if (!ok) continue;
-      const double pooled = (part[0].mean_square * part[0].moments.count +
-                             part[1].mean_square * part[1].moments.count) /
-                            (part[0].moments.count + part[1].moments.count);
-      if (pooled < best_pooled) best_pooled = pooled, best_part = part, best_side = side;
-    }
-    if (!std::isfinite(best_pooled)) return false;
-    part = best_part;
-    side = best_side;
-    if (part[0].normal.dot(part[1].normal) > std::cos(frame.config.normal_tolerance_rad) ||
-        best_pooled > frame.config.split_gain * whole.mean_square) {
-      return false;
-    }
-    // Keep the first part in r, the second a new region.
-    const int added = static_cast<int>(regions_.size());
-    for (int k = 0; k < 2; ++k) part[k].parent = k == 0 ? static_cast<int>(r) : added;
-    regions_[r] = part[0];
-    regions_.push_back(part[1]);
+  }
+  // Three seeds of the cut: by the sign of each cell's normal along the direction the
+  // cells' normals vary most, and by the side of each cell's centre along either of the
+  // plane's two axes (the region's in-plane spread); the best cut of the three is kept.
+  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+  for (int c : members) {
+    Eigen::Vector3d d = cells[c].normal.cast<double>();
+    if (d.dot(whole.normal) < 0.0) d = -d;
+    d -= whole.normal;
+    spread += d * d.transpose();
+  }
+  const Eigen::Vector3d varies =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(spread).eigenvectors().col(2);
+  const Eigen::Matrix3d axes =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(whole.moments.scatter).eigenvectors();
+  std::array<Region, 2> part;
+  std::vector<uint8_t>& side = split_side_;
+  std::vector<uint8_t>& best_side = split_best_side_;
+  side.resize(members.size());
+  double best_pooled = std::numeric_limits<double>::infinity();
+  std::array<Region, 2> best_part;
+  for (int seed = 0; seed < 3; ++seed) {
     for (size_t k = 0; k < members.size(); ++k) {
-      cell_region_[members[k]] = side[k] == 0 ? static_cast<int>(r) : added;
+      const Cell& cell = cells[members[k]];
+      if (seed == 0) {
+        Eigen::Vector3d d = cell.normal.cast<double>();
+        if (d.dot(whole.normal) < 0.0) d = -d;
+        side[k] = (d - whole.normal).dot(varies) > 0.0;
+      } else {
+        side[k] = (cell.moments.mean - whole.moments.mean).dot(axes.col(3 - seed)) > 0.0;
+      }
     }
+    bool ok = false;
+    for (int iteration = 0; iteration < 5; ++iteration) {
+      part = {};
+      std::array<int, 2> n{0, 0};
+      for (size_t k = 0; k < members.size(); ++k) {
+        part[side[k]].moments.Merge(cells[members[k]].moments);
+        ++n[side[k]];
+      }
+      ok = n[0] > frame.config.max_noise_cells && n[1] > frame.config.max_noise_cells &&
+           Refit(frame.viewpoint_m, &part[0]) && Refit(frame.viewpoint_m, &part[1]);
+      if (!ok) break;
+      part[0].cells = n[0], part[1].cells = n[1];
+      bool moved = false;
+      for (size_t k = 0; k < members.size(); ++k) {
+        const PointMoments& m = cells[members[k]].moments;
+        const auto distance = [&](const Region& p) {
+          return m.MeanSquaredDistance(Plane{p.normal, p.offset});
+        };
+        const uint8_t nearer = distance(part[1]) < distance(part[0]) ? 1 : 0;
+        moved = moved || nearer != side[k];
+        side[k] = nearer;
+      }
+      if (!moved) break;
+    }
+    if (!ok) continue;
+    const double pooled = (part[0].mean_square * part[0].moments.count +
+                           part[1].mean_square * part[1].moments.count) /
+                          (part[0].moments.count + part[1].moments.count);
+    if (pooled < best_pooled) best_pooled = pooled, best_part = part, best_side = side;
+  }
+  if (!std::isfinite(best_pooled)) return false;
+  part = best_part;
+  side = best_side;
+  if (part[0].normal.dot(part[1].normal) > std::cos(frame.config.normal_tolerance_rad) ||
+      best_pooled > frame.config.split_gain * whole.mean_square) {
+    return false;
+  }
+  // Keep the first part in r, the second a new region.
+  const int added = static_cast<int>(regions_.size());
+  for (int k = 0; k < 2; ++k) part[k].parent = k == 0 ? static_cast<int>(r) : added;
+  regions_[r] = part[0];
+  regions_.push_back(part[1]);
+  for (size_t k = 0; k < members.size(); ++k) {
+    cell_region_[members[k]] = side[k] == 0 ? static_cast<int>(r) : added;
   }
   return true;
 }
